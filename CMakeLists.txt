@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.25)
+project(animcurve VERSION 0.1.0 DESCRIPTION "Keyframe-animation curve engine" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ANIMCURVE_WERROR "Treat warnings as errors" OFF)
+option(ANIMCURVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ANIMCURVE_TSAN "Build with ThreadSanitizer" OFF)
+option(ANIMCURVE_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+option(ANIMCURVE_BUILD_TESTS "Build the test suite" ON)
+option(ANIMCURVE_BUILD_BENCH "Build the benchmark" ON)
+option(ANIMCURVE_BUILD_SAMPLES "Build samples/ inside the main build" ON)
+
+include(GNUInstallDirs)
+include(cmake/warnings.cmake)
+
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+
+add_subdirectory(engine)
+add_subdirectory(channels)
+add_subdirectory(io)
+
+# The umbrella target: everything a program linking the runtime needs.
+add_library(animcurve INTERFACE)
+add_library(animcurve::animcurve ALIAS animcurve)
+target_link_libraries(animcurve INTERFACE animcurve_engine animcurve_channels animcurve_io)
+target_include_directories(animcurve INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+add_subdirectory(cli)
+
+if(ANIMCURVE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ANIMCURVE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(ANIMCURVE_BUILD_SAMPLES)
+  add_subdirectory(samples)
+endif()
+
+# Installation and the CMake package config.
+install(TARGETS animcurve_engine animcurve_channels animcurve_io animcurve
+  EXPORT animcurveTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ engine/include/ channels/include/ io/include/
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT animcurveTargets NAMESPACE animcurve::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/animcurve)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/animcurveConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/animcurveConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/animcurve)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/animcurveConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/animcurveConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/animcurveConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/animcurve)

@@ -1,0 +1,155 @@
+// A channel: one animated value θ(t), built from a ChannelSpec into cubic Bézier segments in
+// the (t, θ) plane with monotonic t(u), evaluated analytically in double precision. This is the
+// authoring / reference side; the runtime Sampler is compiled from it.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include <animcurve/channels/channel_spec.hpp>
+#include <animcurve/engine/bezier.hpp>
+#include <animcurve/engine/continuity.hpp>
+
+namespace animcurve {
+
+// How a segment's θ depends on t — the runtime reduces each kind to the fewest coefficients.
+enum class SegmentKind : std::uint8_t {
+  constant,  // θ = V0.θ on [t0, t1) (step)
+  linear,    // straight: handles on the chord at thirds, t(u) linear
+  hermite,   // cubic in t: handles at one third of the interval, t(u) linear, no inversion
+  bezier,    // general parametric segment: t(u) must be inverted
+};
+
+struct Segment {
+  SegmentKind kind = SegmentKind::bezier;
+  CubicBezier bezier;  // V0 = (t0, θ0), V3 = (t1, θ1); t(u) monotonic non-decreasing
+  double t0() const { return bezier.v[0].x; }
+  double t1() const { return bezier.v[3].x; }
+};
+
+// A monotonic-time repair made while building (reported, never silent).
+struct Repair {
+  enum class Kind : std::uint8_t {
+    backward_handle,  // a handle pointing backwards in time, collapsed onto its key
+    regressive,       // the segment left the monotonic region; widths changed by `mode`
+  };
+  std::size_t segment = 0;  // index into Channel::segments()
+  Kind kind = Kind::regressive;
+  RegressionMode mode = RegressionMode::keep_ratio;
+  double old_l1 = 0, old_l2 = 0;  // normalised handle widths before
+  double new_l1 = 0, new_l2 = 0;  // and after
+};
+
+// θ and its first two time derivatives at one time.
+struct Evaluation {
+  double value = 0.0;
+  double slope = 0.0;      // dθ/dt (±infinity at a vertical tangent, never NaN)
+  double curvature = 0.0;  // d²θ/dt² (±infinity at a vertical tangent, never NaN)
+};
+
+struct ChannelBuild;
+
+class Channel {
+ public:
+  // Validates the spec and builds the segments. Never throws for bad input.
+  static ChannelBuild build(const ChannelSpec& spec);
+
+  const std::string& name() const { return name_; }
+  CurveType curve() const { return curve_; }
+  bool wraps() const { return wrap_; }
+  double period() const { return period_; }
+  Extrapolation pre() const { return pre_; }
+  Extrapolation post() const { return post_; }
+
+  // The segments in time order, contiguous: segments()[i].t1() == segments()[i+1].t0().
+  // Empty for a one-point (constant) channel. For a wrapped channel they cover exactly one
+  // period [start(), start() + period()].
+  std::span<const Segment> segments() const { return segments_; }
+  // The time range the segments cover (start() == end() for a constant channel).
+  double start() const { return start_; }
+  double end() const { return end_; }
+
+  // The control points as used: the spec's points less a dropped closing key, with repaired
+  // bezier handles. For interpolating curves these are the keys.
+  std::span<const glm::dvec2> points() const { return points_; }
+  // The keys: the points the curve passes through, in time order.
+  std::span<const glm::dvec2> keys() const { return keys_; }
+  // Phantom keys used to close a wrapped curve (drawn faded in plots). Empty when open.
+  std::span<const glm::dvec2> phantoms() const { return phantoms_; }
+  // Repairs made while building.
+  std::span<const Repair> repairs() const { return repairs_; }
+  // The closing key dropped from a wrapped channel's points (last point at t0 + L).
+  const std::optional<glm::dvec2>& dropped_closing_key() const { return dropped_closing_key_; }
+
+  // θ(t) for any finite t: exact at keys of interpolating curves, never NaN from finite input.
+  double value(double t) const { return evaluate(t).value; }
+  // θ, dθ/dt, d²θ/dt² at t; at a joint the segment starting at t is used (right limits).
+  Evaluation evaluate(double t) const;
+  // The same with left limits at joints (the segment ending at t). Used for seam analysis.
+  Evaluation evaluate_left(double t) const;
+
+  // Maps any time to the time inside [start(), end()] whose value it takes, and the θ offset to
+  // add (cycle-offset); `inside` is false when extrapolation (hold/linear) applies instead.
+  struct TimeMap {
+    double local_t = 0.0;
+    double value_offset = 0.0;
+    bool mirrored = false;  // oscillate: slope changes sign
+    enum class Region : std::uint8_t { inside, before, after } region = Region::inside;
+  };
+  TimeMap map_time(double t) const;
+
+ private:
+  Evaluation evaluate_sided(double t, bool left) const;
+  Evaluation evaluate_segment(std::size_t index, double t) const;
+
+  std::string name_;
+  CurveType curve_ = CurveType::linear;
+  bool wrap_ = false;
+  double period_ = 1.0;
+  Extrapolation pre_ = Extrapolation::hold;
+  Extrapolation post_ = Extrapolation::hold;
+  double start_ = 0.0, end_ = 0.0;
+  double constant_value_ = 0.0;  // the value of a one-point channel
+  std::vector<Segment> segments_;
+  std::vector<glm::dvec2> points_;
+  std::vector<glm::dvec2> keys_;
+  std::vector<glm::dvec2> phantoms_;
+  std::vector<Repair> repairs_;
+  std::optional<glm::dvec2> dropped_closing_key_;
+
+  friend class ChannelBuilder;
+};
+
+// The outcome of building: a channel, or the located errors that prevented it.
+struct ChannelBuild {
+  std::optional<Channel> channel;
+  std::vector<SpecError> errors;
+  bool ok() const { return channel.has_value(); }
+};
+
+// The loop seam of a scene played as a loop over [0, L): the left limits of θ, θ', θ'' as
+// t → L versus the values at t = 0.
+struct SeamReport {
+  Continuity continuity = Continuity::C2;  // discontinuous, C0, C1 or C2 (never G1)
+  double value_jump = 0.0;
+  double slope_jump = 0.0;
+  double curvature_jump = 0.0;
+};
+SeamReport analyze_loop_seam(const Channel& channel, double length, double tol = 1e-6);
+
+// Normalised handle widths of a segment: L1 = (t1 − t0)/Δ, L2 = (t3 − t2)/Δ, Δ = t3 − t0.
+struct HandleWidths {
+  double l1 = 0.0, l2 = 0.0;
+};
+HandleWidths handle_widths(const CubicBezier& b);
+// True when t(u) of a segment with these (non-negative) widths is not monotonic: outside
+// {L1 ≤ 1 and L2 ≤ 1} ∪ {L1² + L2² + L1·L2 − 2L1 − 2L2 + 1 ≤ 0}.
+bool is_regressive(HandleWidths w);
+
+}  // namespace animcurve

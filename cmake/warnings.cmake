@@ -1,0 +1,29 @@
+# animcurve_warnings: the warning and sanitizer flags every target of the project uses.
+# It is an INTERFACE target so the flags follow our own targets, never a consumer's.
+add_library(animcurve_warnings INTERFACE)
+target_compile_options(animcurve_warnings INTERFACE
+  $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic>
+  $<$<AND:$<BOOL:${ANIMCURVE_WERROR}>,$<BUILD_INTERFACE:1>>:-Werror>)
+
+if(ANIMCURVE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(ANIMCURVE_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
+# Adds a library for one top-level folder: NAME from FOLDER/src/*.cpp, public headers in
+# FOLDER/include/animcurve/FOLDER/.
+function(animcurve_library name)
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  add_library(${name} ${sources})
+  add_library(animcurve::${name} ALIAS ${name})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:animcurve_warnings>)
+  target_compile_features(${name} PUBLIC cxx_std_20)
+endfunction()

@@ -1,0 +1,37 @@
+// Continuity at the joint of two segments: C0 (points coincide), G1 (velocities have the same
+// direction), C1 (velocities coincide), C2 (second derivatives coincide too), with the jumps.
+#pragma once
+
+#include <string_view>
+
+#include <glm/vec2.hpp>
+
+#include <animcurve/engine/bezier.hpp>
+
+namespace animcurve {
+
+// Ordered: each class implies the ones before it.
+enum class Continuity { discontinuous, C0, G1, C1, C2 };
+
+std::string_view to_string(Continuity c);
+
+struct JointReport {
+  Continuity continuity = Continuity::discontinuous;
+  double position_jump = 0.0;      // |B(0) − A(1)|
+  double d1_jump = 0.0;            // |B'(0) − A'(1)|
+  double d2_jump = 0.0;            // |B''(0) − A''(1)|
+};
+
+// Relative tolerance: two quantities x, y agree when |x − y| ≤ tol · max(1, |x|, |y|)
+// (component-wise magnitudes taken over both sides).
+bool nearly_equal(double x, double y, double tol);
+
+// Classifies the joint where segment a ends and segment b starts.
+JointReport classify_joint(const CubicBezier& a, const CubicBezier& b, double tol = 1e-9);
+
+// The same from the one-sided values: position, first and second derivative left and right.
+JointReport classify_joint(glm::dvec2 p_left, glm::dvec2 d1_left, glm::dvec2 d2_left,
+                           glm::dvec2 p_right, glm::dvec2 d1_right, glm::dvec2 d2_right,
+                           double tol = 1e-9);
+
+}  // namespace animcurve

@@ -1,0 +1,73 @@
+// Scenes: the JSON file format (version 1) read into channel specs and written back.
+// See docs/scene-format.md and docs/scene.schema.json.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <animcurve/channels/channel.hpp>
+#include <animcurve/channels/channel_spec.hpp>
+
+namespace animcurve {
+
+struct Scene {
+  int version = 1;                  // "animcurve"
+  std::string name;                 // "name"
+  double duration = 1.0;            // "duration": the animation length L
+  double fps = 30.0;                // "fps"
+  bool loop = false;                // "loop"
+  std::vector<ChannelSpec> channels;
+  nlohmann::json extras;            // "extras", round-tripped untouched (null when absent)
+};
+
+// A located error. `line`/`column` are set for JSON syntax errors (1-based, 0 = unknown);
+// `pointer` (a JSON pointer such as "/channels/3/points/7") for everything else.
+struct SceneError {
+  std::string file;
+  std::size_t line = 0;
+  std::size_t column = 0;
+  std::string pointer;
+  std::string message;
+  // "FILE:LINE:COLUMN: message" or "FILE: /pointer: message".
+  std::string format() const;
+};
+
+// Resource limits of the loader: exceeding one is an error, never an out-of-memory.
+struct LoadLimits {
+  std::size_t max_file_bytes = 64u << 20;
+  std::size_t max_channels = 100000;
+  std::size_t max_points = 1000000;  // per channel
+  std::size_t max_depth = 64;        // JSON nesting
+  std::size_t max_errors = 50;       // reported at once
+};
+
+struct SceneLoad {
+  std::optional<Scene> scene;
+  std::vector<SceneError> errors;
+  bool ok() const { return scene.has_value(); }
+};
+
+// Parses and validates text; `file` names it in errors.
+SceneLoad load_scene_text(std::string_view text, std::string_view file,
+                          const LoadLimits& limits = {});
+// Reads a file ("-" is standard input) and loads it.
+SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits = {});
+
+// Builds every channel of a scene (the scene's duration is each channel's period); errors
+// carry "/channels/N..." pointers. Either all channels or errors.
+struct SceneChannels {
+  std::vector<Channel> channels;
+  std::vector<SceneError> errors;
+  bool ok() const { return errors.empty(); }
+};
+SceneChannels build_channels(const Scene& scene, std::string_view file);
+
+// The JSON text of a scene; loading it gives back the same channels.
+std::string save_scene(const Scene& scene);
+
+}  // namespace animcurve

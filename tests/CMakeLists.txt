@@ -1,0 +1,27 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+# One test executable per library folder; every *.cpp below the folder is part of it.
+function(animcurve_test_suite folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target test_${folder})
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE animcurve::animcurve GTest::gtest GTest::gtest_main
+                        animcurve_warnings ${ARGN})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${target} PRIVATE
+    ANIMCURVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ANIMCURVE_CLI="$<TARGET_FILE:animcurve_cli>")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+endfunction()
+
+animcurve_test_suite(engine)
+animcurve_test_suite(channels)
+animcurve_test_suite(io)
+animcurve_test_suite(cli)
+if(TARGET test_cli)
+  add_dependencies(test_cli animcurve_cli)
+endif()
