@@ -19,6 +19,11 @@ endif()
 function(animcurve_library name)
   cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  if(NOT sources)
+    # A folder still without sources (work in progress) stays a valid, empty library.
+    set(sources ${CMAKE_CURRENT_BINARY_DIR}/${name}_empty.cpp)
+    file(WRITE ${sources} "// no sources yet\n")
+  endif()
   add_library(${name} ${sources})
   add_library(animcurve::${name} ALIAS ${name})
   target_include_directories(${name} PUBLIC

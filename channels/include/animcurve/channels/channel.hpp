@@ -116,6 +116,7 @@ class Channel {
   Extrapolation post_ = Extrapolation::hold;
   double start_ = 0.0, end_ = 0.0;
   double constant_value_ = 0.0;  // the value of a one-point channel
+  double end_value_ = 0.0;       // θ at end(): the last key's (for step, not the segment's)
   std::vector<Segment> segments_;
   std::vector<glm::dvec2> points_;
   std::vector<glm::dvec2> keys_;

@@ -1,0 +1,463 @@
+// Channel::build — validates a ChannelSpec and turns every curve type into cubic Bézier
+// segments in the (t, θ) plane (docs/channels.md), closing wrapped curves with phantom keys and
+// making every segment's t(u) monotonic.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include <animcurve/channels/channel.hpp>
+#include <animcurve/engine/tridiagonal.hpp>
+
+#include "regression.hpp"
+
+namespace animcurve {
+namespace {
+
+using glm::dvec2;
+
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  // Shortest of %.15g / %.17g that round-trips, so messages show the value as written.
+  char shorter[32];
+  std::snprintf(shorter, sizeof shorter, "%.15g", x);
+  return std::strtod(shorter, nullptr) == x ? std::string(shorter) : std::string(buf);
+}
+
+std::string pointer(std::string_view member, std::size_t index) {
+  return "/" + std::string(member) + "/" + std::to_string(index);
+}
+
+// Straight segment from a to b: handles on the chord at thirds, so t(u) is linear.
+CubicBezier straight(dvec2 a, dvec2 b) {
+  const dvec2 d = (b - a) / 3.0;
+  return {{a, a + d, b - d, b}};
+}
+
+// Cubic Hermite in t from (a, slope ma) to (b, slope mb): handles at one third of the interval.
+CubicBezier hermite_in_t(dvec2 a, double ma, dvec2 b, double mb) {
+  const double h = (b.x - a.x) / 3.0;
+  return {{a, {a.x + h, a.y + ma * h}, {b.x - h, b.y - mb * h}, b}};
+}
+
+}  // namespace
+
+class ChannelBuilder {
+ public:
+  explicit ChannelBuilder(const ChannelSpec& spec) : spec_(spec) {}
+
+  ChannelBuild run() {
+    ChannelBuild out;
+    validate_options();
+    if (!errors_.empty()) return fail(out);
+    pts_ = spec_.points;
+    if (spec_.wrap) drop_closing_key();
+    if (!errors_.empty()) return fail(out);
+    check_keys();
+    if (!errors_.empty()) return fail(out);
+
+    c_.name_ = spec_.name;
+    c_.curve_ = spec_.curve;
+    c_.wrap_ = spec_.wrap;
+    c_.period_ = spec_.period;
+    c_.pre_ = spec_.pre;
+    c_.post_ = spec_.post;
+
+    if (pts_.size() == 1) {
+      c_.start_ = c_.end_ = pts_[0].x;
+      c_.constant_value_ = pts_[0].y;
+      c_.points_ = pts_;
+      c_.keys_ = pts_;
+      return finish(out);
+    }
+    switch (spec_.curve) {
+      case CurveType::linear: build_linear(SegmentKind::linear); break;
+      case CurveType::step: build_linear(SegmentKind::constant); break;
+      case CurveType::bezier: build_bezier(); break;
+      case CurveType::b_spline: build_bspline(); break;
+      case CurveType::catmull_rom: build_catmull_rom(); break;
+      case CurveType::c2_interpolating: build_c2(); break;
+      case CurveType::hermite: build_hermite(); break;
+    }
+    repair();
+    if (!errors_.empty()) return fail(out);
+    seal();
+    return finish(out);
+  }
+
+ private:
+  ChannelBuild& fail(ChannelBuild& out) {
+    out.errors = std::move(errors_);
+    return out;
+  }
+  ChannelBuild& finish(ChannelBuild& out) {
+    out.channel = std::move(c_);
+    return out;
+  }
+  void error(std::string where, std::string message) {
+    errors_.push_back({std::move(where), std::move(message)});
+  }
+
+  // --- validation --------------------------------------------------------------------------
+
+  void validate_options() {
+    if (spec_.points.empty()) error("/points", "needs at least one point [t, θ]");
+    for (std::size_t i = 0; i < spec_.points.size(); ++i) {
+      for (int k = 0; k < 2; ++k) {
+        const double x = spec_.points[i][k];
+        if (!std::isfinite(x)) {
+          error(pointer("points", i) + "/" + std::to_string(k),
+                std::string(k == 0 ? "t" : "θ") + " = " + number(x) +
+                    " is not a finite number");
+        }
+      }
+    }
+    if (spec_.wrap && !(std::isfinite(spec_.period) && spec_.period > 0.0)) {
+      error("/wrap", "wrapping needs a finite period (the animation length) > 0, got " +
+                         number(spec_.period));
+    }
+    if (spec_.curve == CurveType::catmull_rom &&
+        !(spec_.tension >= 0.0 && spec_.tension <= 1.0)) {
+      error("/tension", "tension = " + number(spec_.tension) + " is outside 0..1");
+    }
+    if (spec_.curve == CurveType::hermite && spec_.slope_rule == SlopeRule::given) {
+      if (spec_.slopes.size() != spec_.points.size()) {
+        error("/slopes", "has " + std::to_string(spec_.slopes.size()) +
+                             " entries; hermite needs one slope per point (" +
+                             std::to_string(spec_.points.size()) + ")");
+      }
+      for (std::size_t i = 0; i < spec_.slopes.size(); ++i) {
+        const KeySlope& s = spec_.slopes[i];
+        if (!std::isfinite(s.in) || !std::isfinite(s.out)) {
+          error(pointer("slopes", i), "slope is not a finite number (in = " + number(s.in) +
+                                          ", out = " + number(s.out) + ")");
+        }
+      }
+    }
+  }
+
+  // A wrapped channel's last point at exactly t0 + L is the closing key: same value → dropped.
+  void drop_closing_key() {
+    if (pts_.size() < 2) return;
+    const double L = spec_.period;
+    const dvec2 first = pts_.front(), last = pts_.back();
+    const double scale = std::max({1.0, std::abs(first.x), std::abs(L)});
+    if (std::abs(last.x - (first.x + L)) > 1e-12 * scale) return;
+    const std::size_t n = pts_.size() - 1;
+    const double vscale = std::max({1.0, std::abs(first.y), std::abs(last.y)});
+    if (std::abs(last.y - first.y) > 1e-12 * vscale) {
+      error(pointer("points", n),
+            "the closing key at t = " + number(last.x) + " (first t + duration) has θ = " +
+                number(last.y) + " but the first key has θ = " + number(first.y) +
+                "; a wrapped channel's closing key must repeat the first value");
+      return;
+    }
+    c_.dropped_closing_key_ = last;
+    pts_.pop_back();
+    if (spec_.curve == CurveType::hermite && spec_.slope_rule == SlopeRule::given &&
+        slopes_.empty()) {
+      slopes_.assign(spec_.slopes.begin(), spec_.slopes.end() - 1);
+      // The closing key's in-slope is the first key's in-slope of the next period.
+      slopes_.front().in = spec_.slopes.back().in;
+    }
+  }
+
+  // Indices of the points that are keys (on the curve, strictly increasing t).
+  std::vector<std::size_t> key_indices() const {
+    std::vector<std::size_t> keys;
+    const std::size_t count = pts_.size();
+    if (spec_.curve != CurveType::bezier) {
+      for (std::size_t i = 0; i < count; ++i) keys.push_back(i);
+      return keys;
+    }
+    for (std::size_t i = 0; i < count; i += 3) keys.push_back(i);
+    const bool closing_handles = spec_.wrap && count % 3 == 0;
+    const std::size_t last_group_end = keys.back();
+    if (!closing_handles) {
+      for (std::size_t i = last_group_end + 1; i < count; ++i) keys.push_back(i);
+    }
+    return keys;
+  }
+
+  void check_keys() {
+    const std::vector<std::size_t> keys = key_indices();
+    for (std::size_t k = 1; k < keys.size(); ++k) {
+      const double prev = pts_[keys[k - 1]].x, t = pts_[keys[k]].x;
+      if (!(t > prev)) {
+        error(pointer("points", keys[k]),
+              "t = " + number(t) + " is not after the previous key's t = " + number(prev) +
+                  "; keys must have strictly increasing t");
+      }
+    }
+    if (spec_.wrap && errors_.empty() && pts_.size() > 1) {
+      const double t0 = pts_.front().x, L = spec_.period;
+      // Handles of a bezier closing segment may lie anywhere; keys must fit in one period.
+      const std::size_t last = keys.back();
+      if (!(pts_[last].x - t0 < L)) {
+        error(pointer("points", last),
+              "t = " + number(pts_[last].x) + " is not within one period of the first key (t0 = " +
+                  number(t0) + ", duration = " + number(L) +
+                  "); a wrapped channel needs t_last − t_first < duration");
+      }
+    }
+  }
+
+  // --- segments per curve type ------------------------------------------------------------
+
+  dvec2 shift() const { return {spec_.period, 0.0}; }
+
+  void add(SegmentKind kind, const CubicBezier& b, std::size_t source_point) {
+    c_.segments_.push_back({kind, b});
+    source_.push_back(source_point);
+  }
+
+  void build_linear(SegmentKind kind) {
+    const std::size_t n = pts_.size();
+    auto segment = [&](dvec2 a, dvec2 b) {
+      return kind == SegmentKind::constant ? straight(a, {b.x, a.y}) : straight(a, b);
+    };
+    for (std::size_t i = 0; i + 1 < n; ++i) add(kind, segment(pts_[i], pts_[i + 1]), i);
+    if (spec_.wrap) {
+      const dvec2 phantom = pts_.front() + shift();
+      add(kind, segment(pts_.back(), phantom), n - 1);
+      c_.phantoms_ = {pts_.back() - shift(), phantom};
+    }
+    c_.points_ = pts_;
+    c_.keys_ = pts_;
+  }
+
+  void build_bezier() {
+    const std::size_t count = pts_.size();
+    const bool closing_handles = spec_.wrap && count % 3 == 0;
+    const std::size_t groups = closing_handles ? count / 3 - 1 : (count - 1) / 3;
+    for (std::size_t g = 0; g < groups; ++g) {
+      const std::size_t i = 3 * g;
+      add(SegmentKind::bezier, {{pts_[i], pts_[i + 1], pts_[i + 2], pts_[i + 3]}}, i);
+    }
+    std::size_t last = 3 * groups;
+    if (!closing_handles) {
+      for (; last + 1 < count; ++last) add(SegmentKind::linear, straight(pts_[last], pts_[last + 1]), last);
+    }
+    if (spec_.wrap) {
+      const dvec2 phantom = pts_.front() + shift();
+      if (closing_handles) {
+        add(SegmentKind::bezier, {{pts_[last], pts_[last + 1], pts_[last + 2], phantom}}, last);
+      } else {
+        add(SegmentKind::linear, straight(pts_[last], phantom), last);
+      }
+      c_.phantoms_ = {pts_.back() - shift(), phantom};
+    }
+    for (std::size_t i : key_indices()) c_.keys_.push_back(pts_[i]);
+  }
+
+  void build_bspline() {
+    const std::size_t n = pts_.size();
+    std::vector<dvec2> deboor;
+    if (spec_.wrap) {
+      // Closed cyclic B-spline: one segment per de Boor point, phantoms shifted by ±L.
+      deboor.push_back(pts_.back() - shift());
+      deboor.insert(deboor.end(), pts_.begin(), pts_.end());
+      deboor.push_back(pts_[0] + shift());
+      deboor.push_back(pts_[1] + shift());
+      c_.phantoms_ = {deboor.front(), deboor[n + 1], deboor[n + 2]};
+    } else {
+      // Open: the first and last de Boor points tripled so the curve ends on them.
+      deboor.assign(2, pts_.front());
+      deboor.insert(deboor.end(), pts_.begin(), pts_.end());
+      deboor.insert(deboor.end(), 2, pts_.back());
+    }
+    for (std::size_t k = 0; k + 3 < deboor.size(); ++k) {
+      const Geometry window{deboor[k], deboor[k + 1], deboor[k + 2], deboor[k + 3]};
+      const std::size_t source = spec_.wrap ? k : (k >= 2 ? std::min(k - 2, n - 1) : 0);
+      add(SegmentKind::bezier, from_bspline(window), source);
+    }
+    c_.points_ = pts_;
+  }
+
+  void build_catmull_rom() {
+    const std::size_t n = pts_.size();
+    std::vector<dvec2> c;
+    if (spec_.wrap) {
+      c.push_back(pts_.back() - shift());
+      c.insert(c.end(), pts_.begin(), pts_.end());
+      c.push_back(pts_[0] + shift());
+      c.push_back(pts_[1] + shift());
+    } else {
+      // Reflected phantoms: D_0 = 2τ (C_1 − C_0) and likewise at the end.
+      c.push_back(2.0 * pts_[0] - pts_[1]);
+      c.insert(c.end(), pts_.begin(), pts_.end());
+      c.push_back(2.0 * pts_[n - 1] - pts_[n - 2]);
+    }
+    const std::size_t segments = spec_.wrap ? n : n - 1;
+    for (std::size_t i = 0; i < segments; ++i) {
+      const Geometry window{c[i], c[i + 1], c[i + 2], c[i + 3]};
+      CubicBezier b = from_catmull_rom(window, spec_.tension);
+      b.v[0] = c[i + 1];  // the keys exactly, whatever rounding the basis product does
+      b.v[3] = c[i + 2];
+      add(SegmentKind::bezier, b, i);
+    }
+    c_.phantoms_ = spec_.wrap ? std::vector<dvec2>{c.front(), c[n + 1], c[n + 2]}
+                              : std::vector<dvec2>{c.front(), c.back()};
+    c_.points_ = pts_;
+    c_.keys_ = pts_;
+  }
+
+  void build_c2() {
+    const std::size_t n = pts_.size();
+    const std::vector<dvec2> d =
+        spec_.wrap ? periodic_c2_derivatives(pts_, shift()) : natural_c2_derivatives(pts_);
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      add(SegmentKind::bezier,
+          {{pts_[i], pts_[i] + d[i] / 3.0, pts_[i + 1] - d[i + 1] / 3.0, pts_[i + 1]}}, i);
+    }
+    if (spec_.wrap) {
+      const dvec2 phantom = pts_.front() + shift();
+      add(SegmentKind::bezier,
+          {{pts_[n - 1], pts_[n - 1] + d[n - 1] / 3.0, phantom - d[0] / 3.0, phantom}}, n - 1);
+      c_.phantoms_ = {pts_.back() - shift(), phantom};
+    }
+    c_.points_ = pts_;
+    c_.keys_ = pts_;
+  }
+
+  // Slopes dθ/dt per key: given, finite differences, or Fritsch–Carlson monotone.
+  std::vector<KeySlope> hermite_slopes() const {
+    const std::size_t n = pts_.size();
+    if (spec_.slope_rule == SlopeRule::given) {
+      return slopes_.empty() ? spec_.slopes : slopes_;
+    }
+    const bool wrap = spec_.wrap;
+    // Secant k joins key k to key k+1 (the last one, when wrapped, joins to the phantom).
+    const std::size_t secants = wrap ? n : n - 1;
+    std::vector<double> h(secants), delta(secants);
+    for (std::size_t k = 0; k < secants; ++k) {
+      const dvec2 a = pts_[k];
+      const dvec2 b = k + 1 < n ? pts_[k + 1] : pts_[0] + shift();
+      h[k] = b.x - a.x;
+      delta[k] = (b.y - a.y) / h[k];
+    }
+    std::vector<double> m(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool has_prev = wrap || i > 0, has_next = wrap || i + 1 < n;
+      const std::size_t prev = (i + secants - 1) % secants, next = i % secants;
+      if (spec_.slope_rule == SlopeRule::automatic) {
+        if (has_prev && has_next) {
+          m[i] = (delta[prev] * h[prev] + delta[next] * h[next]) / (h[prev] + h[next]);
+        } else {
+          m[i] = has_next ? delta[next] : delta[prev];
+        }
+      } else if (has_prev && has_next) {
+        m[i] = delta[prev] * delta[next] <= 0.0 ? 0.0 : (delta[prev] + delta[next]) / 2.0;
+      } else {
+        m[i] = has_next ? delta[next] : delta[prev];
+      }
+    }
+    if (spec_.slope_rule == SlopeRule::monotone) {
+      for (std::size_t k = 0; k < secants; ++k) {
+        const std::size_t k1 = (k + 1) % n;
+        if (delta[k] == 0.0) {
+          m[k] = m[k1] = 0.0;
+          continue;
+        }
+        const double alpha = m[k] / delta[k], beta = m[k1] / delta[k];
+        const double norm = alpha * alpha + beta * beta;
+        if (norm > 9.0) {
+          const double tau = 3.0 / std::sqrt(norm);
+          m[k] = tau * alpha * delta[k];
+          m[k1] = tau * beta * delta[k];
+        }
+      }
+    }
+    std::vector<KeySlope> out(n);
+    for (std::size_t i = 0; i < n; ++i) out[i] = {m[i], m[i]};
+    return out;
+  }
+
+  void build_hermite() {
+    const std::size_t n = pts_.size();
+    const std::vector<KeySlope> m = hermite_slopes();
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      add(SegmentKind::hermite, hermite_in_t(pts_[i], m[i].out, pts_[i + 1], m[i + 1].in), i);
+    }
+    if (spec_.wrap) {
+      const dvec2 phantom = pts_.front() + shift();
+      add(SegmentKind::hermite, hermite_in_t(pts_[n - 1], m[n - 1].out, phantom, m[0].in), n - 1);
+      c_.phantoms_ = {pts_.back() - shift(), phantom};
+    }
+    c_.points_ = pts_;
+    c_.keys_ = pts_;
+  }
+
+  // --- repair and sealing -----------------------------------------------------------------
+
+  void repair() {
+    for (std::size_t s = 0; s < c_.segments_.size(); ++s) {
+      Segment& seg = c_.segments_[s];
+      if (seg.kind != SegmentKind::bezier) continue;
+      const std::size_t before = c_.repairs_.size();
+      if (!detail::make_monotonic(seg.bezier, spec_.regression, c_.repairs_)) {
+        const HandleWidths w = handle_widths(seg.bezier);
+        const bool backward = w.l1 < 0.0 || w.l2 < 0.0;
+        const std::size_t at = source_[s] + (spec_.curve == CurveType::bezier ? 1 : 0);
+        error(pointer("points", at),
+              "segment " + std::to_string(s) + " (t = " + number(seg.t0()) + " to " +
+                  number(seg.t1()) + ") " +
+                  (backward ? "has a handle pointing backwards in time"
+                            : "makes θ(t) multi-valued") +
+                  " (handle widths L1 = " + number(w.l1) + ", L2 = " + number(w.l2) +
+                  "); regression mode \"error\" refuses it — use keep-ratio, contain or "
+                  "keep-start to repair");
+        continue;
+      }
+      for (std::size_t r = before; r < c_.repairs_.size(); ++r) c_.repairs_[r].segment = s;
+    }
+    if (spec_.curve == CurveType::bezier) {
+      // The repaired handles are the channel's control points from now on.
+      c_.points_ = pts_;
+      for (std::size_t s = 0; s < c_.segments_.size(); ++s) {
+        const Segment& seg = c_.segments_[s];
+        if (seg.kind != SegmentKind::bezier) continue;
+        const std::size_t i = source_[s];
+        c_.points_[i + 1] = seg.bezier.v[1];
+        c_.points_[i + 2] = seg.bezier.v[2];
+      }
+    }
+  }
+
+  // Makes the joints exact (each segment starts where the previous ends) and records the range.
+  void seal() {
+    auto& segs = c_.segments_;
+    for (std::size_t s = 1; s < segs.size(); ++s) {
+      if (segs[s - 1].kind != SegmentKind::constant) segs[s].bezier.v[0] = segs[s - 1].bezier.v[3];
+      else segs[s].bezier.v[0].x = segs[s - 1].bezier.v[3].x;
+    }
+    c_.start_ = segs.front().t0();
+    if (spec_.wrap) {
+      // Exactly one period, the last segment ending on the first one's start shifted by L.
+      Segment& last = segs.back();
+      last.bezier.v[3].x = c_.start_ + spec_.period;
+      if (last.kind != SegmentKind::constant) last.bezier.v[3].y = segs.front().bezier.v[0].y;
+    }
+    c_.end_ = segs.back().t1();
+    if (spec_.curve == CurveType::b_spline) {
+      c_.keys_.clear();
+      for (const Segment& s : segs) c_.keys_.push_back(s.bezier.v[0]);
+      if (!spec_.wrap) c_.keys_.push_back(segs.back().bezier.v[3]);
+    }
+    c_.end_value_ = spec_.curve == CurveType::step ? pts_.back().y : segs.back().bezier.v[3].y;
+    if (spec_.wrap) c_.end_value_ = segs.front().bezier.v[0].y;
+  }
+
+  const ChannelSpec& spec_;
+  std::vector<dvec2> pts_;
+  std::vector<KeySlope> slopes_;      // given slopes less a dropped closing key's
+  std::vector<std::size_t> source_;   // per segment: index of its first point in pts_
+  std::vector<SpecError> errors_;
+  Channel c_;
+};
+
+ChannelBuild Channel::build(const ChannelSpec& spec) { return ChannelBuilder(spec).run(); }
+
+}  // namespace animcurve

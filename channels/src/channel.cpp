@@ -1,0 +1,237 @@
+// Evaluation of θ(t): time mapping (wrapping, extrapolation), the segment search, the exact
+// inversion of t(u) and the time derivatives dθ/dt, d²θ/dt².
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <animcurve/channels/channel.hpp>
+
+namespace animcurve {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// One coordinate of a cubic Bézier by de Casteljau.
+double bezier_coordinate(double p0, double p1, double p2, double p3, double u) {
+  const double s = 1.0 - u;
+  const double a = s * p0 + u * p1, b = s * p1 + u * p2, c = s * p2 + u * p3;
+  const double d = s * a + u * b, e = s * b + u * c;
+  return s * d + u * e;
+}
+
+double bezier_coordinate_d1(double p0, double p1, double p2, double p3, double u) {
+  const double s = 1.0 - u;
+  return 3.0 * (s * s * (p1 - p0) + 2.0 * s * u * (p2 - p1) + u * u * (p3 - p2));
+}
+
+// Solves t(u) = t on [0, 1] for a segment whose t(u) is monotonic non-decreasing: Newton's
+// method kept inside a shrinking bracket, falling back to bisection, to full double precision.
+double solve_time(const CubicBezier& b, double t) {
+  const double t0 = b.v[0].x, t1 = b.v[1].x, t2 = b.v[2].x, t3 = b.v[3].x;
+  if (t <= t0) return 0.0;
+  if (t >= t3) return 1.0;
+  double lo = 0.0, hi = 1.0;
+  double u = (t - t0) / (t3 - t0);
+  for (int iter = 0; iter < 200; ++iter) {
+    const double f = bezier_coordinate(t0, t1, t2, t3, u) - t;
+    if (f == 0.0) return u;
+    if (f < 0.0) lo = u;
+    else hi = u;
+    const double d = bezier_coordinate_d1(t0, t1, t2, t3, u);
+    double next = d > 0.0 ? u - f / d : lo - 1.0;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (next == u || next <= lo || next >= hi) {
+      // The bracket is down to adjacent doubles: pick the end with the smaller residual.
+      const double flo = std::abs(bezier_coordinate(t0, t1, t2, t3, lo) - t);
+      const double fhi = std::abs(bezier_coordinate(t0, t1, t2, t3, hi) - t);
+      return flo <= fhi ? lo : hi;
+    }
+    u = next;
+  }
+  return u;
+}
+
+// dθ/dt and d²θ/dt² from the u-derivatives; ±infinity (never NaN) where t'(u) = 0.
+void time_derivatives(glm::dvec2 d1, glm::dvec2 d2, glm::dvec2 d3, Evaluation& e) {
+  if (d1.x > 0.0) {
+    e.slope = d1.y / d1.x;
+    e.curvature = (d2.y * d1.x - d1.y * d2.x) / (d1.x * d1.x * d1.x);
+    if (!std::isfinite(e.slope)) e.slope = std::copysign(kInf, d1.y);
+    if (std::isnan(e.curvature)) e.curvature = 0.0;
+    return;
+  }
+  // t'(u) = 0: a vertical tangent when θ'(u) ≠ 0, otherwise a zero-length handle (cusp-like
+  // stationary point) whose tangent direction comes from the next non-vanishing derivative.
+  if (d1.y != 0.0) {
+    e.slope = std::copysign(kInf, d1.y);
+    e.curvature = std::copysign(kInf, d2.x != 0.0 ? -d1.y * d2.x : d1.y);
+    return;
+  }
+  if (d2.x > 0.0) {
+    // Near u0: t − t0 ∝ δ², θ − θ0 = s (t − t0) + c δ³: the slope is s and the curvature is
+    // infinite unless the cubic term vanishes.
+    e.slope = d2.y / d2.x;
+    const double c = d3.y - e.slope * d3.x;
+    e.curvature = c == 0.0 ? 0.0 : std::copysign(kInf, c);
+    return;
+  }
+  if (d2.x == 0.0 && d3.x > 0.0) {
+    e.slope = d3.y / d3.x;
+    e.curvature = 0.0;
+    return;
+  }
+  e.slope = d2.y != 0.0 ? std::copysign(kInf, d2.y) : 0.0;
+  e.curvature = 0.0;
+}
+
+}  // namespace
+
+Evaluation Channel::evaluate_segment(std::size_t index, double t) const {
+  const Segment& s = segments_[index];
+  const CubicBezier& b = s.bezier;
+  Evaluation e;
+  if (s.kind == SegmentKind::constant) {
+    e.value = b.v[0].y;
+    return e;
+  }
+  double u;
+  if (s.kind == SegmentKind::bezier) {
+    u = solve_time(b, t);
+  } else {
+    u = std::clamp((t - b.v[0].x) / (b.v[3].x - b.v[0].x), 0.0, 1.0);
+    if (t <= b.v[0].x) u = 0.0;
+    if (t >= b.v[3].x) u = 1.0;
+  }
+  if (u == 0.0) e.value = b.v[0].y;
+  else if (u == 1.0) e.value = b.v[3].y;
+  else e.value = bezier_coordinate(b.v[0].y, b.v[1].y, b.v[2].y, b.v[3].y, u);
+  time_derivatives(b.d1(u), b.d2(u), b.d3(), e);
+  return e;
+}
+
+Channel::TimeMap Channel::map_time(double t) const {
+  TimeMap m;
+  m.local_t = t;
+  if (segments_.empty()) {
+    m.local_t = start_;
+    return m;
+  }
+  if (wrap_) {
+    double r = std::fmod(t - start_, period_);
+    if (r < 0.0) r += period_;
+    if (!(r < period_)) r = 0.0;
+    m.local_t = std::min(start_ + r, end_);
+    return m;
+  }
+  const bool before = t < start_, after = t > end_;
+  if (!before && !after) return m;
+  const Extrapolation mode = before ? pre_ : post_;
+  m.region = before ? TimeMap::Region::before : TimeMap::Region::after;
+  if (mode == Extrapolation::hold || mode == Extrapolation::linear) return m;
+  // Repeat the keyed range [start, end] of length T: t = start + k T + r, 0 ≤ r < T.
+  const double T = end_ - start_;
+  const double d = t - start_;
+  double k = std::floor(d / T);
+  double r = d - k * T;
+  if (r < 0.0) r = 0.0;
+  if (!(r < T)) {
+    r = 0.0;
+    k += 1.0;
+  }
+  m.region = TimeMap::Region::inside;
+  m.local_t = start_ + r;
+  if (mode == Extrapolation::cycle_offset) {
+    m.value_offset = k * (end_value_ - segments_.front().bezier.v[0].y);
+  } else if (mode == Extrapolation::oscillate && std::fmod(std::abs(k), 2.0) == 1.0) {
+    m.local_t = end_ - r;
+    m.mirrored = true;
+  }
+  return m;
+}
+
+Evaluation Channel::evaluate(double t) const { return evaluate_sided(t, false); }
+Evaluation Channel::evaluate_left(double t) const { return evaluate_sided(t, true); }
+
+Evaluation Channel::evaluate_sided(double t, bool left) const {
+  Evaluation e;
+  if (segments_.empty()) {
+    e.value = constant_value_;
+    return e;
+  }
+  TimeMap m = map_time(t);
+  // Left limits at the exact start of a repetition come from the end of the previous one.
+  if (left && m.region == TimeMap::Region::inside && !m.mirrored && m.local_t == start_ &&
+      t != start_) {
+    m.local_t = end_;
+    if (!wrap_ && m.value_offset != 0.0) {
+      m.value_offset -= end_value_ - segments_.front().bezier.v[0].y;
+    }
+  }
+  if (m.region != TimeMap::Region::inside) {
+    const bool before = m.region == TimeMap::Region::before;
+    const Extrapolation mode = before ? pre_ : post_;
+    e.value = before ? segments_.front().bezier.v[0].y : end_value_;
+    if (mode == Extrapolation::linear && curve_ != CurveType::step) {
+      const Evaluation edge = before ? evaluate_segment(0, start_)
+                                     : evaluate_segment(segments_.size() - 1, end_);
+      if (std::isfinite(edge.slope)) {
+        e.slope = edge.slope;
+        e.value += edge.slope * (t - (before ? start_ : end_));
+      }
+    }
+    return e;
+  }
+  const bool side_left = left != m.mirrored;
+  const double lt = m.local_t;
+  if (!wrap_ && !side_left && lt >= end_) {
+    // The last key: its own value (for step, θ_n rather than the last segment's θ_{n−1}).
+    e = evaluate_segment(segments_.size() - 1, end_);
+    e.value = end_value_;
+    if (curve_ == CurveType::step) e.slope = e.curvature = 0.0;
+  } else {
+    // Right limits: the segment starting at or before lt; left limits: the one ending at lt.
+    const auto first_after = side_left
+        ? std::partition_point(segments_.begin(), segments_.end(),
+                               [lt](const Segment& s) { return s.t0() < lt; })
+        : std::partition_point(segments_.begin(), segments_.end(),
+                               [lt](const Segment& s) { return s.t0() <= lt; });
+    const std::size_t index =
+        first_after == segments_.begin() ? 0 : static_cast<std::size_t>(first_after - segments_.begin()) - 1;
+    e = evaluate_segment(index, lt);
+  }
+  e.value += m.value_offset;
+  if (m.mirrored) e.slope = -e.slope;
+  return e;
+}
+
+namespace {
+
+// Agreement with a relative tolerance; infinities agree only with themselves.
+bool agree(double a, double b, double tol) {
+  if (std::isinf(a) || std::isinf(b)) return a == b;
+  return std::abs(a - b) <= tol * std::max({1.0, std::abs(a), std::abs(b)});
+}
+
+double jump(double left, double right) {
+  if (left == right) return 0.0;
+  const double d = right - left;
+  return std::isnan(d) ? 0.0 : d;
+}
+
+}  // namespace
+
+SeamReport analyze_loop_seam(const Channel& channel, double length, double tol) {
+  const Evaluation l = channel.evaluate_left(length);
+  const Evaluation r = channel.evaluate(0.0);
+  SeamReport s;
+  s.value_jump = jump(l.value, r.value);
+  s.slope_jump = jump(l.slope, r.slope);
+  s.curvature_jump = jump(l.curvature, r.curvature);
+  if (!agree(l.value, r.value, tol)) s.continuity = Continuity::discontinuous;
+  else if (!agree(l.slope, r.slope, tol)) s.continuity = Continuity::C0;
+  else if (!agree(l.curvature, r.curvature, tol)) s.continuity = Continuity::C1;
+  else s.continuity = Continuity::C2;
+  return s;
+}
+
+}  // namespace animcurve
