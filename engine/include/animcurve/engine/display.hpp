@@ -28,7 +28,7 @@ bool flat_enough(const CubicBezier& b, const DisplayOptions& options = {});
 void display_bezier(const CubicBezier& b, std::vector<glm::dvec2>& out,
                     const DisplayOptions& options = {});
 
-// count + 1 points at u = k / count, k = 0..count (count ≥ 1).
+// count + 1 points at u = k / count, k = 0..count; a count below 1 is taken as 1.
 std::vector<glm::dvec2> sample_uniform(const CubicBezier& b, int count);
 
 }  // namespace animcurve

@@ -12,13 +12,15 @@ namespace animcurve {
 
 // Solves   sub[i]·x[i−1] + diag[i]·x[i] + sup[i]·x[i+1] = rhs[i]   for i = 0..n−1
 // (sub[0] and sup[n−1] are ignored). Requires a non-singular, elimination-stable system
-// (diagonally dominant, as all of ours are). Returns an empty vector for n = 0.
+// (diagonally dominant, as all of ours are). n = rhs.size(); sub, diag and sup have n entries
+// each. Returns an empty vector for n = 0 and when the lengths differ.
 std::vector<glm::dvec2> solve_tridiagonal(std::span<const double> sub, std::span<const double> diag,
                                           std::span<const double> sup,
                                           std::span<const glm::dvec2> rhs);
 
 // The cyclic variant: row 0 also has sub[0]·x[n−1] and row n−1 has sup[n−1]·x[0]
-// (Sherman–Morrison on top of the plain solve). Works for every n ≥ 1.
+// (Sherman–Morrison on top of the plain solve). Works for every n ≥ 1: for n = 2 both couplings
+// of a row act on the other unknown and add up, for n = 1 all three act on x0.
 std::vector<glm::dvec2> solve_cyclic_tridiagonal(std::span<const double> sub,
                                                  std::span<const double> diag,
                                                  std::span<const double> sup,
