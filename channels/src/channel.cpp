@@ -109,41 +109,56 @@ Evaluation Channel::evaluate_segment(std::size_t index, double t) const {
   return e;
 }
 
-Channel::TimeMap Channel::map_time(double t) const {
+Channel::TimeMap Channel::map_time(double t) const { return map_time_sided(t, false); }
+
+Channel::TimeMap Channel::map_time_sided(double t, bool left) const {
   TimeMap m;
   m.local_t = t;
   if (segments_.empty()) {
     m.local_t = start_;
     return m;
   }
+  // Decomposes d = k·T + r with 0 ≤ r < T (right limits) or 0 < r ≤ T (left limits).
+  auto decompose = [left](double d, double T, double& k, double& r) {
+    k = left ? std::ceil(d / T) - 1.0 : std::floor(d / T);
+    r = d - k * T;
+    if (left) {
+      if (!(r > 0.0)) r = T;  // rounding: stay inside (0, T]
+      if (r > T) r = T;
+    } else {
+      if (r < 0.0) r = 0.0;
+      if (!(r < T)) {
+        r = 0.0;
+        k += 1.0;
+      }
+    }
+  };
   if (wrap_) {
     double r = std::fmod(t - start_, period_);
-    if (r < 0.0) r += period_;
-    if (!(r < period_)) r = 0.0;
-    m.local_t = std::min(start_ + r, end_);
+    if (left) {
+      if (r <= 0.0) r += period_;
+    } else {
+      if (r < 0.0) r += period_;
+      if (!(r < period_)) r = 0.0;
+    }
+    m.local_t = std::clamp(start_ + r, start_, end_);
     return m;
   }
-  const bool before = t < start_, after = t > end_;
+  const bool before = left ? t <= start_ : t < start_;
+  const bool after = t > end_;
   if (!before && !after) return m;
   const Extrapolation mode = before ? pre_ : post_;
   m.region = before ? TimeMap::Region::before : TimeMap::Region::after;
   if (mode == Extrapolation::hold || mode == Extrapolation::linear) return m;
-  // Repeat the keyed range [start, end] of length T: t = start + k T + r, 0 ≤ r < T.
-  const double T = end_ - start_;
-  const double d = t - start_;
-  double k = std::floor(d / T);
-  double r = d - k * T;
-  if (r < 0.0) r = 0.0;
-  if (!(r < T)) {
-    r = 0.0;
-    k += 1.0;
-  }
+  // Repeat the keyed range [start, end] of length T.
+  double k = 0.0, r = 0.0;
+  decompose(t - start_, end_ - start_, k, r);
   m.region = TimeMap::Region::inside;
-  m.local_t = start_ + r;
+  m.local_t = std::min(start_ + r, end_);
   if (mode == Extrapolation::cycle_offset) {
     m.value_offset = k * (end_value_ - segments_.front().bezier.v[0].y);
   } else if (mode == Extrapolation::oscillate && std::fmod(std::abs(k), 2.0) == 1.0) {
-    m.local_t = end_ - r;
+    m.local_t = std::max(end_ - r, start_);
     m.mirrored = true;
   }
   return m;
@@ -158,15 +173,7 @@ Evaluation Channel::evaluate_sided(double t, bool left) const {
     e.value = constant_value_;
     return e;
   }
-  TimeMap m = map_time(t);
-  // Left limits at the exact start of a repetition come from the end of the previous one.
-  if (left && m.region == TimeMap::Region::inside && !m.mirrored && m.local_t == start_ &&
-      t != start_) {
-    m.local_t = end_;
-    if (!wrap_ && m.value_offset != 0.0) {
-      m.value_offset -= end_value_ - segments_.front().bezier.v[0].y;
-    }
-  }
+  const TimeMap m = map_time_sided(t, left);
   if (m.region != TimeMap::Region::inside) {
     const bool before = m.region == TimeMap::Region::before;
     const Extrapolation mode = before ? pre_ : post_;
@@ -190,13 +197,15 @@ Evaluation Channel::evaluate_sided(double t, bool left) const {
     if (curve_ == CurveType::step) e.slope = e.curvature = 0.0;
   } else {
     // Right limits: the segment starting at or before lt; left limits: the one ending at lt.
-    const auto first_after = side_left
-        ? std::partition_point(segments_.begin(), segments_.end(),
-                               [lt](const Segment& s) { return s.t0() < lt; })
-        : std::partition_point(segments_.begin(), segments_.end(),
-                               [lt](const Segment& s) { return s.t0() <= lt; });
+    const auto first_after =
+        side_left ? std::partition_point(segments_.begin(), segments_.end(),
+                                         [lt](const Segment& s) { return s.t0() < lt; })
+                  : std::partition_point(segments_.begin(), segments_.end(),
+                                         [lt](const Segment& s) { return s.t0() <= lt; });
     const std::size_t index =
-        first_after == segments_.begin() ? 0 : static_cast<std::size_t>(first_after - segments_.begin()) - 1;
+        first_after == segments_.begin()
+            ? 0
+            : static_cast<std::size_t>(first_after - segments_.begin()) - 1;
     e = evaluate_segment(index, lt);
   }
   e.value += m.value_offset;

@@ -106,6 +106,9 @@ class Channel {
 
  private:
   Evaluation evaluate_sided(double t, bool left) const;
+  // map_time with left limits: a time on a repetition boundary maps to the end of the
+  // repetition before it.
+  TimeMap map_time_sided(double t, bool left) const;
   Evaluation evaluate_segment(std::size_t index, double t) const;
 
   std::string name_;
