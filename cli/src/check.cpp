@@ -1,0 +1,162 @@
+// `animcurve check`: validates a scene and reports per channel what building it did (repairs,
+// a dropped closing key) and, for a loop, how smooth the seam at t = L → 0 is.
+#include <iostream>
+
+#include <animcurve/engine/continuity.hpp>
+
+#include "cli.hpp"
+
+namespace animcurve::cli {
+
+namespace {
+
+std::string_view repair_kind(Repair::Kind k) {
+  return k == Repair::Kind::backward_handle ? "backward-handle" : "regressive";
+}
+
+struct ChannelVerdict {
+  std::optional<SeamReport> seam;
+  bool pops = false;   // discontinuous seam
+  bool kinks = false;  // C0 seam
+};
+
+std::string point_text(glm::dvec2 p) { return "(" + shortest(p.x) + ", " + shortest(p.y) + ")"; }
+
+void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdicts, bool looping,
+                int status, bool strict) {
+  std::cout << (s.scene.name.empty() ? std::string("scene") : '"' + s.scene.name + '"') << ": "
+            << s.channels.size() << " channel" << (s.channels.size() == 1 ? "" : "s")
+            << ", duration " << shortest(s.scene.duration) << " s, " << shortest(s.scene.fps)
+            << " fps" << (looping ? ", played as a loop" : "") << '\n';
+  std::size_t pops = 0, kinks = 0, repairs = 0;
+  for (std::size_t i = 0; i < s.channels.size(); ++i) {
+    const Channel& c = s.channels[i];
+    std::cout << "  " << c.name() << ": " << to_string(c.curve()) << ", " << c.keys().size()
+              << (c.keys().size() == 1 ? " key" : " keys") << ", t in [" << shortest(c.start())
+              << ", " << shortest(c.end()) << "]";
+    if (c.wraps()) {
+      std::cout << ", wraps with period " << shortest(c.period());
+    } else {
+      std::cout << ", pre " << to_string(c.pre()) << ", post " << to_string(c.post());
+    }
+    std::cout << '\n';
+    if (const SeamReport* seam = verdicts[i].seam ? &*verdicts[i].seam : nullptr) {
+      std::cout << "    seam: " << to_string(seam->continuity) << " (jumps: value "
+                << shortest(seam->value_jump) << ", slope " << shortest(seam->slope_jump)
+                << ", curvature " << shortest(seam->curvature_jump) << ")";
+      if (verdicts[i].pops) std::cout << "  <- pops";
+      if (verdicts[i].kinks) std::cout << "  <- kinks";
+      std::cout << '\n';
+    }
+    for (const Repair& r : c.repairs()) {
+      std::cout << "    repair: segment " << r.segment << ", " << repair_kind(r.kind) << ", "
+                << to_string(r.mode) << ": widths (" << shortest(r.old_l1) << ", "
+                << shortest(r.old_l2) << ") → (" << shortest(r.new_l1) << ", "
+                << shortest(r.new_l2) << ")\n";
+    }
+    if (const auto& key = c.dropped_closing_key()) {
+      std::cout << "    dropped closing key " << point_text(*key)
+                << " (it repeats the first key one period later)\n";
+    }
+    pops += verdicts[i].pops;
+    kinks += verdicts[i].kinks;
+    repairs += c.repairs().size();
+  }
+  if (status == kExitOk) {
+    std::cout << "ok";
+    if (looping) std::cout << ": the loop has no pop";
+    if (looping && kinks) std::cout << " (" << kinks << " channel(s) kink at the seam)";
+    if (repairs) std::cout << "; " << repairs << " repair(s) made";
+    std::cout << '\n';
+  } else {
+    std::cout << "not ok:";
+    if (pops) std::cout << ' ' << pops << " channel(s) pop at the loop seam";
+    if (strict && kinks) std::cout << (pops ? ";" : "") << ' ' << kinks
+                                   << " channel(s) kink at the loop seam (--strict)";
+    if (strict && repairs) std::cout << ((pops || kinks) ? ";" : "") << ' ' << repairs
+                                     << " repair(s) made (--strict)";
+    std::cout << '\n';
+  }
+}
+
+void print_json(const LoadedScene& s, const std::vector<ChannelVerdict>& verdicts, bool looping,
+                int status) {
+  std::string text = "{\"ok\": ";
+  text += status == kExitOk ? "true" : "false";
+  text += ", \"name\": " + json_string(s.scene.name) +
+          ", \"duration\": " + shortest(s.scene.duration) +
+          ", \"fps\": " + shortest(s.scene.fps) + ", \"loop\": " + (looping ? "true" : "false") +
+          ",\n \"channels\": [";
+  for (std::size_t i = 0; i < s.channels.size(); ++i) {
+    const Channel& c = s.channels[i];
+    text += i ? ",\n  " : "\n  ";
+    text += "{\"name\": " + json_string(c.name()) + ", \"curve\": " +
+            json_string(to_string(c.curve())) + ", \"keys\": " + std::to_string(c.keys().size()) +
+            ", \"start\": " + shortest(c.start()) + ", \"end\": " + shortest(c.end()) +
+            ", \"wraps\": " + (c.wraps() ? "true" : "false");
+    if (!c.wraps()) {
+      text += ", \"pre\": " + json_string(to_string(c.pre())) +
+              ", \"post\": " + json_string(to_string(c.post()));
+    }
+    text += ", \"repairs\": [";
+    bool first = true;
+    for (const Repair& r : c.repairs()) {
+      text += first ? "" : ", ";
+      first = false;
+      text += "{\"segment\": " + std::to_string(r.segment) + ", \"kind\": " +
+              json_string(repair_kind(r.kind)) + ", \"mode\": " + json_string(to_string(r.mode)) +
+              ", \"old\": [" + shortest(r.old_l1) + ", " + shortest(r.old_l2) + "], \"new\": [" +
+              shortest(r.new_l1) + ", " + shortest(r.new_l2) + "]}";
+    }
+    text += "], \"dropped_closing_key\": ";
+    if (const auto& key = c.dropped_closing_key()) {
+      text += "[" + shortest(key->x) + ", " + shortest(key->y) + "]";
+    } else {
+      text += "null";
+    }
+    if (const auto& seam = verdicts[i].seam) {
+      text += ", \"seam\": {\"continuity\": " + json_string(to_string(seam->continuity)) +
+              ", \"value_jump\": " + shortest(seam->value_jump) +
+              ", \"slope_jump\": " + shortest(seam->slope_jump) +
+              ", \"curvature_jump\": " + shortest(seam->curvature_jump) + "}";
+    }
+    text += "}";
+  }
+  text += "]}\n";
+  std::cout << text;
+}
+
+}  // namespace
+
+int run_check(const CheckOptions& o) {
+  std::optional<LoadedScene> loaded = load_and_build(o.scene);
+  if (!loaded) {
+    if (o.format == "json") std::cout << "{\"ok\": false, \"valid\": false}\n";
+    return kExitInvalid;
+  }
+  const bool looping = o.loop || loaded->scene.loop;
+  std::vector<ChannelVerdict> verdicts(loaded->channels.size());
+  bool pops = false, kinks = false, repairs = false;
+  for (std::size_t i = 0; i < loaded->channels.size(); ++i) {
+    const Channel& c = loaded->channels[i];
+    repairs = repairs || !c.repairs().empty();
+    if (!looping) continue;
+    const SeamReport seam = analyze_loop_seam(c, loaded->scene.duration);
+    verdicts[i].seam = seam;
+    verdicts[i].pops = seam.continuity == Continuity::discontinuous;
+    verdicts[i].kinks = seam.continuity == Continuity::C0;
+    pops = pops || verdicts[i].pops;
+    kinks = kinks || verdicts[i].kinks;
+  }
+  const bool bad = pops || (o.strict && (kinks || repairs));
+  const int status = bad ? kExitPop : kExitOk;
+  if (o.format == "json") {
+    print_json(*loaded, verdicts, looping, status);
+  } else {
+    print_text(*loaded, verdicts, looping, status, o.strict);
+  }
+  std::cout.flush();
+  return std::cout ? status : kExitInvalid;
+}
+
+}  // namespace animcurve::cli

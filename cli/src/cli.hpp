@@ -1,0 +1,96 @@
+// Internals of the `animcurve` command shared by its subcommands: their options, loading a
+// scene into built channels with located errors, number formatting that round-trips, and
+// output files that appear complete or not at all.
+#pragma once
+
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <animcurve/channels/channel.hpp>
+#include <animcurve/io/scene.hpp>
+
+namespace animcurve::cli {
+
+// Exit statuses of every subcommand.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitPop = 1;      // check: a looping scene pops (or, with --strict, kinks)
+inline constexpr int kExitInvalid = 2;  // invalid scene or usage
+
+struct EvalOptions {
+  std::string scene;
+  std::optional<double> fps, start, end;
+  std::vector<double> times;  // explicit times; frames when empty
+  bool times_given = false;
+  std::vector<std::string> channels;
+  std::string format = "csv";
+  std::string output;  // empty or "-": standard output
+};
+
+struct CheckOptions {
+  std::string scene;
+  bool loop = false;
+  bool strict = false;
+  std::string format = "text";
+};
+
+struct PlotCommandOptions {
+  std::string scene;
+  std::string output;
+  std::vector<std::string> channels;
+  std::optional<double> start, end;
+  int width = 900;
+  int height = 0;
+};
+
+int run_eval(const EvalOptions& options);
+int run_check(const CheckOptions& options);
+int run_plot(const PlotCommandOptions& options);
+
+// A scene with its channels built, or nothing after its errors went to stderr.
+struct LoadedScene {
+  Scene scene;
+  std::vector<Channel> channels;
+};
+std::optional<LoadedScene> load_and_build(const std::string& path);
+
+// Prints "animcurve: error: message" on stderr.
+void print_error(std::string_view message);
+
+// Indices of the named channels in order, or nothing after naming the unknown ones on stderr.
+// An empty list selects every channel.
+std::optional<std::vector<std::size_t>> select_channels(const std::vector<Channel>& channels,
+                                                        const std::vector<std::string>& names);
+
+// Shortest text that reads back to the same number (std::to_chars).
+std::string shortest(double x);
+std::string shortest(float x);
+// A JSON string literal.
+std::string json_string(std::string_view s);
+
+// Output that is either standard output or a file written under a temporary name in the same
+// directory and renamed over FILE by commit(); destroyed uncommitted, it removes the temporary.
+class Output {
+ public:
+  Output() = default;
+  Output(const Output&) = delete;
+  Output& operator=(const Output&) = delete;
+  ~Output();
+
+  // Opens `path` (empty or "-" for standard output). Prints the error and returns false on
+  // failure.
+  bool open(const std::string& path);
+  void write(std::string_view text);
+  // Flushes and renames into place. Prints the error and returns false on failure.
+  bool commit();
+
+ private:
+  std::FILE* file_ = nullptr;
+  bool is_stdout_ = true;
+  bool failed_ = false;
+  std::string path_, temp_path_;
+};
+
+}  // namespace animcurve::cli

@@ -1,0 +1,174 @@
+// `animcurve eval`: the channels of a scene at frames or given times, through the runtime
+// Sampler, as CSV or JSON.
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+
+#include <animcurve/channels/sampler.hpp>
+
+#include "cli.hpp"
+
+namespace animcurve::cli {
+
+namespace {
+
+// Bounds that keep a mistyped --fps from turning into minutes of output or gigabytes of memory.
+constexpr double kMaxFrames = 1e7;
+constexpr double kMaxValues = 2e7;
+
+// The frames k/fps from start to end, both ends included (end when it falls on a frame,
+// allowing for the rounding of (end − start)·fps).
+std::optional<std::vector<double>> frame_times(double start, double end, double fps) {
+  const double span = (end - start) * fps;
+  const double last = std::floor(span + 1e-9 * std::max(1.0, std::abs(span)));
+  if (!(last + 1 <= kMaxFrames)) {
+    print_error("--start " + shortest(start) + " to --end " + shortest(end) + " at " +
+                shortest(fps) + " fps is " + shortest(last + 1) + " frames; at most " +
+                shortest(kMaxFrames) + " (lower --fps or narrow the range)");
+    return std::nullopt;
+  }
+  std::vector<double> times;
+  const auto count = static_cast<std::size_t>(last) + 1;
+  times.reserve(count);
+  for (std::size_t k = 0; k < count; ++k) times.push_back(start + static_cast<double>(k) / fps);
+  return times;
+}
+
+bool finite_option(const std::optional<double>& value, const char* name) {
+  if (value && !std::isfinite(*value)) {
+    print_error(std::string(name) + " must be a finite number");
+    return false;
+  }
+  return true;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+int run_eval(const EvalOptions& o) {
+  if (!finite_option(o.fps, "--fps") || !finite_option(o.start, "--start") ||
+      !finite_option(o.end, "--end")) {
+    return kExitInvalid;
+  }
+  if (o.fps && !(*o.fps > 0)) {
+    print_error("--fps must be > 0 (got " + shortest(*o.fps) + ")");
+    return kExitInvalid;
+  }
+  if (o.times_given && (o.start || o.end || o.fps)) {
+    print_error("--times cannot be combined with --start, --end or --fps");
+    return kExitInvalid;
+  }
+  for (double t : o.times) {
+    if (!std::isfinite(t)) {
+      print_error("--times must be finite numbers (got " + shortest(t) + ")");
+      return kExitInvalid;
+    }
+  }
+  if (o.times_given && o.times.empty()) {
+    print_error("--times needs at least one time");
+    return kExitInvalid;
+  }
+
+  std::optional<LoadedScene> loaded = load_and_build(o.scene);
+  if (!loaded) return kExitInvalid;
+  const std::optional<std::vector<std::size_t>> picked =
+      select_channels(loaded->channels, o.channels);
+  if (!picked) return kExitInvalid;
+
+  std::vector<double> times = o.times;
+  if (!o.times_given) {
+    const double start = o.start.value_or(0.0);
+    const double end = o.end.value_or(loaded->scene.duration);
+    if (end < start) {
+      print_error("--end " + shortest(end) + " is before --start " + shortest(start));
+      return kExitInvalid;
+    }
+    std::optional<std::vector<double>> frames =
+        frame_times(start, end, o.fps.value_or(loaded->scene.fps));
+    if (!frames) return kExitInvalid;
+    times = std::move(*frames);
+  }
+  const std::size_t width = picked->size();
+  if (static_cast<double>(times.size()) * static_cast<double>(width) > kMaxValues) {
+    print_error(std::to_string(times.size()) + " times × " + std::to_string(width) +
+                " channels is more than " + shortest(kMaxValues) +
+                " values; narrow the range or choose channels with --channels");
+    return kExitInvalid;
+  }
+
+  // Row-major: values[f * width + k] is channel picked[k] at times[f].
+  const Sampler sampler(loaded->channels);
+  SamplerCursor cursor = sampler.make_cursor();
+  std::vector<std::uint32_t> subset(picked->begin(), picked->end());
+  std::vector<float> values(times.size() * width);
+  // A value beyond float's range cannot come from the runtime sampler; the double-precision
+  // reference is printed in its place rather than an infinity.
+  std::unordered_map<std::size_t, double> beyond_float;
+  for (std::size_t f = 0; f < times.size(); ++f) {
+    std::span<float> row(values.data() + f * width, width);
+    sampler.sample(times[f], cursor, subset, row);
+    for (std::size_t k = 0; k < width; ++k) {
+      if (!std::isfinite(row[k])) {
+        beyond_float[f * width + k] = loaded->channels[(*picked)[k]].value(times[f]);
+      }
+    }
+  }
+  auto value_text = [&](std::size_t f, std::size_t k) {
+    const std::size_t index = f * width + k;
+    if (!beyond_float.empty()) {
+      if (auto it = beyond_float.find(index); it != beyond_float.end()) {
+        return shortest(it->second);
+      }
+    }
+    return shortest(values[index]);
+  };
+
+  Output out;
+  if (!out.open(o.output)) return kExitInvalid;
+  std::string text;
+  if (o.format == "json") {
+    text = "{\"times\": [";
+    for (std::size_t f = 0; f < times.size(); ++f) {
+      if (f) text += ", ";
+      text += shortest(times[f]);
+    }
+    text += "],\n \"channels\": [";
+    out.write(text);
+    for (std::size_t k = 0; k < width; ++k) {
+      text = k ? ",\n  " : "\n  ";
+      text += "{\"name\": " + json_string(loaded->channels[(*picked)[k]].name()) +
+              ", \"values\": [";
+      for (std::size_t f = 0; f < times.size(); ++f) {
+        if (f) text += ", ";
+        text += value_text(f, k);
+      }
+      text += "]}";
+      out.write(text);
+    }
+    out.write("]}\n");
+  } else {
+    text = "time";
+    for (std::size_t k = 0; k < width; ++k) {
+      text += ',' + csv_field(loaded->channels[(*picked)[k]].name());
+    }
+    out.write(text + '\n');
+    for (std::size_t f = 0; f < times.size(); ++f) {
+      text = shortest(times[f]);
+      for (std::size_t k = 0; k < width; ++k) text += ',' + value_text(f, k);
+      text += '\n';
+      out.write(text);
+    }
+  }
+  return out.commit() ? kExitOk : kExitInvalid;
+}
+
+}  // namespace animcurve::cli
