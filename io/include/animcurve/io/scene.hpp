@@ -1,5 +1,6 @@
 // Scenes: the JSON file format (version 1) read into channel specs and written back.
-// See docs/scene-format.md and docs/scene.schema.json.
+// See docs/scene-format.md and docs/scene.schema.json. Loading never throws: every problem
+// comes back as a SceneError with its place in the file (line and column, or a JSON pointer).
 #pragma once
 
 #include <cstddef>
@@ -21,29 +22,36 @@ struct Scene {
   double duration = 1.0;            // "duration": the animation length L
   double fps = 30.0;                // "fps"
   bool loop = false;                // "loop"
+  // The loader resolves every option: "wrap" (defaulting to "loop", false when "pre" or
+  // "post" is set) and period = duration, so a spec is complete without the scene around it.
   std::vector<ChannelSpec> channels;
   nlohmann::json extras;            // "extras", round-tripped untouched (null when absent)
 };
 
-// A located error. `line`/`column` are set for JSON syntax errors (1-based, 0 = unknown);
-// `pointer` (a JSON pointer such as "/channels/3/points/7") for everything else.
+// A located error. `line`/`column` are set for JSON syntax errors (1-based, 0 = unknown; the
+// column counts UTF-8 code points); `pointer` (a JSON pointer such as "/channels/3/points/7",
+// "" for the whole file) for everything else.
 struct SceneError {
   std::string file;
   std::size_t line = 0;
   std::size_t column = 0;
   std::string pointer;
   std::string message;
-  // "FILE:LINE:COLUMN: message" or "FILE: /pointer: message".
+  // "FILE:LINE:COLUMN: message", "FILE: /pointer: message", or "FILE: message" when the
+  // error is about the whole file (pointer "").
   std::string format() const;
 };
 
-// Resource limits of the loader: exceeding one is an error, never an out-of-memory.
+// Resource limits of the loader: exceeding one is an error, never an out-of-memory or a stack
+// overflow. The defaults keep the worst case of a file (its parsed tree is up to ~20 times
+// the text) well inside a workstation's memory and reject any over-limit input in well under
+// a second.
 struct LoadLimits {
-  std::size_t max_file_bytes = 64u << 20;
-  std::size_t max_channels = 100000;
-  std::size_t max_points = 1000000;  // per channel
-  std::size_t max_depth = 64;        // JSON nesting
-  std::size_t max_errors = 50;       // reported at once
+  std::size_t max_file_bytes = 16u << 20;
+  std::size_t max_channels = 10000;
+  std::size_t max_points = 100000;  // per channel
+  std::size_t max_depth = 64;       // JSON nesting: the scene object itself is level 1
+  std::size_t max_errors = 50;      // reported at once; one more entry says that it stopped
 };
 
 struct SceneLoad {
@@ -52,10 +60,12 @@ struct SceneLoad {
   bool ok() const { return scene.has_value(); }
 };
 
-// Parses and validates text; `file` names it in errors.
+// Parses and validates text; `file` names it in errors. Checks the JSON itself, every
+// member's type, range and applicability, the channel names and the limits; the curve
+// semantics (key order, wrap span, closing key, slope count) are checked by build_channels.
 SceneLoad load_scene_text(std::string_view text, std::string_view file,
                           const LoadLimits& limits = {});
-// Reads a file ("-" is standard input) and loads it.
+// Reads a file ("-" is standard input, named "<stdin>" in errors) and loads it.
 SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits = {});
 
 // Builds every channel of a scene (the scene's duration is each channel's period); errors
@@ -65,9 +75,11 @@ struct SceneChannels {
   std::vector<SceneError> errors;
   bool ok() const { return errors.empty(); }
 };
-SceneChannels build_channels(const Scene& scene, std::string_view file);
+SceneChannels build_channels(const Scene& scene, std::string_view file,
+                             const LoadLimits& limits = {});
 
-// The JSON text of a scene; loading it gives back the same channels.
+// The JSON text of a scene, every member written explicitly; loading it gives back the same
+// specs and therefore the same channels.
 std::string save_scene(const Scene& scene);
 
 }  // namespace animcurve

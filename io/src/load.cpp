@@ -1,0 +1,694 @@
+// Loading scenes in two passes. (1) A SAX handler builds the JSON tree: nlohmann's parser is
+// iterative, so nesting costs no stack, and the handler refuses to open a container deeper
+// than LoadLimits::max_depth; syntax errors and numbers that overflow to infinity arrive at
+// parse_error with a byte offset, turned into line and column here. (2) A validation pass
+// turns the tree into channel specs and reports every member's type, range and
+// applicability problem with its JSON pointer — all of them, up to LoadLimits::max_errors.
+#include <animcurve/io/scene.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <map>
+#include <span>
+#include <system_error>
+#include <utility>
+
+#include "error_sink.hpp"
+
+namespace animcurve {
+namespace {
+
+using nlohmann::json;
+using detail::ErrorSink;
+
+constexpr std::string_view kSceneMembers[] = {"animcurve", "name", "duration", "fps",
+                                              "loop", "channels", "extras"};
+constexpr std::string_view kChannelMembers[] = {"name", "curve", "points", "wrap", "pre",
+                                                "post", "tension", "slopes", "regression"};
+
+// ---- places in the text and in the tree ------------------------------------------------
+
+struct TextPosition {
+  std::size_t line = 1;
+  std::size_t column = 1;
+};
+
+// Line and column (1-based; the column counts code points) of the byte at `offset`.
+TextPosition position_of(std::string_view text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  TextPosition p;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') {
+      ++p.line;
+      line_start = i + 1;
+    }
+  }
+  for (std::size_t i = line_start; i < offset; ++i) {
+    if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) ++p.column;
+  }
+  return p;
+}
+
+// The offset of the first '[' or '{' nested deeper than max_depth (strings skipped). Only
+// called after the parser stopped there, so the text before it is valid JSON.
+std::size_t first_too_deep(std::string_view text, std::size_t max_depth) {
+  std::size_t depth = 0;
+  bool in_string = false;
+  bool escaped = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_depth) return i;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return text.size();
+}
+
+std::string escape_token(std::string_view token) {
+  std::string out;
+  for (const char c : token) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string child(const std::string& pointer, std::string_view key) {
+  return pointer + "/" + escape_token(key);
+}
+std::string child(const std::string& pointer, std::size_t index) {
+  return pointer + "/" + std::to_string(index);
+}
+
+// ---- pass 1: the tree ------------------------------------------------------------------
+
+class TreeBuilder final : public nlohmann::json_sax<json> {
+ public:
+  explicit TreeBuilder(std::size_t max_depth) : max_depth_(max_depth) {}
+
+  struct SyntaxError {
+    std::size_t offset = 0;  // of the byte the parser stopped at
+    std::string message;
+  };
+
+  json root;
+  bool too_deep = false;
+  std::optional<SyntaxError> syntax;
+  struct Duplicate {
+    std::string pointer;
+    std::string key;
+  };
+  std::vector<Duplicate> duplicates;  // members that appeared twice in their object
+
+  bool null() override { return add(json(nullptr)); }
+  bool boolean(bool b) override { return add(json(b)); }
+  bool number_integer(number_integer_t v) override { return add(json(v)); }
+  bool number_unsigned(number_unsigned_t v) override { return add(json(v)); }
+  bool number_float(number_float_t v, const string_t& /*text*/) override {
+    return add(json(v));
+  }
+  bool string(string_t& s) override { return add(json(std::move(s))); }
+  bool binary(binary_t& b) override { return add(json::binary(b)); }  // not in JSON text
+  bool start_object(std::size_t /*elements*/) override { return open(json::object()); }
+  bool start_array(std::size_t /*elements*/) override { return open(json::array()); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+
+  bool key(string_t& k) override {
+    Level& top = stack_.back();
+    if (top.value->contains(k)) duplicates.push_back({child(pointer_of_top(), k), k});
+    top.key = std::move(k);
+    return true;
+  }
+
+  bool parse_error(std::size_t position, const std::string& last_token,
+                   const json::exception& ex) override {
+    // nlohmann's position counts the bytes read, the offending one included.
+    SyntaxError e;
+    e.offset = position > 0 ? position - 1 : 0;
+    if (ex.id == 406) {
+      e.message = "number " + last_token +
+                  " overflows to infinity; numbers must be finite (at most about 1.8e308)";
+    } else {
+      // Drop the "[json.exception.parse_error.101] parse error at line 1, column 5: "
+      // prefix: the place is reported by our own line and column.
+      std::string what = ex.what();
+      const std::size_t column = what.find(", column ");
+      const std::size_t colon = column == std::string::npos ? what.find("] ")
+                                                             : what.find(": ", column);
+      if (colon != std::string::npos) what.erase(0, colon + 2);
+      e.message = std::move(what);
+    }
+    syntax = std::move(e);
+    return false;
+  }
+
+ private:
+  struct Level {
+    json* value;
+    std::string key;  // objects: the member being read
+  };
+
+  json* place(json&& v) {
+    if (stack_.empty()) {
+      root = std::move(v);
+      return &root;
+    }
+    Level& top = stack_.back();
+    if (top.value->is_array()) {
+      top.value->push_back(std::move(v));
+      return &top.value->back();
+    }
+    json& slot = (*top.value)[top.key];
+    slot = std::move(v);
+    return &slot;
+  }
+  bool add(json&& v) {
+    place(std::move(v));
+    return true;
+  }
+  bool open(json&& v) {
+    if (stack_.size() >= max_depth_) {
+      too_deep = true;
+      return false;
+    }
+    stack_.push_back({place(std::move(v)), {}});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+  std::string pointer_of_top() const {
+    std::string p;
+    for (std::size_t i = 1; i < stack_.size(); ++i) {
+      const Level& parent = stack_[i - 1];
+      p = parent.value->is_array() ? child(p, parent.value->size() - 1) : child(p, parent.key);
+    }
+    return p;
+  }
+
+  std::size_t max_depth_;
+  std::vector<Level> stack_;
+};
+
+// ---- pass 2: validation ----------------------------------------------------------------
+
+// A value as quoted in a message: short values in full, long ones abbreviated.
+std::string describe(const json& v) {
+  constexpr std::size_t kShown = 40;
+  const auto dump = [](const json& j) {
+    return j.dump(-1, ' ', false, json::error_handler_t::replace);
+  };
+  switch (v.type()) {
+    case json::value_t::string: {
+      const auto& s = v.get_ref<const std::string&>();
+      if (s.size() <= kShown) return dump(v);
+      std::size_t cut = kShown;
+      while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+      std::string shown = dump(json(s.substr(0, cut)));
+      shown.insert(shown.size() - 1, "...");
+      return shown + " (a string of " + std::to_string(s.size()) + " bytes)";
+    }
+    case json::value_t::array:
+    case json::value_t::object: {
+      if (v.empty()) return v.is_array() ? "an empty array" : "an empty object";
+      std::string text = dump(v);
+      if (text.size() <= kShown) return text;
+      return (v.is_array() ? "an array of " : "an object of ") + std::to_string(v.size()) +
+             (v.size() == 1 ? " element" : " elements");
+    }
+    default:
+      return dump(v);
+  }
+}
+
+std::string joined(std::span<const std::string_view> names) {
+  std::string out;
+  for (const std::string_view n : names) {
+    if (!out.empty()) out += ", ";
+    out += n;
+  }
+  return out;
+}
+
+// Case-insensitive edit distance, for "did you mean".
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  const auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? char(c - 'A' + 'a') : c; };
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1,
+                         diagonal + (lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string_view closest(std::string_view name, std::span<const std::string_view> names) {
+  if (name.size() > 32) return {};
+  std::string_view best;
+  std::size_t best_distance = std::max<std::size_t>(1, std::min<std::size_t>(2, name.size() / 3));
+  for (const std::string_view n : names) {
+    const std::size_t d = edit_distance(name, n);
+    if (d <= best_distance) {
+      best = n;
+      best_distance = d;
+      if (d == 0) break;
+    }
+  }
+  return best;
+}
+
+class Validator {
+ public:
+  Validator(ErrorSink& sink, const LoadLimits& limits) : sink_(sink), limits_(limits) {}
+
+  std::optional<Scene> scene(const json& root) {
+    const std::size_t before = sink_.count();
+    if (!root.is_object()) {
+      sink_.at("", "a scene must be a JSON object {\"animcurve\": 1, \"duration\": ..., "
+                   "\"channels\": [...]}, got " + describe(root));
+      return std::nullopt;
+    }
+    unknown_members(root, "", kSceneMembers, "a scene");
+    Scene scene;
+
+    if (const json* v = required(root, "", "animcurve", "the format version, 1")) {
+      if (!v->is_number() || v->get<double>() != 1.0) {
+        sink_.at("/animcurve", "\"animcurve\" must be the format version 1 (the only "
+                               "version this loader reads), got " + describe(*v));
+      }
+    }
+    if (const json* v = member(root, "name")) {
+      if (v->is_string()) {
+        scene.name = v->get<std::string>();
+      } else {
+        sink_.at("/name", "\"name\" must be a string, got " + describe(*v));
+      }
+    }
+    if (const json* v = required(root, "", "duration",
+                                 "the animation length in seconds, a number > 0")) {
+      scene.duration = positive(*v, "/duration", "\"duration\"",
+                                "the animation length in seconds")
+                           .value_or(scene.duration);
+    }
+    if (const json* v = member(root, "fps")) {
+      scene.fps = positive(*v, "/fps", "\"fps\"", "frames per second").value_or(scene.fps);
+    }
+    if (const json* v = member(root, "loop")) {
+      scene.loop = boolean(*v, "/loop", "\"loop\"").value_or(false);
+    }
+    if (const json* v = member(root, "extras")) scene.extras = *v;
+
+    if (const json* v = required(root, "", "channels", "an array of channel objects")) {
+      channels(*v, scene);
+    }
+    if (sink_.count() != before) return std::nullopt;
+    return scene;
+  }
+
+ private:
+  static const json* member(const json& object, std::string_view name) {
+    const auto it = object.find(name);
+    return it == object.end() ? nullptr : &*it;
+  }
+
+  const json* required(const json& object, const std::string& pointer, std::string_view name,
+                       std::string_view what) {
+    const json* v = member(object, name);
+    if (v == nullptr) {
+      sink_.at(child(pointer, name), "missing required member \"" + std::string(name) +
+                                         "\" (" + std::string(what) + ")");
+    }
+    return v;
+  }
+
+  void unknown_members(const json& object, const std::string& pointer,
+                       std::span<const std::string_view> allowed, std::string_view what) {
+    for (const auto& item : object.items()) {
+      if (sink_.stopped()) return;
+      const std::string& key = item.key();
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      std::string message = "unknown member " + describe(json(key)) + " in " +
+                            std::string(what);
+      const std::string_view guess = closest(key, allowed);
+      if (!guess.empty()) message += "; did you mean \"" + std::string(guess) + "\"?";
+      message += " (its members are " + joined(allowed) + ")";
+      sink_.at(child(pointer, key), message);
+    }
+  }
+
+  std::optional<double> positive(const json& v, const std::string& pointer,
+                                 std::string_view name, std::string_view what) {
+    if (v.is_number() && v.get<double>() > 0.0) return v.get<double>();
+    sink_.at(pointer, std::string(name) + " must be a number > 0 (" + std::string(what) +
+                          "), got " + describe(v));
+    return std::nullopt;
+  }
+
+  std::optional<bool> boolean(const json& v, const std::string& pointer,
+                              std::string_view name) {
+    if (v.is_boolean()) return v.get<bool>();
+    sink_.at(pointer, std::string(name) + " must be true or false, got " + describe(v));
+    return std::nullopt;
+  }
+
+  // A member naming one of `names`, parsed by `parse` (a parse_* of channel_spec.hpp).
+  template <class Parse>
+  auto keyword(const json& v, const std::string& pointer, std::string_view name,
+               std::span<const std::string_view> names, Parse parse)
+      -> decltype(parse(std::string_view{})) {
+    if (v.is_string()) {
+      if (auto parsed = parse(v.get_ref<const std::string&>())) return parsed;
+    }
+    sink_.at(pointer, std::string(name) + " must be one of " + joined(names) + ", got " +
+                          describe(v));
+    return std::nullopt;
+  }
+
+  void channels(const json& v, Scene& scene) {
+    if (!v.is_array()) {
+      sink_.at("/channels", "\"channels\" must be an array of channel objects, got " +
+                                describe(v));
+      return;
+    }
+    if (v.size() > limits_.max_channels) {
+      sink_.at("/channels", std::to_string(v.size()) + " channels exceed the limit of " +
+                                std::to_string(limits_.max_channels) +
+                                " (LoadLimits::max_channels)");
+      return;
+    }
+    std::map<std::string, std::size_t, std::less<>> first_with_name;
+    for (std::size_t i = 0; i < v.size() && !sink_.stopped(); ++i) {
+      const std::string pointer = child("/channels", i);
+      std::optional<ChannelSpec> spec = channel(v[i], pointer, scene);
+      if (!spec) continue;
+      const auto [it, fresh] = first_with_name.emplace(spec->name, i);
+      if (!fresh) {
+        sink_.at(child(pointer, "name"),
+                 "duplicate channel name " + describe(json(spec->name)) + ": " +
+                     child("/channels", it->second) +
+                     " has it already; channel names must be unique in a scene");
+        continue;
+      }
+      scene.channels.push_back(std::move(*spec));
+    }
+  }
+
+  std::optional<ChannelSpec> channel(const json& v, const std::string& pointer,
+                                     const Scene& scene) {
+    if (!v.is_object()) {
+      sink_.at(pointer, "a channel must be an object {\"name\": ..., \"curve\": ..., "
+                        "\"points\": [...]}, got " + describe(v));
+      return std::nullopt;
+    }
+    const std::size_t before = sink_.count();
+    unknown_members(v, pointer, kChannelMembers, "a channel");
+    ChannelSpec spec;
+    spec.period = scene.duration;
+
+    if (const json* name = required(v, pointer, "name", "a non-empty string")) {
+      if (name->is_string() && !name->get_ref<const std::string&>().empty()) {
+        spec.name = name->get<std::string>();
+      } else {
+        sink_.at(child(pointer, "name"),
+                 "a channel's \"name\" must be a non-empty string, got " + describe(*name));
+      }
+    }
+    std::optional<CurveType> curve;
+    if (const json* c = required(v, pointer, "curve", "one of " + joined(kCurveNames))) {
+      curve = keyword(*c, child(pointer, "curve"), "\"curve\"", kCurveNames,
+                      parse_curve_type);
+      spec.curve = curve.value_or(spec.curve);
+    }
+    if (const json* p = required(v, pointer, "points", "an array of points [t, θ]")) {
+      points(*p, child(pointer, "points"), spec);
+    }
+
+    const json* wrap = member(v, "wrap");
+    const json* pre = member(v, "pre");
+    const json* post = member(v, "post");
+    spec.wrap = scene.loop && pre == nullptr && post == nullptr;
+    if (wrap != nullptr) {
+      const std::optional<bool> w = boolean(*wrap, child(pointer, "wrap"), "\"wrap\"");
+      spec.wrap = w.value_or(false);
+      if (spec.wrap && (pre != nullptr || post != nullptr)) {
+        sink_.at(child(pointer, "wrap"),
+                 "\"wrap\": true cannot be combined with \"pre\" or \"post\": a wrapped "
+                 "channel repeats with the scene's period and is never extrapolated");
+      }
+    }
+    if (pre != nullptr) {
+      spec.pre = keyword(*pre, child(pointer, "pre"), "\"pre\"", kExtrapolationNames,
+                         parse_extrapolation)
+                     .value_or(spec.pre);
+    }
+    if (post != nullptr) {
+      spec.post = keyword(*post, child(pointer, "post"), "\"post\"", kExtrapolationNames,
+                          parse_extrapolation)
+                      .value_or(spec.post);
+    }
+
+    if (const json* t = member(v, "tension")) {
+      if (curve && *curve != CurveType::catmull_rom) {
+        not_applicable(child(pointer, "tension"), "tension", "catmull-rom", *curve);
+      } else if (t->is_number() && t->get<double>() >= 0.0 && t->get<double>() <= 1.0) {
+        spec.tension = t->get<double>();
+      } else {
+        sink_.at(child(pointer, "tension"),
+                 "\"tension\" must be a number from 0 to 1, got " + describe(*t));
+      }
+    }
+    if (const json* s = member(v, "slopes")) {
+      if (curve && *curve != CurveType::hermite) {
+        not_applicable(child(pointer, "slopes"), "slopes", "hermite", *curve);
+      } else {
+        slopes(*s, child(pointer, "slopes"), spec);
+      }
+    }
+    if (const json* r = member(v, "regression")) {
+      spec.regression = keyword(*r, child(pointer, "regression"), "\"regression\"",
+                                kRegressionNames, parse_regression_mode)
+                            .value_or(spec.regression);
+    }
+    if (sink_.count() != before) return std::nullopt;
+    return spec;
+  }
+
+  void not_applicable(const std::string& pointer, std::string_view name,
+                      std::string_view applies_to, CurveType curve) {
+    sink_.at(pointer, "\"" + std::string(name) + "\" applies only to " +
+                          std::string(applies_to) + " channels, not to " +
+                          std::string(to_string(curve)) + "; remove it");
+  }
+
+  void points(const json& v, const std::string& pointer, ChannelSpec& spec) {
+    if (!v.is_array() || v.empty()) {
+      sink_.at(pointer, "\"points\" must be an array of at least one point [t, θ], got " +
+                            describe(v));
+      return;
+    }
+    if (v.size() > limits_.max_points) {
+      sink_.at(pointer, std::to_string(v.size()) + " points exceed the limit of " +
+                            std::to_string(limits_.max_points) +
+                            " per channel (LoadLimits::max_points)");
+      return;
+    }
+    spec.points.reserve(v.size());
+    for (std::size_t i = 0; i < v.size() && !sink_.stopped(); ++i) {
+      const json& p = v[i];
+      const std::string at = child(pointer, i);
+      if (!p.is_array() || p.size() != 2) {
+        sink_.at(at, "a point must be an array [t, θ] of two numbers, got " + describe(p));
+        continue;
+      }
+      bool ok = true;
+      if (!p[0].is_number()) {
+        sink_.at(child(at, 0), "t must be a number (the time in seconds), got " +
+                                   describe(p[0]));
+        ok = false;
+      }
+      if (!p[1].is_number()) {
+        sink_.at(child(at, 1), "θ must be a number (the value), got " + describe(p[1]));
+        ok = false;
+      }
+      if (ok) spec.points.emplace_back(p[0].get<double>(), p[1].get<double>());
+    }
+  }
+
+  void slopes(const json& v, const std::string& pointer, ChannelSpec& spec) {
+    if (v.is_string()) {
+      const auto& rule = v.get_ref<const std::string&>();
+      if (rule == to_string(SlopeRule::automatic)) {
+        spec.slope_rule = SlopeRule::automatic;
+        return;
+      }
+      if (rule == to_string(SlopeRule::monotone)) {
+        spec.slope_rule = SlopeRule::monotone;
+        return;
+      }
+    }
+    if (!v.is_array()) {
+      sink_.at(pointer, "\"slopes\" must be \"auto\", \"monotone\" or an array with one slope "
+                        "per point, got " + describe(v));
+      return;
+    }
+    if (v.size() > limits_.max_points) {
+      sink_.at(pointer, std::to_string(v.size()) + " slopes exceed the limit of " +
+                            std::to_string(limits_.max_points) +
+                            " per channel (LoadLimits::max_points)");
+      return;
+    }
+    spec.slope_rule = SlopeRule::given;
+    spec.slopes.reserve(v.size());
+    for (std::size_t i = 0; i < v.size() && !sink_.stopped(); ++i) {
+      const json& s = v[i];
+      if (s.is_number()) {
+        spec.slopes.push_back({s.get<double>(), s.get<double>()});
+      } else if (s.is_array() && s.size() == 2 && s[0].is_number() && s[1].is_number()) {
+        spec.slopes.push_back({s[0].get<double>(), s[1].get<double>()});
+      } else {
+        sink_.at(child(pointer, i), "a slope must be a number (dθ/dt on both sides of the "
+                                    "key) or an [in, out] pair of numbers, got " +
+                                        describe(s));
+      }
+    }
+  }
+
+  ErrorSink& sink_;
+  const LoadLimits& limits_;
+};
+
+std::string too_large(std::size_t limit) {
+  return "the file is larger than the limit of " + std::to_string(limit) +
+         " bytes (LoadLimits::max_file_bytes)";
+}
+
+// Byte order marks: nlohmann skips a UTF-8 one silently, but the format is strict UTF-8
+// without one, and a UTF-16 file would otherwise get a puzzling "invalid literal".
+std::optional<std::string> encoding_problem(std::string_view text) {
+  if (text.starts_with("\xEF\xBB\xBF")) {
+    return "the file starts with a UTF-8 byte order mark (EF BB BF); scenes are UTF-8 "
+           "without one: save the file without a BOM";
+  }
+  if (text.starts_with("\xFF\xFE") || text.starts_with("\xFE\xFF")) {
+    return "the file starts with a UTF-16 byte order mark; scenes must be UTF-8";
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+SceneLoad load_scene_text(std::string_view text, std::string_view file,
+                          const LoadLimits& limits) {
+  SceneLoad out;
+  ErrorSink sink(out.errors, file, limits.max_errors);
+  try {
+    if (text.size() > limits.max_file_bytes) {
+      sink.at("", too_large(limits.max_file_bytes));
+      return out;
+    }
+    if (const auto problem = encoding_problem(text)) {
+      sink.at_line(1, 1, *problem);
+      return out;
+    }
+    if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
+      sink.at_line(1, 1, "the file is empty; expected a scene object {\"animcurve\": 1, ...}");
+      return out;
+    }
+    TreeBuilder tree(limits.max_depth);
+    if (!json::sax_parse(text.begin(), text.end(), &tree)) {
+      if (tree.syntax) {
+        const TextPosition p = position_of(text, tree.syntax->offset);
+        sink.at_line(p.line, p.column, tree.syntax->message);
+      } else if (tree.too_deep) {
+        const TextPosition p = position_of(text, first_too_deep(text, limits.max_depth));
+        sink.at_line(p.line, p.column,
+                     "nesting deeper than " + std::to_string(limits.max_depth) +
+                         " levels (LoadLimits::max_depth)");
+      } else {
+        sink.at("", "the JSON parser stopped without saying why");
+      }
+      return out;
+    }
+    for (const TreeBuilder::Duplicate& d : tree.duplicates) {
+      sink.at(d.pointer, "duplicate member " + describe(json(d.key)) +
+                             "; each member may appear only once in an object");
+    }
+    Validator validator(sink, limits);
+    std::optional<Scene> scene = validator.scene(tree.root);
+    if (scene && sink.count() == 0) out.scene = std::move(scene);
+  } catch (const std::exception& e) {
+    // Only resource exhaustion can get here; the scene is refused, not half loaded.
+    out.scene.reset();
+    out.errors.push_back({std::string(file), 0, 0, "",
+                          std::string("cannot load the scene: ") + e.what()});
+  }
+  return out;
+}
+
+SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits) {
+  const bool standard_input = path == "-";
+  const std::string name = standard_input ? "<stdin>" : path;
+  SceneLoad out;
+  const auto fail = [&](const std::string& message) {
+    out.errors.push_back({name, 0, 0, "", message});
+    return out;
+  };
+  std::error_code ec;
+  if (!standard_input && std::filesystem::is_directory(path, ec)) {
+    return fail("is a directory, not a scene file");
+  }
+  std::FILE* f = standard_input ? stdin : std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    return fail("cannot open the file: " + std::generic_category().message(errno));
+  }
+  std::string text;
+  std::array<char, 1 << 16> buffer{};
+  bool over = false;
+  std::size_t n = 0;
+  // Read at most one chunk past the limit: a huge file is refused without holding it.
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), f)) > 0) {
+    if (text.size() + n > limits.max_file_bytes) {
+      over = true;
+      break;
+    }
+    text.append(buffer.data(), n);
+  }
+  const bool failed = std::ferror(f) != 0;
+  const int error = errno;
+  if (!standard_input) std::fclose(f);
+  if (over) return fail(too_large(limits.max_file_bytes));
+  if (failed) return fail("cannot read the file: " + std::generic_category().message(error));
+  return load_scene_text(text, name, limits);
+}
+
+}  // namespace animcurve

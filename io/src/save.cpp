@@ -1,0 +1,104 @@
+// Saving scenes: every member is written explicitly (the resolved "wrap", "pre", "post",
+// "regression", and "tension" / "slopes" where they apply), so the file loads back to the
+// same specs whatever the defaults become. The text is laid out by hand to keep points on
+// one line per channel when short; scalars go through nlohmann's dump, whose doubles use
+// the shortest form that round-trips.
+#include <animcurve/io/scene.hpp>
+
+#include <string_view>
+
+namespace animcurve {
+namespace {
+
+using nlohmann::json;
+
+std::string text_of(const json& v, int indent = -1) {
+  // Names set in code may hold invalid UTF-8: replace it rather than throw.
+  return v.dump(indent, ' ', false, json::error_handler_t::replace);
+}
+
+std::string json_string(std::string_view s) { return text_of(json(s)); }
+
+std::string number(double v) { return text_of(json(v)); }
+
+std::string point(double t, double theta) { return "[" + number(t) + ", " + number(theta) + "]"; }
+
+std::string slope(const KeySlope& s) {
+  if (s.in == s.out) return number(s.in);
+  return point(s.in, s.out);
+}
+
+// A list on one line when it fits, else one entry per line at `indent`.
+std::string list(const std::vector<std::string>& items, const std::string& indent) {
+  constexpr std::size_t kLine = 80;
+  std::size_t length = 0;
+  for (const std::string& item : items) length += item.size() + 2;
+  std::string out = "[";
+  if (length <= kLine) {
+    for (std::size_t i = 0; i < items.size(); ++i) out += (i > 0 ? ", " : "") + items[i];
+    return out + "]";
+  }
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    out += (i > 0 ? ",\n" : "\n") + indent + "  " + items[i];
+  }
+  return out + "\n" + indent + "]";
+}
+
+std::string channel(const ChannelSpec& c) {
+  const std::string indent = "      ";
+  std::string out = "    {\n";
+  const auto add = [&](std::string_view key, const std::string& value, bool last = false) {
+    out += indent + json_string(key) + ": " + value + (last ? "\n" : ",\n");
+  };
+  add("name", json_string(c.name));
+  add("curve", json_string(to_string(c.curve)));
+  std::vector<std::string> points;
+  points.reserve(c.points.size());
+  for (const auto& p : c.points) points.push_back(point(p.x, p.y));
+  add("points", list(points, indent));
+  add("wrap", c.wrap ? "true" : "false");
+  if (!c.wrap) {
+    add("pre", json_string(to_string(c.pre)));
+    add("post", json_string(to_string(c.post)));
+  }
+  if (c.curve == CurveType::catmull_rom) add("tension", number(c.tension));
+  if (c.curve == CurveType::hermite) {
+    if (c.slope_rule == SlopeRule::given) {
+      std::vector<std::string> slopes;
+      slopes.reserve(c.slopes.size());
+      for (const KeySlope& s : c.slopes) slopes.push_back(slope(s));
+      add("slopes", list(slopes, indent));
+    } else {
+      add("slopes", json_string(to_string(c.slope_rule)));
+    }
+  }
+  add("regression", json_string(to_string(c.regression)), true);
+  return out + "    }";
+}
+
+}  // namespace
+
+std::string save_scene(const Scene& scene) {
+  std::string out = "{\n";
+  out += "  \"animcurve\": " + std::to_string(scene.version) + ",\n";
+  out += "  \"name\": " + json_string(scene.name) + ",\n";
+  out += "  \"duration\": " + number(scene.duration) + ",\n";
+  out += "  \"fps\": " + number(scene.fps) + ",\n";
+  out += std::string("  \"loop\": ") + (scene.loop ? "true" : "false") + ",\n";
+  out += "  \"channels\": [";
+  for (std::size_t i = 0; i < scene.channels.size(); ++i) {
+    out += (i > 0 ? ",\n" : "\n") + channel(scene.channels[i]);
+  }
+  out += scene.channels.empty() ? "]" : "\n  ]";
+  if (!scene.extras.is_null()) {
+    std::string extras = text_of(scene.extras, 2);
+    for (std::size_t at = extras.find('\n'); at != std::string::npos;
+         at = extras.find('\n', at + 3)) {
+      extras.insert(at + 1, "  ");
+    }
+    out += ",\n  \"extras\": " + extras;
+  }
+  return out + "\n}\n";
+}
+
+}  // namespace animcurve

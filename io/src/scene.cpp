@@ -1,0 +1,125 @@
+// Scene errors and building a scene's channels: Channel::build checks the curve semantics of
+// each spec; its channel-relative pointers get the channel's "/channels/N" prefix here.
+#include <animcurve/io/scene.hpp>
+
+#include <cstdint>
+#include <exception>
+#include <utility>
+
+#include "error_sink.hpp"
+
+namespace animcurve {
+
+std::string SceneError::format() const {
+  if (line > 0) {
+    return file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + message;
+  }
+  if (!pointer.empty()) return file + ": " + pointer + ": " + message;
+  return file + ": " + message;
+}
+
+namespace detail {
+
+namespace {
+
+// The length of the valid UTF-8 sequence starting at s[i], or 0 when it is not one (overlong
+// forms, surrogates and code points above U+10FFFF are invalid too).
+std::size_t utf8_sequence(std::string_view s, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = byte(i);
+  std::size_t n = 0;
+  std::uint32_t cp = 0;
+  if (c < 0x80) return 1;
+  if ((c >> 5) == 0x6) {
+    n = 2;
+    cp = c & 0x1Fu;
+  } else if ((c >> 4) == 0xE) {
+    n = 3;
+    cp = c & 0x0Fu;
+  } else if ((c >> 3) == 0x1E) {
+    n = 4;
+    cp = c & 0x07u;
+  } else {
+    return 0;
+  }
+  if (i + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    if ((byte(i + k) & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (byte(i + k) & 0x3Fu);
+  }
+  constexpr std::uint32_t smallest[] = {0, 0, 0x80, 0x800, 0x10000};
+  if (cp < smallest[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
+  return n;
+}
+
+}  // namespace
+
+std::string printable(std::string_view text) {
+  static constexpr char hex[] = "0123456789ABCDEF";
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const std::size_t n = utf8_sequence(text, i);
+    if (n == 0 || c < 0x20 || c == 0x7F) {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 0xF];
+      ++i;
+    } else {
+      out.append(text.substr(i, n));
+      i += n;
+    }
+  }
+  return out;
+}
+
+bool ErrorSink::admit() {
+  ++count_;
+  if (stopped_) return false;
+  if (errors_.size() >= max_errors_) {
+    errors_.push_back({file_, 0, 0, "",
+                       "stopping after " + std::to_string(max_errors_) +
+                           " errors (LoadLimits::max_errors); fix these and load again"});
+    stopped_ = true;
+    return false;
+  }
+  return true;
+}
+
+void ErrorSink::at(std::string_view pointer, std::string_view message) {
+  if (admit()) errors_.push_back({file_, 0, 0, printable(pointer), printable(message)});
+}
+
+void ErrorSink::at_line(std::size_t line, std::size_t column, std::string_view message) {
+  if (admit()) errors_.push_back({file_, line, column, "", printable(message)});
+}
+
+}  // namespace detail
+
+SceneChannels build_channels(const Scene& scene, std::string_view file,
+                             const LoadLimits& limits) {
+  SceneChannels out;
+  detail::ErrorSink sink(out.errors, file, limits.max_errors);
+  try {
+    std::vector<Channel> built;
+    built.reserve(scene.channels.size());
+    for (std::size_t i = 0; i < scene.channels.size() && !sink.stopped(); ++i) {
+      ChannelSpec spec = scene.channels[i];
+      spec.period = scene.duration;
+      ChannelBuild build = Channel::build(spec);
+      const std::string prefix = "/channels/" + std::to_string(i);
+      for (const SpecError& e : build.errors) sink.at(prefix + e.where, e.message);
+      if (build.ok()) built.push_back(std::move(*build.channel));
+    }
+    if (sink.count() == 0) out.channels = std::move(built);
+  } catch (const std::exception& e) {
+    // Only resource exhaustion can get here; the scene is refused rather than half built.
+    out.channels.clear();
+    out.errors.push_back({std::string(file), 0, 0, "",
+                          std::string("cannot build the channels: ") + e.what()});
+  }
+  return out;
+}
+
+}  // namespace animcurve
