@@ -61,25 +61,25 @@ void expect_solves(const System& s, const std::vector<glm::dvec2>& x, bool cycli
   }
 }
 
-TEST(Tridiagonal, RandomDiagonallyDominantSystemsAreSolved) {
-  std::mt19937 rng(20240501);
-  for (std::size_t n : {1u, 2u, 3u, 4u, 7u, 100u, 1000u}) {
+// Five random systems of each size, solved and substituted back.
+void expect_random_systems_solved(bool cyclic, unsigned seed) {
+  std::mt19937 rng(seed);
+  for (std::size_t n : {1u, 2u, 3u, 4u, 5u, 64u, 1000u}) {
     for (int trial = 0; trial < 5; ++trial) {
       const System s = random_system(n, rng);
-      expect_solves(s, solve_tridiagonal(s.sub, s.diag, s.sup, s.rhs), false);
+      expect_solves(s,
+                    cyclic ? solve_cyclic_tridiagonal(s.sub, s.diag, s.sup, s.rhs)
+                           : solve_tridiagonal(s.sub, s.diag, s.sup, s.rhs),
+                    cyclic);
     }
   }
 }
 
-TEST(Tridiagonal, RandomCyclicSystemsAreSolved) {
-  std::mt19937 rng(7);
-  for (std::size_t n : {1u, 2u, 3u, 4u, 5u, 64u, 1000u}) {
-    for (int trial = 0; trial < 5; ++trial) {
-      const System s = random_system(n, rng);
-      expect_solves(s, solve_cyclic_tridiagonal(s.sub, s.diag, s.sup, s.rhs), true);
-    }
-  }
+TEST(Tridiagonal, RandomDiagonallyDominantSystemsAreSolved) {
+  expect_random_systems_solved(false, 20240501);
 }
+
+TEST(Tridiagonal, RandomCyclicSystemsAreSolved) { expect_random_systems_solved(true, 7); }
 
 TEST(Tridiagonal, IgnoresTheOutsideCouplingsOfThePlainSystem) {
   System s{{99.0, 1.0, 1.0}, {4.0, 4.0, 4.0}, {1.0, 1.0, -99.0},
