@@ -1,6 +1,10 @@
 // The runtime Sampler: compiled once from a set of channels into flat, read-only arrays and
 // shared by any number of threads; each playback owns a Cursor that remembers every channel's
 // current segment so forward playback needs no search. Values are float, time is double.
+//
+// Compiling turns every segment into pieces that are cubics directly in local time (a
+// parametric Bézier segment is subdivided until the cubic is within kFitTolerance of the exact
+// θ(t)); a sample is then: the time map (once per group of channels), the cursor check, Horner.
 #pragma once
 
 #include <cstddef>
@@ -22,7 +26,10 @@ class SamplerCursor {
 
  private:
   friend class Sampler;
-  std::vector<std::uint32_t> segment_;  // per channel: the segment used last
+  // Per channel, in the sampler's internal (grouped) order: the piece used last, an index into
+  // the sampler's pieces. A cursor of the wrong size is rebuilt and an index outside the
+  // channel's own pieces is ignored, so no cursor can make a sample wrong.
+  std::vector<std::uint32_t> segment_;
 };
 
 class Sampler {
@@ -45,14 +52,71 @@ class Sampler {
   // All channels at time t, the channels split across threads (TBB).
   void sample_parallel(double t, SamplerCursor& cursor, std::span<float> out) const;
 
-  // Memory of the compiled data, and the number of compiled segments.
+  // Memory of the compiled data, and the number of compiled segments (pieces: one cubic in
+  // local time each; a parametric Bézier segment may become several).
   std::size_t memory_bytes() const;
   std::size_t segment_count() const;
+  // The bytes one sample reads and writes in the per-frame hot path, summed over all channels
+  // (the cursor's piece and the next piece's start, the per-channel arrays, the output).
+  std::size_t hot_bytes_per_frame() const;
+  // The largest error of a piece against the exact θ(t) found while compiling (dense grid,
+  // float evaluation included), relative to 1 + the channel's key value range.
+  double fit_error() const { return fit_error_; }
+  // A piece whose relative error exceeds this is subdivided (a twentieth of the 1e-5 bound,
+  // leaving room for the float rounding of time and value).
+  static constexpr double kFitTolerance = 5e-7;
 
  private:
-  // Implementation detail: the struct-of-arrays compiled data lives here (see sampler.cpp).
-  struct Data;
-  std::vector<std::byte> storage_;  // placeholder; the implementation may change private members
+  // One compiled piece: θ = c0 + c1·x + c2·x² + c3·x³ with x = float(t − t0); t0 stays double
+  // so the local time is exact before narrowing. 24 bytes; the next piece's t0 is its end.
+  struct Piece {
+    double t0;
+    float c[4];
+  };
+  // A run of internal channels sharing one time map, computed once per sample call.
+  struct Group {
+    enum class Kind : std::uint8_t {
+      direct,   // open channels with hold/linear ends, constants: t itself (ends are pieces)
+      wrapped,  // wrapped channels of one period: t mod period; pieces laid out on [0, period)
+      // per channel, replaying Channel::map_time operation for operation: open channels
+      // repeating on a side (cycle, cycle-offset, oscillate), and wrapped channels with jumps
+      // (step), where a time one rounding off the reference's lands on the other side
+      mapped,
+    } kind = Kind::direct;
+    double period = 0.0;
+    std::uint32_t begin = 0, end = 0;  // internal channel range
+  };
+  // What a mapped channel needs to replay Channel::map_time.
+  struct Cycle {
+    double start = 0.0, end = 0.0;
+    double offset = 0.0;  // θ_last − θ_first, added once per repetition (cycle-offset)
+    double period = 0.0;  // > 0: a wrapped channel (pre and post unused)
+    Extrapolation pre = Extrapolation::hold, post = Extrapolation::hold;
+  };
+
+  void prepare(SamplerCursor& cursor) const;
+  void sample_range(double t, std::uint32_t begin, std::uint32_t end, SamplerCursor& cursor,
+                    std::span<float> out) const;
+  float sample_one(double t, std::uint32_t i, std::uint32_t& cursor) const;
+
+  // Every channel's pieces, channel after channel in internal order, then one padding piece so
+  // "the next piece's t0" never reads past the end. Per sample: the cursor's piece and the
+  // next one's t0 (usually one cache line).
+  std::vector<Piece> pieces_;
+  // Per internal channel i: its pieces are [first_[i], first_[i + 1]). Read sequentially.
+  std::vector<std::uint32_t> first_;
+  // Per internal channel: the caller's channel index it writes. Internal order groups the
+  // channels by time map so a group shares one map; this is the permutation back.
+  std::vector<std::uint32_t> output_;
+  // Per caller channel index: its internal index (subset sampling only).
+  std::vector<std::uint32_t> internal_;
+  // Per internal channel: its group (subset sampling only; full sampling walks the groups).
+  std::vector<std::uint32_t> group_of_;
+  // The runs of internal channels sharing a time map, in internal order.
+  std::vector<Group> groups_;
+  // Per channel of the mapped group (index i − group.begin): its repetition data.
+  std::vector<Cycle> cycles_;
+  double fit_error_ = 0.0;
 };
 
 }  // namespace animcurve

@@ -1,0 +1,460 @@
+// The runtime Sampler against the double-precision reference Channel::value: every curve type,
+// open and wrapped, every pre/post extrapolation pair, in forward, backward, random and wrapping
+// playback and at |t| up to 1e4; the cursor after jumps; subsets, frame batches, threads.
+//
+// The bound is the sampler's contract: |sample − θ(t)| ≤ 1e-5 · (1 + range), range being the
+// spread of the channel's reference values over the times of the test (the keys' range for
+// bounded extrapolation; linear and cycle-offset extrapolation grow with |t|, and so does the
+// float they must fit in).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <animcurve/channels/channel.hpp>
+#include <animcurve/channels/sampler.hpp>
+
+namespace animcurve {
+namespace {
+
+constexpr CurveType kCurves[] = {CurveType::linear,      CurveType::step,
+                                 CurveType::bezier,      CurveType::b_spline,
+                                 CurveType::catmull_rom, CurveType::c2_interpolating,
+                                 CurveType::hermite};
+constexpr Extrapolation kModes[] = {Extrapolation::hold, Extrapolation::linear,
+                                    Extrapolation::cycle, Extrapolation::cycle_offset,
+                                    Extrapolation::oscillate};
+constexpr double kLength = 4.0;  // the scene length L: the period of wrapped channels
+
+// `n` points with jittered spacing over [t0, t0 + 0.85 L]; bezier handles wander in θ
+// and in t (some regressive: the build repairs them).
+ChannelSpec random_spec(CurveType curve, int n, std::mt19937& rng, double t0 = 0.3) {
+  std::uniform_real_distribution<double> jitter(0.4, 1.6), value(-2.0, 3.0);
+  ChannelSpec s;
+  s.name = std::string(to_string(curve));
+  s.curve = curve;
+  s.period = kLength;
+  std::vector<double> gaps(std::max(n - 1, 0));
+  double total = 0.0;
+  for (double& g : gaps) total += g = jitter(rng);
+  const double step = 0.85 * kLength / std::max(n - 1, 1);
+  double t = t0;
+  for (int i = 0; i < n; ++i) {
+    s.points.push_back({t, value(rng)});
+    if (i + 1 < n) t += 0.85 * kLength * gaps[i] / total;
+  }
+  if (curve == CurveType::bezier) {
+    // Handles (points not at multiples of three) get wilder times and values.
+    // Only handles of full groups move (backward ones included: the build repairs them).
+    std::uniform_real_distribution<double> wide(-0.8, 0.8);
+    for (int i = 1; i < 3 * ((n - 1) / 3); ++i) {
+      if (i % 3 != 0) s.points[i].x += wide(rng) * step;
+    }
+  }
+  return s;
+}
+
+Channel build(const ChannelSpec& spec) {
+  ChannelBuild b = Channel::build(spec);
+  EXPECT_TRUE(b.ok()) << spec.name << ": " << (b.errors.empty() ? "" : b.errors[0].message);
+  return std::move(*b.channel);
+}
+
+// Every curve type, wrapped and open with all 25 pre/post pairs.
+std::vector<Channel> every_kind_of_channel(int points, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<Channel> out;
+  for (CurveType c : kCurves) {
+    ChannelSpec w = random_spec(c, points, rng);
+    w.wrap = true;
+    w.name += " wrapped";
+    out.push_back(build(w));
+    for (Extrapolation pre : kModes) {
+      for (Extrapolation post : kModes) {
+        ChannelSpec s = random_spec(c, points, rng);
+        s.pre = pre;
+        s.post = post;
+        s.name += " " + std::string(to_string(pre)) + "/" + std::string(to_string(post));
+        out.push_back(build(s));
+      }
+    }
+  }
+  return out;
+}
+
+// Plays `times` through one cursor and checks every channel at every time against the bound.
+void expect_within_bound(const std::vector<Channel>& channels, const std::vector<double>& times,
+                         const char* what) {
+  const Sampler sampler(channels);
+  ASSERT_EQ(sampler.channel_count(), channels.size());
+  const std::size_t n = channels.size();
+  std::vector<double> ref(times.size() * n);
+  std::vector<double> lo(n, INFINITY), hi(n, -INFINITY);
+  for (std::size_t f = 0; f < times.size(); ++f) {
+    for (std::size_t c = 0; c < n; ++c) {
+      const double v = channels[c].value(times[f]);
+      ref[f * n + c] = v;
+      lo[c] = std::min(lo[c], v);
+      hi[c] = std::max(hi[c], v);
+    }
+  }
+  for (std::size_t c = 0; c < n; ++c) {
+    for (const glm::dvec2& k : channels[c].keys()) {
+      lo[c] = std::min(lo[c], k.y);
+      hi[c] = std::max(hi[c], k.y);
+    }
+  }
+  SamplerCursor cursor = sampler.make_cursor();
+  std::vector<float> out(n);
+  int failures = 0;
+  for (std::size_t f = 0; f < times.size(); ++f) {
+    sampler.sample(times[f], cursor, out);
+    for (std::size_t c = 0; c < n; ++c) {
+      const double bound = 1e-5 * (1.0 + (hi[c] - lo[c]));
+      const double err = std::abs(static_cast<double>(out[c]) - ref[f * n + c]);
+      if (!(err <= bound) && ++failures <= 10) {
+        ADD_FAILURE() << what << ": " << channels[c].name() << " at t = " << times[f]
+                      << ": sampled " << out[c] << ", reference " << ref[f * n + c]
+                      << ", error " << err << " > " << bound;
+      }
+    }
+  }
+  EXPECT_EQ(failures, 0) << what;
+}
+
+std::vector<double> forward_times(double from, double to, double dt) {
+  std::vector<double> t;
+  for (double x = from; x <= to; x += dt) t.push_back(x);
+  return t;
+}
+
+TEST(SamplerAccuracy, ForwardPlaybackEveryCurveOpenAndWrapped) {
+  // From 2 lengths before to 3 after: every extrapolation mode on both sides, ~60 fps.
+  expect_within_bound(every_kind_of_channel(11, 1), forward_times(-2 * kLength, 3 * kLength, 1 / 60.0),
+                      "forward");
+}
+
+TEST(SamplerAccuracy, BackwardPlayback) {
+  std::vector<double> t = forward_times(-2 * kLength, 3 * kLength, 1 / 47.0);
+  std::reverse(t.begin(), t.end());
+  expect_within_bound(every_kind_of_channel(9, 2), t, "backward");
+}
+
+TEST(SamplerAccuracy, RandomTimes) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> when(-3 * kLength, 4 * kLength);
+  std::vector<double> t(3000);
+  for (double& x : t) x = when(rng);
+  expect_within_bound(every_kind_of_channel(16, 4), t, "random");
+}
+
+TEST(SamplerAccuracy, WrappingPlaybackLoopsThreeTimes) {
+  // A game loop: t runs over [0, L) and jumps back to 0, three times, with a frame rate that
+  // does not divide L so each loop samples different times.
+  std::vector<double> t;
+  for (int loop = 0; loop < 3; ++loop) {
+    for (double x = loop * 0.0041; x < kLength; x += 1 / 59.0) t.push_back(x);
+  }
+  expect_within_bound(every_kind_of_channel(12, 5), t, "wrapping");
+}
+
+TEST(SamplerAccuracy, FarTimesUpTo1e4) {
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> when(-1e4, 1e4);
+  std::vector<double> t(1500);
+  for (double& x : t) x = when(rng);
+  // Forward playback far away too: a minute at 60 fps around t = 9999.
+  for (double x = 9970.0; x < 10000.0; x += 1 / 60.0) t.push_back(x);
+  for (double x = -1e4; x < -9990.0; x += 1 / 60.0) t.push_back(x);
+  expect_within_bound(every_kind_of_channel(10, 7), t, "far");
+}
+
+TEST(SamplerAccuracy, AtKeysAndJoints) {
+  // Key times exactly (right limits at joints, the last key's own value for step), the same
+  // times shifted by whole periods for the wrapped and repeating channels.
+  const std::vector<Channel> channels = every_kind_of_channel(8, 8);
+  std::vector<double> t;
+  for (const Channel& ch : channels) {
+    for (const Segment& s : ch.segments()) {
+      for (double k : {-2.0, 0.0, 1.0, 3.0}) {
+        t.push_back(s.t0() + k * kLength);
+        t.push_back(s.t0() + k * (ch.end() - ch.start()));
+      }
+    }
+    t.push_back(ch.end());
+  }
+  expect_within_bound(channels, t, "keys");
+}
+
+// Hard cases, each with why it is hard for a sampler made of cubics in t.
+std::vector<Channel> museum() {
+  std::vector<Channel> out;
+  auto add = [&](ChannelSpec s) { out.push_back(build(s)); };
+  ChannelSpec s;
+  s.curve = CurveType::bezier;
+  // A vertical tangent at the start: θ grows like √(t − t0), which no polynomial in t follows;
+  // the pieces must shrink geometrically towards the key.
+  s.name = "vertical start";
+  s.points = {{0, 0}, {0, 1}, {0.6, 1}, {1, 1}};
+  add(s);
+  // The same in the middle of a wrapped channel, at both ends of a segment.
+  s.name = "vertical both ends wrapped";
+  s.points = {{0.5, 0}, {0.5, 2}, {1.5, -1}, {1.5, 1}, {2, 0}};
+  s.wrap = true;
+  s.period = 3;
+  add(s);
+  s.wrap = false;
+  // Regressive S, repaired by keep-ratio onto the boundary (less 1e-5): t′(u) nearly touches 0
+  // inside the segment, a near-cube-root kink.
+  s.name = "regressive S";
+  s.points = {{0, 0}, {1.5, 1}, {-0.5, -1}, {1, 0}};
+  add(s);
+  // Bold S: L1 > 1 but inside the monotonic region, so left alone; steep in the middle.
+  s.name = "bold S";
+  s.points = {{0, 0}, {1.1, 0}, {0.2, 1}, {1, 1}};
+  add(s);
+  // Keys 1e-9 apart: a piece far below float's resolution of the absolute time.
+  s.name = "keys 1e-9 apart";
+  s.curve = CurveType::linear;
+  s.points = {{0, 0}, {1e-9, 1}, {1, 2}};
+  add(s);
+  // Times near 1e6: a float time would be 0.06 s off; local time must be taken in double.
+  s.name = "times near 1e6";
+  s.curve = CurveType::catmull_rom;
+  s.points = {{1e6, 0}, {1e6 + 0.3, 1}, {1e6 + 0.5, -1}, {1e6 + 1.2, 0.5}};
+  add(s);
+  // Values near 1e30: coefficients near float's top; the bound scales with the range.
+  s.name = "values near 1e30";
+  s.curve = CurveType::c2_interpolating;
+  s.points = {{0, 1e30}, {1, 3e30}, {2, -2e30}, {3, 1e30}};
+  add(s);
+  // One and two points of every type: a constant, and the shortest curve.
+  for (CurveType c : kCurves) {
+    ChannelSpec one;
+    one.period = kLength;
+    one.name = std::string(to_string(c)) + " one point";
+    one.curve = c;
+    one.points = {{0.5, 7.0}};
+    add(one);
+    one.wrap = true;
+    one.name += " wrapped";
+    add(one);
+    ChannelSpec two;
+    two.period = kLength;
+    two.name = std::string(to_string(c)) + " two points";
+    two.curve = c;
+    two.points = {{0.5, 1.0}, {2.5, -3.0}};
+    two.pre = Extrapolation::linear;
+    two.post = Extrapolation::oscillate;
+    add(two);
+    two.wrap = true;
+    two.name += " wrapped";
+    add(two);
+  }
+  return out;
+}
+
+TEST(SamplerAccuracy, MuseumOfHardCases) {
+  std::vector<double> t = forward_times(-4, 8, 1 / 240.0);
+  for (double x = 1e6 - 1; x < 1e6 + 3; x += 1 / 240.0) t.push_back(x);
+  // Dense near the vertical tangents and the 1e-9 keys.
+  for (int k = 0; k < 200; ++k) {
+    t.push_back(std::ldexp(1.0, -k / 4));
+    t.push_back(0.5 + std::ldexp(1.0, -k / 4));
+    t.push_back(1.5 - std::ldexp(1.0, -k / 4));
+    t.push_back(1e-9 * k / 100.0);
+  }
+  expect_within_bound(museum(), t, "museum");
+}
+
+TEST(SamplerCompile, StraightStepAndHermiteSegmentsNeedOnePieceEach) {
+  // Only parametric segments are subdivided: an open channel of n points of these types has
+  // n − 1 pieces plus the two extrapolation pieces.
+  std::mt19937 rng(9);
+  for (CurveType c : {CurveType::linear, CurveType::step, CurveType::hermite}) {
+    const Channel ch = build(random_spec(c, 20, rng));
+    const Sampler sampler(std::span<const Channel>(&ch, 1));
+    EXPECT_EQ(sampler.segment_count(), ch.segments().size() + 2) << to_string(c);
+    EXPECT_LE(sampler.fit_error(), Sampler::kFitTolerance) << to_string(c);
+  }
+}
+
+TEST(SamplerCursor, NeverStaleAfterJumpsBackwardAndLoops) {
+  // One cursor through an adversarial order; every answer equal to a fresh cursor's.
+  const std::vector<Channel> channels = every_kind_of_channel(14, 10);
+  const Sampler sampler(channels);
+  SamplerCursor cursor = sampler.make_cursor();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> jump(-3 * kLength, 4 * kLength);
+  std::vector<float> a(channels.size()), b(channels.size());
+  double t = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    switch (i % 5) {
+      case 0: t = jump(rng); break;          // random jump
+      case 1: t += 1 / 60.0; break;          // a frame forward
+      case 2: t -= 0.37; break;              // backward
+      case 3: t = std::fmod(t, kLength); break;  // loop wrap
+      default: t += 2.9; break;              // skipping several pieces
+    }
+    sampler.sample(t, cursor, a);
+    SamplerCursor fresh = sampler.make_cursor();
+    sampler.sample(t, fresh, b);
+    ASSERT_EQ(a, b) << "at t = " << t;
+  }
+}
+
+TEST(SamplerCursor, DefaultAndForeignCursorsAreRebuiltOrIgnored) {
+  const std::vector<Channel> channels = every_kind_of_channel(6, 12);
+  const std::vector<Channel> others = every_kind_of_channel(30, 13);  // same count, more pieces
+  const Sampler sampler(channels), other(others);
+  std::vector<float> expect(channels.size()), got(channels.size());
+  SamplerCursor mine = sampler.make_cursor();
+  sampler.sample(1.7, mine, expect);
+  SamplerCursor empty;
+  sampler.sample(1.7, empty, got);
+  EXPECT_EQ(got, expect);
+  SamplerCursor foreign = other.make_cursor();
+  std::vector<float> scratch(others.size());
+  other.sample(3.9, foreign, scratch);  // pieces far beyond this sampler's channels
+  sampler.sample(1.7, foreign, got);
+  EXPECT_EQ(got, expect);
+}
+
+TEST(SamplerApi, SubsetEqualsTheChosenChannelsOfAFullSample) {
+  const std::vector<Channel> channels = every_kind_of_channel(10, 14);
+  const Sampler sampler(channels);
+  std::mt19937 rng(15);
+  std::uniform_int_distribution<std::uint32_t> pick(0, static_cast<std::uint32_t>(channels.size() - 1));
+  std::vector<std::uint32_t> subset(40);
+  for (auto& s : subset) s = pick(rng);
+  subset[1] = subset[0];  // a repeat is allowed
+  SamplerCursor full_cursor = sampler.make_cursor(), subset_cursor = sampler.make_cursor();
+  std::vector<float> full(channels.size()), part(subset.size());
+  for (double t = -5; t < 12; t += 0.093) {
+    sampler.sample(t, full_cursor, full);
+    sampler.sample(t, subset_cursor, subset, part);
+    for (std::size_t k = 0; k < subset.size(); ++k) {
+      ASSERT_EQ(part[k], full[subset[k]]) << "channel " << subset[k] << " at t = " << t;
+    }
+  }
+}
+
+TEST(SamplerApi, FramesEqualPerTimeSampling) {
+  const std::vector<Channel> channels = every_kind_of_channel(10, 16);
+  const Sampler sampler(channels);
+  std::vector<double> times = forward_times(-1, 9, 1 / 30.0);
+  times.push_back(-7.5);  // and a jump
+  times.push_back(2.25);
+  const std::size_t n = channels.size();
+  std::vector<float> frames(times.size() * n), one(n);
+  SamplerCursor a = sampler.make_cursor(), b = sampler.make_cursor();
+  sampler.sample_frames(times, a, frames);
+  for (std::size_t f = 0; f < times.size(); ++f) {
+    sampler.sample(times[f], b, one);
+    for (std::size_t c = 0; c < n; ++c) ASSERT_EQ(frames[f * n + c], one[c]);
+  }
+}
+
+TEST(SamplerApi, ParallelEqualsSerial) {
+  // Enough channels that TBB really splits them (the grain is a few thousand).
+  std::vector<Channel> channels;
+  for (std::uint32_t seed = 0; channels.size() < 12000; ++seed) {
+    std::vector<Channel> more = every_kind_of_channel(8, 100 + seed);
+    channels.insert(channels.end(), more.begin(), more.end());
+  }
+  const Sampler sampler(channels);
+  SamplerCursor a = sampler.make_cursor(), b = sampler.make_cursor();
+  std::vector<float> serial(channels.size()), parallel(channels.size());
+  for (double t = -3; t < 9; t += 0.71) {
+    sampler.sample(t, a, serial);
+    sampler.sample_parallel(t, b, parallel);
+    ASSERT_EQ(serial, parallel) << "at t = " << t;
+  }
+}
+
+TEST(SamplerApi, WrongSizesGiveNaNNotACrash) {
+  const std::vector<Channel> channels = every_kind_of_channel(5, 17);
+  const Sampler sampler(channels);
+  SamplerCursor cursor = sampler.make_cursor();
+  std::vector<float> short_out(3, 1.0f);
+  sampler.sample(1.0, cursor, short_out);
+  for (float v : short_out) EXPECT_TRUE(std::isnan(v));
+  const std::vector<std::uint32_t> subset = {0, 99999, 1};
+  std::vector<float> part(4, 1.0f);
+  sampler.sample(1.0, cursor, subset, part);
+  EXPECT_NEAR(part[0], channels[0].value(1.0), 1e-4);
+  EXPECT_TRUE(std::isnan(part[1]));  // no such channel
+  EXPECT_NEAR(part[2], channels[1].value(1.0), 1e-4);
+  EXPECT_TRUE(std::isnan(part[3]));  // no subset entry for it
+  std::vector<double> times = {0.0, 1.0};
+  std::vector<float> frames(channels.size(), 1.0f);  // one row short
+  sampler.sample_frames(times, cursor, frames);
+  EXPECT_TRUE(std::isnan(frames[0]));
+  // An empty sampler samples nothing.
+  const Sampler none;
+  SamplerCursor c = none.make_cursor();
+  std::vector<float> nothing;
+  none.sample(0.0, c, nothing);
+  EXPECT_EQ(none.channel_count(), 0u);
+}
+
+TEST(SamplerApi, FiniteTimesGiveFiniteValues) {
+  // Far beyond float's range of local time: hold must stay the held value (never 0 · ∞).
+  std::vector<Channel> channels = museum();
+  const Sampler sampler(channels);
+  SamplerCursor cursor = sampler.make_cursor();
+  std::vector<float> out(channels.size());
+  for (double t : {-1e300, -1e40, 1e40, 1e300}) {
+    sampler.sample(t, cursor, out);
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      const double ref = channels[c].value(t);
+      if (std::abs(ref) < 1e38) {
+        EXPECT_TRUE(std::isfinite(out[c])) << channels[c].name() << " at " << t;
+      }
+      EXPECT_FALSE(std::isnan(out[c])) << channels[c].name() << " at " << t;
+    }
+  }
+}
+
+// Issue 6: one shared Sampler, eight threads, each with its own cursor and playback pattern,
+// give exactly the single-threaded results. Run alone under ThreadSanitizer with
+// --gtest_filter='SamplerThreads.*'.
+TEST(SamplerThreads, EightThreadsShareOneSamplerExactly) {
+  const std::vector<Channel> channels = every_kind_of_channel(12, 18);
+  const Sampler sampler(channels);
+  const std::size_t n = channels.size();
+  constexpr int kThreads = 8, kFrames = 400;
+  auto pattern = [](int thread, int frame) {
+    switch (thread % 4) {
+      case 0: return frame / 60.0;                                        // forward
+      case 1: return 3 * kLength - frame / 50.0;                          // backward
+      case 2: return std::fmod(frame * 0.7316 + thread, 7 * kLength) - 2 * kLength;  // jumps
+      default: return std::fmod(frame / 30.0, kLength);                   // looping
+    }
+  };
+  auto play = [&](int thread, std::vector<float>& result) {
+    SamplerCursor cursor = sampler.make_cursor();
+    std::vector<float> row(n);
+    result.resize(n * kFrames);
+    for (int f = 0; f < kFrames; ++f) {
+      const double t = pattern(thread, f) + 0.013 * thread;
+      if (thread >= 4 && f % 7 == 0) sampler.sample_parallel(t, cursor, row);
+      else sampler.sample(t, cursor, row);
+      std::copy(row.begin(), row.end(), result.begin() + static_cast<std::ptrdiff_t>(f * n));
+    }
+  };
+  std::vector<std::vector<float>> expected(kThreads), got(kThreads);
+  for (int k = 0; k < kThreads; ++k) play(k, expected[k]);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < kThreads; ++k) threads.emplace_back(play, k, std::ref(got[k]));
+  for (std::thread& t : threads) t.join();
+  for (int k = 0; k < kThreads; ++k) EXPECT_EQ(got[k], expected[k]) << "thread " << k;
+}
+
+}  // namespace
+}  // namespace animcurve
