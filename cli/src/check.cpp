@@ -1,5 +1,6 @@
 // `animcurve check`: validates a scene and reports per channel what building it did (repairs,
 // a dropped closing key) and, for a loop, how smooth the seam at t = L → 0 is.
+#include <cstdio>
 #include <iostream>
 
 #include <animcurve/engine/continuity.hpp>
@@ -20,39 +21,46 @@ struct ChannelVerdict {
   bool kinks = false;  // C0 seam
 };
 
-std::string point_text(glm::dvec2 p) { return "(" + shortest(p.x) + ", " + shortest(p.y) + ")"; }
+// Six significant digits: the text report is read by people (the JSON form keeps every digit).
+std::string readable(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", x);
+  return buffer;
+}
+
+std::string point_text(glm::dvec2 p) { return "(" + readable(p.x) + ", " + readable(p.y) + ")"; }
 
 void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdicts, bool looping,
                 int status, bool strict) {
   std::cout << (s.scene.name.empty() ? std::string("scene") : '"' + s.scene.name + '"') << ": "
             << s.channels.size() << " channel" << (s.channels.size() == 1 ? "" : "s")
-            << ", duration " << shortest(s.scene.duration) << " s, " << shortest(s.scene.fps)
+            << ", duration " << readable(s.scene.duration) << " s, " << readable(s.scene.fps)
             << " fps" << (looping ? ", played as a loop" : "") << '\n';
   std::size_t pops = 0, kinks = 0, repairs = 0;
   for (std::size_t i = 0; i < s.channels.size(); ++i) {
     const Channel& c = s.channels[i];
     std::cout << "  " << c.name() << ": " << to_string(c.curve()) << ", " << c.keys().size()
-              << (c.keys().size() == 1 ? " key" : " keys") << ", t in [" << shortest(c.start())
-              << ", " << shortest(c.end()) << "]";
+              << (c.keys().size() == 1 ? " key" : " keys") << ", t in [" << readable(c.start())
+              << ", " << readable(c.end()) << "]";
     if (c.wraps()) {
-      std::cout << ", wraps with period " << shortest(c.period());
+      std::cout << ", wraps with period " << readable(c.period());
     } else {
       std::cout << ", pre " << to_string(c.pre()) << ", post " << to_string(c.post());
     }
     std::cout << '\n';
     if (const SeamReport* seam = verdicts[i].seam ? &*verdicts[i].seam : nullptr) {
       std::cout << "    seam: " << to_string(seam->continuity) << " (jumps: value "
-                << shortest(seam->value_jump) << ", slope " << shortest(seam->slope_jump)
-                << ", curvature " << shortest(seam->curvature_jump) << ")";
+                << readable(seam->value_jump) << ", slope " << readable(seam->slope_jump)
+                << ", curvature " << readable(seam->curvature_jump) << ")";
       if (verdicts[i].pops) std::cout << "  <- pops";
       if (verdicts[i].kinks) std::cout << "  <- kinks";
       std::cout << '\n';
     }
     for (const Repair& r : c.repairs()) {
       std::cout << "    repair: segment " << r.segment << ", " << repair_kind(r.kind) << ", "
-                << to_string(r.mode) << ": widths (" << shortest(r.old_l1) << ", "
-                << shortest(r.old_l2) << ") → (" << shortest(r.new_l1) << ", "
-                << shortest(r.new_l2) << ")\n";
+                << to_string(r.mode) << ": widths (" << readable(r.old_l1) << ", "
+                << readable(r.old_l2) << ") → (" << readable(r.new_l1) << ", "
+                << readable(r.new_l2) << ")\n";
     }
     if (const auto& key = c.dropped_closing_key()) {
       std::cout << "    dropped closing key " << point_text(*key)

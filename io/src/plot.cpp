@@ -341,7 +341,7 @@ std::pair<double, double> value_range(const Channel& c, double t0, double t1, in
   if (!(hi >= lo)) lo = hi = 0;
   const double room = std::max(hi - lo, 1e-12 * std::max(std::abs(lo), std::abs(hi)));
   for (glm::dvec2 p : c.points()) {
-    if (p.x >= t0 && p.x <= t1 && p.y >= lo - 0.5 * room && p.y <= hi + 0.5 * room) take(p.y);
+    if (p.x >= t0 && p.x <= t1 && p.y >= lo - 1.5 * room && p.y <= hi + 1.5 * room) take(p.y);
   }
   double range = hi - lo;
   const double magnitude = std::max(std::abs(lo), std::abs(hi));
@@ -356,8 +356,10 @@ std::pair<double, double> value_range(const Channel& c, double t0, double t1, in
 }
 
 std::string panel_caption(const Channel& c) {
-  std::string s = std::string(to_string(c.curve())) + " · " + std::to_string(c.keys().size()) +
-                  (c.keys().size() == 1 ? " key" : " keys");
+  // A channel named after its curve type (a gallery) need not say the type twice.
+  std::string s = c.name() == to_string(c.curve()) ? std::string()
+                                                    : std::string(to_string(c.curve())) + " · ";
+  s += std::to_string(c.keys().size()) + (c.keys().size() == 1 ? " key" : " keys");
   if (c.wraps()) {
     s += " · wraps";
   } else {
