@@ -25,11 +25,6 @@ namespace {
 using nlohmann::json;
 using detail::ErrorSink;
 
-constexpr std::string_view kSceneMembers[] = {"animcurve", "name", "duration", "fps",
-                                              "loop", "channels", "extras"};
-constexpr std::string_view kChannelMembers[] = {"name", "curve", "points", "wrap", "pre",
-                                                "post", "tension", "slopes", "regression"};
-
 // ---- places in the text and in the tree ------------------------------------------------
 
 struct TextPosition {
@@ -102,6 +97,23 @@ std::string child(const std::string& pointer, std::size_t index) {
   return pointer + "/" + std::to_string(index);
 }
 
+// nlohmann quotes the token it stopped in ("last read: '...'"), which for an unterminated
+// string is the rest of the file: keep only its end, next to the error.
+std::string shorten_last_read(std::string message) {
+  constexpr std::size_t kKept = 40;
+  const std::string_view open = "last read: '";
+  const std::size_t from = message.find(open);
+  if (from == std::string::npos) return message;
+  const std::size_t begin = from + open.size();
+  std::size_t end = message.find("'; ", begin);
+  if (end == std::string::npos) end = message.rfind('\'');
+  if (end == std::string::npos || end < begin || end - begin <= kKept) return message;
+  std::size_t cut = end - kKept;
+  while (cut < end && (static_cast<unsigned char>(message[cut]) & 0xC0) == 0x80) ++cut;
+  message.replace(begin, cut - begin, "...");
+  return message;
+}
+
 // ---- pass 1: the tree ------------------------------------------------------------------
 
 class TreeBuilder final : public nlohmann::json_sax<json> {
@@ -145,10 +157,12 @@ class TreeBuilder final : public nlohmann::json_sax<json> {
 
   bool parse_error(std::size_t position, const std::string& last_token,
                    const json::exception& ex) override {
-    // nlohmann's position counts the bytes read, the offending one included.
+    // nlohmann's position counts the bytes read, the offending one included; an overflowing
+    // number is reported after its last digit, so step back to where it starts.
     SyntaxError e;
     e.offset = position > 0 ? position - 1 : 0;
     if (ex.id == 406) {
+      e.offset = position >= last_token.size() ? position - last_token.size() : 0;
       e.message = "number " + last_token +
                   " overflows to infinity; numbers must be finite (at most about 1.8e308)";
     } else {
@@ -159,7 +173,7 @@ class TreeBuilder final : public nlohmann::json_sax<json> {
       const std::size_t colon = column == std::string::npos ? what.find("] ")
                                                              : what.find(": ", column);
       if (colon != std::string::npos) what.erase(0, colon + 2);
-      e.message = std::move(what);
+      e.message = shorten_last_read(std::move(what));
     }
     syntax = std::move(e);
     return false;
@@ -618,6 +632,13 @@ SceneLoad load_scene_text(std::string_view text, std::string_view file,
     }
     if (const auto problem = encoding_problem(text)) {
       sink.at_line(1, 1, *problem);
+      return out;
+    }
+    // nlohmann takes a NUL byte for the end of the input and would ignore what follows.
+    if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
+      const TextPosition p = position_of(text, nul);
+      sink.at_line(p.line, p.column,
+                   "the file contains a NUL byte: it is binary data, not UTF-8 JSON text");
       return out;
     }
     if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {

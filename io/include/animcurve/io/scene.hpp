@@ -16,6 +16,13 @@
 
 namespace animcurve {
 
+// The members of a scene object and of a channel object, in the order save_scene writes
+// them; any other member is an error.
+inline constexpr std::string_view kSceneMembers[] = {"animcurve", "name", "duration", "fps",
+                                                     "loop", "channels", "extras"};
+inline constexpr std::string_view kChannelMembers[] = {
+    "name", "curve", "points", "wrap", "pre", "post", "tension", "slopes", "regression"};
+
 struct Scene {
   int version = 1;                  // "animcurve"
   std::string name;                 // "name"
