@@ -1,0 +1,48 @@
+# libFuzzer targets (clang only; configure with -DANIMCURVE_FUZZ=ON, see scripts/fuzz).
+#
+# The fuzzers need the library code itself instrumented for coverage and checked by ASan and
+# UBSan, but the project's own libraries must stay as configured (the suite may be built in the
+# same tree). So the sources of engine/, channels/ and io/ are compiled a second time here into
+# one static library with the fuzzing flags; nothing outside this folder changes.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "ANIMCURVE_FUZZ needs clang (libFuzzer): configure with "
+                      "-DCMAKE_CXX_COMPILER=clang++")
+endif()
+
+set(animcurve_fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all
+                              -fno-omit-frame-pointer)
+
+set(runtime_sources)
+foreach(folder engine channels io)
+  file(GLOB folder_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${folder}/src/*.cpp)
+  list(APPEND runtime_sources ${folder_sources})
+endforeach()
+
+add_library(animcurve_fuzz_runtime STATIC ${runtime_sources})
+target_include_directories(animcurve_fuzz_runtime PUBLIC
+  ${PROJECT_SOURCE_DIR}/engine/include
+  ${PROJECT_SOURCE_DIR}/channels/include
+  ${PROJECT_SOURCE_DIR}/io/include)
+target_link_libraries(animcurve_fuzz_runtime
+  PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
+  PRIVATE animcurve_warnings)
+target_compile_options(animcurve_fuzz_runtime PRIVATE -fsanitize=fuzzer-no-link
+                       ${animcurve_fuzz_sanitizers})
+target_link_options(animcurve_fuzz_runtime INTERFACE ${animcurve_fuzz_sanitizers})
+
+function(animcurve_fuzz_target name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE animcurve_fuzz_runtime animcurve_warnings)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${animcurve_fuzz_sanitizers})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  list(APPEND animcurve_fuzz_targets ${name})
+  set(animcurve_fuzz_targets ${animcurve_fuzz_targets} PARENT_SCOPE)
+endfunction()
+
+set(animcurve_fuzz_targets)
+animcurve_fuzz_target(fuzz_load)
+animcurve_fuzz_target(fuzz_evaluate)
+animcurve_fuzz_target(fuzz_channel)
+
+# `cmake --build build-fuzz --target fuzz` builds every fuzz target and nothing else.
+add_custom_target(fuzz DEPENDS ${animcurve_fuzz_targets})
