@@ -178,6 +178,9 @@ TEST_P(EveryCurve, SlopeAndCurvatureMatchFiniteDifferencesOfTheReference) {
         for (std::size_t si = 0; si < ref.segments.size(); ++si) {
           const auto& seg = ref.segments[si];
           const double t0 = seg.v[0].x, t1 = seg.v[3].x, w = t1 - t0;
+          // Where t'(u) nearly vanishes (the 4/3–1/3 corner of keep-start) θ(t) is nearly a cube
+          // root: finite differences there measure their own truncation, not the channel.
+          const bool steep_segment = !seg.constant && reference::min_relative_t_velocity(seg.v) < 0.2;
           for (int k = 0; k < 5; ++k) {
             const double t = gen.uniform(t0 + 0.05 * w, t1 - 0.05 * w);
             const reference::RefEval r = ref.eval(t);
@@ -185,6 +188,13 @@ TEST_P(EveryCurve, SlopeAndCurvatureMatchFiniteDifferencesOfTheReference) {
             // differences meaningless; they are checked in the museum instead.
             if (!std::isfinite(r.slope) || std::abs(r.slope) > 1e3 * scale / w) continue;
             const Evaluation e = ch->evaluate(t);
+            // And the analytic derivatives of the reference, tighter.
+            EXPECT_NEAR(e.slope, r.slope, 1e-9 * std::max(std::abs(r.slope), scale / w)) << t;
+            if (r.curvature_known) {
+              EXPECT_NEAR(e.curvature, r.curvature, 1e-7 * std::max(std::abs(r.curvature), scale / (w * w)))
+                  << t;
+            }
+            if (steep_segment) continue;
             // Central differences with one Richardson step (error O(h⁴)).
             auto d1 = [&](double h) { return (ref.value(t + h) - ref.value(t - h)) / (2 * h); };
             auto d2 = [&](double h) {
@@ -197,12 +207,6 @@ TEST_P(EveryCurve, SlopeAndCurvatureMatchFiniteDifferencesOfTheReference) {
                 << "t = " << t << "\n  " << describe(spec);
             EXPECT_NEAR(e.curvature, fd2, 1e-4 * std::max(std::abs(fd2), scale / (w * w)))
                 << "t = " << t << "\n  " << describe(spec);
-            // And the analytic derivatives of the reference, tighter.
-            EXPECT_NEAR(e.slope, r.slope, 1e-9 * std::max(std::abs(r.slope), scale / w)) << t;
-            if (r.curvature_known) {
-              EXPECT_NEAR(e.curvature, r.curvature, 1e-7 * std::max(std::abs(r.curvature), scale / (w * w)))
-                  << t;
-            }
           }
         }
       }
