@@ -1,0 +1,151 @@
+// `animcurve check` end to end: exit statuses on scenes built to be seamless, kinked and popping,
+// --loop and --strict, and the JSON report against what the library computes for the same file.
+#include <cmath>
+
+#include "cli_run.hpp"
+
+namespace animcurve::cli_test {
+namespace {
+
+int check_exit(const std::vector<std::string>& args) {
+  const CliRun r = run_cli(args);
+  EXPECT_FALSE(r.out.empty()) << ::testing::PrintToString(args);
+  return r.exit;
+}
+
+TEST(CliCheck, SeamlessLoopExitsZeroEvenWhenStrict) {
+  EXPECT_EQ(check_exit({"check", kData + "seamless.json"}), 0);
+  EXPECT_EQ(check_exit({"check", kData + "seamless.json", "--strict"}), 0);
+}
+
+TEST(CliCheck, KinkedLoopPassesButFailsWhenStrict) {
+  EXPECT_EQ(check_exit({"check", kData + "kinked.json"}), 0);
+  EXPECT_EQ(check_exit({"check", kData + "kinked.json", "--strict"}), 1);
+}
+
+TEST(CliCheck, PoppingLoopExitsOne) {
+  const CliRun r = run_cli({"check", kData + "popping.json"});
+  EXPECT_EQ(r.exit, 1);
+  EXPECT_NE(r.out.find("ramp"), std::string::npos);
+  EXPECT_NE(r.out.find("discontinuous"), std::string::npos) << r.out;
+}
+
+TEST(CliCheck, LoopFlagChecksTheSeamOfAClipThatDoesNotLoop) {
+  EXPECT_EQ(check_exit({"check", kData + "open_ramp.json"}), 0);
+  EXPECT_EQ(check_exit({"check", kData + "open_ramp.json", "--loop"}), 1);
+}
+
+TEST(CliCheck, RepairsFailOnlyWhenStrict) {
+  const CliRun r = run_cli({"check", kData + "repaired.json"});
+  EXPECT_EQ(r.exit, 0);
+  EXPECT_NE(r.out.find("keep-ratio"), std::string::npos) << r.out;
+  EXPECT_EQ(check_exit({"check", kData + "repaired.json", "--strict"}), 1);
+}
+
+TEST(CliCheck, InvalidSceneExitsTwoWithALocatedMessage) {
+  TempDir dir;
+  write_text(dir / "bad.json", R"({"animcurve": 1, "duration": 1, "channels": [
+    {"name": "a", "curve": "linear", "points": [[0, 0], [0.5, 1], [0.25, 2]]}]})");
+  const CliRun r = run_cli({"check", dir / "bad.json"});
+  EXPECT_EQ(r.exit, 2);
+  EXPECT_NE(r.err.find(dir / "bad.json" + ": /channels/0/points/2: "), std::string::npos) << r.err;
+}
+
+TEST(CliCheck, EverySampleIsValidAndTheWalkCycleLoopsWithoutAPop) {
+  for (const char* name :
+       {"walk_cycle", "bouncing_ball", "pendulum", "curve_gallery", "regression_demo"}) {
+    EXPECT_EQ(check_exit({"check", kSamples + name + ".json"}), 0) << name;
+  }
+  EXPECT_EQ(check_exit({"check", kSamples + "walk_cycle.json", "--loop"}), 0);
+  EXPECT_EQ(check_exit({"check", kSamples + "pendulum.json", "--loop"}), 0);
+}
+
+// The JSON report says, per channel, what the library says about the same file.
+void expect_report_matches(const std::string& path, const std::vector<std::string>& flags,
+                           int exit) {
+  const Reference ref = load_reference(path);
+  std::vector<std::string> args = {"check", path, "--format", "json"};
+  args.insert(args.end(), flags.begin(), flags.end());
+  const CliRun r = run_cli(args);
+  ASSERT_EQ(r.exit, exit) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("ok").get<bool>(), exit == 0);
+  const bool looping =
+      ref.scene.loop || std::find(flags.begin(), flags.end(), "--loop") != flags.end();
+  ASSERT_EQ(j.at("channels").size(), ref.channels.size());
+  for (std::size_t i = 0; i < ref.channels.size(); ++i) {
+    const Channel& c = ref.channels[i];
+    const nlohmann::json& e = j["channels"][i];
+    SCOPED_TRACE(c.name());
+    EXPECT_EQ(e.at("name").get<std::string>(), c.name());
+    EXPECT_EQ(e.at("curve").get<std::string>(), std::string(to_string(c.curve())));
+    EXPECT_EQ(e.at("keys").get<std::size_t>(), c.keys().size());
+    EXPECT_EQ(e.at("start").get<double>(), c.start());
+    EXPECT_EQ(e.at("end").get<double>(), c.end());
+    ASSERT_EQ(e.at("repairs").size(), c.repairs().size());
+    for (std::size_t k = 0; k < c.repairs().size(); ++k) {
+      const Repair& rep = c.repairs()[k];
+      const nlohmann::json& je = e["repairs"][k];
+      EXPECT_EQ(je.at("segment").get<std::size_t>(), rep.segment);
+      EXPECT_EQ(je.at("mode").get<std::string>(), std::string(to_string(rep.mode)));
+      EXPECT_EQ(je.at("old")[0].get<double>(), rep.old_l1);
+      EXPECT_EQ(je.at("old")[1].get<double>(), rep.old_l2);
+      EXPECT_EQ(je.at("new")[0].get<double>(), rep.new_l1);
+      EXPECT_EQ(je.at("new")[1].get<double>(), rep.new_l2);
+    }
+    if (c.dropped_closing_key()) {
+      EXPECT_EQ(e.at("dropped_closing_key")[0].get<double>(), c.dropped_closing_key()->x);
+      EXPECT_EQ(e.at("dropped_closing_key")[1].get<double>(), c.dropped_closing_key()->y);
+    } else {
+      EXPECT_TRUE(e.at("dropped_closing_key").is_null());
+    }
+    if (!looping) {
+      EXPECT_FALSE(e.contains("seam"));
+      continue;
+    }
+    const SeamReport seam = analyze_loop_seam(c, ref.scene.duration);
+    const nlohmann::json& js = e.at("seam");
+    EXPECT_EQ(js.at("continuity").get<std::string>(), std::string(to_string(seam.continuity)));
+    EXPECT_EQ(js.at("value_jump").get<double>(), seam.value_jump);
+    EXPECT_EQ(js.at("slope_jump").get<double>(), seam.slope_jump);
+    EXPECT_EQ(js.at("curvature_jump").get<double>(), seam.curvature_jump);
+    // And the value jump is what one sees: θ just before L against θ at 0.
+    const double before = c.evaluate_left(ref.scene.duration).value;
+    EXPECT_NEAR(std::abs(js.at("value_jump").get<double>()), std::abs(c.value(0) - before),
+                1e-9 * std::max(1.0, std::abs(before)));
+  }
+}
+
+TEST(CliCheck, JsonReportMatchesTheLibrary) {
+  expect_report_matches(kData + "seamless.json", {}, 0);
+  expect_report_matches(kData + "kinked.json", {"--strict"}, 1);
+  expect_report_matches(kData + "popping.json", {}, 1);
+  expect_report_matches(kData + "repaired.json", {}, 0);
+  expect_report_matches(kData + "open_ramp.json", {"--loop"}, 1);
+  expect_report_matches(kSamples + "walk_cycle.json", {}, 0);
+  expect_report_matches(kSamples + "regression_demo.json", {"--strict"}, 1);
+}
+
+TEST(CliCheck, ThePoppingChannelHasTheRampsJump) {
+  const CliRun r = run_cli({"check", kData + "popping.json", "--format", "json"});
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& ramp = j["channels"][1];
+  ASSERT_EQ(ramp.at("name"), "ramp");
+  EXPECT_EQ(ramp["seam"]["continuity"], "discontinuous");
+  // θ = t on [0, 1] held at 1 until L = 2, then back to 0: a jump of 1.
+  EXPECT_NEAR(std::abs(ramp["seam"]["value_jump"].get<double>()), 1.0, 1e-12);
+  EXPECT_EQ(j["channels"][0]["seam"]["continuity"], "C1");
+}
+
+TEST(CliCheck, TextReportListsRepairsAndTheDroppedClosingKey) {
+  const CliRun r = run_cli({"check", kSamples + "walk_cycle.json"});
+  ASSERT_EQ(r.exit, 0);
+  EXPECT_NE(r.out.find("dropped closing key (1, -20)"), std::string::npos) << r.out;
+  const CliRun demo = run_cli({"check", kSamples + "regression_demo.json"});
+  for (const char* mode : {"keep-ratio", "contain", "keep-start", "backward-handle"}) {
+    EXPECT_NE(demo.out.find(mode), std::string::npos) << mode;
+  }
+}
+
+}  // namespace
+}  // namespace animcurve::cli_test

@@ -1,0 +1,78 @@
+// The command line itself: --version, --help on every subcommand, usage errors exit 2, and -o
+// files that appear complete or not at all.
+#include "cli_run.hpp"
+
+namespace animcurve::cli_test {
+namespace {
+
+TEST(CliUsage, VersionPrintsTheNameAndAVersionNumber) {
+  const CliRun r = run_cli({"--version"});
+  EXPECT_EQ(r.exit, 0);
+  ASSERT_EQ(r.out.rfind("animcurve ", 0), 0u) << r.out;
+  EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(r.out.at(10)))) << r.out;
+}
+
+TEST(CliUsage, EverySubcommandHasHelpWithAnExample) {
+  const CliRun top = run_cli({"--help"});
+  EXPECT_EQ(top.exit, 0);
+  for (const char* sub : {"eval", "check", "plot"}) {
+    EXPECT_NE(top.out.find(sub), std::string::npos) << sub;
+    const CliRun r = run_cli({sub, "--help"});
+    EXPECT_EQ(r.exit, 0) << sub;
+    EXPECT_NE(r.out.find("Example"), std::string::npos) << sub;
+    EXPECT_NE(r.out.find(std::string("animcurve ") + sub), std::string::npos) << sub;
+    EXPECT_NE(r.out.find("SCENE"), std::string::npos) << sub;
+  }
+  // Defaults are shown.
+  EXPECT_NE(run_cli({"eval", "--help"}).out.find("csv"), std::string::npos);
+  EXPECT_NE(run_cli({"plot", "--help"}).out.find("900"), std::string::npos);
+}
+
+TEST(CliUsage, UsageErrorsExitTwoWithAMessage) {
+  const std::string scene = kSamples + "pendulum.json";
+  const std::vector<std::vector<std::string>> cases = {
+      {},
+      {"frobnicate"},
+      {"eval"},
+      {"eval", scene, "--no-such-option"},
+      {"check", scene, "--format", "yaml"},
+      {"plot", scene, "-o", "x.svg", "--width", "10"},
+      {"eval", scene, "extra-argument"},
+      {"eval", "/no/such/file.json"},
+  };
+  for (const auto& args : cases) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.exit, 2) << ::testing::PrintToString(args);
+    EXPECT_FALSE(r.err.empty()) << ::testing::PrintToString(args);
+  }
+}
+
+TEST(CliUsage, AFailedEvalLeavesNoFileAndKeepsAnExistingOne) {
+  TempDir dir;
+  write_text(dir / "bad.json", "{\"animcurve\": 1, \"duration\": 1, \"channels\": [{}]}");
+  const CliRun r = run_cli({"eval", dir / "bad.json", "-o", dir / "out.csv"});
+  EXPECT_EQ(r.exit, 2);
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"bad.json"});
+
+  write_text(dir / "old.csv", "previous contents");
+  const CliRun again = run_cli({"eval", kSamples + "pendulum.json", "--fps", "0", "-o", dir / "old.csv"});
+  EXPECT_EQ(again.exit, 2);
+  EXPECT_EQ(read_text(dir / "old.csv"), "previous contents");
+  EXPECT_EQ(dir.entries().size(), 2u);
+}
+
+TEST(CliUsage, ASuccessfulEvalReplacesAnExistingFileWhole) {
+  TempDir dir;
+  write_text(dir / "out.json", std::string(100000, 'x'));
+  const CliRun r =
+      run_cli({"eval", kSamples + "pendulum.json", "--format", "json", "-o", dir / "out.json"});
+  ASSERT_EQ(r.exit, 0) << r.err;
+  const nlohmann::json parsed =
+      nlohmann::json::parse(read_text(dir / "out.json"), nullptr, /*allow_exceptions=*/false);
+  EXPECT_FALSE(parsed.is_discarded());
+  EXPECT_EQ(parsed.at("channels").size(), 3u);
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"out.json"});
+}
+
+}  // namespace
+}  // namespace animcurve::cli_test
