@@ -1,0 +1,46 @@
+// Plays one second of a scene through the runtime Sampler, the way a game loop would: load and
+// build once, compile a Sampler, then one cursor that advances frame by frame.
+//   sample_playback [SCENE.json]    (default: the walk cycle from samples/)
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <animcurve/animcurve.hpp>
+
+int main(int argc, char** argv) {
+  const std::string path =
+      argc > 1 ? argv[1] : std::string(ANIMCURVE_SAMPLES_DIR) + "/walk_cycle.json";
+
+  // Authoring side: JSON → specs → channels (validated, repaired, reported).
+  const animcurve::SceneLoad load = animcurve::load_scene_file(path);
+  if (!load.ok()) {
+    for (const animcurve::SceneError& e : load.errors) std::fprintf(stderr, "%s\n", e.format().c_str());
+    return 2;
+  }
+  const animcurve::SceneChannels built = animcurve::build_channels(*load.scene, path);
+  if (!built.ok()) {
+    for (const animcurve::SceneError& e : built.errors) std::fprintf(stderr, "%s\n", e.format().c_str());
+    return 2;
+  }
+
+  // Runtime side: compiled once, read-only; the cursor is this playback's own state.
+  const animcurve::Sampler sampler(built.channels);
+  animcurve::SamplerCursor cursor = sampler.make_cursor();
+  std::vector<float> pose(sampler.channel_count());
+
+  std::printf("%s: %zu channels, %zu compiled segments, %zu bytes\n", path.c_str(),
+              sampler.channel_count(), sampler.segment_count(), sampler.memory_bytes());
+  std::printf("%8s", "time");
+  for (const animcurve::Channel& c : built.channels) std::printf(" %s", c.name().c_str());
+  std::printf("\n");
+
+  const double fps = load.scene->fps;
+  for (int frame = 0; frame <= static_cast<int>(fps); ++frame) {
+    const double t = frame / fps;
+    sampler.sample(t, cursor, pose);
+    std::printf("%8.4f", t);
+    for (float v : pose) std::printf(" %g", static_cast<double>(v));
+    std::printf("\n");
+  }
+  return 0;
+}
