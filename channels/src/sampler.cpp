@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -54,11 +55,11 @@ double wrap_time(double t, double period) {
   return r;
 }
 
-// std::fmod(x, y) bit for bit (both are exact), without its slow loop: the quotient from a
-// rounded division is at most one off for the |x / y| the sampler meets, and the fused
+// std::fmod(x, y) bit for bit (both are exact), without its slow loop: the quotient from the
+// rounded reciprocal inv_y ≈ 1/y is at most one off for the |x / y| the sampler meets, and the fused
 // multiply-add gives the exact remainder once the quotient is right.
-double exact_fmod(double x, double y) {
-  double q = std::trunc(x / y);
+double exact_fmod(double x, double y, double inv_y) {
+  double q = std::trunc(x * inv_y);
   for (int i = 0; i < 3; ++i) {
     const double r = std::fma(-q, y, x);
     if (x >= 0.0 ? r < 0.0 : r > 0.0) q += x >= 0.0 ? -1.0 : 1.0;
@@ -79,7 +80,8 @@ class PieceFitter {
   void constant(double t0, double value) { emit(t0, {value, 0.0, 0.0, 0.0}, 0.0); }
   void line(double t0, double value, double slope) { emit(t0, {value, slope, 0.0, 0.0}, 0.0); }
 
-  // The part of segment `s` whose frame time t(u) − shift lies in [ta, tb].
+  // The part of segment `s` whose frame time t(u) − shift lies in [ta, tb], as few pieces as
+  // the tolerance allows: each piece is the longest (found by bisection on its end) that fits.
   void segment(const Segment& s, double shift, double ta, double tb) {
     if (!(tb > ta)) return;
     if (s.kind == SegmentKind::constant) {
@@ -88,9 +90,51 @@ class PieceFitter {
     }
     b_ = &s.bezier;
     shift_ = shift;
-    const double ua = ta + shift <= s.t0() ? 0.0 : invert(ta + shift, 0.0, 1.0);
-    const double ub = tb + shift >= s.t1() ? 1.0 : invert(tb + shift, 0.0, 1.0);
-    fit(ua, ub, ta, tb, 0);
+    double ua = ta + shift <= s.t0() ? 0.0 : invert(ta + shift, 0.0, 1.0);
+    const double u_end = tb + shift >= s.t1() ? 1.0 : invert(tb + shift, 0.0, 1.0);
+    double t_from = ta;
+    while (t_from < tb) {
+      Fit best = fit(ua, u_end, t_from, tb);
+      double u_to = u_end, t_to = tb;
+      if (best.error > tol_) {
+        // Bisect on the piece's end: `ok` fits, `bad` does not.
+        double ok = ua, bad = u_end;
+        Fit ok_fit{};
+        bool have_ok = false;
+        for (int i = 0; i < 40 && bad - ok > 1e-3 * (bad - ua); ++i) {
+          const double mid = 0.5 * (ok + bad);
+          const double tm = std::clamp(t_of(mid) - shift_, t_from, tb);
+          if (!(tm > t_from)) break;
+          const Fit f = fit(ua, mid, t_from, tm);
+          if (f.error <= tol_) {
+            ok = mid;
+            ok_fit = f;
+            have_ok = true;
+          } else {
+            bad = mid;
+          }
+        }
+        if (have_ok) {
+          u_to = ok;
+          best = ok_fit;
+        } else {
+          // Nothing short enough fits within time resolution: take the shortest tried.
+          u_to = bad;
+          best = fit(ua, bad, t_from, std::clamp(t_of(bad) - shift_, t_from, tb));
+        }
+        t_to = std::clamp(t_of(u_to) - shift_, t_from, tb);
+        if (!(t_to > t_from)) {
+          // Below time resolution: the rest of the segment in one piece.
+          u_to = u_end;
+          t_to = tb;
+          best = fit(ua, u_end, t_from, tb);
+        }
+      }
+      out_.push_back({t_from, {best.c[0], best.c[1], best.c[2], best.c[3]}});
+      worst_ = std::max(worst_, best.error);
+      ua = u_to;
+      t_from = t_to;
+    }
   }
 
  private:
@@ -104,12 +148,25 @@ class PieceFitter {
     if (u == 1.0) return v[3].y;
     return coordinate(v[0].y, v[1].y, v[2].y, v[3].y, u);
   }
-  // The u in [lo, hi] with t(u) = t, by bisection on the monotonic t(u).
+  double dt_of(double u) const {
+    const auto& v = b_->v;
+    const double w = 1.0 - u;
+    return 3.0 * (w * w * (v[1].x - v[0].x) + 2.0 * u * w * (v[2].x - v[1].x) +
+                  u * u * (v[3].x - v[2].x));
+  }
+  // The u in [lo, hi] with t(u) = t: Newton's method inside a shrinking bracket on the
+  // monotonic t(u), bisecting whenever Newton would leave it.
   double invert(double t, double lo, double hi) const {
-    for (int i = 0; i < 200; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      if (mid <= lo || mid >= hi) break;
-      (t_of(mid) < t ? lo : hi) = mid;
+    double u = 0.5 * (lo + hi);
+    for (int i = 0; i < 100; ++i) {
+      const double f = t_of(u) - t;
+      if (f == 0.0) return u;
+      (f < 0.0 ? lo : hi) = u;
+      const double d = dt_of(u);
+      double next = d > 0.0 ? u - f / d : 0.5 * (lo + hi);
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      if (next == u || !(next > lo && next < hi)) break;
+      u = next;
     }
     return std::abs(t_of(lo) - t) <= std::abs(t_of(hi) - t) ? lo : hi;
   }
@@ -156,33 +213,26 @@ class PieceFitter {
     return e;
   }
 
-  void fit(double ua, double ub, double ta, double tb, int depth) {
-    const double h = tb - ta;
-    if (!(h > 0.0)) return;
-    std::array<double, 4> a = interpolate(ua, ub, ta, h);
+  struct Fit {
     float c[4];
-    for (int k = 0; k < 4; ++k) c[k] = static_cast<float>(a[k]);
-    double e = error(c, ua, ub, ta);
-    const double um = 0.5 * (ua + ub);
-    const bool can_split = depth < 60 && um > ua && um < ub &&
-                           h > 64 * std::numeric_limits<double>::epsilon() *
-                                   std::max({1.0, std::abs(ta), std::abs(tb)});
-    if (e > tol_ && can_split) {
-      const double tm = std::clamp(t_of(um) - shift_, ta, tb);
-      fit(ua, um, ta, tm, depth + 1);
-      fit(um, ub, tm, tb, depth + 1);
-      return;
-    }
-    if (!std::isfinite(e)) {
+    double error;
+  };
+  // The cubic over [ua, ub] (frame times [ta, tb]) and its error on the dense grid.
+  Fit fit(double ua, double ub, double ta, double tb) const {
+    const double h = tb - ta;
+    Fit f{};
+    const std::array<double, 4> a = interpolate(ua, ub, ta, h);
+    for (int k = 0; k < 4; ++k) f.c[k] = static_cast<float>(a[k]);
+    f.error = error(f.c, ua, ub, ta);
+    if (!std::isfinite(f.error)) {
       // Coefficients beyond float range over a vanishing time span: the chord instead.
       const double v0 = theta_of(ua), v1 = theta_of(ub);
-      c[0] = static_cast<float>(v0);
-      c[1] = static_cast<float>((v1 - v0) / h);
-      c[2] = c[3] = 0.0f;
-      e = error(c, ua, ub, ta);
+      f.c[0] = static_cast<float>(v0);
+      f.c[1] = static_cast<float>((v1 - v0) / h);
+      f.c[2] = f.c[3] = 0.0f;
+      f.error = error(f.c, ua, ub, ta);
     }
-    out_.push_back({ta, {c[0], c[1], c[2], c[3]}});
-    worst_ = std::max(worst_, e);
+    return f;
   }
 
   void emit(double t0, std::array<double, 4> a, double e) {
@@ -244,6 +294,8 @@ void fit_wrapped(const Channel& ch, Fitter& fit) {
 }  // namespace
 
 Sampler::Sampler(std::span<const Channel> channels) {
+  static std::atomic<std::uint64_t> serial{0};
+  id_ = ++serial;
   const std::size_t n = channels.size();
   // Group keys: 0 direct, 1 wrapped (then by period), 2 mapped; stable within a group.
   std::vector<std::uint32_t> order(n);
@@ -293,7 +345,8 @@ Sampler::Sampler(std::span<const Channel> channels) {
     fit_error_ = std::max(fit_error_, fit.worst() / (1.0 + range));
     if (kind == Group::Kind::mapped) {
       cycles_.push_back({ch.start(), ch.end(), ch.value(ch.end()) - ch.value(ch.start()),
-                         ch.wraps() ? ch.period() : 0.0, ch.pre(), ch.post()});
+                         ch.wraps() ? ch.period() : 0.0, ch.wraps() ? 1.0 / ch.period() : 0.0,
+                         ch.pre(), ch.post()});
     }
   }
   first_.push_back(static_cast<std::uint32_t>(pieces_.size()));
@@ -315,10 +368,8 @@ std::size_t Sampler::memory_bytes() const {
 }
 
 std::size_t Sampler::hot_bytes_per_frame() const {
-  // Per channel: first_ (4), output_ (4), the cursor (4), the piece and the next t0 (32),
-  // the float written (4).
-  return channel_count() * (3 * sizeof(std::uint32_t) + sizeof(Piece) + sizeof(double) +
-                            sizeof(float));
+  return channel_count() *
+         (sizeof(SamplerCursor::Active) + sizeof(std::uint32_t) + sizeof(float));
 }
 
 SamplerCursor Sampler::make_cursor() const {
@@ -329,8 +380,11 @@ SamplerCursor Sampler::make_cursor() const {
 
 void Sampler::prepare(SamplerCursor& cursor) const {
   const std::size_t n = channel_count();
-  if (cursor.segment_.size() == n) return;
+  if (cursor.owner_ == id_ && cursor.active_.size() == n) return;
+  cursor.owner_ = id_;
   cursor.segment_.resize(n);
+  // An empty range: the first sample of each channel refills it.
+  cursor.active_.assign(n, SamplerCursor::Active{0.0, 0.0, 0.0, {0.0f, 0.0f, 0.0f, 0.0f}});
   for (std::size_t i = 0; i < n; ++i) cursor.segment_[i] = first_[i];
 }
 
@@ -341,9 +395,12 @@ namespace {
 template <class Piece>
 std::uint32_t locate(const Piece* pieces, std::uint32_t first, std::uint32_t last,
                      std::uint32_t p, double t) {
-  for (int step = 0; step < 2 && p < last && t >= pieces[p + 1].t0; ++step) {
-    ++p;
-    if (p == last || t < pieces[p + 1].t0) return p;
+  if (p - first > last - first) p = first;
+  if (t >= pieces[p].t0 || p == first) {
+    for (int step = 0; step < 3; ++step) {
+      if (p == last || t < pieces[p + 1].t0) return p;
+      ++p;
+    }
   }
   std::uint32_t lo = first + 1, hi = last + 1;
   while (lo < hi) {
@@ -354,52 +411,49 @@ std::uint32_t locate(const Piece* pieces, std::uint32_t first, std::uint32_t las
   return lo - 1;
 }
 
-// The cursor's piece if it holds t, else a search; stores the piece back.
-template <class Piece>
-inline std::uint32_t find_piece(const Piece* pieces, std::uint32_t first, std::uint32_t last,
-                                std::uint32_t& cursor, double t) {
-  std::uint32_t p = cursor;
-  if (p - first > last - first) p = first;  // not this channel's: a cursor from elsewhere
-  const bool holds =
-      (t >= pieces[p].t0 || p == first) && (t < pieces[p + 1].t0 || p == last);
-  if (!holds) p = locate(pieces, first, last, p, t);
-  cursor = p;
-  return p;
+template <class Active>
+inline float evaluate(const Active& a, double t) {
+  // Clamped so that an extrapolation piece far away never computes 0 · ∞.
+  const double x = std::clamp(t - a.origin, -1e38, 1e38);
+  return horner(a.c, static_cast<float>(x));
 }
 
-template <class Piece>
-inline float evaluate(const Piece& piece, double t) {
-  // Clamped so that an extrapolation piece far away never computes 0 · ∞.
-  const double x = std::clamp(t - piece.t0, -1e38, 1e38);
-  return horner(piece.c, static_cast<float>(x));
-}
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
-float Sampler::sample_one(double t, std::uint32_t i, std::uint32_t& cursor) const {
-  const Group& g = groups_[group_of_[i]];
+void Sampler::refill(double t, std::uint32_t i, SamplerCursor& cursor) const {
   const std::uint32_t first = first_[i], last = first_[i + 1] - 1;
-  if (g.kind == Group::Kind::direct) {
-    return evaluate(pieces_[find_piece(pieces_.data(), first, last, cursor, t)], t);
-  }
-  if (g.kind == Group::Kind::wrapped) {
-    const double u = wrap_time(t, g.period);
-    return evaluate(pieces_[find_piece(pieces_.data(), first, last, cursor, u)], u);
-  }
+  const std::uint32_t p = locate(pieces_.data(), first, last, cursor.segment_[i], t);
+  cursor.segment_[i] = p;
+  const Piece& piece = pieces_[p];
+  SamplerCursor::Active& a = cursor.active_[i];
+  a.lo = p == first ? -kInf : piece.t0;
+  a.hi = p == last ? kInf : pieces_[p + 1].t0;
+  a.origin = piece.t0;
+  std::copy(piece.c, piece.c + 4, a.c);
+}
+
+float Sampler::sample_one(double t, std::uint32_t i, SamplerCursor& cursor) const {
+  const Group& g = groups_[group_of_[i]];
+  SamplerCursor::Active& a = cursor.active_[i];
+  auto at = [&](double local) {
+    if (!(local >= a.lo && local < a.hi)) refill(local, i, cursor);
+    return evaluate(a, local);
+  };
+  if (g.kind == Group::Kind::direct) return at(t);
+  if (g.kind == Group::Kind::wrapped) return at(wrap_time(t, g.period));
   // Channel::map_time, operation for operation.
   const Cycle& c = cycles_[i - g.begin];
   if (c.period > 0.0) {
-    double r = exact_fmod(t - c.start, c.period);
+    double r = exact_fmod(t - c.start, c.period, c.inv_period);
     if (r < 0.0) r += c.period;
     if (!(r < c.period)) r = 0.0;
-    const double local = std::min(c.start + r, c.end);
-    return evaluate(pieces_[find_piece(pieces_.data(), first, last, cursor, local)], local);
+    return at(std::min(c.start + r, c.end));
   }
   const bool before = t < c.start, after = t > c.end;
   const Extrapolation mode = before ? c.pre : c.post;
-  if ((!before && !after) || !repeats(mode)) {
-    return evaluate(pieces_[find_piece(pieces_.data(), first, last, cursor, t)], t);
-  }
+  if ((!before && !after) || !repeats(mode)) return at(t);
   const double T = c.end - c.start;
   const double d = t - c.start;
   double k = std::floor(d / T);
@@ -410,40 +464,43 @@ float Sampler::sample_one(double t, std::uint32_t i, std::uint32_t& cursor) cons
     k += 1.0;
   }
   double local = c.start + r;
-  double offset = 0.0;
-  bool mirrored = false;
   if (mode == Extrapolation::cycle_offset) {
-    offset = k * c.offset;
-  } else if (mode == Extrapolation::oscillate && std::fmod(std::abs(k), 2.0) == 1.0) {
-    local = c.end - r;
-    mirrored = true;
+    return static_cast<float>(static_cast<double>(at(local)) + k * c.offset);
   }
-  std::uint32_t p = find_piece(pieces_.data(), first, last, cursor, local);
-  // Mirrored time runs backwards: at a joint it takes the left limit (the piece ending there),
-  // which differs from the right one only for step curves.
-  if (mirrored && p > first + 1 && local == pieces_[p].t0) --p;
-  const float v = evaluate(pieces_[p], local);
-  return offset == 0.0 ? v : static_cast<float>(static_cast<double>(v) + offset);
+  if (mode == Extrapolation::oscillate && std::fmod(std::abs(k), 2.0) == 1.0) {
+    local = c.end - r;
+    // Mirrored time runs backwards: at a joint it takes the left limit (the piece ending
+    // there), which differs from the right one only for step curves.
+    if (!(local > a.lo && local <= a.hi)) {
+      refill(local, i, cursor);
+      const std::uint32_t p = cursor.segment_[i];
+      if (p > first_[i] + 1 && local == pieces_[p].t0) {
+        cursor.segment_[i] = p - 1;
+        refill(pieces_[p - 1].t0, i, cursor);
+      }
+    }
+    return evaluate(a, local);
+  }
+  return at(local);
 }
 
 void Sampler::sample_range(double t, std::uint32_t begin, std::uint32_t end,
                            SamplerCursor& cursor, std::span<float> out) const {
-  const Piece* pieces = pieces_.data();
-  const std::uint32_t* first = first_.data();
   const std::uint32_t* output = output_.data();
-  std::uint32_t* cur = cursor.segment_.data();
+  SamplerCursor::Active* active = cursor.active_.data();
   float* o = out.data();
   for (const Group& g : groups_) {
     const std::uint32_t b = std::max(begin, g.begin), e = std::min(end, g.end);
     if (b >= e) continue;
     if (g.kind == Group::Kind::mapped) {
-      for (std::uint32_t i = b; i < e; ++i) o[output[i]] = sample_one(t, i, cur[i]);
+      for (std::uint32_t i = b; i < e; ++i) o[output[i]] = sample_one(t, i, cursor);
       continue;
     }
     const double u = g.kind == Group::Kind::wrapped ? wrap_time(t, g.period) : t;
     for (std::uint32_t i = b; i < e; ++i) {
-      const std::uint32_t p = find_piece(pieces, first[i], first[i + 1] - 1, cur[i], u);
-      o[output[i]] = evaluate(pieces[p], u);
+      const SamplerCursor::Active& a = active[i];
+      if (!(u >= a.lo && u < a.hi)) [[unlikely]] refill(u, i, cursor);
+      o[output[i]] = evaluate(a, u);
     }
   }
 }
@@ -467,7 +524,7 @@ void Sampler::sample(double t, SamplerCursor& cursor, std::span<const std::uint3
       continue;
     }
     const std::uint32_t i = internal_[subset[k]];
-    out[k] = sample_one(t, i, cursor.segment_[i]);
+    out[k] = sample_one(t, i, cursor);
   }
   for (std::size_t k = n; k < out.size(); ++k) out[k] = kNaNf;
 }

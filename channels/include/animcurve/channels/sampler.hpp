@@ -26,9 +26,21 @@ class SamplerCursor {
 
  private:
   friend class Sampler;
-  // Per channel, in the sampler's internal (grouped) order: the piece used last, an index into
-  // the sampler's pieces. A cursor of the wrong size is rebuilt and an index outside the
-  // channel's own pieces is ignored, so no cursor can make a sample wrong.
+  // A copy of a channel's current piece: the time range it answers for and its polynomial.
+  // Playback reads only these, one after another, instead of a piece somewhere in the
+  // sampler's megabytes; the sampler's pieces are read when the time leaves [lo, hi).
+  struct Active {
+    double lo, hi;   // the piece holds lo ≤ t < hi (±infinity at a channel's ends)
+    double origin;   // x = t − origin (the piece's start; for the piece before the keys, start())
+    float c[4];      // θ = c0 + c1·x + c2·x² + c3·x³
+  };
+  // Which sampler this cursor was made for (a serial number, never reused); any other cursor
+  // is rebuilt on first use, so no cursor can make a sample wrong.
+  std::uint64_t owner_ = 0;
+  // Per channel, in the sampler's internal (grouped) order: its current piece, 40 bytes each,
+  // streamed in order by every sample call.
+  std::vector<Active> active_;
+  // Per channel: the index of that piece in the sampler's pieces (read on a miss only).
   std::vector<std::uint32_t> segment_;
 };
 
@@ -56,15 +68,15 @@ class Sampler {
   // local time each; a parametric Bézier segment may become several).
   std::size_t memory_bytes() const;
   std::size_t segment_count() const;
-  // The bytes one sample reads and writes in the per-frame hot path, summed over all channels
-  // (the cursor's piece and the next piece's start, the per-channel arrays, the output).
+  // The bytes a frame reads and writes when no channel changes piece, summed over all
+  // channels: the cursor's active piece, the output permutation, the float written.
   std::size_t hot_bytes_per_frame() const;
   // The largest error of a piece against the exact θ(t) found while compiling (dense grid,
   // float evaluation included), relative to 1 + the channel's key value range.
   double fit_error() const { return fit_error_; }
-  // A piece whose relative error exceeds this is subdivided (a twentieth of the 1e-5 bound,
+  // A piece whose relative error exceeds this is subdivided (a fifth of the 1e-5 bound,
   // leaving room for the float rounding of time and value).
-  static constexpr double kFitTolerance = 5e-7;
+  static constexpr double kFitTolerance = 2e-6;
 
  private:
   // One compiled piece: θ = c0 + c1·x + c2·x² + c3·x³ with x = float(t − t0); t0 stays double
@@ -91,13 +103,17 @@ class Sampler {
     double start = 0.0, end = 0.0;
     double offset = 0.0;  // θ_last − θ_first, added once per repetition (cycle-offset)
     double period = 0.0;  // > 0: a wrapped channel (pre and post unused)
+    double inv_period = 0.0;
     Extrapolation pre = Extrapolation::hold, post = Extrapolation::hold;
   };
 
   void prepare(SamplerCursor& cursor) const;
   void sample_range(double t, std::uint32_t begin, std::uint32_t end, SamplerCursor& cursor,
                     std::span<float> out) const;
-  float sample_one(double t, std::uint32_t i, std::uint32_t& cursor) const;
+  float sample_one(double t, std::uint32_t i, SamplerCursor& cursor) const;
+  // Finds channel i's piece holding t (the cursor's index first, then a search) and copies it
+  // into the cursor's active entry.
+  void refill(double t, std::uint32_t i, SamplerCursor& cursor) const;
 
   // Every channel's pieces, channel after channel in internal order, then one padding piece so
   // "the next piece's t0" never reads past the end. Per sample: the cursor's piece and the
@@ -117,6 +133,8 @@ class Sampler {
   // Per channel of the mapped group (index i − group.begin): its repetition data.
   std::vector<Cycle> cycles_;
   double fit_error_ = 0.0;
+  // The serial number cursors are checked against (0: the empty sampler).
+  std::uint64_t id_ = 0;
 };
 
 }  // namespace animcurve
