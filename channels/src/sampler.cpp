@@ -59,7 +59,11 @@ double wrap_time(double t, double period) {
 // rounded reciprocal inv_y ≈ 1/y is at most one off for the |x / y| the sampler meets, and the fused
 // multiply-add gives the exact remainder once the quotient is right.
 double exact_fmod(double x, double y, double inv_y) {
-  double q = std::trunc(x * inv_y);
+  const double estimate = x * inv_y;
+  // Truncation by conversion: one instruction, where std::trunc is a library call in the
+  // portable (SSE2) build.
+  if (!(std::abs(estimate) < 0x1p52)) return std::fmod(x, y);
+  double q = static_cast<double>(static_cast<std::int64_t>(estimate));
   for (int i = 0; i < 3; ++i) {
     const double r = std::fma(-q, y, x);
     if (x >= 0.0 ? r < 0.0 : r > 0.0) q += x >= 0.0 ? -1.0 : 1.0;
