@@ -65,7 +65,7 @@ int run(int argc, char** argv) {
                        "Write to FILE (complete or not at all) [default: standard output]");
   eval_cmd->footer(
       "Examples:\n"
-      "  animcurve eval samples/walk_cycle.json --fps 10 --channels hip.rotate_z,hip.translate_y\n"
+      "  animcurve eval samples/walk_cycle.json --fps 10 --channels hips.rotate_z,hips.translate_y\n"
       "  animcurve eval samples/pendulum.json --times 0,0.25,0.5 --format json\n"
       "  cat scene.json | animcurve eval - -o values.csv");
 
