@@ -1,1 +1,20 @@
 # bench/: Google Benchmark cases for the runtime sampler against its peers (see scripts/bench).
+find_package(benchmark CONFIG)
+if(NOT benchmark_FOUND)
+  message(STATUS "bench: Google Benchmark (libbenchmark-dev) not found; no benchmark")
+  return()
+endif()
+
+add_executable(animcurve_bench sampler_bench.cpp)
+target_link_libraries(animcurve_bench PRIVATE animcurve::animcurve benchmark::benchmark
+                      TBB::tbb animcurve_warnings)
+
+# GSL is the peer a user would otherwise reach for; without it the benchmark still runs and
+# says the peer is missing.
+find_package(GSL)
+if(GSL_FOUND)
+  target_link_libraries(animcurve_bench PRIVATE GSL::gsl)
+  target_compile_definitions(animcurve_bench PRIVATE ANIMCURVE_HAVE_GSL=1)
+else()
+  message(STATUS "bench: GSL (libgsl-dev) not found; the benchmark runs without the GSL peer")
+endif()
