@@ -58,8 +58,7 @@ std::vector<ChannelSpec> workload(std::size_t channels, int points) {
   std::vector<ChannelSpec> out(channels);
   for (std::size_t i = 0; i < channels; ++i) {
     ChannelSpec& s = out[i];
-    s.name = "c";
-    s.name += std::to_string(i);
+    s.name = std::to_string(i);  // a number: "c" + … trips GCC 12's false -Wrestrict at -O3
     s.curve = kCurves[i % 7];
     s.wrap = (i / 7) % 2 == 1;
     s.period = kLength;
