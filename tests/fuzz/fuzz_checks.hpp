@@ -74,12 +74,13 @@ inline double check_reference(const Channel& c, double t) {
 }
 
 // Whether a float sample agrees with the double reference within the bound. Two allowances
-// the bound cannot avoid: the float rounding of the value itself, and the reference's own
+// the bound cannot avoid: a few float roundings of the value itself (coefficients, x, each
+// Horner step; extrapolated values may lie far outside the range), and the reference's own
 // spread over t ± a few ulps of the time scale (a steep curve is only as exact as its time).
 inline bool sample_agrees(const Channel& c, double range, double t, float sample) {
   const double expected = c.value(t);
   const double tol = 1e-5 * (1.0 + range) +
-                     std::abs(expected) * std::numeric_limits<float>::epsilon();
+                     4 * std::abs(expected) * std::numeric_limits<float>::epsilon();
   if (std::abs(double(sample) - expected) <= tol) return true;
   const double scale = std::max({std::abs(t), std::abs(c.start()), std::abs(c.end()),
                                  c.wraps() ? c.period() : 0.0});
