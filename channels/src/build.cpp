@@ -273,6 +273,13 @@ class ChannelBuilder {
       const std::size_t source = spec_.wrap ? k : (k >= 2 ? std::min(k - 2, n - 1) : 0);
       add(SegmentKind::bezier, from_bspline(window), source);
     }
+    if (!spec_.wrap) {
+      // The tripled ends: V0 = V1 = V2 = P0 and V1 = V2 = V3 = Pn exactly, not up to rounding.
+      CubicBezier& first = c_.segments_.front().bezier;
+      first.v[0] = first.v[1] = first.v[2] = pts_.front();
+      CubicBezier& last = c_.segments_.back().bezier;
+      last.v[1] = last.v[2] = last.v[3] = pts_.back();
+    }
     c_.points_ = pts_;
   }
 

@@ -11,12 +11,13 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// (1 − u) a + u b, and exactly a when a = b (a flat stretch stays bit-exact, even at 1e30).
+double lerp(double a, double b, double u) { return a == b ? a : (1.0 - u) * a + u * b; }
+
 // One coordinate of a cubic Bézier by de Casteljau.
 double bezier_coordinate(double p0, double p1, double p2, double p3, double u) {
-  const double s = 1.0 - u;
-  const double a = s * p0 + u * p1, b = s * p1 + u * p2, c = s * p2 + u * p3;
-  const double d = s * a + u * b, e = s * b + u * c;
-  return s * d + u * e;
+  const double a = lerp(p0, p1, u), b = lerp(p1, p2, u), c = lerp(p2, p3, u);
+  return lerp(lerp(a, b, u), lerp(b, c, u), u);
 }
 
 double bezier_coordinate_d1(double p0, double p1, double p2, double p3, double u) {
@@ -67,21 +68,31 @@ void time_derivatives(glm::dvec2 d1, glm::dvec2 d2, glm::dvec2 d3, Evaluation& e
     e.curvature = std::copysign(kInf, d2.x != 0.0 ? -d1.y * d2.x : d1.y);
     return;
   }
-  if (d2.x > 0.0) {
+  if (d2.x != 0.0) {
     // Near u0: t − t0 ∝ δ², θ − θ0 = s (t − t0) + c δ³: the slope is s and the curvature is
-    // infinite unless the cubic term vanishes.
+    // infinite unless the cubic term vanishes. (t''(u0) < 0 at the end of a segment: the curve
+    // arrives at its key with zero velocity from below.)
     e.slope = d2.y / d2.x;
     const double c = d3.y - e.slope * d3.x;
     e.curvature = c == 0.0 ? 0.0 : std::copysign(kInf, c);
     return;
   }
-  if (d2.x == 0.0 && d3.x > 0.0) {
+  if (d3.x != 0.0) {
     e.slope = d3.y / d3.x;
     e.curvature = 0.0;
     return;
   }
   e.slope = d2.y != 0.0 ? std::copysign(kInf, d2.y) : 0.0;
   e.curvature = 0.0;
+}
+
+constexpr double kMax = std::numeric_limits<double>::max();
+
+// Values beyond the double range (cycle-offset or linear ramps at huge times) saturate at the
+// largest finite double of their sign: never infinity, never NaN.
+double saturate(double x) {
+  if (std::isnan(x)) return 0.0;
+  return std::clamp(x, -kMax, kMax);
 }
 
 }  // namespace
@@ -120,7 +131,14 @@ Channel::TimeMap Channel::map_time_sided(double t, bool left) const {
   }
   // Decomposes d = k·T + r with 0 ≤ r < T (right limits) or 0 < r ≤ T (left limits).
   auto decompose = [left](double d, double T, double& k, double& r) {
-    k = left ? std::ceil(d / T) - 1.0 : std::floor(d / T);
+    const double q = d / T;
+    if (!std::isfinite(q)) {
+      // Beyond the double range every phase is as good as another: the start of a repetition.
+      k = std::copysign(kMax, d);
+      r = left ? T : 0.0;
+      return;
+    }
+    k = left ? std::ceil(q) - 1.0 : std::floor(q);
     r = d - k * T;
     if (left) {
       if (!(r > 0.0)) r = T;  // rounding: stay inside (0, T]
@@ -134,7 +152,9 @@ Channel::TimeMap Channel::map_time_sided(double t, bool left) const {
     }
   };
   if (wrap_) {
+    if (t >= start_ && t < end_ && (!left || t > start_)) return m;  // keys stay exact
     double r = std::fmod(t - start_, period_);
+    if (!std::isfinite(r)) r = 0.0;  // t − start overflowed
     if (left) {
       if (r <= 0.0) r += period_;
     } else {
@@ -156,7 +176,8 @@ Channel::TimeMap Channel::map_time_sided(double t, bool left) const {
   m.region = TimeMap::Region::inside;
   m.local_t = std::min(start_ + r, end_);
   if (mode == Extrapolation::cycle_offset) {
-    m.value_offset = k * (end_value_ - segments_.front().bezier.v[0].y);
+    const double rise = end_value_ - segments_.front().bezier.v[0].y;
+    m.value_offset = rise == 0.0 ? 0.0 : saturate(k * rise);
   } else if (mode == Extrapolation::oscillate && std::fmod(std::abs(k), 2.0) == 1.0) {
     m.local_t = std::max(end_ - r, start_);
     m.mirrored = true;
@@ -181,9 +202,9 @@ Evaluation Channel::evaluate_sided(double t, bool left) const {
     if (mode == Extrapolation::linear && curve_ != CurveType::step) {
       const Evaluation edge = before ? evaluate_segment(0, start_)
                                      : evaluate_segment(segments_.size() - 1, end_);
-      if (std::isfinite(edge.slope)) {
+      if (std::isfinite(edge.slope) && edge.slope != 0.0) {
         e.slope = edge.slope;
-        e.value += edge.slope * (t - (before ? start_ : end_));
+        e.value = saturate(e.value + edge.slope * (t - (before ? start_ : end_)));
       }
     }
     return e;
@@ -208,7 +229,7 @@ Evaluation Channel::evaluate_sided(double t, bool left) const {
             : static_cast<std::size_t>(first_after - segments_.begin()) - 1;
     e = evaluate_segment(index, lt);
   }
-  e.value += m.value_offset;
+  e.value = saturate(e.value + m.value_offset);
   if (m.mirrored) e.slope = -e.slope;
   return e;
 }

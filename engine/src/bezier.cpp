@@ -75,12 +75,15 @@ CubicBezier from_hermite(const HermiteForm& h) {
 
 CubicBezier from_bspline(const Geometry& p) {
   // The A-frames: the inner handles divide the de Boor leg P1P2 in thirds, and the endpoints
-  // sit on the midpoints between neighbouring thirds.
-  const glm::dvec2 v1 = (2.0 * p[1] + p[2]) / 3.0;
-  const glm::dvec2 v2 = (p[1] + 2.0 * p[2]) / 3.0;
-  const glm::dvec2 left = (p[0] + 2.0 * p[1]) / 3.0;
-  const glm::dvec2 right = (2.0 * p[2] + p[3]) / 3.0;
-  return CubicBezier{{(left + v1) / 2.0, v1, v2, (v2 + right) / 2.0}};
+  // sit on the midpoints between neighbouring thirds — V0 = (P0 + 4P1 + P2)/6,
+  // V3 = (P1 + 4P2 + P3)/6. Written as a point plus differences so that equal de Boor points
+  // give exactly that point (a flat stretch stays bit-exact) and neighbouring windows compute
+  // their shared joint with the same expression.
+  const glm::dvec2 v0 = p[1] + ((p[0] - p[1]) + (p[2] - p[1])) / 6.0;
+  const glm::dvec2 v1 = p[1] + (p[2] - p[1]) / 3.0;
+  const glm::dvec2 v2 = p[2] + (p[1] - p[2]) / 3.0;
+  const glm::dvec2 v3 = p[2] + ((p[1] - p[2]) + (p[3] - p[2])) / 6.0;
+  return CubicBezier{{v0, v1, v2, v3}};
 }
 
 CubicBezier from_catmull_rom(const Geometry& c, double tension) {
