@@ -307,8 +307,10 @@ int main(int argc, char** argv) {
     return it == reporter.median_real_ns.end() ? NAN : it->second / samples;
   };
   const auto [err_rel, err_abs] = max_error(g);
+  // Issue 5's bytes per segment: the compiled memory per channel segment
+  // (Channel::segments() summed over the channels), whatever the pieces they became.
   const double bytes_per_segment = static_cast<double>(g.sampler.memory_bytes()) /
-                                   static_cast<double>(g.sampler.segment_count());
+                                   static_cast<double>(g.source_segments);
   auto number = [](double x) {
     if (!std::isfinite(x)) return std::string("null");
     char buf[32];
@@ -336,10 +338,12 @@ int main(int argc, char** argv) {
               "60 fps and %d random times; medians of %d repetitions\n",
               channels, points, kFrames, kFrames, kRepetitions);
   std::printf("build %.0f ms, compile %.0f ms: %zu segments → %zu pieces, %zu bytes "
-              "(%.1f bytes per piece, %.1f per channel segment)\n\n",
+              "(%.1f per channel segment, %.1f per piece); hot loop: %s\n\n",
               ms(t_compile - t_build).count(), ms(t_done - t_compile).count(), g.source_segments,
               g.sampler.segment_count(), g.sampler.memory_bytes(), bytes_per_segment,
-              static_cast<double>(g.sampler.memory_bytes()) / static_cast<double>(g.source_segments));
+              static_cast<double>(g.sampler.memory_bytes()) /
+                  static_cast<double>(g.sampler.segment_count()),
+              g.sampler.kernel());
   const double gsl_p = ns("gsl_playback"), gsl_r = ns("gsl_random");
   const double sp = ns("sampler_playback"), sr = ns("sampler_random"), s2 = ns("sampler_playback_2t");
   std::printf("  %-34s %10s %10s %10s\n", "case", "ns/sample", "vs sampler", "wall ns");

@@ -1,26 +1,35 @@
-// The runtime Sampler (docs/performance.md): compiling channels into pieces that are cubics in
-// local time, and sampling them with a caller-owned cursor.
+// The runtime Sampler (docs/performance.md): compiling channels into pieces that are
+// polynomials in normalised local time, and sampling them with a caller-owned cursor.
 //
-// Compiling. Every segment becomes one or more pieces θ ≈ c0 + c1·x + c2·x² + c3·x³ with
-// x = t − t0. Step and straight segments and hermite segments (t(u) linear) are exact cubics in
-// t; a parametric Bézier segment is interpolated at four Chebyshev times (its t(u) inverted by
-// bisection, offline) and checked against the exact graph (t(u), θ(u)) on a dense grid of u,
-// with the float arithmetic of the runtime; a piece over the tolerance is halved in u. Halving
-// in u, not in t, concentrates pieces where t′(u) is small — near-vertical tangents.
+// Compiling. Every segment becomes one or more pieces θ ≈ c0 + c1·x + … with
+// x = float(t − t0) · scale, scale ≈ 1/(piece length), so 0 ≤ x ≤ 1 and the coefficients stay
+// of the order of the values however short or long the piece. Constant, straight and hermite
+// segments (t(u) linear) are exact polynomials in t of degree 0, 1 and 3. A parametric Bézier
+// segment is interpolated by a quintic at six Chebyshev times (its t(u) inverted offline) and
+// checked against the exact graph (t(u), θ(u)) on a dense grid of u, with the float arithmetic
+// of the runtime; where one quintic is over the tolerance the piece is cut at the longest
+// length that fits (bisection on its end, in u: that concentrates pieces where t′(u) is small,
+// near-vertical tangents). Every piece, exact ones included, is verified.
 //
 // Time maps. Open channels with hold or linear ends need none: their ends are two extra pieces
 // (before the first key, after the last). Wrapped channels of one period share t mod period,
 // computed once per call, because their pieces are laid out on [0, period) rather than on
 // [start, start + period). Only open channels repeating on a side (cycle, cycle-offset,
-// oscillate) replay Channel::map_time per channel.
+// oscillate) and wrapped step channels replay Channel::map_time per channel.
+//
+// Sampling, per block of channels: a vectorised check of every cursor piece against the time
+// (and against the next frame's predicted time), a scalar fix-up of the few that left their
+// piece (refill) or will leave it next frame (prefetch, so the refill then hits the cache),
+// then the vectorised Horner loop. The two vectorised loops are compiled twice, for AVX2 + FMA
+// and for portable x86-64, and the CPU picks one when the sampler is built.
 #include <animcurve/channels/sampler.hpp>
 
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
-#include <map>
 #include <numbers>
 
 #include <tbb/blocked_range.h>
@@ -31,6 +40,14 @@ namespace animcurve {
 namespace {
 
 constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kCoefs = Sampler::kDegree + 1;
+// Channels per block of the hot loop: the cursor's arrays for one block stay in L1 between the
+// check and the Horner pass.
+constexpr std::uint32_t kBlock = 64;
+// Local times are clamped to this before narrowing, so that the piece before or after the keys
+// never computes 0 · ∞ far away.
+constexpr double kClamp = 1e38;
 
 bool repeats(Extrapolation e) {
   return e == Extrapolation::cycle || e == Extrapolation::cycle_offset ||
@@ -44,8 +61,32 @@ double coordinate(double p0, double p1, double p2, double p3, double u) {
   return s * d + u * e;
 }
 
-// The float evaluation exactly as the runtime does it.
-float horner(const float c[4], float x) { return c[0] + x * (c[1] + x * (c[2] + x * c[3])); }
+// The portable runtime arithmetic (the AVX2 loop fuses the multiply-adds; the fit tolerance
+// leaves room for that difference of an ulp or two).
+float local_x(double t, double origin, float scale) {
+  double d = t - origin;
+  d = d < -kClamp ? -kClamp : d;
+  d = d > kClamp ? kClamp : d;
+  return static_cast<float>(d) * scale;
+}
+float horner(const float* c, int n, float x) {
+  float v = 0.0f;
+  for (int k = n - 1; k >= 0; --k) v = v * x + c[k];
+  return v;
+}
+
+// std::floor without the library call the portable (SSE2) build makes: exact, since a double
+// of magnitude ≥ 2^52 is an integer already and the conversion truncates exactly below it.
+double floor_exact(double q) {
+  if (!(std::abs(q) < 0x1p52)) return q;
+  const double k = static_cast<double>(static_cast<std::int64_t>(q));
+  return k > q ? k - 1.0 : k;
+}
+// std::fmod(std::abs(k), 2.0) == 1.0 for an integer-valued k: every double ≥ 2^53 is even.
+bool is_odd(double k) {
+  const double a = std::abs(k);
+  return a < 0x1p53 && (static_cast<std::int64_t>(a) & 1) == 1;
+}
 
 // t mod period in [0, period); fmod is exact, so this matches Channel::map_time to rounding.
 double wrap_time(double t, double period) {
@@ -56,12 +97,10 @@ double wrap_time(double t, double period) {
 }
 
 // std::fmod(x, y) bit for bit (both are exact), without its slow loop: the quotient from the
-// rounded reciprocal inv_y ≈ 1/y is at most one off for the |x / y| the sampler meets, and the fused
-// multiply-add gives the exact remainder once the quotient is right.
+// rounded reciprocal inv_y ≈ 1/y is at most one off for the |x / y| the sampler meets, and the
+// fused multiply-add gives the exact remainder once the quotient is right.
 double exact_fmod(double x, double y, double inv_y) {
   const double estimate = x * inv_y;
-  // Truncation by conversion: one instruction, where std::trunc is a library call in the
-  // portable (SSE2) build.
   if (!(std::abs(estimate) < 0x1p52)) return std::fmod(x, y);
   double q = static_cast<double>(static_cast<std::int64_t>(estimate));
   for (int i = 0; i < 3; ++i) {
@@ -73,27 +112,75 @@ double exact_fmod(double x, double y, double inv_y) {
   return std::fmod(x, y);
 }
 
+// The compiled pieces, appended to by the fitter (the Sampler's arrays).
+struct PieceArrays {
+  std::vector<double>& start;
+  std::vector<float>& scale;
+  std::vector<std::uint32_t>& coef_at;
+  std::vector<float>& coef;
+
+  // Appends a piece, less its trailing zero coefficients (a hold piece keeps one).
+  void push(double t0, float s, const float* c, int n) {
+    while (n > 1 && c[n - 1] == 0.0f) --n;
+    start.push_back(t0);
+    scale.push_back(s);
+    coef_at.push_back(static_cast<std::uint32_t>(coef.size()));
+    coef.insert(coef.end(), c, c + n);
+  }
+};
+
+// Polynomial coefficients (power basis, degree < N) through N nodes (x, y): Newton's divided
+// differences expanded. False when the nodes are not distinct.
+template <int N>
+bool interpolate(const std::array<double, N>& x, const std::array<double, N>& y,
+                 std::array<double, N>& a) {
+  for (int k = 1; k < N; ++k) {
+    if (!(x[k] > x[k - 1])) return false;
+  }
+  std::array<double, N> d = y;
+  for (int j = 1; j < N; ++j) {
+    for (int k = N - 1; k >= j; --k) d[k] = (d[k] - d[k - 1]) / (x[k] - x[k - j]);
+  }
+  a.fill(0.0);
+  a[0] = d[N - 1];
+  for (int j = N - 2; j >= 0; --j) {
+    for (int m = N - 1; m >= 1; --m) a[m] = a[m - 1] - x[j] * a[m];
+    a[0] = d[j] - x[j] * a[0];
+  }
+  return true;
+}
+
 // Fits one channel's pieces (on its own time axis shifted by −shift) and appends them.
-template <class Piece>
 class PieceFitter {
  public:
-  PieceFitter(std::vector<Piece>& out, double tolerance) : out_(out), tol_(tolerance) {}
+  PieceFitter(PieceArrays out, double tolerance) : out_(out), tol_(tolerance) {}
 
   double worst() const { return worst_; }
 
-  void constant(double t0, double value) { emit(t0, {value, 0.0, 0.0, 0.0}, 0.0); }
-  void line(double t0, double value, double slope) { emit(t0, {value, slope, 0.0, 0.0}, 0.0); }
+  // The piece before an open channel's keys: θ = value + slope·(t − key), running backwards
+  // from the key (scale −1, x = key − t ≥ 0).
+  void before(double value, double slope) {
+    const float c[2] = {static_cast<float>(value), static_cast<float>(-slope)};
+    out_.push(-kInf, -1.0f, c, 2);
+  }
+  // A piece from t0 on, θ = value + slope·(t − t0) (after the keys; a constant channel).
+  void after(double t0, double value, double slope) {
+    const float c[2] = {static_cast<float>(value), static_cast<float>(slope)};
+    out_.push(t0, 1.0f, c, 2);
+  }
 
   // The part of segment `s` whose frame time t(u) − shift lies in [ta, tb], as few pieces as
   // the tolerance allows: each piece is the longest (found by bisection on its end) that fits.
   void segment(const Segment& s, double shift, double ta, double tb) {
     if (!(tb > ta)) return;
-    if (s.kind == SegmentKind::constant) {
-      constant(ta, s.bezier.v[0].y);
-      return;
-    }
     b_ = &s.bezier;
     shift_ = shift;
+    kind_ = s.kind;
+    if (s.kind == SegmentKind::constant) {
+      const float c[1] = {static_cast<float>(s.bezier.v[0].y)};
+      out_.push(ta, scale_of(tb - ta), c, 1);
+      return;
+    }
     double ua = ta + shift <= s.t0() ? 0.0 : invert(ta + shift, 0.0, 1.0);
     const double u_end = tb + shift >= s.t1() ? 1.0 : invert(tb + shift, 0.0, 1.0);
     double t_from = ta;
@@ -105,7 +192,7 @@ class PieceFitter {
         double ok = ua, bad = u_end;
         Fit ok_fit{};
         bool have_ok = false;
-        for (int i = 0; i < 40 && bad - ok > 1e-3 * (bad - ua); ++i) {
+        for (int i = 0; i < 40 && bad - ok > 2e-2 * (bad - ua); ++i) {
           const double mid = 0.5 * (ok + bad);
           const double tm = std::clamp(t_of(mid) - shift_, t_from, tb);
           if (!(tm > t_from)) break;
@@ -134,7 +221,7 @@ class PieceFitter {
           best = fit(ua, u_end, t_from, tb);
         }
       }
-      out_.push_back({t_from, {best.c[0], best.c[1], best.c[2], best.c[3]}});
+      out_.push(t_from, best.scale, best.c, kCoefs);
       worst_ = std::max(worst_, best.error);
       ua = u_to;
       t_from = t_to;
@@ -142,8 +229,13 @@ class PieceFitter {
   }
 
  private:
+  static float scale_of(double h) {
+    const float s = static_cast<float>(1.0 / h);
+    return std::isfinite(s) ? s : std::numeric_limits<float>::max();
+  }
   double t_of(double u) const {
     const auto& v = b_->v;
+    if (kind_ != SegmentKind::bezier) return v[0].x + u * (v[3].x - v[0].x);
     return coordinate(v[0].x, v[1].x, v[2].x, v[3].x, u);
   }
   double theta_of(double u) const {
@@ -154,13 +246,19 @@ class PieceFitter {
   }
   double dt_of(double u) const {
     const auto& v = b_->v;
+    if (kind_ != SegmentKind::bezier) return v[3].x - v[0].x;
     const double w = 1.0 - u;
     return 3.0 * (w * w * (v[1].x - v[0].x) + 2.0 * u * w * (v[2].x - v[1].x) +
                   u * u * (v[3].x - v[2].x));
   }
   // The u in [lo, hi] with t(u) = t: Newton's method inside a shrinking bracket on the
-  // monotonic t(u), bisecting whenever Newton would leave it.
+  // monotonic t(u), bisecting whenever Newton would leave it (as Channel does it: for hermite
+  // and straight segments u = (t − t0)/(t1 − t0)).
   double invert(double t, double lo, double hi) const {
+    if (kind_ != SegmentKind::bezier) {
+      const auto& v = b_->v;
+      return std::clamp((t - v[0].x) / (v[3].x - v[0].x), lo, hi);
+    }
     double u = 0.5 * (lo + hi);
     for (int i = 0; i < 100; ++i) {
       const double f = t_of(u) - t;
@@ -175,116 +273,119 @@ class PieceFitter {
     return std::abs(t_of(lo) - t) <= std::abs(t_of(hi) - t) ? lo : hi;
   }
 
-  // Cubic through four (x, θ) nodes, x normalised to [0, 1] over h; coefficients in x = t − ta.
-  // Falls back to the chord when the nodes are not distinct (a piece near time resolution).
-  std::array<double, 4> interpolate(double ua, double ub, double ta, double h) const {
-    std::array<double, 4> x{}, y{};
-    bool distinct = true;
-    for (int k = 0; k < 4; ++k) {
-      const double target = ta + h * 0.5 * (1.0 - std::cos((2 * k + 1) * std::numbers::pi / 8));
-      const double u = invert(target + shift_, ua, ub);
-      x[k] = (t_of(u) - shift_ - ta) / h;
-      y[k] = theta_of(u);
-      if (k > 0 && !(x[k] > x[k - 1])) distinct = false;
-    }
-    if (!distinct) {
-      const double a = theta_of(ua), b = theta_of(ub);
-      return {a, (b - a) / h, 0.0, 0.0};
-    }
-    // Newton's divided differences, then expanded to the power basis in normalised x.
-    std::array<double, 4> d = y;
-    for (int j = 1; j < 4; ++j) {
-      for (int k = 3; k >= j; --k) d[k] = (d[k] - d[k - 1]) / (x[k] - x[k - j]);
-    }
-    std::array<double, 4> a{d[3], 0.0, 0.0, 0.0};  // a[m] is the coefficient of x^m
-    for (int j = 2; j >= 0; --j) {
-      for (int m = 3; m >= 1; --m) a[m] = a[m - 1] - x[j] * a[m];
-      a[0] = d[j] - x[j] * a[0];
-    }
-    // Rescaled from normalised x to x = t − ta.
-    return {a[0], a[1] / h, a[2] / (h * h), a[3] / (h * h * h)};
-  }
+  struct Fit {
+    float c[kCoefs];
+    float scale;
+    double error;
+  };
 
-  double error(const float c[4], double ua, double ub, double ta) const {
-    constexpr int kGrid = 32;
+  // The largest difference between the float piece and θ on a dense grid of u.
+  double error(const Fit& f, double ua, double ub, double ta) const {
+    const int grid = kind_ == SegmentKind::bezier ? 64 : 16;
     double e = 0.0;
-    for (int j = 0; j <= kGrid; ++j) {
-      const double u = ua + (ub - ua) * j / kGrid;
-      const float x = static_cast<float>(t_of(u) - shift_ - ta);
-      const double d = std::abs(static_cast<double>(horner(c, x)) - theta_of(u));
-      if (!(d <= e)) e = std::isnan(d) ? std::numeric_limits<double>::infinity() : d;
+    for (int j = 0; j <= grid; ++j) {
+      const double u = ua + (ub - ua) * j / grid;
+      const float x = local_x(t_of(u) - shift_, ta, f.scale);
+      const double d = std::abs(static_cast<double>(horner(f.c, kCoefs, x)) - theta_of(u));
+      if (!(d <= e)) e = std::isnan(d) ? kInf : d;
     }
     return e;
   }
 
-  struct Fit {
-    float c[4];
-    double error;
-  };
-  // The cubic over [ua, ub] (frame times [ta, tb]) and its error on the dense grid.
+  // The piece over [ua, ub] (frame times [ta, tb]) and its error on the dense grid: exact
+  // power coefficients for straight and hermite segments, the quintic interpolant otherwise.
   Fit fit(double ua, double ub, double ta, double tb) const {
     const double h = tb - ta;
     Fit f{};
-    const std::array<double, 4> a = interpolate(ua, ub, ta, h);
-    for (int k = 0; k < 4; ++k) f.c[k] = static_cast<float>(a[k]);
-    f.error = error(f.c, ua, ub, ta);
-    if (!std::isfinite(f.error)) {
-      // Coefficients beyond float range over a vanishing time span: the chord instead.
+    f.scale = scale_of(h);
+    // The x the runtime computes at tb: the piece spans [0, x_end].
+    const double x_end = static_cast<double>(local_x(tb, ta, f.scale));
+    std::array<double, kCoefs> a{};
+    bool ok = x_end > 0.0;
+    if (ok && kind_ != SegmentKind::bezier) {
+      // θ(u) in the power basis of u, then u = ua + (ub − ua)·x/x_end (a Taylor shift).
+      const auto& v = b_->v;
+      const double p0 = v[0].y, p1 = v[1].y, p2 = v[2].y, p3 = v[3].y;
+      const std::array<double, 4> m =
+          kind_ == SegmentKind::linear
+              ? std::array<double, 4>{p0, p3 - p0, 0.0, 0.0}
+              : std::array<double, 4>{p0, 3.0 * (p1 - p0), 3.0 * (p0 - 2.0 * p1 + p2),
+                                      p3 - p0 + 3.0 * (p1 - p2)};
+      const double k = (ub - ua) / x_end;
+      // Derivatives of θ at ua divided by j!, times k^j.
+      const double d0 = m[0] + ua * (m[1] + ua * (m[2] + ua * m[3]));
+      const double d1 = m[1] + ua * (2.0 * m[2] + 3.0 * ua * m[3]);
+      const double d2 = m[2] + 3.0 * ua * m[3];
+      const double d3 = m[3];
+      a = {ua == 0.0 ? p0 : d0, d1 * k, d2 * k * k, d3 * k * k * k, 0.0, 0.0};
+    } else if (ok) {
+      std::array<double, kCoefs> x{}, y{};
+      for (int j = 0; j < kCoefs; ++j) {
+        const double xn = 0.5 * (1.0 - std::cos((2 * j + 1) * std::numbers::pi / (2 * kCoefs)));
+        const double u = invert(ta + h * xn + shift_, ua, ub);
+        x[j] = (t_of(u) - shift_ - ta) / h * x_end;
+        y[j] = theta_of(u);
+      }
+      ok = interpolate<kCoefs>(x, y, a);
+    }
+    if (ok) {
+      for (int k = 0; k < kCoefs; ++k) f.c[k] = static_cast<float>(a[k]);
+      f.error = error(f, ua, ub, ta);
+    }
+    if (!ok || !std::isfinite(f.error)) {
+      // Nodes not distinct, or coefficients beyond float range over a vanishing span: the
+      // chord instead.
       const double v0 = theta_of(ua), v1 = theta_of(ub);
+      std::fill(f.c, f.c + kCoefs, 0.0f);
       f.c[0] = static_cast<float>(v0);
-      f.c[1] = static_cast<float>((v1 - v0) / h);
-      f.c[2] = f.c[3] = 0.0f;
-      f.error = error(f.c, ua, ub, ta);
+      f.c[1] = x_end > 0.0 ? static_cast<float>((v1 - v0) / x_end) : 0.0f;
+      f.error = error(f, ua, ub, ta);
     }
     return f;
   }
 
-  void emit(double t0, std::array<double, 4> a, double e) {
-    out_.push_back({t0,
-                    {static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2]),
-                     static_cast<float>(a[3])}});
-    worst_ = std::max(worst_, e);
-  }
-
-  std::vector<Piece>& out_;
+  PieceArrays out_;
   double tol_;
   double worst_ = 0.0;
   const CubicBezier* b_ = nullptr;
+  SegmentKind kind_ = SegmentKind::bezier;
   double shift_ = 0.0;
 };
 
 // The range of the values a channel passes through at its segment ends (its keys, roughly):
-// the scale of the accuracy bound.
-double key_range(const Channel& ch) {
+// the scale of the accuracy bound; and the largest magnitude, the scale of float rounding.
+struct ValueScale {
+  double range = 0.0, magnitude = 0.0;
+};
+ValueScale value_scale(const Channel& ch) {
   const auto segs = ch.segments();
-  if (segs.empty()) return 0.0;
-  double lo = segs.front().bezier.v[0].y, hi = lo;
+  if (segs.empty()) return {0.0, std::abs(ch.value(ch.start()))};
+  double lo = segs.front().bezier.v[0].y, hi = lo, mag = 0.0;
   for (const Segment& s : segs) {
+    for (const glm::dvec2& v : s.bezier.v) mag = std::max(mag, std::abs(v.y));
     lo = std::min({lo, s.bezier.v[0].y, s.bezier.v[3].y});
     hi = std::max({hi, s.bezier.v[0].y, s.bezier.v[3].y});
   }
-  return hi - lo;
+  return {hi - lo, mag};
 }
 
 // Pieces of an open channel on its own time axis: [before, segments…, after]. The ends are
 // Channel's hold/linear extrapolation (for a repeating end: the value at the key, which only
 // the exact end time reaches).
-template <class Fitter>
-void fit_open(const Channel& ch, Fitter& fit) {
+void fit_open(const Channel& ch, PieceFitter& fit) {
   const auto segs = ch.segments();
   const double start = ch.start(), end = ch.end();
   const double pre_slope =
       ch.pre() == Extrapolation::linear ? ch.evaluate(start - 1.0).slope : 0.0;
-  fit.line(start, segs.front().bezier.v[0].y, pre_slope);
+  fit.before(segs.front().bezier.v[0].y, pre_slope);
   for (const Segment& s : segs) fit.segment(s, 0.0, s.t0(), s.t1());
   const double post_slope = ch.post() == Extrapolation::linear ? ch.evaluate(end + 1.0).slope : 0.0;
-  fit.line(end, ch.value(end), post_slope);
+  fit.after(end, ch.value(end), post_slope);
 }
 
 // Pieces of a wrapped channel laid out on [0, L): the copy of the segments shifted by (k0 + 1)L
 // covers [0, s), the copy shifted by k0·L covers [s, L), s = start − k0·L.
-template <class Fitter>
-void fit_wrapped(const Channel& ch, Fitter& fit) {
+void fit_wrapped(const Channel& ch, PieceFitter& fit) {
   const double L = ch.period();
   const double k0 = std::floor(ch.start() / L);
   for (const double k : {k0 + 1.0, k0}) {
@@ -295,11 +396,116 @@ void fit_wrapped(const Channel& ch, Fitter& fit) {
   }
 }
 
+// ---- The hot loops, compiled per instruction set ----------------------------------------------
+
+// What the hot loops read: the cursor's arrays and the block.
+struct Block {
+  const double* lo;
+  const double* hi;
+  const float* scale;
+  const float* c;      // coefficient k of channel i at c[k * stride + i]
+  std::size_t stride;
+  std::uint32_t begin, end;
+};
+
+// Bit 0: some channel of the block does not hold u (it must be refilled first); bit 1: some
+// channel will not hold `next` (the predicted time of the next frame), so its next piece is
+// worth prefetching.
+[[gnu::always_inline]] inline unsigned check_body(const Block& b, double u, double next) {
+  int miss = 0, leave = 0;
+  for (std::uint32_t i = b.begin; i < b.end; ++i) {
+    miss |= (u < b.lo[i]) | (u >= b.hi[i]);
+    leave |= next >= b.hi[i];
+  }
+  return static_cast<unsigned>(miss != 0) | (static_cast<unsigned>(leave != 0) << 1);
+}
+
+// Horner in every channel of the block at its own time u[i] (PerChannel) or one shared u[0],
+// into out[i − begin]. Branch-free, so the compiler vectorises it across channels.
+template <bool kFma, bool kPerChannel>
+[[gnu::always_inline]] inline void evaluate_body(const Block& b, const double* u, float* out) {
+  const std::size_t s = b.stride;
+  const float* c = b.c;
+  for (std::uint32_t i = b.begin; i < b.end; ++i) {
+    const double t = kPerChannel ? u[i - b.begin] : u[0];
+    const double origin = b.scale[i] > 0.0f ? b.lo[i] : b.hi[i];
+    double d = t - origin;
+    d = d < -kClamp ? -kClamp : d;
+    d = d > kClamp ? kClamp : d;
+    const float x = static_cast<float>(d) * b.scale[i];
+    float v = c[5 * s + i];
+    if constexpr (kFma) {
+      v = __builtin_fmaf(v, x, c[4 * s + i]);
+      v = __builtin_fmaf(v, x, c[3 * s + i]);
+      v = __builtin_fmaf(v, x, c[2 * s + i]);
+      v = __builtin_fmaf(v, x, c[1 * s + i]);
+      v = __builtin_fmaf(v, x, c[i]);
+    } else {
+      v = v * x + c[4 * s + i];
+      v = v * x + c[3 * s + i];
+      v = v * x + c[2 * s + i];
+      v = v * x + c[1 * s + i];
+      v = v * x + c[i];
+    }
+    out[i - b.begin] = v;
+  }
+}
+static_assert(kCoefs == 6, "evaluate_body is written out for quintic pieces");
+
+unsigned check_portable(const Block& b, double u, double next) { return check_body(b, u, next); }
+void evaluate_portable(const Block& b, const double* u, float* out) {
+  evaluate_body<false, false>(b, u, out);
+}
+void evaluate_each_portable(const Block& b, const double* u, float* out) {
+  evaluate_body<false, true>(b, u, out);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define ANIMCURVE_SAMPLER_AVX2 1
+[[gnu::target("avx2,fma")]] unsigned check_avx2(const Block& b, double u, double next) {
+  return check_body(b, u, next);
+}
+[[gnu::target("avx2,fma")]] void evaluate_avx2(const Block& b, const double* u, float* out) {
+  evaluate_body<true, false>(b, u, out);
+}
+[[gnu::target("avx2,fma")]] void evaluate_each_avx2(const Block& b, const double* u, float* out) {
+  evaluate_body<true, true>(b, u, out);
+}
+#endif
+
+struct Kernels {
+  unsigned (*check)(const Block&, double, double);
+  void (*evaluate)(const Block&, const double*, float*);
+  void (*evaluate_each)(const Block&, const double*, float*);
+};
+
+const Kernels& kernels(bool avx2) {
+  static const Kernels portable{check_portable, evaluate_portable, evaluate_each_portable};
+#ifdef ANIMCURVE_SAMPLER_AVX2
+  static const Kernels vector{check_avx2, evaluate_avx2, evaluate_each_avx2};
+  if (avx2) return vector;
+#endif
+  (void)avx2;
+  return portable;
+}
+
+bool use_avx2() {
+#ifdef ANIMCURVE_SAMPLER_AVX2
+  const char* force = std::getenv("ANIMCURVE_SAMPLER_PORTABLE");
+  if (force != nullptr && *force != '\0' && *force != '0') return false;
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  return false;
+#endif
+}
+
 }  // namespace
 
 Sampler::Sampler(std::span<const Channel> channels) {
   static std::atomic<std::uint64_t> serial{0};
   id_ = ++serial;
+  avx2_ = use_avx2();
   const std::size_t n = channels.size();
   // Group keys: 0 direct, 1 wrapped (then by period), 2 mapped; stable within a group.
   std::vector<std::uint32_t> order(n);
@@ -323,6 +529,7 @@ Sampler::Sampler(std::span<const Channel> channels) {
   internal_.assign(n, 0);
   group_of_.assign(n, 0);
   first_.reserve(n + 1);
+  const PieceArrays arrays{start_, scale_, coef_at_, coef_};
   for (std::uint32_t i = 0; i < n; ++i) {
     const Channel& ch = channels[order[i]];
     internal_[order[i]] = i;
@@ -334,11 +541,15 @@ Sampler::Sampler(std::span<const Channel> channels) {
     groups_.back().end = i + 1;
     group_of_[i] = static_cast<std::uint32_t>(groups_.size() - 1);
 
-    first_.push_back(static_cast<std::uint32_t>(pieces_.size()));
-    const double range = key_range(ch);
-    PieceFitter<Piece> fit(pieces_, kFitTolerance * (1.0 + range));
+    first_.push_back(static_cast<std::uint32_t>(start_.size()));
+    const ValueScale vs = value_scale(ch);
+    // The tolerance, but never below what a float can hold of the channel's values (a flat
+    // channel at 851728.17 is 0.03 off in any float): beyond that splitting gains nothing.
+    const double tolerance =
+        std::max(kFitTolerance * (1.0 + vs.range), 0x1p-22 * vs.magnitude);
+    PieceFitter fit(arrays, tolerance);
     if (ch.segments().empty()) {
-      fit.constant(ch.start(), ch.value(ch.start()));
+      fit.before(ch.value(ch.start()), 0.0);
     } else if (kind == Group::Kind::wrapped) {
       fit_wrapped(ch, fit);
     } else if (ch.wraps()) {
@@ -346,34 +557,44 @@ Sampler::Sampler(std::span<const Channel> channels) {
     } else {
       fit_open(ch, fit);
     }
-    fit_error_ = std::max(fit_error_, fit.worst() / (1.0 + range));
+    fit_error_ = std::max(fit_error_, std::max(0.0, fit.worst() - 0x1p-22 * vs.magnitude) /
+                                          (1.0 + vs.range));
     if (kind == Group::Kind::mapped) {
       cycles_.push_back({ch.start(), ch.end(), ch.value(ch.end()) - ch.value(ch.start()),
                          ch.wraps() ? ch.period() : 0.0, ch.wraps() ? 1.0 / ch.period() : 0.0,
                          ch.pre(), ch.post()});
     }
   }
-  first_.push_back(static_cast<std::uint32_t>(pieces_.size()));
-  pieces_.push_back({std::numeric_limits<double>::infinity(), {0.0f, 0.0f, 0.0f, 0.0f}});
-  pieces_.shrink_to_fit();
+  first_.push_back(static_cast<std::uint32_t>(start_.size()));
+  // Padding, so that "the piece after" is always readable.
+  start_.push_back(kInf);
+  scale_.push_back(1.0f);
+  coef_at_.push_back(static_cast<std::uint32_t>(coef_.size()));
+  for (auto* v : {&first_, &output_, &internal_, &group_of_, &coef_at_}) v->shrink_to_fit();
+  start_.shrink_to_fit();
+  scale_.shrink_to_fit();
+  coef_.shrink_to_fit();
 }
 
 std::size_t Sampler::channel_count() const { return output_.size(); }
 
 std::size_t Sampler::segment_count() const {
-  return pieces_.empty() ? 0 : pieces_.size() - 1;  // less the padding piece
+  return start_.empty() ? 0 : start_.size() - 1;  // less the padding piece
 }
 
 std::size_t Sampler::memory_bytes() const {
-  return sizeof(*this) + pieces_.size() * sizeof(Piece) +
-         (first_.size() + output_.size() + internal_.size() + group_of_.size()) *
+  return sizeof(*this) + start_.size() * sizeof(double) + scale_.size() * sizeof(float) +
+         coef_.size() * sizeof(float) +
+         (coef_at_.size() + first_.size() + output_.size() + internal_.size() +
+          group_of_.size()) *
              sizeof(std::uint32_t) +
          groups_.size() * sizeof(Group) + cycles_.size() * sizeof(Cycle);
 }
 
 std::size_t Sampler::hot_bytes_per_frame() const {
-  return channel_count() *
-         (sizeof(SamplerCursor::Active) + sizeof(std::uint32_t) + sizeof(float));
+  // lo, hi, scale, six coefficients; the output index; the float written.
+  return channel_count() * (2 * sizeof(double) + sizeof(float) + kCoefs * sizeof(float) +
+                            sizeof(std::uint32_t) + sizeof(float));
 }
 
 SamplerCursor Sampler::make_cursor() const {
@@ -384,129 +605,189 @@ SamplerCursor Sampler::make_cursor() const {
 
 void Sampler::prepare(SamplerCursor& cursor) const {
   const std::size_t n = channel_count();
-  if (cursor.owner_ == id_ && cursor.active_.size() == n) return;
+  if (cursor.owner_ == id_ && cursor.count_ == n) return;
   cursor.owner_ = id_;
-  cursor.segment_.resize(n);
+  cursor.count_ = n;
+  cursor.last_t_ = 0.0;
+  cursor.step_ = 0.0;
   // An empty range: the first sample of each channel refills it.
-  cursor.active_.assign(n, SamplerCursor::Active{0.0, 0.0, 0.0, {0.0f, 0.0f, 0.0f, 0.0f}});
-  for (std::size_t i = 0; i < n; ++i) cursor.segment_[i] = first_[i];
+  cursor.lo_.assign(n, 0.0);
+  cursor.hi_.assign(n, 0.0);
+  cursor.scale_.assign(n, 1.0f);
+  cursor.c_.assign(n * kCoefs, 0.0f);
+  cursor.piece_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) cursor.piece_[i] = first_[i];
 }
 
-namespace {
-
-// The piece of [first, last] holding t: the largest index whose t0 ≤ t (the first piece holds
-// everything before the second one's start), trying the next two first for forward playback.
-template <class Piece>
-std::uint32_t locate(const Piece* pieces, std::uint32_t first, std::uint32_t last,
-                     std::uint32_t p, double t) {
-  if (p - first > last - first) p = first;
-  if (t >= pieces[p].t0 || p == first) {
-    for (int step = 0; step < 3; ++step) {
-      if (p == last || t < pieces[p + 1].t0) return p;
-      ++p;
-    }
+void Sampler::load(std::uint32_t p, std::uint32_t i, SamplerCursor& cursor) const {
+  const std::uint32_t last = first_[i + 1] - 1;
+  cursor.piece_[i] = p;
+  cursor.lo_[i] = start_[p];
+  cursor.hi_[i] = p == last ? kInf : start_[p + 1];
+  cursor.scale_[i] = scale_[p];
+  const std::uint32_t a = coef_at_[p], m = coef_at_[p + 1] - a;
+  const std::size_t n = cursor.count_;
+  for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(kCoefs); ++k) {
+    cursor.c_[k * n + i] = k < m ? coef_[a + k] : 0.0f;
   }
-  std::uint32_t lo = first + 1, hi = last + 1;
-  while (lo < hi) {
-    const std::uint32_t mid = lo + (hi - lo) / 2;
-    if (pieces[mid].t0 <= t) lo = mid + 1;
-    else hi = mid;
-  }
-  return lo - 1;
 }
 
-template <class Active>
-inline float evaluate(const Active& a, double t) {
-  // Clamped so that an extrapolation piece far away never computes 0 · ∞.
-  const double x = std::clamp(t - a.origin, -1e38, 1e38);
-  return horner(a.c, static_cast<float>(x));
+void Sampler::prefetch(std::uint32_t p) const {
+  __builtin_prefetch(&start_[p + 1]);
+  __builtin_prefetch(&scale_[p]);
+  const float* c = &coef_[coef_at_[p]];
+  __builtin_prefetch(c);
+  __builtin_prefetch(c + kCoefs - 1);
 }
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-}  // namespace
 
 void Sampler::refill(double t, std::uint32_t i, SamplerCursor& cursor) const {
+  // The largest piece of the channel whose start ≤ t (the first one holds everything before
+  // the second one's start), trying the cursor's piece and the next two first.
   const std::uint32_t first = first_[i], last = first_[i + 1] - 1;
-  const std::uint32_t p = locate(pieces_.data(), first, last, cursor.segment_[i], t);
-  cursor.segment_[i] = p;
-  const Piece& piece = pieces_[p];
-  SamplerCursor::Active& a = cursor.active_[i];
-  a.lo = p == first ? -kInf : piece.t0;
-  a.hi = p == last ? kInf : pieces_[p + 1].t0;
-  a.origin = piece.t0;
-  std::copy(piece.c, piece.c + 4, a.c);
+  std::uint32_t p = cursor.piece_[i];
+  if (p - first > last - first) p = first;
+  const double* start = start_.data();
+  bool found = false;
+  if (t >= start[p] || p == first) {
+    for (int step = 0; step < 3 && !found; ++step) {
+      if (p == last || t < start[p + 1]) found = true;
+      else ++p;
+    }
+  }
+  if (!found) {
+    // Branch-free binary search (upper bound) over the channel's start times after the
+    // first: a few contiguous cache lines.
+    const double* base = start + first + 1;
+    std::uint32_t len = last - first;  // ≥ 1: the fast path found single-piece channels
+    while (len > 1) {
+      const std::uint32_t half = len / 2;
+      base = base[half] <= t ? base + half : base;
+      len -= half;
+    }
+    p = static_cast<std::uint32_t>(base - start) + (base[0] <= t ? 1u : 0u) - 1u;
+  }
+  load(p, i, cursor);
 }
 
-float Sampler::sample_one(double t, std::uint32_t i, SamplerCursor& cursor) const {
+// Channel::map_time, operation for operation, for a channel of the mapped group: the local
+// time (its piece loaded into the cursor, with left limits for a mirrored repetition) and the
+// value offset of a cycle-offset repetition.
+double Sampler::map_one(double t, std::uint32_t i, SamplerCursor& cursor, double& offset) const {
   const Group& g = groups_[group_of_[i]];
-  SamplerCursor::Active& a = cursor.active_[i];
-  auto at = [&](double local) {
-    if (!(local >= a.lo && local < a.hi)) refill(local, i, cursor);
-    return evaluate(a, local);
-  };
-  if (g.kind == Group::Kind::direct) return at(t);
-  if (g.kind == Group::Kind::wrapped) return at(wrap_time(t, g.period));
-  // Channel::map_time, operation for operation.
   const Cycle& c = cycles_[i - g.begin];
+  offset = 0.0;
+  auto hold = [&](double local) {
+    if (local < cursor.lo_[i] || local >= cursor.hi_[i]) refill(local, i, cursor);
+    return local;
+  };
   if (c.period > 0.0) {
+    if (t >= c.start && t < c.end) return hold(t);  // keys stay exact
     double r = exact_fmod(t - c.start, c.period, c.inv_period);
+    if (!std::isfinite(r)) r = 0.0;
     if (r < 0.0) r += c.period;
     if (!(r < c.period)) r = 0.0;
-    return at(std::min(c.start + r, c.end));
+    return hold(std::min(c.start + r, c.end));
   }
   const bool before = t < c.start, after = t > c.end;
   const Extrapolation mode = before ? c.pre : c.post;
-  if ((!before && !after) || !repeats(mode)) return at(t);
+  if ((!before && !after) || !repeats(mode)) return hold(t);
   const double T = c.end - c.start;
   const double d = t - c.start;
-  double k = std::floor(d / T);
-  double r = d - k * T;
-  if (r < 0.0) r = 0.0;
-  if (!(r < T)) {
+  const double q = d / T;
+  double k, r;
+  if (!std::isfinite(q)) {
+    k = std::copysign(std::numeric_limits<double>::max(), d);
     r = 0.0;
-    k += 1.0;
+  } else {
+    k = floor_exact(q);
+    r = d - k * T;
+    if (r < 0.0) r = 0.0;
+    if (!(r < T)) {
+      r = 0.0;
+      k += 1.0;
+    }
   }
-  double local = c.start + r;
+  const double local = std::min(c.start + r, c.end);
   if (mode == Extrapolation::cycle_offset) {
-    return static_cast<float>(static_cast<double>(at(local)) + k * c.offset);
+    offset = c.offset == 0.0 ? 0.0 : k * c.offset;
+    return hold(local);
   }
-  if (mode == Extrapolation::oscillate && std::fmod(std::abs(k), 2.0) == 1.0) {
-    local = c.end - r;
+  if (mode == Extrapolation::oscillate && is_odd(k)) {
+    const double mirrored = std::max(c.end - r, c.start);
     // Mirrored time runs backwards: at a joint it takes the left limit (the piece ending
     // there), which differs from the right one only for step curves.
-    if (!(local > a.lo && local <= a.hi)) {
-      refill(local, i, cursor);
-      const std::uint32_t p = cursor.segment_[i];
-      if (p > first_[i] + 1 && local == pieces_[p].t0) {
-        cursor.segment_[i] = p - 1;
-        refill(pieces_[p - 1].t0, i, cursor);
-      }
+    if (!(mirrored > cursor.lo_[i] && mirrored <= cursor.hi_[i])) {
+      refill(mirrored, i, cursor);
+      const std::uint32_t p = cursor.piece_[i];
+      if (p > first_[i] + 1 && mirrored == start_[p]) load(p - 1, i, cursor);
     }
-    return evaluate(a, local);
+    return mirrored;
   }
-  return at(local);
+  return hold(local);
 }
 
-void Sampler::sample_range(double t, std::uint32_t begin, std::uint32_t end,
+void Sampler::sample_range(double t, double next, std::uint32_t begin, std::uint32_t end,
                            SamplerCursor& cursor, std::span<float> out) const {
+  const Kernels& k = kernels(avx2_);
   const std::uint32_t* output = output_.data();
-  SamplerCursor::Active* active = cursor.active_.data();
   float* o = out.data();
+  Block b{cursor.lo_.data(), cursor.hi_.data(), cursor.scale_.data(), cursor.c_.data(),
+          cursor.count_, 0, 0};
+  alignas(64) float values[kBlock];
+  alignas(64) double times[kBlock];
+  double offsets[kBlock];
   for (const Group& g : groups_) {
-    const std::uint32_t b = std::max(begin, g.begin), e = std::min(end, g.end);
-    if (b >= e) continue;
-    if (g.kind == Group::Kind::mapped) {
-      for (std::uint32_t i = b; i < e; ++i) o[output[i]] = sample_one(t, i, cursor);
-      continue;
-    }
-    const double u = g.kind == Group::Kind::wrapped ? wrap_time(t, g.period) : t;
-    for (std::uint32_t i = b; i < e; ++i) {
-      const SamplerCursor::Active& a = active[i];
-      if (!(u >= a.lo && u < a.hi)) [[unlikely]] refill(u, i, cursor);
-      o[output[i]] = evaluate(a, u);
+    const std::uint32_t gb = std::max(begin, g.begin), ge = std::min(end, g.end);
+    for (std::uint32_t bb = gb; bb < ge; bb += kBlock) {
+      b.begin = bb;
+      b.end = std::min(bb + kBlock, ge);
+      if (g.kind == Group::Kind::mapped) {
+        bool any_offset = false;
+        for (std::uint32_t i = b.begin; i < b.end; ++i) {
+          times[i - b.begin] = map_one(t, i, cursor, offsets[i - b.begin]);
+          any_offset |= offsets[i - b.begin] != 0.0;
+        }
+        k.evaluate_each(b, times, values);
+        if (any_offset) {
+          for (std::uint32_t i = b.begin; i < b.end; ++i) {
+            const double off = offsets[i - b.begin];
+            if (off != 0.0) {
+              values[i - b.begin] = static_cast<float>(static_cast<double>(values[i - b.begin]) + off);
+            }
+          }
+        }
+      } else {
+        double u = t, un = next;
+        if (g.kind == Group::Kind::wrapped) {
+          u = wrap_time(t, g.period);
+          un = u + (next - t);
+        }
+        const unsigned flags = k.check(b, u, un);
+        if (flags & 1u) {
+          for (std::uint32_t i = b.begin; i < b.end; ++i) {
+            if (u < b.lo[i] || u >= b.hi[i]) refill(u, i, cursor);
+          }
+        }
+        if (flags & 2u) {
+          for (std::uint32_t i = b.begin; i < b.end; ++i) {
+            if (un >= b.hi[i]) prefetch(cursor.piece_[i] + 1);
+          }
+        }
+        k.evaluate(b, &u, values);
+      }
+      for (std::uint32_t i = b.begin; i < b.end; ++i) o[output[i]] = values[i - b.begin];
     }
   }
+}
+
+// Remembers the time; returns the predicted time of the next frame (t itself unless playback
+// runs forward at a steady step, so jumps and random access prefetch nothing).
+double Sampler::advance(double t, SamplerCursor& cursor) const {
+  const double step = t - cursor.last_t_;
+  const bool steady = step > 0.0 && std::abs(step - cursor.step_) <= 1e-3 * step;
+  cursor.step_ = step;
+  cursor.last_t_ = t;
+  return steady ? t + step : t;
 }
 
 void Sampler::sample(double t, SamplerCursor& cursor, std::span<float> out) const {
@@ -515,22 +796,41 @@ void Sampler::sample(double t, SamplerCursor& cursor, std::span<float> out) cons
     return;
   }
   prepare(cursor);
-  sample_range(t, 0, static_cast<std::uint32_t>(channel_count()), cursor, out);
+  const double next = advance(t, cursor);
+  sample_range(t, next, 0, static_cast<std::uint32_t>(channel_count()), cursor, out);
 }
 
 void Sampler::sample(double t, SamplerCursor& cursor, std::span<const std::uint32_t> subset,
                      std::span<float> out) const {
   prepare(cursor);
   const std::size_t n = std::min(subset.size(), out.size());
-  for (std::size_t k = 0; k < n; ++k) {
-    if (subset[k] >= channel_count()) {
-      out[k] = kNaNf;
+  const Kernels& k = kernels(avx2_);
+  Block b{cursor.lo_.data(), cursor.hi_.data(), cursor.scale_.data(), cursor.c_.data(),
+          cursor.count_, 0, 0};
+  for (std::size_t j = 0; j < n; ++j) {
+    if (subset[j] >= channel_count()) {
+      out[j] = kNaNf;
       continue;
     }
-    const std::uint32_t i = internal_[subset[k]];
-    out[k] = sample_one(t, i, cursor);
+    // The same operations as the full sample: the group's time map, then the hot loop's
+    // arithmetic on a block of one.
+    const std::uint32_t i = internal_[subset[j]];
+    const Group& g = groups_[group_of_[i]];
+    double u = t, offset = 0.0;
+    if (g.kind == Group::Kind::mapped) {
+      u = map_one(t, i, cursor, offset);
+    } else {
+      if (g.kind == Group::Kind::wrapped) u = wrap_time(t, g.period);
+      if (u < b.lo[i] || u >= b.hi[i]) refill(u, i, cursor);
+    }
+    b.begin = i;
+    b.end = i + 1;
+    float v;
+    k.evaluate(b, &u, &v);
+    if (offset != 0.0) v = static_cast<float>(static_cast<double>(v) + offset);
+    out[j] = v;
   }
-  for (std::size_t k = n; k < out.size(); ++k) out[k] = kNaNf;
+  for (std::size_t j = n; j < out.size(); ++j) out[j] = kNaNf;
 }
 
 void Sampler::sample_frames(std::span<const double> times, SamplerCursor& cursor,
@@ -542,7 +842,8 @@ void Sampler::sample_frames(std::span<const double> times, SamplerCursor& cursor
   }
   prepare(cursor);
   for (std::size_t f = 0; f < times.size(); ++f) {
-    sample_range(times[f], 0, static_cast<std::uint32_t>(n), cursor, out.subspan(f * n, n));
+    const double next = advance(times[f], cursor);
+    sample_range(times[f], next, 0, static_cast<std::uint32_t>(n), cursor, out.subspan(f * n, n));
   }
 }
 
@@ -552,13 +853,15 @@ void Sampler::sample_parallel(double t, SamplerCursor& cursor, std::span<float> 
     return;
   }
   prepare(cursor);
+  const double next = advance(t, cursor);
   const auto n = static_cast<std::uint32_t>(channel_count());
-  // Below a few thousand channels a frame is shorter than waking a second thread.
-  constexpr std::uint32_t kGrain = 2048;
+  // Below a few thousand channels a frame is shorter than waking a second thread. A multiple
+  // of the block, so every thread's blocks are whole.
+  constexpr std::uint32_t kGrain = 32 * kBlock;
   tbb::parallel_for(
       tbb::blocked_range<std::uint32_t>(0, n, kGrain),
       [&](const tbb::blocked_range<std::uint32_t>& r) {
-        sample_range(t, r.begin(), r.end(), cursor, out);
+        sample_range(t, next, r.begin(), r.end(), cursor, out);
       },
       tbb::static_partitioner());
 }

@@ -1,10 +1,13 @@
 // The runtime Sampler: compiled once from a set of channels into flat, read-only arrays and
 // shared by any number of threads; each playback owns a Cursor that remembers every channel's
-// current segment so forward playback needs no search. Values are float, time is double.
+// current piece so forward playback needs no search. Values are float, time is double.
 //
-// Compiling turns every segment into pieces that are cubics directly in local time (a
-// parametric Bézier segment is subdivided until the cubic is within kFitTolerance of the exact
-// θ(t)); a sample is then: the time map (once per group of channels), the cursor check, Horner.
+// Compiling turns every segment into pieces that are polynomials in normalised local time
+// x = float(t − t0) · scale (0 ≤ x ≤ 1 over the piece): step, straight and hermite segments
+// exactly (degree 0, 1, 3), a parametric Bézier segment as quintics interpolated at Chebyshev
+// nodes and verified on a dense grid against the exact θ(t), split only where one does not fit.
+// A sample is then: the time map (once per group of channels), the cursor check, Horner — the
+// last two in a loop compiled for AVX2/FMA and for portable x86-64, chosen at start-up.
 #pragma once
 
 #include <cstddef>
@@ -19,29 +22,32 @@ namespace animcurve {
 class Sampler;
 
 // Caller-owned playback state: one per playback (per thread). Never stale: a cursor whose
-// remembered segment does not contain the requested time falls back to a search.
+// remembered piece does not contain the requested time falls back to a search.
 class SamplerCursor {
  public:
   SamplerCursor() = default;
 
  private:
   friend class Sampler;
-  // A copy of a channel's current piece: the time range it answers for and its polynomial.
-  // Playback reads only these, one after another, instead of a piece somewhere in the
-  // sampler's megabytes; the sampler's pieces are read when the time leaves [lo, hi).
-  struct Active {
-    double lo, hi;   // the piece holds lo ≤ t < hi (±infinity at a channel's ends)
-    double origin;   // x = t − origin (the piece's start; for the piece before the keys, start())
-    float c[4];      // θ = c0 + c1·x + c2·x² + c3·x³
-  };
   // Which sampler this cursor was made for (a serial number, never reused); any other cursor
   // is rebuilt on first use, so no cursor can make a sample wrong.
   std::uint64_t owner_ = 0;
-  // Per channel, in the sampler's internal (grouped) order: its current piece, 40 bytes each,
-  // streamed in order by every sample call.
-  std::vector<Active> active_;
+  std::size_t count_ = 0;
+  // The last time sampled, per call: forward playback predicts the next frame's time from it
+  // and prefetches the pieces that frame will enter.
+  double last_t_ = 0.0;
+  double step_ = 0.0;
+  // Per channel (internal order), a copy of its current piece, struct-of-arrays because the
+  // hot loop streams every array in order and is vectorised across channels:
+  // the piece answers for lo ≤ t < hi (±infinity at a channel's ends) …
+  std::vector<double> lo_, hi_;
+  // … with x = float(t − origin) · scale, origin = lo when scale > 0 and hi when scale < 0
+  // (the piece before the keys runs backwards from the first key, so x stays ≥ 0) …
+  std::vector<float> scale_;
+  // … and θ = c0 + c1·x + … + c5·x⁵: coefficient k of channel i at c_[k · count_ + i].
+  std::vector<float> c_;
   // Per channel: the index of that piece in the sampler's pieces (read on a miss only).
-  std::vector<std::uint32_t> segment_;
+  std::vector<std::uint32_t> piece_;
 };
 
 class Sampler {
@@ -64,27 +70,29 @@ class Sampler {
   // All channels at time t, the channels split across threads (TBB).
   void sample_parallel(double t, SamplerCursor& cursor, std::span<float> out) const;
 
-  // Memory of the compiled data, and the number of compiled segments (pieces: one cubic in
-  // local time each; a parametric Bézier segment may become several).
+  // Memory of the compiled data, and the number of compiled pieces (one polynomial in local
+  // time each; a parametric Bézier segment may become several, a wrapped channel's segment
+  // crossing the period is split in two, open channels have one more at each end).
   std::size_t memory_bytes() const;
   std::size_t segment_count() const;
   // The bytes a frame reads and writes when no channel changes piece, summed over all
-  // channels: the cursor's active piece, the output permutation, the float written.
+  // channels: the cursor's copy of the piece, the output permutation, the float written.
   std::size_t hot_bytes_per_frame() const;
   // The largest error of a piece against the exact θ(t) found while compiling (dense grid,
   // float evaluation included), relative to 1 + the channel's key value range.
   double fit_error() const { return fit_error_; }
-  // A piece whose relative error exceeds this is subdivided (a fifth of the 1e-5 bound,
-  // leaving room for the float rounding of time and value).
-  static constexpr double kFitTolerance = 2e-6;
+  // The instruction set of the hot loop this sampler runs: "avx2" (AVX2 and FMA, when the CPU
+  // has them) or "portable" (x86-64 baseline). Setting the environment variable
+  // ANIMCURVE_SAMPLER_PORTABLE=1 before compiling a sampler forces the portable loop (tests).
+  const char* kernel() const { return avx2_ ? "avx2" : "portable"; }
+  // A piece whose relative error exceeds this is split (four tenths of the 1e-5 bound,
+  // leaving room for the float rounding of time and value and for the error between the
+  // points of the verification grid).
+  static constexpr double kFitTolerance = 4e-6;
+  // The highest polynomial degree of a piece.
+  static constexpr int kDegree = 5;
 
  private:
-  // One compiled piece: θ = c0 + c1·x + c2·x² + c3·x³ with x = float(t − t0); t0 stays double
-  // so the local time is exact before narrowing. 24 bytes; the next piece's t0 is its end.
-  struct Piece {
-    double t0;
-    float c[4];
-  };
   // A run of internal channels sharing one time map, computed once per sample call.
   struct Group {
     enum class Kind : std::uint8_t {
@@ -108,18 +116,32 @@ class Sampler {
   };
 
   void prepare(SamplerCursor& cursor) const;
-  void sample_range(double t, std::uint32_t begin, std::uint32_t end, SamplerCursor& cursor,
-                    std::span<float> out) const;
-  float sample_one(double t, std::uint32_t i, SamplerCursor& cursor) const;
-  // Finds channel i's piece holding t (the cursor's index first, then a search) and copies it
-  // into the cursor's active entry.
+  // Remembers t in the cursor and returns the predicted time of the next frame.
+  double advance(double t, SamplerCursor& cursor) const;
+  // Internal channels [begin, end) at time t (next: the predicted next time) into out.
+  void sample_range(double t, double next, std::uint32_t begin, std::uint32_t end,
+                    SamplerCursor& cursor, std::span<float> out) const;
+  // A mapped channel's local time for t, with its piece loaded, and its value offset.
+  double map_one(double t, std::uint32_t i, SamplerCursor& cursor, double& offset) const;
+  // Finds channel i's piece holding t (the cursor's piece and the next two first, then a
+  // search of the channel's start times) and copies it into the cursor.
   void refill(double t, std::uint32_t i, SamplerCursor& cursor) const;
+  // Copies piece p of channel i into the cursor.
+  void load(std::uint32_t p, std::uint32_t i, SamplerCursor& cursor) const;
+  // Asks the memory system for piece p's data (its start times and coefficients).
+  void prefetch(std::uint32_t p) const;
 
-  // Every channel's pieces, channel after channel in internal order, then one padding piece so
-  // "the next piece's t0" never reads past the end. Per sample: the cursor's piece and the
-  // next one's t0 (usually one cache line).
-  std::vector<Piece> pieces_;
-  // Per internal channel i: its pieces are [first_[i], first_[i + 1]). Read sequentially.
+  // Per piece, every channel's pieces one after another in internal order, then one padding
+  // entry: the start time t0 (−infinity for the piece before an open channel's keys), read
+  // alone by the search, so a channel's start times are a few contiguous cache lines …
+  std::vector<double> start_;
+  // … the piece's x scale (negative: the piece runs backwards from its end) …
+  std::vector<float> scale_;
+  // … and where its coefficients begin in coef_ (the piece has coef_at_[p + 1] − coef_at_[p]
+  // of them: 1 for a constant, 2 for a line, 4 for hermite, 6 for a quintic).
+  std::vector<std::uint32_t> coef_at_;
+  std::vector<float> coef_;
+  // Per internal channel i: its pieces are [first_[i], first_[i + 1]). Read on a miss.
   std::vector<std::uint32_t> first_;
   // Per internal channel: the caller's channel index it writes. Internal order groups the
   // channels by time map so a group shares one map; this is the permutation back.
@@ -133,6 +155,7 @@ class Sampler {
   // Per channel of the mapped group (index i − group.begin): its repetition data.
   std::vector<Cycle> cycles_;
   double fit_error_ = 0.0;
+  bool avx2_ = false;
   // The serial number cursors are checked against (0: the empty sampler).
   std::uint64_t id_ = 0;
 };
