@@ -27,7 +27,10 @@ std::string number(double x) {
 }
 
 std::string pointer(std::string_view member, std::size_t index) {
-  return "/" + std::string(member) + "/" + std::to_string(index);
+  // Appended piece by piece: GCC 12 at -O3 warns falsely (-Wrestrict) on "/" + std::string.
+  std::string p(1, '/');
+  p.append(member).append(1, '/').append(std::to_string(index));
+  return p;
 }
 
 // Straight segment from a to b: handles on the chord at thirds, so t(u) is linear.
