@@ -3,7 +3,10 @@
 add_library(animcurve_warnings INTERFACE)
 target_compile_options(animcurve_warnings INTERFACE
   $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic>
-  $<$<AND:$<BOOL:${ANIMCURVE_WERROR}>,$<BUILD_INTERFACE:1>>:-Werror>)
+  $<$<AND:$<BOOL:${ANIMCURVE_WERROR}>,$<BUILD_INTERFACE:1>>:-Werror>
+  # GCC 12 at -O3 reports -Wrestrict inside libstdc++'s own std::string operator+ (GCC bug
+  # 105329, a false positive on code that has no overlapping copy): keep it from failing -Werror.
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
 if(ANIMCURVE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
