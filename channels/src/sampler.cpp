@@ -29,6 +29,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
@@ -45,9 +46,9 @@ constexpr int kCoefs = Sampler::kDegree + 1;
 // Channels per block of the hot loop: the cursor's arrays for one block stay in L1 between the
 // check and the Horner pass.
 constexpr std::uint32_t kBlock = 64;
-// Local times are clamped to this before narrowing, so that the piece before or after the keys
-// never computes 0 · ∞ far away.
-constexpr double kClamp = 1e38;
+// Normalised local times are clamped to this, so that the piece before or after the keys never
+// computes 0 · ∞ far away (x is ≥ 0: the piece before the keys runs backwards).
+constexpr float kClampf = 1e38f;
 
 bool repeats(Extrapolation e) {
   return e == Extrapolation::cycle || e == Extrapolation::cycle_offset ||
@@ -64,10 +65,8 @@ double coordinate(double p0, double p1, double p2, double p3, double u) {
 // The portable runtime arithmetic (the AVX2 loop fuses the multiply-adds; the fit tolerance
 // leaves room for that difference of an ulp or two).
 float local_x(double t, double origin, float scale) {
-  double d = t - origin;
-  d = d < -kClamp ? -kClamp : d;
-  d = d > kClamp ? kClamp : d;
-  return static_cast<float>(d) * scale;
+  const float x = static_cast<float>(t - origin) * scale;
+  return x < kClampf ? x : kClampf;
 }
 float horner(const float* c, int n, float x) {
   float v = 0.0f;
@@ -408,16 +407,35 @@ struct Block {
   std::uint32_t begin, end;
 };
 
-// Bit 0: some channel of the block does not hold u (it must be refilled first); bit 1: some
-// channel will not hold `next` (the predicted time of the next frame), so its next piece is
-// worth prefetching.
-[[gnu::always_inline]] inline unsigned check_body(const Block& b, double u, double next) {
-  int miss = 0, leave = 0;
-  for (std::uint32_t i = b.begin; i < b.end; ++i) {
-    miss |= (u < b.lo[i]) | (u >= b.hi[i]);
-    leave |= next >= b.hi[i];
+// Per channel of the block, at its own time u[i − begin] (PerChannel) or one shared u[0]:
+// flags bit 0 when the cursor's piece does not hold u (refill it first), bit 1 when it will not
+// hold u + step, the predicted time of the next frame (prefetch the piece after it). Returns
+// the union of the flags, so a block where nothing happens costs no scalar pass.
+template <bool kPerChannel>
+[[gnu::always_inline]] inline unsigned check_body(const Block& b, const double* u, double step,
+                                                  std::uint8_t* __restrict flags) {
+  const double* __restrict lo = b.lo + b.begin;
+  const double* __restrict hi = b.hi + b.begin;
+  const std::uint32_t n = b.end - b.begin;
+  for (std::uint32_t j = 0; j < n; ++j) {
+    const double t = kPerChannel ? u[j] : u[0];
+    const double h = hi[j];
+    const bool miss = (t < lo[j]) | (t >= h);
+    const bool leave = t + step >= h;
+    flags[j] = static_cast<std::uint8_t>(miss | (leave << 1));
   }
-  return static_cast<unsigned>(miss != 0) | (static_cast<unsigned>(leave != 0) << 1);
+  // The union, a word at a time (the reduction inside the loop above would stop it from
+  // vectorising); flags is padded to whole words with zeros.
+  std::uint64_t any = 0;
+  for (std::uint32_t j = 0; j < n; j += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, flags + j, 8);
+    any |= w;
+  }
+  any |= any >> 32;
+  any |= any >> 16;
+  any |= any >> 8;
+  return static_cast<unsigned>(any & 3u);
 }
 
 // Horner in every channel of the block at its own time u[i] (PerChannel) or one shared u[0],
@@ -428,11 +446,14 @@ template <bool kFma, bool kPerChannel>
   const float* c = b.c;
   for (std::uint32_t i = b.begin; i < b.end; ++i) {
     const double t = kPerChannel ? u[i - b.begin] : u[0];
-    const double origin = b.scale[i] > 0.0f ? b.lo[i] : b.hi[i];
-    double d = t - origin;
-    d = d < -kClamp ? -kClamp : d;
-    d = d > kClamp ? kClamp : d;
-    const float x = static_cast<float>(d) * b.scale[i];
+    // Both ends loaded unconditionally, so the choice is a blend, not a branch.
+    const double lo = b.lo[i], hi = b.hi[i];
+    const float scale = b.scale[i];
+    const double origin = scale > 0.0f ? lo : hi;
+    // Clamped after narrowing (x ≥ 0 up to rounding): clamping the double as well as
+    // blending defeats GCC's if-conversion, and the loop would not vectorise.
+    float x = static_cast<float>(t - origin) * scale;
+    x = x < kClampf ? x : kClampf;
     float v = c[5 * s + i];
     if constexpr (kFma) {
       v = __builtin_fmaf(v, x, c[4 * s + i]);
@@ -452,7 +473,12 @@ template <bool kFma, bool kPerChannel>
 }
 static_assert(kCoefs == 6, "evaluate_body is written out for quintic pieces");
 
-unsigned check_portable(const Block& b, double u, double next) { return check_body(b, u, next); }
+unsigned check_portable(const Block& b, const double* u, double step, std::uint8_t* f) {
+  return check_body<false>(b, u, step, f);
+}
+unsigned check_each_portable(const Block& b, const double* u, double step, std::uint8_t* f) {
+  return check_body<true>(b, u, step, f);
+}
 void evaluate_portable(const Block& b, const double* u, float* out) {
   evaluate_body<false, false>(b, u, out);
 }
@@ -462,31 +488,70 @@ void evaluate_each_portable(const Block& b, const double* u, float* out) {
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define ANIMCURVE_SAMPLER_AVX2 1
-[[gnu::target("avx2,fma")]] unsigned check_avx2(const Block& b, double u, double next) {
-  return check_body(b, u, next);
+#define ANIMCURVE_AVX2 [[gnu::target("avx2,fma")]]
+ANIMCURVE_AVX2 unsigned check_avx2(const Block& b, const double* u, double step, std::uint8_t* f) {
+  return check_body<false>(b, u, step, f);
 }
-[[gnu::target("avx2,fma")]] void evaluate_avx2(const Block& b, const double* u, float* out) {
+ANIMCURVE_AVX2 unsigned check_each_avx2(const Block& b, const double* u, double step,
+                                        std::uint8_t* f) {
+  return check_body<true>(b, u, step, f);
+}
+ANIMCURVE_AVX2 void evaluate_avx2(const Block& b, const double* u, float* out) {
   evaluate_body<true, false>(b, u, out);
 }
-[[gnu::target("avx2,fma")]] void evaluate_each_avx2(const Block& b, const double* u, float* out) {
+ANIMCURVE_AVX2 void evaluate_each_avx2(const Block& b, const double* u, float* out) {
   evaluate_body<true, true>(b, u, out);
 }
 #endif
 
 struct Kernels {
-  unsigned (*check)(const Block&, double, double);
+  unsigned (*check)(const Block&, const double*, double, std::uint8_t*);
+  unsigned (*check_each)(const Block&, const double*, double, std::uint8_t*);
   void (*evaluate)(const Block&, const double*, float*);
   void (*evaluate_each)(const Block&, const double*, float*);
 };
 
 const Kernels& kernels(bool avx2) {
-  static const Kernels portable{check_portable, evaluate_portable, evaluate_each_portable};
+  static const Kernels portable{check_portable, check_each_portable, evaluate_portable,
+                                evaluate_each_portable};
 #ifdef ANIMCURVE_SAMPLER_AVX2
-  static const Kernels vector{check_avx2, evaluate_avx2, evaluate_each_avx2};
+  static const Kernels vector{check_avx2, check_each_avx2, evaluate_avx2, evaluate_each_avx2};
   if (avx2) return vector;
 #endif
   (void)avx2;
   return portable;
+}
+
+// out[index[j]] = values[j]: the block back into the caller's channel order.
+void scatter(const float* __restrict values, const std::uint32_t* __restrict index,
+             std::uint32_t n, float* __restrict out) {
+  for (std::uint32_t j = 0; j < n; ++j) out[index[j]] = values[j];
+}
+
+// Whether any of flags[0, n) is set; flags is padded to whole words with zeros.
+bool any_flag(const std::uint8_t* flags, std::uint32_t n) {
+  std::uint64_t any = 0;
+  for (std::uint32_t j = 0; j < n; j += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, flags + j, 8);
+    any |= w;
+  }
+  return any != 0;
+}
+
+// Calls fn(j) for every j < n whose flags[j] has `bit` set, eight flags at a time.
+template <class Fn>
+void for_each_flagged(const std::uint8_t* flags, std::uint32_t n, unsigned bit, Fn fn) {
+  const std::uint64_t ones = 0x0101010101010101ull * bit;
+  for (std::uint32_t base = 0; base < n; base += 8) {
+    std::uint64_t w = 0;
+    std::memcpy(&w, flags + base, std::min<std::uint32_t>(8, n - base));
+    w &= ones;
+    while (w != 0) {
+      fn(base + static_cast<std::uint32_t>(__builtin_ctzll(w)) / 8);
+      w &= w - 1;
+    }
+  }
 }
 
 bool use_avx2() {
@@ -560,7 +625,11 @@ Sampler::Sampler(std::span<const Channel> channels) {
     fit_error_ = std::max(fit_error_, std::max(0.0, fit.worst() - 0x1p-22 * vs.magnitude) /
                                           (1.0 + vs.range));
     if (kind == Group::Kind::mapped) {
-      cycles_.push_back({ch.start(), ch.end(), ch.value(ch.end()) - ch.value(ch.start()),
+      // Wrapped: t < end.
+      inside_lo_.push_back(ch.start());
+      inside_hi_.push_back(ch.wraps() ? std::nextafter(ch.end(), -kInf) : ch.end());
+      cycles_.push_back({ch.start(), ch.end(),
+                         ch.value(ch.end()) - ch.value(ch.start()),
                          ch.wraps() ? ch.period() : 0.0, ch.wraps() ? 1.0 / ch.period() : 0.0,
                          ch.pre(), ch.post()});
     }
@@ -588,7 +657,8 @@ std::size_t Sampler::memory_bytes() const {
          (coef_at_.size() + first_.size() + output_.size() + internal_.size() +
           group_of_.size()) *
              sizeof(std::uint32_t) +
-         groups_.size() * sizeof(Group) + cycles_.size() * sizeof(Cycle);
+         groups_.size() * sizeof(Group) + cycles_.size() * sizeof(Cycle) +
+         (inside_lo_.size() + inside_hi_.size()) * sizeof(double);
 }
 
 std::size_t Sampler::hot_bytes_per_frame() const {
@@ -735,48 +805,80 @@ void Sampler::sample_range(double t, double next, std::uint32_t begin, std::uint
           cursor.count_, 0, 0};
   alignas(64) float values[kBlock];
   alignas(64) double times[kBlock];
+  alignas(64) std::uint8_t flags[kBlock + 8] = {};
+  alignas(64) std::uint8_t outside[kBlock + 8] = {};
   double offsets[kBlock];
+  const double step = next - t;
   for (const Group& g : groups_) {
     const std::uint32_t gb = std::max(begin, g.begin), ge = std::min(end, g.end);
     for (std::uint32_t bb = gb; bb < ge; bb += kBlock) {
       b.begin = bb;
       b.end = std::min(bb + kBlock, ge);
+      const std::uint32_t n = b.end - b.begin;
+      // Zero past the block's end, for the word-wise scans.
+      std::memset(flags + n, 0, 8);
       if (g.kind == Group::Kind::mapped) {
+        // Inside its keyed range a mapped channel's local time is t itself: the hot loop as
+        // for a direct channel. Only the others replay the map (and load their piece).
+        const double* in_lo = inside_lo_.data() + (b.begin - g.begin);
+        const double* in_hi = inside_hi_.data() + (b.begin - g.begin);
+        for (std::uint32_t j = 0; j < n; ++j) {
+          times[j] = t;
+          outside[j] = static_cast<std::uint8_t>((t < in_lo[j]) | (t > in_hi[j]));
+        }
+        std::memset(outside + n, 0, 8);
+        const bool any_outside = any_flag(outside, n);
         bool any_offset = false;
-        for (std::uint32_t i = b.begin; i < b.end; ++i) {
-          times[i - b.begin] = map_one(t, i, cursor, offsets[i - b.begin]);
-          any_offset |= offsets[i - b.begin] != 0.0;
+        if (any_outside != 0) {
+          for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
+            const std::uint32_t i = b.begin + j;
+            times[j] = map_one(t, i, cursor, offsets[j]);
+            any_offset |= offsets[j] != 0.0;
+            predict(times[j], step, i, cursor);
+          });
+        }
+        if (k.check_each(b, times, step, flags) != 0) {
+          if (any_outside != 0) {
+            for (std::uint32_t j = 0; j < n; ++j) flags[j] &= outside[j] ? 0 : 3;
+          }
+          for_each_flagged(flags, n, 1, [&](std::uint32_t j) { refill(t, b.begin + j, cursor); });
+          for_each_flagged(flags, n, 2, [&](std::uint32_t j) {
+            predict(t, step, b.begin + j, cursor);
+          });
         }
         k.evaluate_each(b, times, values);
         if (any_offset) {
-          for (std::uint32_t i = b.begin; i < b.end; ++i) {
-            const double off = offsets[i - b.begin];
-            if (off != 0.0) {
-              values[i - b.begin] = static_cast<float>(static_cast<double>(values[i - b.begin]) + off);
+          for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
+            if (offsets[j] != 0.0) {
+              values[j] = static_cast<float>(static_cast<double>(values[j]) + offsets[j]);
             }
-          }
+          });
         }
       } else {
-        double u = t, un = next;
-        if (g.kind == Group::Kind::wrapped) {
-          u = wrap_time(t, g.period);
-          un = u + (next - t);
-        }
-        const unsigned flags = k.check(b, u, un);
-        if (flags & 1u) {
-          for (std::uint32_t i = b.begin; i < b.end; ++i) {
-            if (u < b.lo[i] || u >= b.hi[i]) refill(u, i, cursor);
-          }
-        }
-        if (flags & 2u) {
-          for (std::uint32_t i = b.begin; i < b.end; ++i) {
-            if (un >= b.hi[i]) prefetch(cursor.piece_[i] + 1);
-          }
+        const double u = g.kind == Group::Kind::wrapped ? wrap_time(t, g.period) : t;
+        if (k.check(b, &u, step, flags) != 0) {
+          for_each_flagged(flags, n, 1, [&](std::uint32_t j) { refill(u, b.begin + j, cursor); });
+          for_each_flagged(flags, n, 2, [&](std::uint32_t j) {
+            predict(u, step, b.begin + j, cursor);
+          });
         }
         k.evaluate(b, &u, values);
       }
-      for (std::uint32_t i = b.begin; i < b.end; ++i) o[output[i]] = values[i - b.begin];
+      scatter(values, output + b.begin, n, o);
     }
+  }
+}
+
+void Sampler::predict(double local, double step, std::uint32_t i, SamplerCursor& cursor) const {
+  // The next frame's local time runs forward, or backwards in a mirrored repetition; either
+  // way the piece it enters is prefetched (a repetition boundary is a jump this cannot
+  // predict, and costs one refill).
+  if (!(step > 0.0)) return;
+  const std::uint32_t p = cursor.piece_[i];
+  if (local + step >= cursor.hi_[i]) {
+    if (p + 1 < first_[i + 1]) prefetch(p + 1);
+  } else if (local - step < cursor.lo_[i] && p > first_[i]) {
+    prefetch(p - 1);
   }
 }
 

@@ -123,6 +123,8 @@ class Sampler {
                     SamplerCursor& cursor, std::span<float> out) const;
   // A mapped channel's local time for t, with its piece loaded, and its value offset.
   double map_one(double t, std::uint32_t i, SamplerCursor& cursor, double& offset) const;
+  // Prefetches the piece channel i enters next frame, if it leaves its piece by then.
+  void predict(double local, double step, std::uint32_t i, SamplerCursor& cursor) const;
   // Finds channel i's piece holding t (the cursor's piece and the next two first, then a
   // search of the channel's start times) and copies it into the cursor.
   void refill(double t, std::uint32_t i, SamplerCursor& cursor) const;
@@ -152,8 +154,12 @@ class Sampler {
   std::vector<std::uint32_t> group_of_;
   // The runs of internal channels sharing a time map, in internal order.
   std::vector<Group> groups_;
-  // Per channel of the mapped group (index i − group.begin): its repetition data.
+  // Per channel of the mapped group (index i − group.begin): its repetition data …
   std::vector<Cycle> cycles_;
+  // … and the times that map to themselves, inside_lo ≤ t ≤ inside_hi (the keyed range:
+  // closed for an open channel, [start, end) for a wrapped one): the common case, tested
+  // for a whole block at once before any channel replays its map.
+  std::vector<double> inside_lo_, inside_hi_;
   double fit_error_ = 0.0;
   bool avx2_ = false;
   // The serial number cursors are checked against (0: the empty sampler).
