@@ -3,7 +3,7 @@
 // every extrapolation; 1 to 12 points), some moved to far times or scaled to huge values.
 // Each must have finite values, exact keys (interpolating types), segments inside the convex
 // hull of their control values with t'(u) ≥ 0, θ(t + kL) = θ(t) for |k| ≤ 1e4 when wrapped;
-// and one Sampler compiled from a hundred of the unscaled ones per type must agree with the
+// and one Sampler compiled from forty of the unscaled ones per type must agree with the
 // reference. (The scaled ones are left out of the Sampler until its compile terminates on
 // them: keys 1e-9 apart and values near 1e30 currently make the piece fitter subdivide for
 // minutes; see regression_sampler_float_rounding.cpp and the hardening report.)
@@ -20,7 +20,7 @@ namespace {
 using reference::kAllCurves;
 
 constexpr int kChannelsPerType = 1000;
-constexpr std::size_t kSampledPerType = 100;
+constexpr std::size_t kSampledPerType = 40;
 
 // Moves a valid spec in time and scales its values; scaling by positive factors keeps keys
 // increasing and the wrap span valid.

@@ -42,11 +42,20 @@ inline double value_range(const Channel& c) {
   return hi - lo;
 }
 
-// Whether v lies within θ's values over [t − dt, t + dt] (three samples) widened by tol: the
+// Whether v lies within θ's values over [t − dt, t + dt] (three samples and the joints inside)
+// widened by tol: the
 // comparison for a time that is only known to a few ulps.
 inline bool near_values_around(const Channel& c, double t, double dt, double v, double tol) {
-  const double a = c.value(t - dt), b = c.value(t), d = c.value(t + dt);
-  return v >= std::min({a, b, d}) - tol && v <= std::max({a, b, d}) + tol;
+  double lo = std::min({c.value(t - dt), c.value(t), c.value(t + dt)});
+  double hi = std::max({c.value(t - dt), c.value(t), c.value(t + dt)});
+  // A joint inside the window may be the extremum (a linear V): include both its sides.
+  const double shift = t - c.map_time(t).local_t;
+  for (const Segment& s : c.segments()) {
+    const double tj = s.t0() + shift;
+    if (tj < t - dt || tj > t + dt) continue;
+    for (double x : {c.value(tj), c.evaluate_left(tj).value}) lo = std::min(lo, x), hi = std::max(hi, x);
+  }
+  return v >= lo - tol && v <= hi + tol;
 }
 
 // The times a channel is probed at: a grid over three repetitions either side, the joints.

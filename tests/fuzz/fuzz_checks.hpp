@@ -85,9 +85,16 @@ inline bool sample_agrees(const Channel& c, double range, double t, float sample
   const double scale = std::max({std::abs(t), std::abs(c.start()), std::abs(c.end()),
                                  c.wraps() ? c.period() : 0.0});
   const double dt = 8 * std::numeric_limits<double>::epsilon() * scale;
-  const double a = c.value(t - dt), b = c.value(t + dt);
-  return double(sample) >= std::min({a, b, expected}) - tol &&
-         double(sample) <= std::max({a, b, expected}) + tol;
+  double lo = std::min({c.value(t - dt), c.value(t + dt), expected});
+  double hi = std::max({c.value(t - dt), c.value(t + dt), expected});
+  // A joint inside the window may be the extremum (a linear V): include both its sides.
+  const double shift = t - c.map_time(t).local_t;
+  for (const Segment& s : c.segments()) {
+    const double tj = s.t0() + shift;
+    if (tj < t - dt || tj > t + dt) continue;
+    for (double v : {c.value(tj), c.evaluate_left(tj).value}) lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  return double(sample) >= lo - tol && double(sample) <= hi + tol;
 }
 
 // The issue states the Sampler's accuracy for |t| up to 1e4 s; beyond, only finiteness and
