@@ -111,22 +111,42 @@ double exact_fmod(double x, double y, double inv_y) {
   return std::fmod(x, y);
 }
 
-// The compiled pieces, appended to by the fitter (the Sampler's arrays).
+// One channel's pieces as the fitter makes them; finish() appends them to the Sampler's arrays
+// with as many coefficients per piece as the channel's largest piece needs.
 struct PieceArrays {
-  std::vector<double>& start;
-  std::vector<float>& scale;
-  std::vector<std::uint32_t>& coef_at;
-  std::vector<float>& coef;
+  std::vector<double> starts;
+  std::vector<std::array<float, Sampler::kDegree + 1>> coefs;
+  int count = 1;
 
-  // Appends a piece, less its trailing zero coefficients (a hold piece keeps one).
-  void push(double t0, float s, const float* c, int n) {
-    while (n > 1 && c[n - 1] == 0.0f) --n;
-    start.push_back(t0);
-    scale.push_back(s);
-    coef_at.push_back(static_cast<std::uint32_t>(coef.size()));
-    coef.insert(coef.end(), c, c + n);
+  void push(double t0, const float* c, int n) {
+    while (n > 1 && c[n - 1] == 0.0f) --n;  // trailing zeros (a hold piece keeps one)
+    starts.push_back(t0);
+    auto& a = coefs.emplace_back();
+    a.fill(0.0f);
+    std::copy(c, c + n, a.begin());
+    count = std::max(count, n);
+  }
+  // `end`: where the last piece's normalisation ends (+∞: it has none, scale 1).
+  void finish(double end, std::vector<double>& start, std::vector<float>& coef,
+              std::vector<std::uint8_t>& coef_count) {
+    start.insert(start.end(), starts.begin(), starts.end());
+    start.push_back(end);
+    for (const auto& a : coefs) coef.insert(coef.end(), a.begin(), a.begin() + count);
+    coef_count.push_back(static_cast<std::uint8_t>(count));
+    starts.clear();
+    coefs.clear();
+    count = 1;
   }
 };
+
+// The x scale of a piece from its start and end, at compile and load time alike: ≈ 1/length;
+// −1 for the piece before the keys (it runs backwards from its end), 1 for the one after them.
+float piece_scale(double t0, double t1) {
+  if (t0 == -kInf) return -1.0f;
+  if (t1 == kInf) return 1.0f;
+  const float s = static_cast<float>(1.0 / (t1 - t0));
+  return std::isfinite(s) ? s : std::numeric_limits<float>::max();
+}
 
 // Polynomial coefficients (power basis, degree < N) through N nodes (x, y): Newton's divided
 // differences expanded. False when the nodes are not distinct.
@@ -152,7 +172,7 @@ bool interpolate(const std::array<double, N>& x, const std::array<double, N>& y,
 // Fits one channel's pieces (on its own time axis shifted by −shift) and appends them.
 class PieceFitter {
  public:
-  PieceFitter(PieceArrays out, double tolerance) : out_(out), tol_(tolerance) {}
+  PieceFitter(PieceArrays& out, double tolerance) : out_(out), tol_(tolerance) {}
 
   double worst() const { return worst_; }
 
@@ -160,12 +180,12 @@ class PieceFitter {
   // from the key (scale −1, x = key − t ≥ 0).
   void before(double value, double slope) {
     const float c[2] = {static_cast<float>(value), static_cast<float>(-slope)};
-    out_.push(-kInf, -1.0f, c, 2);
+    out_.push(-kInf, c, 2);
   }
   // A piece from t0 on, θ = value + slope·(t − t0) (after the keys; a constant channel).
   void after(double t0, double value, double slope) {
     const float c[2] = {static_cast<float>(value), static_cast<float>(slope)};
-    out_.push(t0, 1.0f, c, 2);
+    out_.push(t0, c, 2);
   }
 
   // The part of segment `s` whose frame time t(u) − shift lies in [ta, tb], as few pieces as
@@ -177,7 +197,7 @@ class PieceFitter {
     kind_ = s.kind;
     if (s.kind == SegmentKind::constant) {
       const float c[1] = {static_cast<float>(s.bezier.v[0].y)};
-      out_.push(ta, scale_of(tb - ta), c, 1);
+      out_.push(ta, c, 1);
       return;
     }
     double ua = ta + shift <= s.t0() ? 0.0 : invert(ta + shift, 0.0, 1.0);
@@ -220,7 +240,7 @@ class PieceFitter {
           best = fit(ua, u_end, t_from, tb);
         }
       }
-      out_.push(t_from, best.scale, best.c, kCoefs);
+      out_.push(t_from, best.c, kCoefs);
       worst_ = std::max(worst_, best.error);
       ua = u_to;
       t_from = t_to;
@@ -228,10 +248,6 @@ class PieceFitter {
   }
 
  private:
-  static float scale_of(double h) {
-    const float s = static_cast<float>(1.0 / h);
-    return std::isfinite(s) ? s : std::numeric_limits<float>::max();
-  }
   double t_of(double u) const {
     const auto& v = b_->v;
     if (kind_ != SegmentKind::bezier) return v[0].x + u * (v[3].x - v[0].x);
@@ -296,7 +312,7 @@ class PieceFitter {
   Fit fit(double ua, double ub, double ta, double tb) const {
     const double h = tb - ta;
     Fit f{};
-    f.scale = scale_of(h);
+    f.scale = piece_scale(ta, tb);
     // The x the runtime computes at tb: the piece spans [0, x_end].
     const double x_end = static_cast<double>(local_x(tb, ta, f.scale));
     std::array<double, kCoefs> a{};
@@ -343,7 +359,7 @@ class PieceFitter {
     return f;
   }
 
-  PieceArrays out_;
+  PieceArrays& out_;
   double tol_;
   double worst_ = 0.0;
   const CubicBezier* b_ = nullptr;
@@ -379,19 +395,25 @@ void fit_open(const Channel& ch, PieceFitter& fit) {
   fit.before(segs.front().bezier.v[0].y, pre_slope);
   for (const Segment& s : segs) fit.segment(s, 0.0, s.t0(), s.t1());
   const double post_slope = ch.post() == Extrapolation::linear ? ch.evaluate(end + 1.0).slope : 0.0;
-  fit.after(end, ch.value(end), post_slope);
+  // Starting exactly where the last segment ends, so its normalisation matches.
+  fit.after(segs.back().t1(), ch.value(end), post_slope);
 }
 
 // Pieces of a wrapped channel laid out on [0, L): the copy of the segments shifted by (k0 + 1)L
-// covers [0, s), the copy shifted by k0·L covers [s, L), s = start − k0·L.
+// covers [0, s), the copy shifted by k0·L covers [s, L), s = start − k0·L — the first copy cut
+// at exactly the time the second starts, so every piece ends where the next begins.
 void fit_wrapped(const Channel& ch, PieceFitter& fit) {
   const double L = ch.period();
   const double k0 = std::floor(ch.start() / L);
-  for (const double k : {k0 + 1.0, k0}) {
-    const double shift = k * L;
-    for (const Segment& s : ch.segments()) {
-      fit.segment(s, shift, std::max(s.t0() - shift, 0.0), std::min(s.t1() - shift, L));
-    }
+  const auto segs = ch.segments();
+  const double seam = std::max(segs.front().t0() - k0 * L, 0.0);
+  for (const Segment& s : segs) {
+    const double shift = (k0 + 1.0) * L;
+    fit.segment(s, shift, std::max(s.t0() - shift, 0.0), std::min(s.t1() - shift, seam));
+  }
+  for (const Segment& s : segs) {
+    const double shift = k0 * L;
+    fit.segment(s, shift, std::max(s.t0() - shift, seam), std::min(s.t1() - shift, L));
   }
 }
 
@@ -592,9 +614,8 @@ Sampler::Sampler(std::span<const Channel> channels) {
 
   output_ = order;
   internal_.assign(n, 0);
-  group_of_.assign(n, 0);
   first_.reserve(n + 1);
-  const PieceArrays arrays{start_, scale_, coef_at_, coef_};
+  PieceArrays arrays;
   for (std::uint32_t i = 0; i < n; ++i) {
     const Channel& ch = channels[order[i]];
     internal_[order[i]] = i;
@@ -604,58 +625,58 @@ Sampler::Sampler(std::span<const Channel> channels) {
       groups_.push_back({kind, period, i, i});
     }
     groups_.back().end = i + 1;
-    group_of_[i] = static_cast<std::uint32_t>(groups_.size() - 1);
 
     first_.push_back(static_cast<std::uint32_t>(start_.size()));
+    coef_first_.push_back(static_cast<std::uint32_t>(coef_.size()));
     const ValueScale vs = value_scale(ch);
     // The tolerance, but never below what a float can hold of the channel's values (a flat
     // channel at 851728.17 is 0.03 off in any float): beyond that splitting gains nothing.
     const double tolerance =
         std::max(kFitTolerance * (1.0 + vs.range), 0x1p-22 * vs.magnitude);
     PieceFitter fit(arrays, tolerance);
+    double end = kInf;
     if (ch.segments().empty()) {
       fit.before(ch.value(ch.start()), 0.0);
     } else if (kind == Group::Kind::wrapped) {
       fit_wrapped(ch, fit);
+      end = ch.period();
     } else if (ch.wraps()) {
       for (const Segment& s : ch.segments()) fit.segment(s, 0.0, s.t0(), s.t1());
+      end = ch.segments().back().t1();
     } else {
       fit_open(ch, fit);
     }
+    arrays.finish(end, start_, coef_, coef_count_);
     fit_error_ = std::max(fit_error_, std::max(0.0, fit.worst() - 0x1p-22 * vs.magnitude) /
                                           (1.0 + vs.range));
     if (kind == Group::Kind::mapped) {
       // Wrapped: t < end.
       inside_lo_.push_back(ch.start());
       inside_hi_.push_back(ch.wraps() ? std::nextafter(ch.end(), -kInf) : ch.end());
-      cycles_.push_back({ch.start(), ch.end(),
+      cycles_.push_back({ch.end(),
                          ch.value(ch.end()) - ch.value(ch.start()),
                          ch.wraps() ? ch.period() : 0.0, ch.wraps() ? 1.0 / ch.period() : 0.0,
                          ch.pre(), ch.post()});
     }
   }
   first_.push_back(static_cast<std::uint32_t>(start_.size()));
-  // Padding, so that "the piece after" is always readable.
-  start_.push_back(kInf);
-  scale_.push_back(1.0f);
-  coef_at_.push_back(static_cast<std::uint32_t>(coef_.size()));
-  for (auto* v : {&first_, &output_, &internal_, &group_of_, &coef_at_}) v->shrink_to_fit();
+  coef_first_.push_back(static_cast<std::uint32_t>(coef_.size()));
+  for (auto* v : {&first_, &coef_first_, &output_, &internal_}) v->shrink_to_fit();
   start_.shrink_to_fit();
-  scale_.shrink_to_fit();
   coef_.shrink_to_fit();
+  coef_count_.shrink_to_fit();
 }
 
 std::size_t Sampler::channel_count() const { return output_.size(); }
 
 std::size_t Sampler::segment_count() const {
-  return start_.empty() ? 0 : start_.size() - 1;  // less the padding piece
+  return start_.size() - channel_count();  // less each channel's end
 }
 
 std::size_t Sampler::memory_bytes() const {
-  return sizeof(*this) + start_.size() * sizeof(double) + scale_.size() * sizeof(float) +
-         coef_.size() * sizeof(float) +
-         (coef_at_.size() + first_.size() + output_.size() + internal_.size() +
-          group_of_.size()) *
+  return sizeof(*this) + start_.size() * sizeof(double) + coef_.size() * sizeof(float) +
+         coef_count_.size() * sizeof(std::uint8_t) +
+         (first_.size() + coef_first_.size() + output_.size() + internal_.size()) *
              sizeof(std::uint32_t) +
          groups_.size() * sizeof(Group) + cycles_.size() * sizeof(Cycle) +
          (inside_lo_.size() + inside_hi_.size()) * sizeof(double);
@@ -690,30 +711,31 @@ void Sampler::prepare(SamplerCursor& cursor) const {
 }
 
 void Sampler::load(std::uint32_t p, std::uint32_t i, SamplerCursor& cursor) const {
-  const std::uint32_t last = first_[i + 1] - 1;
+  const std::uint32_t last = first_[i + 1] - 2;  // the entry after it is the channel's end
   cursor.piece_[i] = p;
   cursor.lo_[i] = start_[p];
   cursor.hi_[i] = p == last ? kInf : start_[p + 1];
-  cursor.scale_[i] = scale_[p];
-  const std::uint32_t a = coef_at_[p], m = coef_at_[p + 1] - a;
+  cursor.scale_[i] = piece_scale(start_[p], start_[p + 1]);
+  const std::uint32_t m = coef_count_[i];
+  const float* c = &coef_[coef_first_[i] + (p - first_[i]) * m];
   const std::size_t n = cursor.count_;
   for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(kCoefs); ++k) {
-    cursor.c_[k * n + i] = k < m ? coef_[a + k] : 0.0f;
+    cursor.c_[k * n + i] = k < m ? c[k] : 0.0f;
   }
 }
 
-void Sampler::prefetch(std::uint32_t p) const {
+void Sampler::prefetch(std::uint32_t p, std::uint32_t i) const {
   __builtin_prefetch(&start_[p + 1]);
-  __builtin_prefetch(&scale_[p]);
-  const float* c = &coef_[coef_at_[p]];
+  const std::uint32_t m = coef_count_[i];
+  const float* c = &coef_[coef_first_[i] + (p - first_[i]) * m];
   __builtin_prefetch(c);
-  __builtin_prefetch(c + kCoefs - 1);
+  __builtin_prefetch(c + m - 1);
 }
 
 void Sampler::refill(double t, std::uint32_t i, SamplerCursor& cursor) const {
   // The largest piece of the channel whose start ≤ t (the first one holds everything before
   // the second one's start), trying the cursor's piece and the next two first.
-  const std::uint32_t first = first_[i], last = first_[i + 1] - 1;
+  const std::uint32_t first = first_[i], last = first_[i + 1] - 2;
   std::uint32_t p = cursor.piece_[i];
   if (p - first > last - first) p = first;
   const double* start = start_.data();
@@ -739,30 +761,37 @@ void Sampler::refill(double t, std::uint32_t i, SamplerCursor& cursor) const {
   load(p, i, cursor);
 }
 
+const Sampler::Group& Sampler::group_of(std::uint32_t i) const {
+  // The first group ending after i (there are a handful).
+  return *std::upper_bound(groups_.begin(), groups_.end(), i,
+                           [](std::uint32_t x, const Group& g) { return x < g.end; });
+}
+
 // Channel::map_time, operation for operation, for a channel of the mapped group: the local
 // time (its piece loaded into the cursor, with left limits for a mirrored repetition) and the
 // value offset of a cycle-offset repetition.
 double Sampler::map_one(double t, std::uint32_t i, SamplerCursor& cursor, double& offset) const {
-  const Group& g = groups_[group_of_[i]];
+  const Group& g = group_of(i);
   const Cycle& c = cycles_[i - g.begin];
+  const double start = inside_lo_[i - g.begin];
   offset = 0.0;
   auto hold = [&](double local) {
     if (local < cursor.lo_[i] || local >= cursor.hi_[i]) refill(local, i, cursor);
     return local;
   };
   if (c.period > 0.0) {
-    if (t >= c.start && t < c.end) return hold(t);  // keys stay exact
-    double r = exact_fmod(t - c.start, c.period, c.inv_period);
+    if (t >= start && t < c.end) return hold(t);  // keys stay exact
+    double r = exact_fmod(t - start, c.period, c.inv_period);
     if (!std::isfinite(r)) r = 0.0;
     if (r < 0.0) r += c.period;
     if (!(r < c.period)) r = 0.0;
-    return hold(std::min(c.start + r, c.end));
+    return hold(std::min(start + r, c.end));
   }
-  const bool before = t < c.start, after = t > c.end;
+  const bool before = t < start, after = t > c.end;
   const Extrapolation mode = before ? c.pre : c.post;
   if ((!before && !after) || !repeats(mode)) return hold(t);
-  const double T = c.end - c.start;
-  const double d = t - c.start;
+  const double T = c.end - start;
+  const double d = t - start;
   const double q = d / T;
   double k, r;
   if (!std::isfinite(q)) {
@@ -777,13 +806,13 @@ double Sampler::map_one(double t, std::uint32_t i, SamplerCursor& cursor, double
       k += 1.0;
     }
   }
-  const double local = std::min(c.start + r, c.end);
+  const double local = std::min(start + r, c.end);
   if (mode == Extrapolation::cycle_offset) {
     offset = c.offset == 0.0 ? 0.0 : k * c.offset;
     return hold(local);
   }
   if (mode == Extrapolation::oscillate && is_odd(k)) {
-    const double mirrored = std::max(c.end - r, c.start);
+    const double mirrored = std::max(c.end - r, start);
     // Mirrored time runs backwards: at a joint it takes the left limit (the piece ending
     // there), which differs from the right one only for step curves.
     if (!(mirrored > cursor.lo_[i] && mirrored <= cursor.hi_[i])) {
@@ -876,9 +905,9 @@ void Sampler::predict(double local, double step, std::uint32_t i, SamplerCursor&
   if (!(step > 0.0)) return;
   const std::uint32_t p = cursor.piece_[i];
   if (local + step >= cursor.hi_[i]) {
-    if (p + 1 < first_[i + 1]) prefetch(p + 1);
+    if (p + 2 < first_[i + 1]) prefetch(p + 1, i);
   } else if (local - step < cursor.lo_[i] && p > first_[i]) {
-    prefetch(p - 1);
+    prefetch(p - 1, i);
   }
 }
 
@@ -917,7 +946,7 @@ void Sampler::sample(double t, SamplerCursor& cursor, std::span<const std::uint3
     // The same operations as the full sample: the group's time map, then the hot loop's
     // arithmetic on a block of one.
     const std::uint32_t i = internal_[subset[j]];
-    const Group& g = groups_[group_of_[i]];
+    const Group& g = group_of(i);
     double u = t, offset = 0.0;
     if (g.kind == Group::Kind::mapped) {
       u = map_one(t, i, cursor, offset);

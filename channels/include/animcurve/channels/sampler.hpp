@@ -85,10 +85,10 @@ class Sampler {
   // has them) or "portable" (x86-64 baseline). Setting the environment variable
   // ANIMCURVE_SAMPLER_PORTABLE=1 before compiling a sampler forces the portable loop (tests).
   const char* kernel() const { return avx2_ ? "avx2" : "portable"; }
-  // A piece whose relative error exceeds this is split (four tenths of the 1e-5 bound,
+  // A piece whose relative error exceeds this is split (six tenths of the 1e-5 bound,
   // leaving room for the float rounding of time and value and for the error between the
   // points of the verification grid).
-  static constexpr double kFitTolerance = 4e-6;
+  static constexpr double kFitTolerance = 6e-6;
   // The highest polynomial degree of a piece.
   static constexpr int kDegree = 5;
 
@@ -108,7 +108,7 @@ class Sampler {
   };
   // What a mapped channel needs to replay Channel::map_time.
   struct Cycle {
-    double start = 0.0, end = 0.0;
+    double end = 0.0;  // the start is inside_lo_'s
     double offset = 0.0;  // θ_last − θ_first, added once per repetition (cycle-offset)
     double period = 0.0;  // > 0: a wrapped channel (pre and post unused)
     double inv_period = 0.0;
@@ -116,6 +116,8 @@ class Sampler {
   };
 
   void prepare(SamplerCursor& cursor) const;
+  // The group of internal channel i (subset sampling; full sampling walks the groups).
+  const Group& group_of(std::uint32_t i) const;
   // Remembers t in the cursor and returns the predicted time of the next frame.
   double advance(double t, SamplerCursor& cursor) const;
   // Internal channels [begin, end) at time t (next: the predicted next time) into out.
@@ -130,28 +132,28 @@ class Sampler {
   void refill(double t, std::uint32_t i, SamplerCursor& cursor) const;
   // Copies piece p of channel i into the cursor.
   void load(std::uint32_t p, std::uint32_t i, SamplerCursor& cursor) const;
-  // Asks the memory system for piece p's data (its start times and coefficients).
-  void prefetch(std::uint32_t p) const;
+  // Asks the memory system for channel i's piece p (its end time and coefficients).
+  void prefetch(std::uint32_t p, std::uint32_t i) const;
 
-  // Per piece, every channel's pieces one after another in internal order, then one padding
-  // entry: the start time t0 (−infinity for the piece before an open channel's keys), read
-  // alone by the search, so a channel's start times are a few contiguous cache lines …
+  // Per piece, every channel's pieces one after another in internal order, each channel's
+  // followed by its end (where its last piece's normalisation ends; +∞ after an open
+  // channel's keys): the start time t0 (−∞ for the piece before an open channel's keys). Read
+  // alone by the search, so a channel's start times are a few contiguous cache lines; a
+  // piece's x scale follows from its start and the next (piece_scale), so it is not stored.
   std::vector<double> start_;
-  // … the piece's x scale (negative: the piece runs backwards from its end) …
-  std::vector<float> scale_;
-  // … and where its coefficients begin in coef_ (the piece has coef_at_[p + 1] − coef_at_[p]
-  // of them: 1 for a constant, 2 for a line, 4 for hermite, 6 for a quintic).
-  std::vector<std::uint32_t> coef_at_;
-  std::vector<float> coef_;
-  // Per internal channel i: its pieces are [first_[i], first_[i + 1]). Read on a miss.
+  // Per internal channel i: its pieces (and end) are start_[first_[i] … first_[i + 1] − 1].
   std::vector<std::uint32_t> first_;
+  // The coefficients: channel i's piece p has coef_count_[i] of them (1 for a step channel, 2
+  // for a straight one, 4 for hermite, 6 for parametric ones: the most any of its pieces
+  // needs) at coef_[coef_first_[i] + (p − first_[i]) · coef_count_[i]].
+  std::vector<float> coef_;
+  std::vector<std::uint32_t> coef_first_;
+  std::vector<std::uint8_t> coef_count_;
   // Per internal channel: the caller's channel index it writes. Internal order groups the
   // channels by time map so a group shares one map; this is the permutation back.
   std::vector<std::uint32_t> output_;
   // Per caller channel index: its internal index (subset sampling only).
   std::vector<std::uint32_t> internal_;
-  // Per internal channel: its group (subset sampling only; full sampling walks the groups).
-  std::vector<std::uint32_t> group_of_;
   // The runs of internal channels sharing a time map, in internal order.
   std::vector<Group> groups_;
   // Per channel of the mapped group (index i − group.begin): its repetition data …
