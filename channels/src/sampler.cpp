@@ -5,9 +5,10 @@
 // x = float(t − t0) · scale, scale ≈ 1/(piece length), so 0 ≤ x ≤ 1 and the coefficients stay
 // of the order of the values however short or long the piece. Constant, straight and hermite
 // segments (t(u) linear) are exact polynomials in t of degree 0, 1 and 3. A parametric Bézier
-// segment is interpolated by a quintic at six Chebyshev times (its t(u) inverted offline) and
+// segment is interpolated by a polynomial of degree kDegree (7) at kDegree + 1 Chebyshev times
+// (its t(u) inverted offline) and
 // checked against the exact graph (t(u), θ(u)) on a dense grid of u, with the float arithmetic
-// of the runtime; where one quintic is over the tolerance the piece is cut at the longest
+// of the runtime; where one polynomial is over the tolerance the piece is cut at the longest
 // length that fits (bisection on its end, in u: that concentrates pieces where t′(u) is small,
 // near-vertical tangents). Every piece, exact ones included, is verified.
 //
@@ -308,7 +309,7 @@ class PieceFitter {
   }
 
   // The piece over [ua, ub] (frame times [ta, tb]) and its error on the dense grid: exact
-  // power coefficients for straight and hermite segments, the quintic interpolant otherwise.
+  // power coefficients for straight and hermite segments, the Chebyshev interpolant otherwise.
   Fit fit(double ua, double ub, double ta, double tb) const {
     const double h = tb - ta;
     Fit f{};
@@ -476,24 +477,14 @@ template <bool kFma, bool kPerChannel>
     // blending defeats GCC's if-conversion, and the loop would not vectorise.
     float x = static_cast<float>(t - origin) * scale;
     x = x < kClampf ? x : kClampf;
-    float v = c[5 * s + i];
-    if constexpr (kFma) {
-      v = __builtin_fmaf(v, x, c[4 * s + i]);
-      v = __builtin_fmaf(v, x, c[3 * s + i]);
-      v = __builtin_fmaf(v, x, c[2 * s + i]);
-      v = __builtin_fmaf(v, x, c[1 * s + i]);
-      v = __builtin_fmaf(v, x, c[i]);
-    } else {
-      v = v * x + c[4 * s + i];
-      v = v * x + c[3 * s + i];
-      v = v * x + c[2 * s + i];
-      v = v * x + c[1 * s + i];
-      v = v * x + c[i];
+    float v = c[(kCoefs - 1) * s + i];
+    for (int k = kCoefs - 2; k >= 0; --k) {
+      if constexpr (kFma) v = __builtin_fmaf(v, x, c[k * s + i]);
+      else v = v * x + c[k * s + i];
     }
     out[i - b.begin] = v;
   }
 }
-static_assert(kCoefs == 6, "evaluate_body is written out for quintic pieces");
 
 unsigned check_portable(const Block& b, const double* u, double step, std::uint8_t* f) {
   return check_body<false>(b, u, step, f);
@@ -683,7 +674,7 @@ std::size_t Sampler::memory_bytes() const {
 }
 
 std::size_t Sampler::hot_bytes_per_frame() const {
-  // lo, hi, scale, six coefficients; the output index; the float written.
+  // lo, hi, scale, kDegree + 1 coefficients; the output index; the float written.
   return channel_count() * (2 * sizeof(double) + sizeof(float) + kCoefs * sizeof(float) +
                             sizeof(std::uint32_t) + sizeof(float));
 }

@@ -4,7 +4,8 @@
 //
 // Compiling turns every segment into pieces that are polynomials in normalised local time
 // x = float(t − t0) · scale (0 ≤ x ≤ 1 over the piece): step, straight and hermite segments
-// exactly (degree 0, 1, 3), a parametric Bézier segment as quintics interpolated at Chebyshev
+// exactly (degree 0, 1, 3), a parametric Bézier segment as degree-7 polynomials interpolated at
+// Chebyshev
 // nodes and verified on a dense grid against the exact θ(t), split only where one does not fit.
 // A sample is then: the time map (once per group of channels), the cursor check, Horner — the
 // last two in a loop compiled for AVX2/FMA and for portable x86-64, chosen at start-up.
@@ -44,7 +45,8 @@ class SamplerCursor {
   // … with x = float(t − origin) · scale, origin = lo when scale > 0 and hi when scale < 0
   // (the piece before the keys runs backwards from the first key, so x stays ≥ 0) …
   std::vector<float> scale_;
-  // … and θ = c0 + c1·x + … + c5·x⁵: coefficient k of channel i at c_[k · count_ + i].
+  // … and θ = c0 + c1·x + … + c7·x⁷ (kDegree = 7; unused ones zero): coefficient k of
+  // channel i at c_[k · count_ + i].
   std::vector<float> c_;
   // Per channel: the index of that piece in the sampler's pieces (read on a miss only).
   std::vector<std::uint32_t> piece_;
@@ -89,8 +91,9 @@ class Sampler {
   // leaving room for the float rounding of time and value and for the error between the
   // points of the verification grid).
   static constexpr double kFitTolerance = 6e-6;
-  // The highest polynomial degree of a piece.
-  static constexpr int kDegree = 5;
+  // The highest polynomial degree of a piece. Degree 7 against 5: 20 % fewer pieces and less
+  // memory for two more multiply-adds per sample (docs/performance.md).
+  static constexpr int kDegree = 7;
 
  private:
   // A run of internal channels sharing one time map, computed once per sample call.
@@ -144,7 +147,7 @@ class Sampler {
   // Per internal channel i: its pieces (and end) are start_[first_[i] … first_[i + 1] − 1].
   std::vector<std::uint32_t> first_;
   // The coefficients: channel i's piece p has coef_count_[i] of them (1 for a step channel, 2
-  // for a straight one, 4 for hermite, 6 for parametric ones: the most any of its pieces
+  // for a straight one, 4 for hermite, 8 for parametric ones: the most any of its pieces
   // needs) at coef_[coef_first_[i] + (p − first_[i]) · coef_count_[i]].
   std::vector<float> coef_;
   std::vector<std::uint32_t> coef_first_;
