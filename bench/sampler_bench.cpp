@@ -192,6 +192,19 @@ std::pair<double, double> max_error(const Setup& g) {
   return {rel, abs_err};
 }
 
+// The 1, 5 and 15 minute load averages: on a shared machine every timing needs them beside it.
+std::string load_average() {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  if (!f) return "unknown";
+  double a = 0, b = 0, c = 0;
+  const int got = std::fscanf(f, "%lf %lf %lf", &a, &b, &c);
+  std::fclose(f);
+  if (got != 3) return "unknown";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f %.2f %.2f", a, b, c);
+  return buf;
+}
+
 std::string cpu_model() {
   std::FILE* f = std::fopen("/proc/cpuinfo", "r");
   if (!f) return "unknown";
@@ -229,6 +242,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "animcurve_bench: need --channels ≥ 1 and --points ≥ 3\n");
     return 2;
   }
+  const std::string load_before = load_average();
   int bargc = static_cast<int>(rest.size());
   benchmark::Initialize(&bargc, rest.data());
   // The machine's two cores: "2 threads" means exactly two.
@@ -319,6 +333,9 @@ int main(int argc, char** argv) {
   };
 
   if (json) {
+    // stdout is the JSON object alone; the load beside it goes to stderr.
+    std::fprintf(stderr, "animcurve_bench: load average %s before the run, %s after\n",
+                 load_before.c_str(), load_average().c_str());
     std::printf(
         "{\"channels\": %zu, \"points\": %d, \"frames\": %d, \"sampler_playback_ns\": %s, "
         "\"sampler_random_ns\": %s, \"sampler_playback_2t_ns\": %s, "
@@ -332,12 +349,14 @@ int main(int argc, char** argv) {
     return 0;
   }
   using ms = std::chrono::duration<double, std::milli>;
-  std::printf("animcurve sampler benchmark — %s, %u hardware threads\n", cpu_model().c_str(),
-              std::thread::hardware_concurrency());
-  std::printf("workload: %zu channels × %d points (7 curve types, half wrapped), %d frames at "
+  // Markdown, so that docs/performance.md takes it as it is.
+  std::printf("- machine: %s, %u hardware threads; load average %s before the run, %s after\n",
+              cpu_model().c_str(), std::thread::hardware_concurrency(), load_before.c_str(),
+              load_average().c_str());
+  std::printf("- workload: %zu channels × %d points (7 curve types, half wrapped), %d frames at "
               "60 fps and %d random times; medians of %d repetitions\n",
               channels, points, kFrames, kFrames, kRepetitions);
-  std::printf("build %.0f ms, compile %.0f ms: %zu segments → %zu pieces, %zu bytes "
+  std::printf("- build %.0f ms, compile %.0f ms: %zu channel segments → %zu pieces, %zu bytes "
               "(%.1f per channel segment, %.1f per piece); hot loop: %s\n\n",
               ms(t_compile - t_build).count(), ms(t_done - t_compile).count(), g.source_segments,
               g.sampler.segment_count(), g.sampler.memory_bytes(), bytes_per_segment,
@@ -346,31 +365,38 @@ int main(int argc, char** argv) {
               g.sampler.kernel());
   const double gsl_p = ns("gsl_playback"), gsl_r = ns("gsl_random");
   const double sp = ns("sampler_playback"), sr = ns("sampler_random"), s2 = ns("sampler_playback_2t");
-  std::printf("  %-34s %10s %10s %10s\n", "case", "ns/sample", "vs sampler", "wall ns");
+  std::printf("| case | ns/sample | × sampler | wall ns |\n|---|---:|---:|---:|\n");
   auto row = [&](const char* label, const char* name, double base) {
     const double v = ns(name);
-    std::printf("  %-34s %10s %9sx %10s\n", label, number(v).c_str(), number(v / base).c_str(),
+    std::printf("| %s | %s | %s | %s |\n", label, number(v).c_str(), number(v / base).c_str(),
                 number(wall_ns(name)).c_str());
   };
   row("sampler playback, 1 thread", "sampler_playback", sp);
   row("sampler random, 1 thread", "sampler_random", sr);
-  row("sampler playback, 2 threads (wall)", "sampler_playback_2t", sp);
+  row("sampler playback, 2 threads (wall clock)", "sampler_playback_2t", sp);
   row("reference (Channel::value)", "reference_playback", sp);
 #ifdef ANIMCURVE_HAVE_GSL
   row("GSL natural spline, playback", "gsl_playback", sp);
   row("GSL natural spline, random", "gsl_random", sr);
 #else
-  std::printf("  GSL peer: not built (libgsl-dev not found)\n");
+  std::printf("| GSL peer | not built (libgsl-dev not found) | | |\n");
 #endif
-  row("roofline (memcpy of hot bytes)", "roofline", sp);
-  std::printf("  (ns/sample: CPU time of the sampling thread, except 2 threads: wall clock)\n");
-  std::printf("\n  max error %s of (1 + value range) (bound 1e-5), %s absolute; fit %s\n",
+  row("roofline (memcpy of the hot bytes)", "roofline", sp);
+  std::printf("\nns/sample: CPU time of the sampling thread, except 2 threads (wall clock); "
+              "× sampler: relative to the sampler in the same access pattern.\n\n");
+  auto yes = [](bool b) { return b ? "yes" : "**no**"; };
+  std::printf("| target | measured | reached |\n|---|---:|---|\n");
+  std::printf("| playback ≤ 2.5 ns | %s ns | %s |\n", number(sp).c_str(), yes(sp <= 2.5));
+  std::printf("| playback ≥ 10× faster than GSL | %s× | %s |\n", number(gsl_p / sp).c_str(),
+              yes(gsl_p / sp >= 10));
+  std::printf("| random ≥ 4× faster than GSL | %s× | %s |\n", number(gsl_r / sr).c_str(),
+              yes(gsl_r / sr >= 4));
+  std::printf("| 2 threads ≥ 1.7× one | %s× | %s |\n", number(sp / s2).c_str(),
+              yes(sp / s2 >= 1.7));
+  std::printf("| max error ≤ 1e-5 × (1 + range) | %s (%s absolute; fit %s) | %s |\n",
               number(err_rel).c_str(), number(err_abs).c_str(),
-              number(g.sampler.fit_error()).c_str());
-  std::printf("  targets: playback ≤ 2.5 ns %s; ≥ 10× GSL playback %s; random ≥ 4× GSL %s; "
-              "2 threads ≥ 1.7× %s; bytes/segment ≤ 48 %s; error ≤ 1e-5 %s\n",
-              sp <= 2.5 ? "yes" : "NO", gsl_p / sp >= 10 ? "yes" : "NO",
-              gsl_r / sr >= 4 ? "yes" : "NO", sp / s2 >= 1.7 ? "yes" : "NO",
-              bytes_per_segment <= 48 ? "yes" : "NO", err_rel <= 1e-5 ? "yes" : "NO");
+              number(g.sampler.fit_error()).c_str(), yes(err_rel <= 1e-5));
+  std::printf("| bytes per channel segment ≤ 48 | %s | %s |\n", number(bytes_per_segment).c_str(),
+              yes(bytes_per_segment <= 48));
   return 0;
 }

@@ -724,6 +724,10 @@ void Sampler::prefetch(std::uint32_t p, std::uint32_t i) const {
 }
 
 void Sampler::refill(double t, std::uint32_t i, SamplerCursor& cursor) const {
+  load(find(t, i, cursor), i, cursor);
+}
+
+std::uint32_t Sampler::find(double t, std::uint32_t i, const SamplerCursor& cursor) const {
   // The largest piece of the channel whose start ≤ t (the first one holds everything before
   // the second one's start), trying the cursor's piece and the next two first.
   const std::uint32_t first = first_[i], last = first_[i + 1] - 2;
@@ -749,7 +753,34 @@ void Sampler::refill(double t, std::uint32_t i, SamplerCursor& cursor) const {
     }
     p = static_cast<std::uint32_t>(base - start) + (base[0] <= t ? 1u : 0u) - 1u;
   }
-  load(p, i, cursor);
+  return p;
+}
+
+void Sampler::refill_block(double t, std::uint32_t begin, const std::uint8_t* flags,
+                           std::uint32_t n, SamplerCursor& cursor) const {
+  // Many channels at once (a jump, random access): in three passes, so that the cache misses
+  // of different channels overlap instead of queueing behind each other — ask for every
+  // channel's start times, then search them and ask for the pieces found, then copy those.
+  std::uint32_t found[kBlock];
+  std::uint32_t count = 0;
+  for_each_flagged(flags, n, 1, [&](std::uint32_t j) {
+    const std::uint32_t i = begin + j;
+    __builtin_prefetch(&start_[first_[i]]);
+    __builtin_prefetch(&start_[first_[i + 1] - 1]);
+    ++count;
+  });
+  if (count < 4) {
+    for_each_flagged(flags, n, 1, [&](std::uint32_t j) { refill(t, begin + j, cursor); });
+    return;
+  }
+  for_each_flagged(flags, n, 1, [&](std::uint32_t j) {
+    const std::uint32_t i = begin + j;
+    found[j] = find(t, i, cursor);
+    const float* c = &coef_[coef_first_[i] + (found[j] - first_[i]) * coef_count_[i]];
+    __builtin_prefetch(c);
+    __builtin_prefetch(c + coef_count_[i] - 1);
+  });
+  for_each_flagged(flags, n, 1, [&](std::uint32_t j) { load(found[j], begin + j, cursor); });
 }
 
 const Sampler::Group& Sampler::group_of(std::uint32_t i) const {
@@ -861,7 +892,7 @@ void Sampler::sample_range(double t, double next, std::uint32_t begin, std::uint
           if (any_outside != 0) {
             for (std::uint32_t j = 0; j < n; ++j) flags[j] &= outside[j] ? 0 : 3;
           }
-          for_each_flagged(flags, n, 1, [&](std::uint32_t j) { refill(t, b.begin + j, cursor); });
+          refill_block(t, b.begin, flags, n, cursor);
           for_each_flagged(flags, n, 2, [&](std::uint32_t j) {
             predict(t, step, b.begin + j, cursor);
           });
@@ -877,7 +908,7 @@ void Sampler::sample_range(double t, double next, std::uint32_t begin, std::uint
       } else {
         const double u = g.kind == Group::Kind::wrapped ? wrap_time(t, g.period) : t;
         if (k.check(b, &u, step, flags) != 0) {
-          for_each_flagged(flags, n, 1, [&](std::uint32_t j) { refill(u, b.begin + j, cursor); });
+          refill_block(u, b.begin, flags, n, cursor);
           for_each_flagged(flags, n, 2, [&](std::uint32_t j) {
             predict(u, step, b.begin + j, cursor);
           });

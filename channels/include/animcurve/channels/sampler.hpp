@@ -5,8 +5,8 @@
 // Compiling turns every segment into pieces that are polynomials in normalised local time
 // x = float(t − t0) · scale (0 ≤ x ≤ 1 over the piece): step, straight and hermite segments
 // exactly (degree 0, 1, 3), a parametric Bézier segment as degree-7 polynomials interpolated at
-// Chebyshev
-// nodes and verified on a dense grid against the exact θ(t), split only where one does not fit.
+// Chebyshev nodes and verified on a dense grid against the exact θ(t), split only where one
+// does not fit.
 // A sample is then: the time map (once per group of channels), the cursor check, Horner — the
 // last two in a loop compiled for AVX2/FMA and for portable x86-64, chosen at start-up.
 #pragma once
@@ -133,6 +133,11 @@ class Sampler {
   // Finds channel i's piece holding t (the cursor's piece and the next two first, then a
   // search of the channel's start times) and copies it into the cursor.
   void refill(double t, std::uint32_t i, SamplerCursor& cursor) const;
+  // The piece of channel i holding t (the search of refill, without the copy).
+  std::uint32_t find(double t, std::uint32_t i, const SamplerCursor& cursor) const;
+  // Refills the channels begin + j whose flags[j] has bit 0 set, j < n.
+  void refill_block(double t, std::uint32_t begin, const std::uint8_t* flags, std::uint32_t n,
+                    SamplerCursor& cursor) const;
   // Copies piece p of channel i into the cursor.
   void load(std::uint32_t p, std::uint32_t i, SamplerCursor& cursor) const;
   // Asks the memory system for channel i's piece p (its end time and coefficients).
