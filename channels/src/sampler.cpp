@@ -552,13 +552,14 @@ bool any_flag(const std::uint8_t* flags, std::uint32_t n) {
   return any != 0;
 }
 
-// Calls fn(j) for every j < n whose flags[j] has `bit` set, eight flags at a time.
+// Calls fn(j) for every j < n whose flags[j] has `bit` set, eight flags at a time; flags is
+// padded to whole words with zeros.
 template <class Fn>
 void for_each_flagged(const std::uint8_t* flags, std::uint32_t n, unsigned bit, Fn fn) {
   const std::uint64_t ones = 0x0101010101010101ull * bit;
   for (std::uint32_t base = 0; base < n; base += 8) {
-    std::uint64_t w = 0;
-    std::memcpy(&w, flags + base, std::min<std::uint32_t>(8, n - base));
+    std::uint64_t w;
+    std::memcpy(&w, flags + base, 8);
     w &= ones;
     while (w != 0) {
       fn(base + static_cast<std::uint32_t>(__builtin_ctzll(w)) / 8);
@@ -761,18 +762,23 @@ void Sampler::refill_block(double t, std::uint32_t begin, const std::uint8_t* fl
   // Many channels at once (a jump, random access): in three passes, so that the cache misses
   // of different channels overlap instead of queueing behind each other — ask for every
   // channel's start times, then search them and ask for the pieces found, then copy those.
+  int count = 0;
+  for (std::uint32_t j = 0; j < n; j += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, flags + j, 8);
+    // The set bytes summed by one multiply (popcount is a library call in portable x86-64).
+    count += static_cast<int>(((w & 0x0101010101010101ull) * 0x0101010101010101ull) >> 56);
+  }
+  if (count < 4) {  // forward playback: a channel or two per block
+    for_each_flagged(flags, n, 1, [&](std::uint32_t j) { refill(t, begin + j, cursor); });
+    return;
+  }
   std::uint32_t found[kBlock];
-  std::uint32_t count = 0;
   for_each_flagged(flags, n, 1, [&](std::uint32_t j) {
     const std::uint32_t i = begin + j;
     __builtin_prefetch(&start_[first_[i]]);
     __builtin_prefetch(&start_[first_[i + 1] - 1]);
-    ++count;
   });
-  if (count < 4) {
-    for_each_flagged(flags, n, 1, [&](std::uint32_t j) { refill(t, begin + j, cursor); });
-    return;
-  }
   for_each_flagged(flags, n, 1, [&](std::uint32_t j) {
     const std::uint32_t i = begin + j;
     found[j] = find(t, i, cursor);
