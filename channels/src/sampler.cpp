@@ -461,6 +461,26 @@ template <bool kPerChannel>
   return static_cast<unsigned>(any & 3u);
 }
 
+// For a block of mapped channels: times[j] = t, and outside[j] set where t is not inside the
+// channel's keyed range [in_lo[j], in_hi[j]] (those replay the map). Returns whether any is.
+[[gnu::always_inline]] inline bool outside_body(const double* __restrict in_lo,
+                                                const double* __restrict in_hi, std::uint32_t n,
+                                                double t, double* __restrict times,
+                                                std::uint8_t* __restrict outside) {
+  for (std::uint32_t j = 0; j < n; ++j) {
+    times[j] = t;
+    outside[j] = static_cast<std::uint8_t>((t < in_lo[j]) | (t > in_hi[j]));
+  }
+  std::memset(outside + n, 0, 8);
+  std::uint64_t any = 0;
+  for (std::uint32_t j = 0; j < n; j += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, outside + j, 8);
+    any |= w;
+  }
+  return any != 0;
+}
+
 // Horner in every channel of the block at its own time u[i] (PerChannel) or one shared u[0],
 // into out[i − begin]. Branch-free, so the compiler vectorises it across channels.
 template <bool kFma, bool kPerChannel>
@@ -492,6 +512,10 @@ unsigned check_portable(const Block& b, const double* u, double step, std::uint8
 unsigned check_each_portable(const Block& b, const double* u, double step, std::uint8_t* f) {
   return check_body<true>(b, u, step, f);
 }
+bool outside_portable(const double* lo, const double* hi, std::uint32_t n, double t,
+                      double* times, std::uint8_t* outside) {
+  return outside_body(lo, hi, n, t, times, outside);
+}
 void evaluate_portable(const Block& b, const double* u, float* out) {
   evaluate_body<false, false>(b, u, out);
 }
@@ -509,6 +533,10 @@ ANIMCURVE_AVX2 unsigned check_each_avx2(const Block& b, const double* u, double 
                                         std::uint8_t* f) {
   return check_body<true>(b, u, step, f);
 }
+ANIMCURVE_AVX2 bool outside_avx2(const double* lo, const double* hi, std::uint32_t n, double t,
+                                 double* times, std::uint8_t* outside) {
+  return outside_body(lo, hi, n, t, times, outside);
+}
 ANIMCURVE_AVX2 void evaluate_avx2(const Block& b, const double* u, float* out) {
   evaluate_body<true, false>(b, u, out);
 }
@@ -522,13 +550,15 @@ struct Kernels {
   unsigned (*check_each)(const Block&, const double*, double, std::uint8_t*);
   void (*evaluate)(const Block&, const double*, float*);
   void (*evaluate_each)(const Block&, const double*, float*);
+  bool (*outside)(const double*, const double*, std::uint32_t, double, double*, std::uint8_t*);
 };
 
 const Kernels& kernels(bool avx2) {
   static const Kernels portable{check_portable, check_each_portable, evaluate_portable,
-                                evaluate_each_portable};
+                                evaluate_each_portable, outside_portable};
 #ifdef ANIMCURVE_SAMPLER_AVX2
-  static const Kernels vector{check_avx2, check_each_avx2, evaluate_avx2, evaluate_each_avx2};
+  static const Kernels vector{check_avx2, check_each_avx2, evaluate_avx2, evaluate_each_avx2,
+                              outside_avx2};
   if (avx2) return vector;
 #endif
   (void)avx2;
@@ -539,17 +569,6 @@ const Kernels& kernels(bool avx2) {
 void scatter(const float* __restrict values, const std::uint32_t* __restrict index,
              std::uint32_t n, float* __restrict out) {
   for (std::uint32_t j = 0; j < n; ++j) out[index[j]] = values[j];
-}
-
-// Whether any of flags[0, n) is set; flags is padded to whole words with zeros.
-bool any_flag(const std::uint8_t* flags, std::uint32_t n) {
-  std::uint64_t any = 0;
-  for (std::uint32_t j = 0; j < n; j += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, flags + j, 8);
-    any |= w;
-  }
-  return any != 0;
 }
 
 // Calls fn(j) for every j < n whose flags[j] has `bit` set, eight flags at a time; flags is
@@ -877,14 +896,9 @@ void Sampler::sample_range(double t, double next, std::uint32_t begin, std::uint
       if (g.kind == Group::Kind::mapped) {
         // Inside its keyed range a mapped channel's local time is t itself: the hot loop as
         // for a direct channel. Only the others replay the map (and load their piece).
-        const double* in_lo = inside_lo_.data() + (b.begin - g.begin);
-        const double* in_hi = inside_hi_.data() + (b.begin - g.begin);
-        for (std::uint32_t j = 0; j < n; ++j) {
-          times[j] = t;
-          outside[j] = static_cast<std::uint8_t>((t < in_lo[j]) | (t > in_hi[j]));
-        }
-        std::memset(outside + n, 0, 8);
-        const bool any_outside = any_flag(outside, n);
+        const bool any_outside =
+            k.outside(inside_lo_.data() + (b.begin - g.begin),
+                      inside_hi_.data() + (b.begin - g.begin), n, t, times, outside);
         bool any_offset = false;
         if (any_outside != 0) {
           for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
