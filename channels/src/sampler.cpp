@@ -170,6 +170,9 @@ bool interpolate(const std::array<double, N>& x, const std::array<double, N>& y,
   return true;
 }
 
+// At most this many pieces per channel segment (compile time stays bounded for any input).
+constexpr int kMaxPiecesPerSegment = 1024;
+
 // Fits one channel's pieces (on its own time axis shifted by −shift) and appends them.
 class PieceFitter {
  public:
@@ -204,10 +207,14 @@ class PieceFitter {
     double ua = ta + shift <= s.t0() ? 0.0 : invert(ta + shift, 0.0, 1.0);
     const double u_end = tb + shift >= s.t1() ? 1.0 : invert(tb + shift, 0.0, 1.0);
     double t_from = ta;
+    // Bounded work whatever the input: after kMaxPiecesPerSegment pieces the rest of the
+    // segment is one best-effort piece. That happens only where θ changes by more than the
+    // bound within a rounding step of time (no piece can fit); fit_error() then reports it.
+    int pieces = 0;
     while (t_from < tb) {
       Fit best = fit(ua, u_end, t_from, tb);
       double u_to = u_end, t_to = tb;
-      if (best.error > tol_) {
+      if (best.error > tol_ && ++pieces < kMaxPiecesPerSegment) {
         // Bisect on the piece's end: `ok` fits, `bad` does not.
         double ok = ua, bad = u_end;
         Fit ok_fit{};
