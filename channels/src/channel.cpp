@@ -231,6 +231,10 @@ Evaluation Channel::evaluate_sided(double t, bool left) const {
   }
   e.value = saturate(e.value + m.value_offset);
   if (m.mirrored) e.slope = -e.slope;
+  // Control values near the double limit overflow the u-derivatives (inf − inf): the time
+  // derivatives are then indeterminate, reported as 0 rather than NaN.
+  if (std::isnan(e.slope)) e.slope = 0.0;
+  if (std::isnan(e.curvature)) e.curvature = 0.0;
   return e;
 }
 

@@ -170,8 +170,21 @@ bool interpolate(const std::array<double, N>& x, const std::array<double, N>& y,
   return true;
 }
 
-// At most this many pieces per channel segment (compile time stays bounded for any input).
+// A piece coefficient as a float, kept to a sixteenth of float's range so that a Horner sum of
+// them over x in [0, 1] can neither overflow nor meet inf − inf: values beyond float's range
+// saturate instead of becoming NaN. (NaN cannot come from finite channels; it maps to 0.)
+float coefficient(double a) {
+  constexpr double kLimit = std::numeric_limits<float>::max() / 16.0;
+  if (std::isnan(a)) return 0.0f;
+  return static_cast<float>(std::clamp(a, -kLimit, kLimit));
+}
+
+// Compile time stays bounded for any input: a segment gets at most kMaxPiecesPerSegment
+// pieces, and at most kMaxMissedPieces of them may be pieces where nothing short enough met
+// the tolerance (θ changing by more than the bound within a rounding step of time). Past either,
+// the rest of the segment is one best-effort piece, and fit_error() reports what it missed by.
 constexpr int kMaxPiecesPerSegment = 1024;
+constexpr int kMaxMissedPieces = 32;
 
 // Fits one channel's pieces (on its own time axis shifted by −shift) and appends them.
 class PieceFitter {
@@ -200,21 +213,19 @@ class PieceFitter {
     shift_ = shift;
     kind_ = s.kind;
     if (s.kind == SegmentKind::constant) {
-      const float c[1] = {static_cast<float>(s.bezier.v[0].y)};
+      const float c[1] = {coefficient(s.bezier.v[0].y)};
       out_.push(ta, c, 1);
       return;
     }
     double ua = ta + shift <= s.t0() ? 0.0 : invert(ta + shift, 0.0, 1.0);
     const double u_end = tb + shift >= s.t1() ? 1.0 : invert(tb + shift, 0.0, 1.0);
     double t_from = ta;
-    // Bounded work whatever the input: after kMaxPiecesPerSegment pieces the rest of the
-    // segment is one best-effort piece. That happens only where θ changes by more than the
-    // bound within a rounding step of time (no piece can fit); fit_error() then reports it.
-    int pieces = 0;
+    // Bounded work whatever the input (see kMaxPiecesPerSegment).
+    int pieces = 0, missed = 0;
     while (t_from < tb) {
       Fit best = fit(ua, u_end, t_from, tb);
       double u_to = u_end, t_to = tb;
-      if (best.error > tol_ && ++pieces < kMaxPiecesPerSegment) {
+      if (best.error > tol_ && ++pieces < kMaxPiecesPerSegment && missed < kMaxMissedPieces) {
         // Bisect on the piece's end: `ok` fits, `bad` does not.
         double ok = ua, bad = u_end;
         Fit ok_fit{};
@@ -237,15 +248,18 @@ class PieceFitter {
           best = ok_fit;
         } else {
           // Nothing short enough fits within time resolution: take the shortest tried.
+          ++missed;
           u_to = bad;
           best = fit(ua, bad, t_from, std::clamp(t_of(bad) - shift_, t_from, tb));
         }
         t_to = std::clamp(t_of(u_to) - shift_, t_from, tb);
         if (!(t_to > t_from)) {
-          // Below time resolution: the rest of the segment in one piece.
-          u_to = u_end;
-          t_to = tb;
-          best = fit(ua, u_end, t_from, tb);
+          // Below time resolution (a vertical tangent at the piece's start): the piece spans
+          // the next few representable times, so the rest of the segment keeps its accuracy.
+          t_to = t_from;
+          for (int k = 0; k < 4 && t_to < tb; ++k) t_to = std::nextafter(t_to, tb);
+          u_to = std::max(invert(t_to + shift_, ua, u_end), ua);
+          best = fit(ua, u_to, t_from, t_to);
         }
       }
       out_.push(t_from, best.c, kCoefs);
@@ -352,7 +366,7 @@ class PieceFitter {
       ok = interpolate<kCoefs>(x, y, a);
     }
     if (ok) {
-      for (int k = 0; k < kCoefs; ++k) f.c[k] = static_cast<float>(a[k]);
+      for (int k = 0; k < kCoefs; ++k) f.c[k] = coefficient(a[k]);
       f.error = error(f, ua, ub, ta);
     }
     if (!ok || !std::isfinite(f.error)) {
@@ -360,8 +374,8 @@ class PieceFitter {
       // chord instead.
       const double v0 = theta_of(ua), v1 = theta_of(ub);
       std::fill(f.c, f.c + kCoefs, 0.0f);
-      f.c[0] = static_cast<float>(v0);
-      f.c[1] = x_end > 0.0 ? static_cast<float>((v1 - v0) / x_end) : 0.0f;
+      f.c[0] = coefficient(v0);
+      f.c[1] = x_end > 0.0 ? coefficient((v1 - v0) / x_end) : 0.0f;
       f.error = error(f, ua, ub, ta);
     }
     return f;
