@@ -129,10 +129,15 @@ void check_segments(const Channel& c) {
     for (const auto& p : b.v) lo = std::min(lo, p.y), hi = std::max(hi, p.y), mag = std::max(mag, std::abs(p.y));
     const double slack = 8 * std::numeric_limits<double>::epsilon() * mag;
     const double delta = segs[i].t1() - segs[i].t0();
+    // The control points' t are doubles: near t = 1e6 a segment 1e-7 long holds only ~900 of
+    // them, and t'(u) = 3·(differences of those t) inherits their rounding. Allow that much.
+    const double t_rounding =
+        24 * std::numeric_limits<double>::epsilon() *
+        std::max({std::abs(b.v[0].x), std::abs(b.v[1].x), std::abs(b.v[2].x), std::abs(b.v[3].x)});
     for (int k = 0; k <= 32; ++k) {
       const double u = k / 32.0;
       if (segs[i].kind != SegmentKind::constant &&
-          b.d1(u).x < -1e-9 * delta)
+          b.d1(u).x < -1e-9 * delta - t_rounding)
         fuzz::fail("t'(u) < 0 after repair", c, b.de_casteljau(u).x, b.d1(u).x, 0.0);
       const double t = segs[i].t0() + u * delta;
       // The joints belong to either neighbour (and with keys an ulp apart, so may t).
