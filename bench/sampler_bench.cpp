@@ -39,13 +39,8 @@ constexpr int kFrames = 600;
 constexpr double kFps = 60.0;
 constexpr int kRepetitions = 5;
 
-constexpr CurveType kCurves[] = {CurveType::linear,      CurveType::step,
-                                 CurveType::bezier,      CurveType::b_spline,
-                                 CurveType::catmull_rom, CurveType::c2_interpolating,
-                                 CurveType::hermite};
-constexpr Extrapolation kModes[] = {Extrapolation::hold, Extrapolation::linear,
-                                    Extrapolation::cycle, Extrapolation::cycle_offset,
-                                    Extrapolation::oscillate};
+constexpr const auto& kCurves = kCurveTypes;
+constexpr const auto& kModes = kExtrapolations;
 
 // The default workload of issue 5: the seven curve types in equal shares, jittered key spacing
 // (gaps 0.5–1.5 × the mean), half of them wrapped with period L, the open half with every

@@ -22,13 +22,8 @@
 namespace animcurve {
 namespace {
 
-constexpr CurveType kCurves[] = {CurveType::linear,      CurveType::step,
-                                 CurveType::bezier,      CurveType::b_spline,
-                                 CurveType::catmull_rom, CurveType::c2_interpolating,
-                                 CurveType::hermite};
-constexpr Extrapolation kModes[] = {Extrapolation::hold, Extrapolation::linear,
-                                    Extrapolation::cycle, Extrapolation::cycle_offset,
-                                    Extrapolation::oscillate};
+constexpr const auto& kCurves = kCurveTypes;
+constexpr const auto& kModes = kExtrapolations;
 constexpr double kLength = 4.0;  // the scene length L: the period of wrapped channels
 
 // `n` points with jittered spacing over [t0, t0 + 0.85 L]; bezier handles wander in θ

@@ -44,6 +44,14 @@ std::optional<CurveType> parse_curve_type(std::string_view name);
 std::optional<Extrapolation> parse_extrapolation(std::string_view name);
 std::optional<RegressionMode> parse_regression_mode(std::string_view name);
 
+// Every curve type and extrapolation mode, in the order of the enums (to iterate over them).
+inline constexpr CurveType kCurveTypes[] = {
+    CurveType::linear,      CurveType::step,             CurveType::bezier, CurveType::b_spline,
+    CurveType::catmull_rom, CurveType::c2_interpolating, CurveType::hermite};
+inline constexpr Extrapolation kExtrapolations[] = {
+    Extrapolation::hold, Extrapolation::linear, Extrapolation::cycle, Extrapolation::cycle_offset,
+    Extrapolation::oscillate};
+
 // Every curve name, in the order of the enum (for help texts and error messages).
 inline constexpr std::string_view kCurveNames[] = {
     "linear", "step", "bezier", "b-spline", "catmull-rom", "c2-interpolating", "hermite"};
