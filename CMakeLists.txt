@@ -28,6 +28,7 @@ find_package(TBB CONFIG REQUIRED)
 add_subdirectory(engine)
 add_subdirectory(channels)
 add_subdirectory(io)
+add_subdirectory(plot)
 
 # The umbrella target: everything a program linking the runtime needs.
 add_library(animcurve INTERFACE)
@@ -81,12 +82,12 @@ else()
 endif()
 
 # Installation and the CMake package config.
-install(TARGETS animcurve_engine animcurve_channels animcurve_io animcurve
+install(TARGETS animcurve_engine animcurve_channels animcurve_io animcurve_plot animcurve
   EXPORT animcurveTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/ engine/include/ channels/include/ io/include/
+install(DIRECTORY include/ engine/include/ channels/include/ io/include/ plot/include/
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT animcurveTargets NAMESPACE animcurve::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/animcurve)

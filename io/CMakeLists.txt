@@ -1,2 +1,2 @@
-# animcurve_io: JSON scenes (load, validate, save) and SVG plots.
-animcurve_library(animcurve_io DEPS animcurve_channels nlohmann_json::nlohmann_json)
+# animcurve_io: JSON scenes (load, validate, save).
+animcurve_library(animcurve_io DEPS animcurve_channels PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -9,7 +9,8 @@ function(animcurve_test_suite folder)
   endif()
   set(target test_${folder})
   add_executable(${target} ${sources})
-  target_link_libraries(${target} PRIVATE animcurve::animcurve GTest::gtest GTest::gtest_main
+  target_link_libraries(${target} PRIVATE animcurve::animcurve animcurve::animcurve_plot
+                        nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main
                         animcurve_warnings ${ARGN})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${target} PRIVATE
@@ -21,6 +22,7 @@ endfunction()
 animcurve_test_suite(engine)
 animcurve_test_suite(channels)
 animcurve_test_suite(io)
+animcurve_test_suite(plot)
 animcurve_test_suite(cli)
 if(TARGET test_cli)
   add_dependencies(test_cli animcurve_cli)

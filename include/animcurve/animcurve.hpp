@@ -11,5 +11,4 @@
 #include <animcurve/channels/channel_spec.hpp>
 #include <animcurve/channels/sampler.hpp>
 
-#include <animcurve/io/plot.hpp>
 #include <animcurve/io/scene.hpp>

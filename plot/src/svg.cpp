@@ -1,7 +1,7 @@
 // The graph-editor SVG: one panel per channel. Curves are tessellated by the engine's adaptive
 // DisplayBezier after their control points are mapped to pixels (flatness is affine-dependent),
 // so the polyline is as fine as the picture needs and no finer.
-#include <animcurve/io/plot.hpp>
+#include <animcurve/plot/svg.hpp>
 
 #include <algorithm>
 #include <cmath>
