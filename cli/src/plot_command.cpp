@@ -1,9 +1,9 @@
-// `animcurve plot`: the graph-editor SVG of a scene's channels (io/plot.hpp draws it).
+// `animcurve plot`: the graph-editor SVG of a scene's channels (animcurve/plot/svg.hpp draws it).
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
-#include <animcurve/io/plot.hpp>
+#include <animcurve/plot/svg.hpp>
 
 #include "cli.hpp"
 
