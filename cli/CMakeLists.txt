@@ -1,8 +1,13 @@
-# The animcurve command: eval, check, plot, view.
+# The animcurve command: eval, check, plot, view. Everything but main() is the static library
+# animcurve_command, which the tests and the command-line fuzz target also link.
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_executable(animcurve_cli ${cli_sources})
+list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
+add_library(animcurve_command STATIC ${cli_sources})
+target_include_directories(animcurve_command PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(animcurve_command PUBLIC animcurve::animcurve animcurve::animcurve_plot
+                      CLI11::CLI11 PRIVATE animcurve_warnings)
+target_compile_definitions(animcurve_command PRIVATE ANIMCURVE_VERSION="${PROJECT_VERSION}")
+add_executable(animcurve_cli src/main.cpp)
 set_target_properties(animcurve_cli PROPERTIES OUTPUT_NAME animcurve)
-target_link_libraries(animcurve_cli PRIVATE animcurve::animcurve animcurve::animcurve_plot CLI11::CLI11
-                      animcurve_warnings)
-target_compile_definitions(animcurve_cli PRIVATE ANIMCURVE_VERSION="${PROJECT_VERSION}")
+target_link_libraries(animcurve_cli PRIVATE animcurve_command animcurve_warnings)
 install(TARGETS animcurve_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -51,6 +51,10 @@ struct PlotCommandOptions {
   int height = 0;
 };
 
+// The whole command: parses argv, runs one subcommand and returns the exit status. Installs the
+// signal handlers of output.hpp for its duration; never throws.
+int run_command(int argc, char** argv);
+
 int run_eval(const EvalOptions& options);
 int run_check(const CheckOptions& options);
 int run_plot(const PlotCommandOptions& options);

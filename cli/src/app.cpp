@@ -1,0 +1,253 @@
+// The `animcurve` command line: parses it with CLI11 and runs one subcommand (main.cpp calls it).
+// Exit status 2 for every usage error, as for an invalid scene.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <exception>
+#include <iostream>
+#include <new>
+#include <string_view>
+
+#include <CLI/CLI.hpp>
+
+#include "cli.hpp"
+
+namespace {
+
+using namespace animcurve::cli;
+
+void add_scene(CLI::App* cmd, std::string& scene) {
+  cmd->add_option("SCENE", scene, "Scene file (JSON, format version 1 or 2), or - for standard input")
+      ->required();
+}
+
+// Stores a number option into an optional so "not given" stays distinguishable from any value.
+CLI::Option* add_number(CLI::App* cmd, const std::string& name, std::optional<double>& target,
+                        const std::string& help) {
+  return cmd->add_option_function<double>(
+      name, [&target](const double& v) { target = v; }, help);
+}
+
+constexpr std::string_view kSubcommands[] = {"eval", "check", "plot"};
+
+// The first argument names the subcommand unless it is an option (--help, --version): an
+// unknown name is refused here with a suggestion, before CLI11 would only say that a
+// subcommand is required.
+bool check_subcommand_name(int argc, char** argv) {
+  if (argc < 2) {
+    print_error("a subcommand is required: eval, check or plot (see 'animcurve --help')");
+    return false;
+  }
+  const std::string_view name = argv[1];
+  if (name == "-h" || name == "--help" || name == "--version") return true;
+  if (!name.empty() && name[0] == '-') {
+    print_error("unknown option '" + std::string(name) +
+                "': the subcommand comes first (see 'animcurve --help')");
+    return false;
+  }
+  for (std::string_view sub : kSubcommands) {
+    if (sub == name) return true;
+  }
+  const std::string_view best = animcurve::closest_name(name, kSubcommands);
+  std::string message = "unknown subcommand '" + std::string(name) + "'";
+  if (!best.empty()) {
+    message += "; did you mean '" + std::string(best) + "'?";
+  } else {
+    message += " (the subcommands are eval, check and plot; see 'animcurve --help')";
+  }
+  print_error(message);
+  return false;
+}
+
+// --times T1,T2,... (the option may be repeated): every item a finite number. Prints the
+// error and returns false for an empty list, an empty item or one that is not a number.
+bool parse_times(const std::vector<std::string>& texts, std::vector<double>& times) {
+  for (const std::string& text : texts) {
+    const std::string shown = "--times '" + text + "'";
+    if (text.find_first_not_of(" \t") == std::string::npos) {
+      print_error(shown + ": no times given (--times T1,T2,...)");
+      return false;
+    }
+    std::size_t begin = 0, index = 1;
+    for (;; ++index) {
+      const std::size_t comma = std::min(text.find(',', begin), text.size());
+      std::string_view item(text.data() + begin, comma - begin);
+      while (!item.empty() && (item.front() == ' ' || item.front() == '\t')) item.remove_prefix(1);
+      while (!item.empty() && (item.back() == ' ' || item.back() == '\t')) item.remove_suffix(1);
+      if (item.empty()) {
+        print_error(shown + ": time " + std::to_string(index) + " is empty");
+        return false;
+      }
+      double t = 0;
+      const std::string_view digits = item.front() == '+' ? item.substr(1) : item;
+      const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), t);
+      if (error != std::errc() || end != digits.data() + digits.size() || digits.empty()) {
+        print_error(shown + ": '" + std::string(item) + "' is not a number");
+        return false;
+      }
+      if (!std::isfinite(t)) {
+        print_error(shown + ": '" + std::string(item) + "' is not a finite number");
+        return false;
+      }
+      times.push_back(t);
+      if (comma == text.size()) break;
+      begin = comma + 1;
+    }
+  }
+  return true;
+}
+
+int run(int argc, char** argv) {
+  if (!check_subcommand_name(argc, argv)) return kExitInvalid;
+  CLI::App app{
+      "animcurve: evaluate, check and plot keyframe-animation scenes (JSON channels θ(t)).",
+      "animcurve"};
+  app.set_version_flag("--version", std::string("animcurve ") + ANIMCURVE_VERSION,
+                       "Print the version and exit");
+  app.require_subcommand(1);
+  app.footer(
+      "Exit status: 0 fine, 1 a looping scene pops (check), 2 invalid scene or usage.\n"
+      "Examples:\n"
+      "  animcurve eval samples/walk_cycle.json --fps 10\n"
+      "  animcurve check samples/walk_cycle.json --loop\n"
+      "  animcurve plot samples/curve_gallery.json -o gallery.svg\n"
+      "Run 'animcurve SUBCOMMAND --help' for the options of each.");
+
+  EvalOptions eval;
+  CLI::App* eval_cmd = app.add_subcommand(
+      "eval",
+      "Evaluate channels at frames k/fps from --start to --end (both included) or at the given "
+      "--times; print CSV (time,<channels...>) or JSON. Values are the exact double-precision "
+      "ones, each the shortest decimal that reads back to the same double; --runtime prints "
+      "the float runtime Sampler's instead (what a game gets).");
+  add_scene(eval_cmd, eval.scene);
+  add_number(eval_cmd, "--fps", eval.fps, "Frames per second [default: the scene's \"fps\"]");
+  add_number(eval_cmd, "--start", eval.start, "First frame time in seconds [default: 0]");
+  add_number(eval_cmd, "--end", eval.end,
+             "Last frame time in seconds [default: the scene's \"duration\"]");
+  std::vector<std::string> times_text;
+  CLI::Option* times_opt =
+      eval_cmd->add_option("--times", times_text,
+                           "Evaluate at these times instead of frames, comma-separated (T1,T2,...)")
+          ->allow_extra_args(false);
+  eval_cmd
+      ->add_option("--channels", eval.channels,
+                   "Only these channels, in this order, comma-separated [default: all]")
+      ->delimiter(',');
+  eval_cmd->add_option("--format", eval.format, "Output format")
+      ->check(CLI::IsMember({"csv", "json"}))
+      ->capture_default_str();
+  eval_cmd->add_flag("--runtime", eval.runtime,
+                     "Print what the float runtime Sampler returns (each value the shortest "
+                     "text of its float) instead of the exact double values");
+  eval_cmd->add_option("-o,--output", eval.output,
+                       "Write to FILE (complete or not at all) [default: standard output]");
+  eval_cmd->add_flag("--force", eval.force,
+                     "-o may replace a file without write permission, or write a hard-linked "
+                     "file in place");
+  eval_cmd->footer(
+      "Examples:\n"
+      "  animcurve eval samples/walk_cycle.json --fps 10 --channels hips.rotate_z,hips.translate_y\n"
+      "  animcurve eval samples/pendulum.json --times 0,0.25,0.5 --format json\n"
+      "  animcurve eval samples/walk_cycle.json --fps 60 --runtime   # the game's float values\n"
+      "  cat samples/pendulum.json | animcurve eval - -o values.csv");
+
+  CheckOptions check;
+  CLI::App* check_cmd = app.add_subcommand(
+      "check",
+      "Validate a scene and report per channel its curve type, keys, time range, monotonic-time "
+      "repairs, a dropped closing key and, for a loop, the continuity of the seam (discontinuous "
+      "| C0 | C1 | C2) with the jumps in θ, θ′ and θ″. Exit 0 fine, 1 a pop at the seam (with "
+      "--strict also a kink or any repair), 2 invalid scene.");
+  add_scene(check_cmd, check.scene);
+  check_cmd->add_flag("--loop", check.loop,
+                      "Check the seam as if played as a loop [default: the scene's \"loop\"]");
+  check_cmd->add_flag("--strict", check.strict,
+                      "Also fail (exit 1) on a C0 seam (a kink) or any repair");
+  check_cmd->add_option("--format", check.format, "Report format")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  check_cmd->footer(
+      "Examples:\n"
+      "  animcurve check samples/walk_cycle.json --loop\n"
+      "  animcurve check samples/bouncing_ball.json --loop   # exit status 1: as a loop it pops\n"
+      "  animcurve check samples/regression_demo.json --strict --format json   # exit status 1: "
+      "repairs");
+
+  PlotCommandOptions plot;
+  CLI::App* plot_cmd = app.add_subcommand(
+      "plot",
+      "Draw the channels as an SVG graph-editor view: one panel per channel with the curve, its "
+      "keys and handles, phantom keys (faded), extrapolation (dashed) and the window [0, L].");
+  add_scene(plot_cmd, plot.scene);
+  plot_cmd->add_option("-o,--output", plot.output, "SVG file to write (complete or not at all)")
+      ->required();
+  plot_cmd->add_flag("--force", plot.force,
+                     "-o may replace a file without write permission, or write a hard-linked "
+                     "file in place");
+  plot_cmd
+      ->add_option("--channels", plot.channels,
+                   "Only these channels, in this order, comma-separated [default: all]")
+      ->delimiter(',');
+  add_number(plot_cmd, "--start", plot.start,
+             "Left edge of the time axis [default: 0 or the first key, less a margin]");
+  add_number(plot_cmd, "--end", plot.end,
+             "Right edge of the time axis [default: the duration or the last key, plus a "
+             "margin]");
+  plot_cmd->add_option("--width", plot.width, "Picture width in pixels")
+      ->check(CLI::Range(200, 20000))
+      ->capture_default_str();
+  plot_cmd
+      ->add_option("--height", plot.height,
+                   "Picture height in pixels (0: from the panels); a height too small for the "
+                   "panels is an error that names the least height they fit in")
+      ->check(CLI::Range(0, 200000))
+      ->capture_default_str();
+  plot_cmd->footer(
+      "Examples:\n"
+      "  animcurve plot samples/curve_gallery.json -o gallery.svg\n"
+      "  animcurve plot samples/walk_cycle.json -o hips.svg --channels hips.rotate_z --start -1 "
+      "--end 3");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version are "errors" that exit 0: CLI11 prints them.
+    if (e.get_exit_code() == 0) {
+      return app.exit(e, std::cout, std::cerr) == 0 ? kExitOk : kExitInvalid;
+    }
+    std::string help = "animcurve";
+    if (argc > 1 && std::find(std::begin(kSubcommands), std::end(kSubcommands),
+                              std::string_view(argv[1])) != std::end(kSubcommands)) {
+      help += std::string(" ") + argv[1];
+    }
+    print_error(std::string(e.what()) + " (see '" + help + " --help')");
+    return kExitInvalid;
+  }
+  eval.times_given = times_opt->count() > 0;
+  if (!parse_times(times_text, eval.times)) return kExitInvalid;
+
+  if (eval_cmd->parsed()) return run_eval(eval);
+  if (check_cmd->parsed()) return run_check(check);
+  return run_plot(plot);
+}
+
+}  // namespace
+
+namespace animcurve::cli {
+
+int run_command(int argc, char** argv) {
+  CommandGuard guard;  // signals, standard output's errors (output.hpp)
+  try {
+    return guard.finish(run(argc, argv));
+  } catch (const std::bad_alloc&) {
+    print_out_of_memory();
+  } catch (const OutputStopped& stop) {
+    return guard.finish(stop.status);
+  } catch (const std::exception& e) {
+    print_error(std::string("internal error: ") + e.what());
+  }
+  return kExitInvalid;
+}
+
+}  // namespace animcurve::cli
