@@ -1,0 +1,55 @@
+// The drawable pieces of a channel over a time range, in the (t, θ) plane: what a picture of the
+// channel draws, shared by the SVG plot and the HTML view.
+//
+// Every Bézier, Hermite, linear and step segment is one cubic with the channel's own control
+// points (after repair), clipped to the range by de Casteljau subdivision at the u whose t is
+// the range's edge; repetitions outside the keyed range (cycle, cycle-offset, oscillate, wrap)
+// are the same cubics moved affinely as Channel::map_time maps them; hold and linear
+// extrapolation are straight cubics. Only what is not a cubic is flattened: easing segments, to
+// within a tolerance in pixels, and a far zoom-out with very many repetitions, sampled per
+// pixel. Value jumps (a step, a held key, a dual-valued key, a cycle that does not close) are
+// vertical pieces of their own.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include <animcurve/channels/channel.hpp>
+
+namespace animcurve {
+
+struct CurvePiece {
+  enum class Kind : std::uint8_t {
+    cubic,     // `cubic` holds the piece's control points, t(u) monotonic non-decreasing
+    polyline,  // `points` holds a flattened non-cubic piece (easing, or sampled), t increasing
+  };
+  // before / after: extrapolation, or a repetition outside [start(), end()] (drawn dashed).
+  enum class Region : std::uint8_t { inside, before, after };
+  Kind kind = Kind::cubic;
+  Region region = Region::inside;
+  bool phantom = false;  // a repetition of a wrapped channel outside its period
+  // A vertical riser at one time from the value before it to the value after it (a polyline of
+  // two points with equal t); it does not follow θ(t), which takes one of its ends.
+  bool jump = false;
+  std::array<glm::dvec2, 4> cubic{};  // Kind::cubic: exact (t, θ) control points
+  std::vector<glm::dvec2> points;     // Kind::polyline
+};
+
+struct PieceOptions {
+  double t0 = 0, t1 = 1;                // the time range drawn
+  double t_per_px = 1e-3, v_per_px = 1e-3;  // the picture's scale: seconds and θ per pixel
+  double tolerance_px = 0.25;           // how far a flattened piece may stray, in pixels
+};
+
+// The pieces in time order (a jump between the pieces it joins). Empty for a bad range
+// (non-finite, or t1 ≤ t0). Never NaN from finite input.
+std::vector<CurvePiece> curve_pieces(const Channel& channel, const PieceOptions& options);
+
+// The time and value of a piece at its start and end (the ends of the cubic or polyline).
+glm::dvec2 piece_start(const CurvePiece& piece);
+glm::dvec2 piece_end(const CurvePiece& piece);
+
+}  // namespace animcurve
