@@ -1,6 +1,7 @@
-// The graph-editor SVG: one panel per channel. Curves are tessellated by the engine's adaptive
-// DisplayBezier after their control points are mapped to pixels (flatness is affine-dependent),
-// so the polyline is as fine as the picture needs and no finer.
+// The graph-editor SVG: one panel per channel, or one panel for all (overlay). Curves are the
+// channels' own cubic segments written as SVG cubic commands (C) after their control points
+// are mapped to pixels (an affine map keeps a cubic a cubic); only what is not a cubic (easing)
+// is flattened, to within a quarter pixel (animcurve/plot/pieces.hpp).
 #include <animcurve/plot/svg.hpp>
 
 #include <algorithm>
@@ -10,25 +11,30 @@
 #include <string_view>
 #include <vector>
 
-#include <animcurve/engine/display.hpp>
+#include <animcurve/engine/bezier.hpp>
+#include <animcurve/plot/pieces.hpp>
 
 namespace animcurve {
 
 namespace {
 
 // Layout, in pixels.
-constexpr double kLeft = 74;          // room for the θ tick labels
+constexpr double kLeft = 80;          // room for the θ tick labels and the unit
 constexpr double kRight = 22;
-constexpr double kHeader = 62;        // title and legend
+constexpr double kHeaderOneRow = 62;  // title and one row of legend
+constexpr double kLegendRow = 18;     // each further row of legend
 constexpr double kPanelTitle = 26;    // above each plot area
 constexpr double kPanelAxis = 30;     // below each plot area: time tick labels
 constexpr double kFooter = 24;        // "t (s)"
 constexpr double kDefaultPlotHeight = 150;
+constexpr double kDefaultOverlayHeight = 360;
 constexpr double kMinPlotHeight = 40;
+constexpr double kMinOverlayHeight = 80;
 
-// Beyond this many repeated copies of the keyed range, extrapolation is drawn from values
-// sampled per pixel instead (a far zoom-out of a short cycle).
-constexpr double kMaxCopies = 400;
+// Handles are drawn only for keys at least this far (in pixels) right of the last key whose
+// handles were drawn: where keys crowd (many hermite keys per pixel column) a readable subset
+// keeps its handles. Keys are always drawn.
+constexpr double kHandleSpacing = 12;
 
 constexpr std::string_view kCurveColour = "#1f5fbf";
 constexpr std::string_view kHandleColour = "#8a8f98";
@@ -38,6 +44,37 @@ constexpr std::string_view kGrid = "#e6e6e6";
 constexpr std::string_view kFrame = "#b9bec6";
 constexpr std::string_view kText = "#2b2f36";
 constexpr std::string_view kMuted = "#6b717b";
+
+// Overlay colours: a qualitative palette, then hues a golden angle apart.
+constexpr std::string_view kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
+                                         "#9467bd", "#8c564b", "#e377c2", "#17becf",
+                                         "#bcbd22", "#7f7f7f"};
+
+std::string hex_colour(double r, double g, double b) {
+  char buffer[8];
+  auto byte = [](double x) { return static_cast<int>(std::lround(std::clamp(x, 0.0, 1.0) * 255)); };
+  std::snprintf(buffer, sizeof buffer, "#%02x%02x%02x", byte(r), byte(g), byte(b));
+  return buffer;
+}
+
+std::string overlay_colour(std::size_t i) {
+  constexpr std::size_t n = std::size(kPalette);
+  if (i < n) return std::string(kPalette[i]);
+  // HSL with s = 0.65, l = 0.42 and hue stepping by the golden angle.
+  const double h = std::fmod(static_cast<double>(i - n) * 137.508 + 20.0, 360.0) / 60.0;
+  const double s = 0.65, l = 0.42;
+  const double c = (1 - std::abs(2 * l - 1)) * s;
+  const double x = c * (1 - std::abs(std::fmod(h, 2.0) - 1));
+  double r = 0, g = 0, b = 0;
+  if (h < 1) r = c, g = x;
+  else if (h < 2) r = x, g = c;
+  else if (h < 3) g = c, b = x;
+  else if (h < 4) g = x, b = c;
+  else if (h < 5) r = x, b = c;
+  else r = c, b = x;
+  const double m = l - c / 2;
+  return hex_colour(r + m, g + m, b + m);
+}
 
 std::string num(double x) {
   if (!std::isfinite(x)) x = 0;
@@ -117,66 +154,47 @@ struct Frame {
   double x0, x1, y0, y1;  // plot area: left, right, top, bottom
   double t0, t1;          // time range shown
   double lo, hi;          // θ range shown
-  glm::dvec2 operator()(glm::dvec2 p) const {
-    return {x0 + (p.x - t0) / (t1 - t0) * (x1 - x0), y1 - (p.y - lo) / (hi - lo) * (y1 - y0)};
-  }
+  glm::dvec2 operator()(glm::dvec2 p) const { return {x(p.x), y(p.y)}; }
   double x(double t) const { return x0 + (t - t0) / (t1 - t0) * (x1 - x0); }
   double y(double v) const { return y1 - (v - lo) / (hi - lo) * (y1 - y0); }
 };
 
-// An affine copy of the keyed range: t ↦ shift + (mirrored ? −t : t), θ ↦ θ + offset.
-struct Copy {
-  double shift = 0;
-  bool mirrored = false;
-  double offset = 0;
-  glm::dvec2 operator()(glm::dvec2 p) const {
-    return {mirrored ? shift - p.x : shift + p.x, p.y + offset};
-  }
-};
-
-// The piece of a pixel-space segment with x in [xa, xb]; x(u) is monotonic in u (channels
-// guarantee monotonic t(u)), inverted as channels invert t(u). Empty when the segment misses
-// the range.
-std::optional<CubicBezier> clip_x(CubicBezier b, double xa, double xb) {
-  if (b.v[0].x > b.v[3].x) b = CubicBezier{{b.v[3], b.v[2], b.v[1], b.v[0]}};
-  if (b.v[3].x < xa || b.v[0].x > xb) return std::nullopt;
-  const double u0 = b.v[0].x < xa ? solve_time(b, xa) : 0.0;
-  const double u1 = b.v[3].x > xb ? solve_time(b, xb) : 1.0;
-  if (u0 == 0.0 && u1 == 1.0) return b;
-  if (!(u1 > u0)) return std::nullopt;
-  return b.sub(u0, u1);
-}
-
-// A polyline in pixels, written as SVG path data; points closer than a fraction of a pixel to
-// the previous one are dropped (they cannot be seen and only grow the file).
+// A path in pixels, written as SVG path data: cubic pieces as C commands, polylines as L with
+// points closer than a fraction of a pixel to the previous one dropped (they cannot be seen
+// and only grow the file). A piece that starts where the path is continues it.
 class PathData {
  public:
-  void move(glm::dvec2 p) {
+  void start_at(glm::dvec2 p) {
+    if (started_ && std::abs(p.x - end_.x) < 0.05 && std::abs(p.y - end_.y) < 0.05) return;
     flush_pending();
     text_ += "M" + num(p.x) + " " + num(p.y);
-    last_ = p;
+    end_ = written_ = p;
     started_ = true;
   }
   void line(glm::dvec2 p) {
-    if (!started_) return move(p);
-    if (std::abs(p.x - last_.x) < 0.25 && std::abs(p.y - last_.y) < 0.25) {
-      pending_ = p;
+    if (!started_) return start_at(p);
+    end_ = p;
+    if (std::abs(p.x - written_.x) < 0.25 && std::abs(p.y - written_.y) < 0.25) {
       has_pending_ = true;
       return;
     }
     has_pending_ = false;
     text_ += "L" + num(p.x) + " " + num(p.y);
-    last_ = p;
+    written_ = p;
   }
-  // Appends a polyline: joined to the current one when it starts where that ends.
-  void polyline(const std::vector<glm::dvec2>& points, bool join) {
-    if (points.empty()) return;
-    if (started_ && join) {
-      line(points.front());
-    } else {
-      move(points.front());
+  void cubic(const std::array<glm::dvec2, 4>& v) {
+    start_at(v[0]);
+    flush_pending();
+    const glm::dvec2 lo = glm::min(glm::min(v[0], v[1]), glm::min(v[2], v[3]));
+    const glm::dvec2 hi = glm::max(glm::max(v[0], v[1]), glm::max(v[2], v[3]));
+    if (hi.x - lo.x < 0.5 && hi.y - lo.y < 0.5) {
+      // Smaller than a pixel: a cubic cannot be told from its chord.
+      line(v[3]);
+      return;
     }
-    for (std::size_t i = 1; i < points.size(); ++i) line(points[i]);
+    text_ += "C" + num(v[1].x) + " " + num(v[1].y) + " " + num(v[2].x) + " " + num(v[2].y) +
+             " " + num(v[3].x) + " " + num(v[3].y);
+    end_ = written_ = v[3];
   }
   std::string finish() {
     flush_pending();
@@ -186,197 +204,141 @@ class PathData {
 
  private:
   void flush_pending() {
-    if (has_pending_) text_ += "L" + num(pending_.x) + " " + num(pending_.y);
+    if (has_pending_) {
+      text_ += "L" + num(end_.x) + " " + num(end_.y);
+      written_ = end_;
+    }
     has_pending_ = false;
   }
   std::string text_;
-  glm::dvec2 last_{}, pending_{};
+  glm::dvec2 end_{}, written_{};
   bool started_ = false, has_pending_ = false;
 };
 
-// The drawable (t, θ) Bézier of a segment: a step segment is flat at its starting value.
-// A held-next segment is flat at its ending value (it leaves its key at once).
-CubicBezier drawable(const Segment& s) {
-  if (s.kind != SegmentKind::constant && s.kind != SegmentKind::constant_next) return s.bezier;
-  const double y = s.kind == SegmentKind::constant ? s.bezier.v[0].y : s.bezier.v[3].y;
-  const glm::dvec2 a{s.bezier.v[0].x, y};
-  const glm::dvec2 b{s.bezier.v[3].x, y};
-  return CubicBezier{{a, a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0, b}};
+// The pieces of one region class (inside, or extrapolated: before and after) as path data.
+std::string path_of(const std::vector<CurvePiece>& pieces, bool inside, const Frame& f) {
+  PathData path;
+  for (const CurvePiece& p : pieces) {
+    if ((p.region == CurvePiece::Region::inside) != inside) continue;
+    if (p.kind == CurvePiece::Kind::cubic) {
+      std::array<glm::dvec2, 4> v = p.cubic;
+      for (glm::dvec2& q : v) q = f(q);
+      path.cubic(v);
+    } else if (!p.points.empty()) {
+      path.start_at(f(p.points.front()));
+      for (std::size_t i = 1; i < p.points.size(); ++i) path.line(f(p.points[i]));
+    }
+  }
+  return path.finish();
 }
 
-// An easing segment is not a cubic: sampled at least every 2 pixels of its width.
-void draw_easing(const Segment& s, const Copy& copy, const Frame& f, std::vector<glm::dvec2>& points) {
-  const glm::dvec2 a = s.bezier.v[0], b = s.bezier.v[3];
-  const double width = std::abs(f(copy(b)).x - f(copy(a)).x);
-  const int n = static_cast<int>(std::clamp(width / 2.0, 16.0, 4000.0));
-  points.clear();
-  for (int k = 0; k <= n; ++k) {
-    const double x = (b.x - a.x) * k / n;
-    const double v = k == 0   ? a.y
-                     : k == n ? b.y
-                              : evaluate_easing(s.easing, x, a.y, b.y - a.y, b.x - a.x).value;
-    points.push_back(f(copy({a.x + x, v})));
-  }
-}
-
-// Tessellates the channel's segments, mapped by `copy` then to pixels, into `path`.
-void draw_segments(const Channel& c, const Copy& copy, const Frame& f, PathData& path) {
-  DisplayOptions display;
-  display.max_depth = 10;
-  const double xa = f.x0 - 2, xb = f.x1 + 2;
-  std::vector<glm::dvec2> points;
-  bool join = false;
-  const auto segments = c.segments();
-  // Visit in drawing (left to right) order so consecutive pieces join.
-  for (std::size_t n = 0; n < segments.size(); ++n) {
-    const std::size_t i = copy.mirrored ? segments.size() - 1 - n : n;
-    if (segments[i].kind == SegmentKind::easing) {
-      draw_easing(segments[i], copy, f, points);
-      if (copy.mirrored) std::reverse(points.begin(), points.end());
-      path.polyline(points, join);
-      join = true;
-      continue;
-    }
-    CubicBezier b = drawable(segments[i]);
-    for (glm::dvec2& v : b.v) v = f(copy(v));
-    std::optional<CubicBezier> piece = clip_x(b, xa, xb);
-    if (!piece) {
-      join = false;
-      continue;
-    }
-    points.clear();
-    const glm::dvec2 lo = glm::min(glm::min(piece->v[0], piece->v[1]),
-                                   glm::min(piece->v[2], piece->v[3]));
-    const glm::dvec2 hi = glm::max(glm::max(piece->v[0], piece->v[1]),
-                                   glm::max(piece->v[2], piece->v[3]));
-    if (hi.x - lo.x < 0.5 && hi.y - lo.y < 0.5) {
-      points = {piece->v[0], piece->v[3]};
-    } else {
-      display_bezier(*piece, points, display);
-    }
-    // A step jumps at each key: the riser joins the previous flat piece to this one.
-    path.polyline(points, join);
-    join = true;
-  }
-}
-
-// The values of the channel sampled per pixel over [ta, tb], as a polyline (for far
-// zoom-outs of a repeating channel, where copying segments would be wasteful).
-void draw_sampled(const Channel& c, double ta, double tb, const Frame& f, PathData& path) {
-  if (!(tb > ta)) return;
-  const double pixels = std::max(2.0, (f.x(tb) - f.x(ta)) * 2);
-  const int n = static_cast<int>(std::min(pixels, 40000.0));
-  std::vector<glm::dvec2> points;
-  for (int k = 0; k <= n; ++k) {
-    const double t = ta + (tb - ta) * k / n;
-    points.push_back(f({t, c.value(t)}));
-  }
-  path.polyline(points, false);
-}
-
-// The repetitions k (≠ 0) of the keyed range [a, b] that fall inside [ta, tb].
-struct Span {
-  double first = 1, last = 0;
-};
-Span repetitions(double a, double s, double ta, double tb) {
-  return {std::floor((ta - a) / s), std::floor((tb - a) / s)};
-}
-
-void draw_extrapolation(const Channel& c, const Frame& f, PathData& path) {
-  const double a = c.start(), b = c.end();
-  if (c.segments().empty()) {
-    // A constant: one value everywhere.
-    const double v = c.value(a);
-    path.move(f({f.t0, v}));
-    path.line(f({f.t1, v}));
-    return;
-  }
-  const double span = c.wraps() ? c.period() : b - a;
-  if (!(span > 0)) return;
-  auto copies = [&](double ta, double tb) {
-    const Span r = repetitions(a, span, ta, tb);
-    if (r.last - r.first > kMaxCopies) {
-      draw_sampled(c, ta, tb, f, path);
-      return;
-    }
-    for (double k = r.first; k <= r.last; ++k) {
-      if (k == 0) continue;
-      const double lo = std::max(ta, a + k * span), hi = std::min(tb, a + (k + 1) * span);
-      if (!(hi > lo)) continue;
-      Copy copy;
-      if (c.wraps()) {
-        copy.shift = k * span;
-      } else {
-        const Channel::TimeMap m = c.map_time(a + (k + 0.5) * span);
-        copy.mirrored = m.mirrored;
-        copy.offset = m.value_offset;
-        copy.shift = m.mirrored ? a + k * span + b : k * span;
-      }
-      draw_segments(c, copy, f, path);
-    }
-  };
-  auto straight = [&](double from, double to) {
-    path.move(f({from, c.value(from)}));
-    path.line(f({to, c.value(to)}));
-  };
-  if (c.wraps()) {
-    copies(f.t0, f.t1);
-    return;
-  }
-  const bool pre_repeats = c.pre() != Extrapolation::hold && c.pre() != Extrapolation::linear;
-  const bool post_repeats = c.post() != Extrapolation::hold && c.post() != Extrapolation::linear;
-  if (f.t0 < a) {
-    if (pre_repeats) {
-      copies(f.t0, std::min(a, f.t1));
-    } else {
-      straight(a, f.t0);
-    }
-  }
-  if (f.t1 > b) {
-    if (post_repeats) {
-      copies(std::max(b, f.t0), f.t1);
-    } else {
-      straight(b, f.t1);
-    }
-  }
-}
-
-// The θ range a panel shows: the curve over the time range (sampled) and the keys inside it,
-// widened to the handles when that does not squash the curve.
-std::pair<double, double> value_range(const Channel& c, double t0, double t1, int samples) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  auto take = [&](double v) {
+// θ range of the curve over the time range, sampled: the curve's part of a panel's range.
+void take_curve(const Channel& c, double t0, double t1, int samples, double& lo, double& hi) {
+  for (int k = 0; k <= samples; ++k) {
+    const double v = c.value(mix(t0, t1, static_cast<double>(k) / samples));
     if (std::isfinite(v)) {
       lo = std::min(lo, v);
       hi = std::max(hi, v);
     }
+  }
+}
+
+// A key's handle: the segment of the picture from the key to the handle's end.
+struct Handle {
+  glm::dvec2 key, end;
+};
+
+// The tangent handles a graph editor shows: a key-form channel's Bézier and Hermite segments,
+// a bezier curve's handles ("every third point is a key, the two between are its handles;
+// leftovers are keys joined by lines"), a hermite curve's slopes as handles at a third of each
+// interval.
+std::vector<Handle> channel_handles(const Channel& c) {
+  std::vector<Handle> out;
+  auto both = [&](const CubicBezier& b) {
+    out.push_back({b.v[0], b.v[1]});
+    out.push_back({b.v[3], b.v[2]});
   };
-  for (int k = 0; k <= samples; ++k) take(c.value(t0 + (t1 - t0) * k / samples));
-  for (glm::dvec2 p : c.keys()) {
-    if (p.x >= t0 && p.x <= t1) take(p.y);
+  if (c.key_form()) {
+    for (const Segment& s : c.segments()) {
+      if (s.kind == SegmentKind::bezier || s.kind == SegmentKind::hermite) both(s.bezier);
+    }
+  } else if (c.curve() == CurveType::hermite) {
+    for (const Segment& s : c.segments()) both(s.bezier);
+  } else if (c.curve() == CurveType::bezier) {
+    const auto p = c.points();
+    const std::size_t n = p.size();
+    if (n >= 3) {
+      // A wrapped curve whose point count is a multiple of three closes with a Bézier segment
+      // whose end key is the phantom of the first key.
+      const bool closing = c.wraps() && n % 3 == 0;
+      const std::size_t groups = closing ? n / 3 : (n - 1) / 3;
+      const glm::dvec2 phantom_first = p[0] + glm::dvec2(c.period(), 0.0);
+      for (std::size_t g = 0; g < groups; ++g) {
+        const std::size_t k = 3 * g;
+        out.push_back({p[k], p[k + 1]});
+        out.push_back({k + 3 < n ? p[k + 3] : phantom_first, p[k + 2]});
+      }
+    }
   }
-  if (!(hi >= lo)) lo = hi = 0;
-  const double room = std::max(hi - lo, 1e-12 * std::max(std::abs(lo), std::abs(hi)));
-  for (glm::dvec2 p : c.points()) {
-    if (p.x >= t0 && p.x <= t1 && p.y >= lo - 1.5 * room && p.y <= hi + 1.5 * room) take(p.y);
+  // A handle collapsed onto its key (a repaired backward handle) shows nothing.
+  std::erase_if(out, [](const Handle& h) { return h.key == h.end; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Handle& a, const Handle& b) { return a.key.x < b.key.x; });
+  return out;
+}
+
+// The handles drawn over [t0, t1]: whole or not at all (a handle cut at the edge of the time
+// range would be misread), and only for keys at least kHandleSpacing pixels right of the last
+// key whose handles were drawn. `thinned` says whether any handle was left out for crowding.
+std::vector<Handle> drawn_handles(const Channel& c, double t0, double t1, double px_per_t,
+                                  bool& thinned) {
+  std::vector<Handle> all = channel_handles(c);
+  std::vector<Handle> out;
+  bool have_last = false;
+  double last_px = 0;
+  for (std::size_t i = 0; i < all.size();) {
+    std::size_t j = i;
+    while (j < all.size() && all[j].key.x == all[i].key.x) ++j;
+    const double key_t = all[i].key.x;
+    std::vector<Handle> group;
+    for (std::size_t k = i; k < j; ++k) {
+      const Handle& h = all[k];
+      const bool inside = key_t >= t0 && key_t <= t1 && h.end.x >= t0 && h.end.x <= t1 &&
+                          std::isfinite(h.end.y) && std::isfinite(h.key.y);
+      if (inside) group.push_back(h);
+    }
+    if (!group.empty()) {
+      const double px = (key_t - t0) * px_per_t;
+      if (!have_last || px - last_px >= kHandleSpacing) {
+        out.insert(out.end(), group.begin(), group.end());
+        last_px = px;
+        have_last = true;
+      } else {
+        thinned = true;
+      }
+    }
+    i = j;
   }
-  double range = hi - lo;
-  const double magnitude = std::max(std::abs(lo), std::abs(hi));
-  if (!(range > 1e-9 * magnitude) || !(range > 0)) {
-    // A flat curve: centre it in a band that still gives readable ticks.
-    const double half = magnitude > 0 ? 0.1 * magnitude : 1.0;
-    lo -= half;
-    hi += half;
-    range = hi - lo;
-  }
-  return {lo - 0.08 * range, hi + 0.08 * range};
+  return out;
+}
+
+bool is_bspline(const Channel& c) { return !c.key_form() && c.curve() == CurveType::b_spline; }
+
+// The points a channel draws as keys: a B-spline's are its de Boor control points instead.
+std::span<const glm::dvec2> drawn_keys(const Channel& c) {
+  return is_bspline(c) ? std::span<const glm::dvec2>() : c.keys();
 }
 
 std::string panel_caption(const Channel& c) {
   // A channel named after its curve type (a gallery) need not say the type twice.
   const std::string_view curve = c.key_form() ? std::string_view("keys") : to_string(c.curve());
   std::string s = c.name() == curve ? std::string() : std::string(curve) + " · ";
-  s += std::to_string(c.keys().size()) + (c.keys().size() == 1 ? " key" : " keys");
+  if (is_bspline(c)) {
+    const std::size_t n = c.points().size();
+    s += std::to_string(n) + (n == 1 ? " control point" : " control points");
+  } else {
+    s += std::to_string(c.keys().size()) + (c.keys().size() == 1 ? " key" : " keys");
+  }
   if (c.wraps()) {
     s += " · wraps";
   } else {
@@ -410,6 +372,11 @@ class Svg {
             num(2 * half) + "\" height=\"" + num(2 * half) + "\" " + std::string(style) +
             "/>\n";
   }
+  void diamond(glm::dvec2 p, double r, std::string_view style) {
+    out_ += "<polygon points=\"" + num(p.x) + "," + num(p.y - r) + " " + num(p.x + r) + "," +
+            num(p.y) + " " + num(p.x) + "," + num(p.y + r) + " " + num(p.x - r) + "," +
+            num(p.y) + "\" " + std::string(style) + "/>\n";
+  }
   void rect(double x, double y, double w, double h, std::string_view style) {
     out_ += "<rect x=\"" + num(x) + "\" y=\"" + num(y) + "\" width=\"" + num(w) +
             "\" height=\"" + num(h) + "\" " + std::string(style) + "/>\n";
@@ -420,195 +387,378 @@ class Svg {
   std::string out_;
 };
 
-// Which points of a bezier channel are handles, and the key each belongs to ("every third
-// point is a key, the two between are its handles; leftovers are keys joined by lines").
-struct HandleLink {
-  std::size_t handle;
-  glm::dvec2 key;
+// --- The legend ------------------------------------------------------------------------------
+
+enum class Marker : std::uint8_t {
+  line, dashed, key, phantom_key, handle, control_point, phantom_control_point, window
 };
-std::vector<HandleLink> bezier_handles(const Channel& c) {
-  std::vector<HandleLink> links;
-  const auto p = c.points();
-  const std::size_t n = p.size();
-  if (n < 3) return links;
-  // A wrapped curve whose point count is a multiple of three closes with a Bézier segment whose
-  // end key is the phantom of the first key.
-  const bool closing = c.wraps() && n % 3 == 0;
-  const std::size_t groups = closing ? n / 3 : (n - 1) / 3;
-  const glm::dvec2 phantom_first = p[0] + glm::dvec2(c.period(), 0.0);
-  for (std::size_t g = 0; g < groups; ++g) {
-    const std::size_t k = 3 * g;
-    links.push_back({k + 1, p[k]});
-    links.push_back({k + 2, k + 3 < n ? p[k + 3] : phantom_first});
-  }
-  return links;
+struct LegendItem {
+  Marker marker;
+  std::string label;
+  std::string colour;
+};
+// Approximate width of a legend item: its marker and its text at 11 px (DejaVu Sans averages
+// about 0.6 em a character).
+double item_width(const LegendItem& item) {
+  const double marker = item.marker == Marker::line || item.marker == Marker::dashed ||
+                                item.marker == Marker::window
+                            ? 28
+                            : 12;
+  return marker + 6.1 * static_cast<double>(item.label.size()) + 16;
 }
 
-void draw_controls(const Channel& c, const Frame& f, Svg& svg) {
-  const std::string handle_line =
-      "stroke=\"" + std::string(kHandleColour) + "\" stroke-width=\"1\"";
-  const std::string handle_dot = "fill=\"#ffffff\" stroke=\"" + std::string(kHandleColour) +
-                                 "\" stroke-width=\"1.2\"";
-  if (c.key_form()) {
-    // The tangent handles of the Bézier and Hermite segments, as a graph editor shows them.
-    for (const Segment& s : c.segments()) {
-      if (s.kind != SegmentKind::bezier && s.kind != SegmentKind::hermite) continue;
-      const CubicBezier& b = s.bezier;
-      svg.line(f(b.v[0]), f(b.v[1]), handle_line);
-      svg.line(f(b.v[3]), f(b.v[2]), handle_line);
-      svg.square(f(b.v[1]), 2.4, handle_dot);
-      svg.square(f(b.v[2]), 2.4, handle_dot);
-    }
-    return;
+// The unit text of the value axis: the unit, or for an overlay of channels with different
+// units all of them ("mixed units: degrees, m"). Empty when no channel has one.
+std::string unit_label(std::span<const std::string> units) {
+  std::vector<std::string> distinct;
+  for (const std::string& u : units) {
+    if (std::find(distinct.begin(), distinct.end(), u) == distinct.end()) distinct.push_back(u);
   }
-  switch (c.curve()) {
-    case CurveType::bezier: {
-      for (const HandleLink& h : bezier_handles(c)) {
-        svg.line(f(h.key), f(c.points()[h.handle]), handle_line);
-        svg.square(f(c.points()[h.handle]), 2.6, handle_dot);
-      }
-      break;
-    }
-    case CurveType::hermite: {
-      // The slopes as handles at a third of each interval, as a graph editor shows tangents.
-      for (const Segment& s : c.segments()) {
-        const CubicBezier& b = s.bezier;
-        svg.line(f(b.v[0]), f(b.v[1]), handle_line);
-        svg.line(f(b.v[3]), f(b.v[2]), handle_line);
-        svg.square(f(b.v[1]), 2.2, handle_dot);
-        svg.square(f(b.v[2]), 2.2, handle_dot);
-      }
-      break;
-    }
-    case CurveType::b_spline: {
-      // De Boor points are not on the curve: show their control polygon (closed when wrapped).
-      std::string points;
-      for (glm::dvec2 p : c.points()) points += num(f(p).x) + "," + num(f(p).y) + " ";
-      if (c.wraps() && !c.phantoms().empty()) {
-        for (glm::dvec2 p : c.phantoms()) {
-          if (p.x > c.points().back().x) {
-            points += num(f(p).x) + "," + num(f(p).y) + " ";
-            break;
-          }
-        }
-      }
-      svg.raw("<polyline class=\"control-polygon\" points=\"" + points +
-              "\" fill=\"none\" stroke=\"" + std::string(kHandleColour) +
-              "\" stroke-width=\"1\" stroke-dasharray=\"3 3\"/>\n");
-      for (glm::dvec2 p : c.points()) svg.square(f(p), 3, handle_dot);
-      break;
-    }
-    default:
-      break;
+  if (distinct.empty() || (distinct.size() == 1 && distinct[0].empty())) return {};
+  if (distinct.size() == 1) return distinct[0];
+  std::string s = "mixed units: ";
+  for (std::size_t i = 0; i < distinct.size(); ++i) {
+    s += (i ? ", " : "") + (distinct[i].empty() ? std::string("no unit") : distinct[i]);
   }
+  return s;
+}
+
+struct Setup {
+  double width = 900, height = 0;
+  double t0 = 0, t1 = 1;
+  double loop_length = 0;
+  std::size_t panels = 1;
+  double header = kHeaderOneRow;
+  double plot_height = kDefaultPlotHeight;
+  double panel_height = 0;
+  double least_height = 0;
+  std::vector<LegendItem> legend;
+  std::vector<std::size_t> legend_row;  // the row of each legend item
+  std::vector<std::string> units;       // per channel
+  std::vector<std::string> colours;     // per channel
+  std::vector<bool> thinned;            // per channel: handles left out for crowding
+};
+
+Setup setup(std::span<const Channel> channels, const PlotOptions& options) {
+  Setup s;
+  s.width = std::max(200, options.width);
+  s.t0 = options.start;
+  s.t1 = options.end;
+  if (!std::isfinite(s.t0) || !std::isfinite(s.t1) || !(s.t1 > s.t0)) {
+    s.t0 = 0;
+    s.t1 = 1;
+  }
+  s.loop_length =
+      std::isfinite(options.loop_length) && options.loop_length > 0 ? options.loop_length : 0;
+  const bool overlay = options.overlay && !channels.empty();
+  s.panels = overlay ? 1 : std::max<std::size_t>(1, channels.size());
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    s.units.push_back(i < options.units.size() ? options.units[i] : std::string());
+    s.colours.push_back(overlay ? overlay_colour(i) : std::string(kCurveColour));
+  }
+  const double px_per_t = (s.width - kLeft - kRight) / (s.t1 - s.t0);
+
+  // What the picture shows, for the legend.
+  bool extrapolated = false, keys = false, phantom_keys = false, handles = false,
+       control_points = false, phantom_controls = false, any_thinned = false;
+  for (const Channel& c : channels) {
+    extrapolated = extrapolated || s.t0 < c.start() || s.t1 > c.end();
+    for (glm::dvec2 k : drawn_keys(c)) keys = keys || (k.x >= s.t0 && k.x <= s.t1);
+    for (glm::dvec2 p : c.phantoms()) {
+      if (p.x < s.t0 || p.x > s.t1) continue;
+      (is_bspline(c) ? phantom_controls : phantom_keys) = true;
+    }
+    if (is_bspline(c)) control_points = true;
+    bool thinned = false;
+    handles = !drawn_handles(c, s.t0, s.t1, px_per_t, thinned).empty() || handles;
+    s.thinned.push_back(thinned);
+    any_thinned = any_thinned || thinned;
+  }
+  const bool mixed = unit_label(s.units).rfind("mixed units", 0) == 0;
+  if (overlay) {
+    for (std::size_t i = 0; i < channels.size(); ++i) {
+      std::string label = channels[i].name();
+      if (mixed) label += " (" + (s.units[i].empty() ? std::string("no unit") : s.units[i]) + ")";
+      s.legend.push_back({Marker::line, label, s.colours[i]});
+    }
+  } else {
+    s.legend.push_back({Marker::line, "curve", std::string(kCurveColour)});
+  }
+  const std::string marker_colour = overlay ? std::string(kMuted) : std::string(kCurveColour);
+  if (extrapolated) s.legend.push_back({Marker::dashed, "extrapolated", marker_colour});
+  if (keys) s.legend.push_back({Marker::key, "key", marker_colour});
+  if (phantom_keys) s.legend.push_back({Marker::phantom_key, "phantom key", marker_colour});
+  if (handles) {
+    s.legend.push_back({Marker::handle,
+                        any_thinned ? "handle (not every key's where keys crowd)" : "handle",
+                        std::string(kHandleColour)});
+  }
+  if (control_points) {
+    s.legend.push_back({Marker::control_point, "control point (de Boor)",
+                        std::string(kHandleColour)});
+  }
+  if (phantom_controls) {
+    s.legend.push_back({Marker::phantom_control_point, "phantom control point",
+                        std::string(kHandleColour)});
+  }
+  if (s.loop_length > 0) {
+    s.legend.push_back({Marker::window, options.loop ? "loop window [0, L]" : "animation [0, L]",
+                        std::string(kWindowEdge)});
+  }
+  double x = kLeft;
+  std::size_t row = 0;
+  for (const LegendItem& item : s.legend) {
+    const double w = item_width(item);
+    if (x > kLeft && x + w > s.width - kRight + 16) {
+      ++row;
+      x = kLeft;
+    }
+    s.legend_row.push_back(row);
+    x += w;
+  }
+  s.header = kHeaderOneRow + kLegendRow * static_cast<double>(row);
+
+  const double least_plot = overlay ? kMinOverlayHeight : kMinPlotHeight;
+  const double panels = static_cast<double>(s.panels);
+  s.least_height = s.header + kFooter + (kPanelTitle + least_plot + kPanelAxis) * panels;
+  s.plot_height = overlay ? kDefaultOverlayHeight : kDefaultPlotHeight;
+  if (options.height > 0) {
+    const double available = options.height - s.header - kFooter;
+    s.plot_height = std::max(least_plot, available / panels - kPanelTitle - kPanelAxis);
+  }
+  s.panel_height = kPanelTitle + s.plot_height + kPanelAxis;
+  const double drawn = s.header + kFooter + s.panel_height * panels;
+  s.height = options.height > 0 ? std::max<double>(options.height, drawn) : drawn;
+  return s;
+}
+
+void draw_legend(const Setup& s, Svg& svg) {
+  double x = kLeft;
+  std::size_t row = 0;
+  const std::string text_style = "font-size=\"11\" fill=\"" + std::string(kMuted) + "\"";
+  for (std::size_t i = 0; i < s.legend.size(); ++i) {
+    const LegendItem& item = s.legend[i];
+    if (s.legend_row[i] != row) {
+      row = s.legend_row[i];
+      x = kLeft;
+    }
+    const double y = 48 + kLegendRow * static_cast<double>(row);
+    const std::string fill = "fill=\"" + item.colour + "\"";
+    const std::string hollow =
+        "fill=\"#ffffff\" stroke=\"" + item.colour + "\" stroke-width=\"1.2\"";
+    double advance = 12;
+    switch (item.marker) {
+      case Marker::line:
+        svg.line({x, y}, {x + 22, y}, "stroke=\"" + item.colour + "\" stroke-width=\"2.5\"");
+        advance = 28;
+        break;
+      case Marker::dashed:
+        svg.line({x, y}, {x + 22, y}, "stroke=\"" + item.colour +
+                                          "\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\"");
+        advance = 28;
+        break;
+      case Marker::key: svg.circle({x + 4, y}, 3.5, fill); break;
+      case Marker::phantom_key: svg.circle({x + 4, y}, 3.5, fill + " opacity=\"0.3\""); break;
+      case Marker::handle: svg.square({x + 4, y}, 2.6, hollow); break;
+      case Marker::control_point: svg.diamond({x + 4, y}, 3.8, hollow); break;
+      case Marker::phantom_control_point:
+        svg.diamond({x + 4, y}, 3.8, hollow + " opacity=\"0.45\"");
+        break;
+      case Marker::window:
+        svg.rect(x, y - 6, 22, 12, "fill=\"" + std::string(kWindowFill) + "\" stroke=\"" +
+                                       item.colour + "\" stroke-dasharray=\"3 2\"");
+        advance = 28;
+        break;
+    }
+    svg.text(x + advance, y + 4, item.label,
+             "class=\"legend\" " + (item.marker == Marker::line && item.label != "curve"
+                                        ? "font-size=\"11\" fill=\"" + std::string(kText) + "\""
+                                        : text_style));
+    x += item_width(item);
+  }
+}
+
+// --- One channel in one panel ----------------------------------------------------------------
+
+struct Styles {
+  std::string colour;
+  bool overlay = false;
+};
+
+// The drawn handles, under the curve.
+void draw_handles(const std::vector<Handle>& handles, const Frame& f, const Styles& st, Svg& svg) {
+  const std::string handle_colour = st.overlay ? st.colour : std::string(kHandleColour);
+  const std::string opacity = st.overlay ? " opacity=\"0.6\"" : "";
+  const std::string handle_line = "class=\"handle-line\" stroke=\"" + handle_colour +
+                                  "\" stroke-width=\"1\"" + opacity;
+  const std::string handle_dot = "class=\"handle\" fill=\"#ffffff\" stroke=\"" + handle_colour +
+                                 "\" stroke-width=\"1.2\"" + opacity;
+  for (const Handle& h : handles) svg.line(f(h.key), f(h.end), handle_line);
+  for (const Handle& h : handles) svg.square(f(h.end), 2.4, handle_dot);
+}
+
+// A B-spline's de Boor points are not on the curve: their control polygon (closed through the
+// phantom of the first point when wrapped), under the curve.
+void draw_control_polygon(const Channel& c, const Frame& f, const Styles& st, Svg& svg) {
+  if (!is_bspline(c)) return;
+  const std::string colour = st.overlay ? st.colour : std::string(kHandleColour);
+  std::string points;
+  for (glm::dvec2 p : c.points()) points += num(f(p).x) + "," + num(f(p).y) + " ";
+  if (c.wraps() && !c.points().empty()) {
+    for (glm::dvec2 p : c.phantoms()) {
+      if (p.x > c.points().back().x) {
+        points += num(f(p).x) + "," + num(f(p).y) + " ";
+        break;
+      }
+    }
+  }
+  svg.raw("<polyline class=\"control-polygon\" points=\"" + points +
+          "\" fill=\"none\" stroke=\"" + colour + "\" stroke-width=\"1\" stroke-dasharray=\"3 3\"" +
+          (st.overlay ? " opacity=\"0.6\"" : "") + "/>\n");
+}
+
+// The de Boor points themselves (phantoms faded), over the curve.
+void draw_control_points(const Channel& c, const Frame& f, const Styles& st, Svg& svg) {
+  if (!is_bspline(c)) return;
+  const std::string colour = st.overlay ? st.colour : std::string(kHandleColour);
+  const std::string control_style = "class=\"control-point\" fill=\"#ffffff\" stroke=\"" +
+                                    colour + "\" stroke-width=\"1.3\"";
+  for (glm::dvec2 p : c.points()) {
+    if (p.x >= f.t0 && p.x <= f.t1) svg.diamond(f(p), 4, control_style);
+  }
+  const std::string phantom_style = "class=\"phantom-control-point\" fill=\"#ffffff\" stroke=\"" +
+                                    colour + "\" stroke-width=\"1.2\" opacity=\"0.45\"";
+  for (glm::dvec2 p : c.phantoms()) {
+    if (p.x >= f.t0 && p.x <= f.t1) svg.diamond(f(p), 3.6, phantom_style);
+  }
+}
+
+// The value range a panel shows: the curves over the time range (sampled), their keys, B-spline
+// control points and drawn handles inside it, so that nothing drawn is cut off.
+std::pair<double, double> value_range(std::span<const Channel* const> channels,
+                                      std::span<const std::vector<Handle>* const> handles,
+                                      double t0, double t1, int samples) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  auto take = [&](glm::dvec2 p) {
+    if (p.x >= t0 && p.x <= t1 && std::isfinite(p.y)) {
+      lo = std::min(lo, p.y);
+      hi = std::max(hi, p.y);
+    }
+  };
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    const Channel& c = *channels[i];
+    take_curve(c, t0, t1, samples, lo, hi);
+    for (glm::dvec2 p : drawn_keys(c)) take(p);
+    if (is_bspline(c)) {
+      for (glm::dvec2 p : c.points()) take(p);
+      for (glm::dvec2 p : c.phantoms()) take(p);
+    }
+    for (const Handle& h : *handles[i]) {
+      take(h.key);
+      take(h.end);
+    }
+  }
+  if (!(hi >= lo)) lo = hi = 0;
+  double range = hi - lo;
+  const double magnitude = std::max(std::abs(lo), std::abs(hi));
+  if (!(range > 1e-9 * magnitude) || !(range > 0)) {
+    // A flat curve: centre it in a band that still gives readable ticks.
+    const double half = magnitude > 0 ? 0.1 * magnitude : 1.0;
+    lo -= half;
+    hi += half;
+    range = hi - lo;
+  }
+  // A margin of 8 % each side (for the markers' radius), without overflowing at the limit.
+  const double margin = 0.08 * range;
+  const double top = std::numeric_limits<double>::max();
+  return {std::max(-top, lo - margin), std::min(top, hi + margin)};
 }
 
 }  // namespace
 
+double plot_least_height(std::span<const Channel> channels, const PlotOptions& options) {
+  return setup(channels, options).least_height;
+}
+
 std::string plot_svg(std::span<const Channel> channels, const PlotOptions& options) {
-  const double width = std::max(200, options.width);
-  const std::size_t panels = std::max<std::size_t>(1, channels.size());
-  double plot_height = kDefaultPlotHeight;
-  if (options.height > 0) {
-    const double available = options.height - kHeader - kFooter;
-    plot_height = std::max(kMinPlotHeight,
-                           available / static_cast<double>(panels) - kPanelTitle - kPanelAxis);
-  }
-  const double panel_height = kPanelTitle + plot_height + kPanelAxis;
-  const double height = options.height > 0
-                            ? std::max<double>(options.height,
-                                               kHeader + kFooter + panel_height * panels)
-                            : kHeader + kFooter + panel_height * static_cast<double>(panels);
-  double t0 = options.start, t1 = options.end;
-  if (!std::isfinite(t0) || !std::isfinite(t1) || !(t1 > t0)) {
-    t0 = 0;
-    t1 = 1;
-  }
-  const double loop_length =
-      std::isfinite(options.loop_length) && options.loop_length > 0 ? options.loop_length : 0;
+  const Setup s = setup(channels, options);
+  const bool overlay = options.overlay && !channels.empty();
+  const double width = s.width, height = s.height, t0 = s.t0, t1 = s.t1;
+  const double loop_length = s.loop_length;
 
   Svg svg;
   svg.raw("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
   svg.raw("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width) + "\" height=\"" +
           num(height) + "\" viewBox=\"0 0 " + num(width) + " " + num(height) +
           "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n");
-  svg.rect(0, 0, width, height, "fill=\"#ffffff\"");
-
-  // Title and legend.
   const std::string title = options.title.empty() ? std::string("animcurve plot") : options.title;
-  svg.text(kLeft, 26, title, "font-size=\"17\" font-weight=\"bold\" fill=\"" +
+  svg.raw("<title>" + xml_escape(title) + "</title>\n");
+  svg.rect(0, 0, width, height, "fill=\"#ffffff\"");
+  svg.text(kLeft, 26, title, "class=\"title\" font-size=\"17\" font-weight=\"bold\" fill=\"" +
                                  std::string(kText) + "\"");
-  {
-    double x = kLeft;
-    const double y = 48;
-    const std::string legend = "font-size=\"11\" fill=\"" + std::string(kMuted) + "\"";
-    auto item = [&](std::string_view label, double advance) {
-      svg.text(x, y + 4, label, legend);
-      x += advance;
-    };
-    svg.line({x, y}, {x + 22, y}, "stroke=\"" + std::string(kCurveColour) + "\" stroke-width=\"2\"");
-    x += 28;
-    item("curve", 46);
-    svg.line({x, y}, {x + 22, y}, "stroke=\"" + std::string(kCurveColour) +
-                                      "\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\"" +
-                                      " opacity=\"0.75\"");
-    x += 28;
-    item("extrapolated", 84);
-    svg.circle({x + 4, y}, 3.5, "fill=\"" + std::string(kCurveColour) + "\"");
-    x += 12;
-    item("key", 34);
-    svg.circle({x + 4, y}, 3.5, "fill=\"" + std::string(kCurveColour) + "\" opacity=\"0.3\"");
-    x += 12;
-    item("phantom key", 82);
-    svg.square({x + 4, y}, 2.6, "fill=\"#ffffff\" stroke=\"" + std::string(kHandleColour) + "\"");
-    x += 12;
-    item("handle / de Boor point", 144);
-    if (loop_length > 0) {
-      svg.rect(x, y - 6, 22, 12, "fill=\"" + std::string(kWindowFill) + "\" stroke=\"" +
-                                     std::string(kWindowEdge) + "\" stroke-dasharray=\"3 2\"");
-      x += 28;
-      item(options.loop ? "loop window [0, L]" : "animation [0, L]", 0);
-    }
-  }
+  draw_legend(s, svg);
 
   const double x0 = kLeft, x1 = width - kRight;
+  const double px_per_t = (x1 - x0) / (t1 - t0);
   const int samples = static_cast<int>(std::clamp((x1 - x0) * 2, 100.0, 4000.0));
   const Ticks time_ticks = make_ticks(t0, t1, std::max(2.0, (x1 - x0) / 90));
-  const std::string curve_style = "fill=\"none\" stroke=\"" + std::string(kCurveColour) +
-                                  "\" stroke-width=\"2\" stroke-linejoin=\"round\"";
-  const std::string extrapolated_style =
-      "fill=\"none\" stroke=\"" + std::string(kCurveColour) +
-      "\" stroke-width=\"1.5\" stroke-dasharray=\"6 4\" opacity=\"0.75\"";
-  const std::string key_style =
-      "fill=\"" + std::string(kCurveColour) + "\" stroke=\"#ffffff\" stroke-width=\"1\"";
-  const std::string phantom_style = "fill=\"" + std::string(kCurveColour) +
-                                    "\" opacity=\"0.3\" stroke=\"#ffffff\" stroke-width=\"1\"";
   const std::string tick_label_style =
       "font-size=\"10.5\" fill=\"" + std::string(kMuted) + "\"";
 
-  for (std::size_t i = 0; i < channels.size(); ++i) {
-    const Channel& c = channels[i];
-    const double top = kHeader + panel_height * static_cast<double>(i);
-    const auto [lo, hi] = value_range(c, t0, t1, samples);
-    const Frame f{x0, x1, top + kPanelTitle, top + kPanelTitle + plot_height, t0, t1, lo, hi};
-    const std::string clip = "clip" + std::to_string(i);
+  std::vector<std::vector<Handle>> handles;
+  handles.reserve(channels.size());
+  for (const Channel& c : channels) {
+    bool thinned = false;
+    handles.push_back(drawn_handles(c, t0, t1, px_per_t, thinned));
+  }
+
+  for (std::size_t panel = 0; panel < s.panels; ++panel) {
+    // The channels of this panel: all of them in an overlay, else one.
+    std::vector<std::size_t> members;
+    if (overlay) {
+      for (std::size_t i = 0; i < channels.size(); ++i) members.push_back(i);
+    } else if (panel < channels.size()) {
+      members.push_back(panel);
+    }
+    std::vector<const Channel*> shown;
+    std::vector<const std::vector<Handle>*> shown_handles;
+    std::vector<std::string> shown_units;
+    for (std::size_t i : members) {
+      shown.push_back(&channels[i]);
+      shown_handles.push_back(&handles[i]);
+      shown_units.push_back(s.units[i]);
+    }
+    const double top = s.header + s.panel_height * static_cast<double>(panel);
+    const auto [lo, hi] = value_range(shown, shown_handles, t0, t1, samples);
+    const Frame f{x0, x1, top + kPanelTitle, top + kPanelTitle + s.plot_height, t0, t1, lo, hi};
+    const std::string clip = "clip" + std::to_string(panel);
 
     svg.raw("<g class=\"panel\">\n");
     svg.raw("<defs><clipPath id=\"" + clip + "\"><rect x=\"" + num(f.x0) + "\" y=\"" +
             num(f.y0) + "\" width=\"" + num(f.x1 - f.x0) + "\" height=\"" + num(f.y1 - f.y0) +
-            "\"/></clipPath></defs>\n");
+            "\"/></clipPath><clipPath id=\"" + clip + "m\"><rect x=\"" + num(f.x0 - 5) +
+            "\" y=\"" + num(f.y0 - 5) + "\" width=\"" + num(f.x1 - f.x0 + 10) + "\" height=\"" +
+            num(f.y1 - f.y0 + 10) + "\"/></clipPath></defs>\n");
+    std::string name, caption;
+    if (overlay) {
+      name = std::to_string(channels.size()) + (channels.size() == 1 ? " channel" : " channels");
+      caption = "overlaid, each in its colour";
+    } else if (!shown.empty()) {
+      name = shown[0]->name();
+      caption = panel_caption(*shown[0]);
+    }
     svg.raw("<text x=\"" + num(f.x0) + "\" y=\"" + num(top + 17) +
-            "\" font-size=\"13\" fill=\"" + std::string(kText) + "\"><tspan font-weight=\"bold\">" +
-            xml_escape(c.name()) + "</tspan><tspan fill=\"" + std::string(kMuted) +
-            "\" font-size=\"11.5\">   " + xml_escape(panel_caption(c)) + "</tspan></text>\n");
+            "\" font-size=\"13\" fill=\"" + std::string(kText) +
+            "\"><tspan font-weight=\"bold\">" + xml_escape(name) + "</tspan><tspan fill=\"" +
+            std::string(kMuted) + "\" font-size=\"11.5\">   " + xml_escape(caption) +
+            "</tspan></text>\n");
 
     // Background, [0, L] window, grid.
-    svg.raw("<g clip-path=\"url(#" + clip + ")\">\n");
+    const Ticks value_ticks = make_ticks(lo, hi, std::max(2.0, s.plot_height / 38));
     if (loop_length > 0 && loop_length > t0 && 0 < t1) {
       const double wx0 = std::max(f.x0, f.x(0)), wx1 = std::min(f.x1, f.x(loop_length));
       svg.rect(wx0, f.y0, wx1 - wx0, f.y1 - f.y0, "fill=\"" + std::string(kWindowFill) + "\"");
     }
-    const Ticks value_ticks = make_ticks(lo, hi, std::max(2.0, plot_height / 38));
     for (double v : value_ticks.values) {
       svg.line({f.x0, f.y(v)}, {f.x1, f.y(v)}, "stroke=\"" + std::string(kGrid) + "\"");
     }
@@ -626,40 +776,67 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
         }
       }
     }
+    svg.rect(f.x0, f.y0, f.x1 - f.x0, f.y1 - f.y0,
+             "class=\"plot-area\" fill=\"none\" stroke=\"" + std::string(kFrame) + "\"");
 
-    // Handles and control polygons under the curve, the curve, then keys on top.
-    draw_controls(c, f, svg);
-    PathData extrapolated;
-    draw_extrapolation(c, f, extrapolated);
-    if (!extrapolated.empty()) {
-      svg.raw("<path class=\"extrapolated\" d=\"" + extrapolated.finish() + "\" " +
-              extrapolated_style + "/>\n");
+    PieceOptions po;
+    po.t0 = t0;
+    po.t1 = t1;
+    po.t_per_px = (t1 - t0) / (f.x1 - f.x0);
+    po.v_per_px = (hi - lo) / (f.y1 - f.y0);
+    po.tolerance_px = 0.25;
+    std::vector<std::vector<CurvePiece>> pieces;
+    for (const Channel* c : shown) pieces.push_back(curve_pieces(*c, po));
+    auto style = [&](std::size_t k) { return Styles{s.colours[members[k]], overlay}; };
+    // Layers, each for every channel of the panel: handles (inside the plot area by the value
+    // range and the whole-or-not-at-all rule), then cut at the plot area the control polygons,
+    // extrapolation and curves, then the markers (cut a few pixels outside it, so that a key on
+    // its edge stays whole).
+    for (std::size_t k = 0; k < shown.size(); ++k) draw_handles(*shown_handles[k], f, style(k), svg);
+    svg.raw("<g clip-path=\"url(#" + clip + ")\">\n");
+    for (std::size_t k = 0; k < shown.size(); ++k) draw_control_polygon(*shown[k], f, style(k), svg);
+    for (std::size_t k = 0; k < shown.size(); ++k) {
+      const std::string d = path_of(pieces[k], false, f);
+      if (d.empty()) continue;
+      svg.raw("<path class=\"extrapolated\" data-channel=\"" + xml_escape(shown[k]->name()) +
+              "\" d=\"" + d + "\" fill=\"none\" stroke=\"" + s.colours[members[k]] +
+              "\" stroke-width=\"1.5\" stroke-dasharray=\"6 4\" opacity=\"0.75\"/>\n");
     }
-    PathData curve;
-    draw_segments(c, Copy{}, f, curve);
-    if (!c.segments().empty() && !c.wraps() &&
-        drawable(c.segments().back()).v[3].y != c.value(c.end())) {
-      // The last key's value starts at the end of the last flat piece (a step, a held key).
-      curve.line(f({c.end(), c.value(c.end())}));
+    for (std::size_t k = 0; k < shown.size(); ++k) {
+      const Channel& c = *shown[k];
+      std::string d = path_of(pieces[k], true, f);
+      if (d.empty() && c.segments().empty() && c.start() >= t0 && c.start() <= t1) {
+        // A one-key channel: a dot at its key (the line either side is its extrapolation).
+        const glm::dvec2 p = f({c.start(), c.value(c.start())});
+        d = "M" + num(p.x) + " " + num(p.y) + "L" + num(p.x) + " " + num(p.y);
+      }
+      svg.raw("<path class=\"curve\" data-channel=\"" + xml_escape(c.name()) + "\" d=\"" + d +
+              "\" fill=\"none\" stroke=\"" + s.colours[members[k]] +
+              "\" stroke-width=\"2\" stroke-linejoin=\"round\" stroke-linecap=\"round\"/>\n");
     }
-    if (c.segments().empty()) {
-      const glm::dvec2 k = f({c.start(), c.value(c.start())});
-      curve.move(k);
-      curve.line(k);
-    }
-    svg.raw("<path class=\"curve\" data-channel=\"" + xml_escape(c.name()) + "\" d=\"" +
-            curve.finish() + "\" " + curve_style + "/>\n");
-    for (glm::dvec2 p : c.phantoms()) {
-      if (p.x >= t0 && p.x <= t1) svg.circle(f(p), 3.6, phantom_style);
-    }
-    for (glm::dvec2 p : c.keys()) {
-      if (p.x >= t0 - (t1 - t0) && p.x <= t1 + (t1 - t0)) svg.circle(f(p), 3.6, key_style);
+    svg.raw("</g>\n<g clip-path=\"url(#" + clip + "m)\">\n");
+    for (std::size_t k = 0; k < shown.size(); ++k) {
+      const Channel& c = *shown[k];
+      const std::string& colour = s.colours[members[k]];
+      draw_control_points(c, f, style(k), svg);
+      if (!is_bspline(c)) {
+        for (glm::dvec2 p : c.phantoms()) {
+          if (p.x >= t0 && p.x <= t1) {
+            svg.circle(f(p), 3.6, "class=\"phantom\" fill=\"" + colour +
+                                      "\" opacity=\"0.3\" stroke=\"#ffffff\" stroke-width=\"1\"");
+          }
+        }
+      }
+      for (glm::dvec2 p : drawn_keys(c)) {
+        if (p.x >= t0 && p.x <= t1) {
+          svg.circle(f(p), 3.6, "class=\"key\" fill=\"" + colour +
+                                    "\" stroke=\"#ffffff\" stroke-width=\"1\"");
+        }
+      }
     }
     svg.raw("</g>\n");
 
-    // Frame and tick labels.
-    svg.rect(f.x0, f.y0, f.x1 - f.x0, f.y1 - f.y0,
-             "fill=\"none\" stroke=\"" + std::string(kFrame) + "\"");
+    // Tick labels and the unit of the value axis.
     for (std::size_t k = 0; k < value_ticks.values.size(); ++k) {
       const double y = f.y(value_ticks.values[k]);
       svg.line({f.x0 - 4, y}, {f.x0, y}, "stroke=\"" + std::string(kFrame) + "\"");
@@ -669,6 +846,12 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
       const double x = f.x(time_ticks.values[k]);
       svg.line({x, f.y1}, {x, f.y1 + 4}, "stroke=\"" + std::string(kFrame) + "\"");
       svg.text(x, f.y1 + 16, time_ticks.labels[k], tick_label_style + " text-anchor=\"middle\"");
+    }
+    if (const std::string unit = unit_label(shown_units); !unit.empty()) {
+      const double cy = 0.5 * (f.y0 + f.y1);
+      svg.raw("<text class=\"y-label\" transform=\"translate(18 " + num(cy) +
+              ") rotate(-90)\" text-anchor=\"middle\" font-size=\"11\" fill=\"" +
+              std::string(kMuted) + "\">" + xml_escape(unit) + "</text>\n");
     }
     if (loop_length > 0 && loop_length >= t0 && loop_length <= t1) {
       svg.text(f.x(loop_length) + 3, f.y0 + 11, "L", "font-size=\"10\" font-style=\"italic\" fill=\"" +

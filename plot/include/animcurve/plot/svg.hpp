@@ -1,9 +1,12 @@
-// SVG plots of channels: a graph-editor view with curves from the adaptive tessellation,
-// control points and handles, faded phantom keys, the loop window [0, L] and labelled axes.
+// SVG plots of channels: a graph-editor view with the curves as the channels' own cubic Bézier
+// segments (animcurve/plot/pieces.hpp), keys, handles, B-spline control points, faded phantom
+// keys, extrapolation dashed, the loop window [0, L] and labelled axes with units. One panel
+// per channel, or every channel in one panel (overlay), each in its own colour.
 #pragma once
 
 #include <span>
 #include <string>
+#include <vector>
 
 #include <animcurve/channels/channel.hpp>
 
@@ -17,7 +20,16 @@ struct PlotOptions {
   int width = 900;       // pixels
   int height = 0;        // 0: chosen from the number of panels
   std::string title;
+  // All channels in one panel, each in its own colour, named in a legend.
+  bool overlay = false;
+  // The unit of each channel's values, parallel to the channels ("" or missing: none), shown
+  // on the value axis.
+  std::vector<std::string> units;
 };
+
+// The least height in pixels the picture needs for these channels and options (every plot
+// area at its least height); plot_svg draws max(options.height, this) when options.height > 0.
+double plot_least_height(std::span<const Channel> channels, const PlotOptions& options);
 
 // An SVG document plotting the channels.
 std::string plot_svg(std::span<const Channel> channels, const PlotOptions& options);
