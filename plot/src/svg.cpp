@@ -398,13 +398,13 @@ struct LegendItem {
   std::string colour;
 };
 // Approximate width of a legend item: its marker and its text at 11 px (DejaVu Sans averages
-// about 0.6 em a character).
+// about 0.5 em a character; a little more for wide names).
 double item_width(const LegendItem& item) {
   const double marker = item.marker == Marker::line || item.marker == Marker::dashed ||
                                 item.marker == Marker::window
                             ? 28
                             : 12;
-  return marker + 6.1 * static_cast<double>(item.label.size()) + 16;
+  return marker + 5.8 * static_cast<double>(item.label.size()) + 16;
 }
 
 // The unit text of the value axis: the unit, or for an overlay of channels with different
@@ -633,8 +633,8 @@ void draw_control_points(const Channel& c, const Frame& f, const Styles& st, Svg
   }
 }
 
-// The value range a panel shows: the curves over the time range (sampled), their keys, B-spline
-// control points and drawn handles inside it, so that nothing drawn is cut off.
+// The value range a panel shows: the curves over the time range (sampled), their keys, phantom
+// keys, B-spline control points and drawn handles inside it, so that nothing drawn is cut off.
 std::pair<double, double> value_range(std::span<const Channel* const> channels,
                                       std::span<const std::vector<Handle>* const> handles,
                                       double t0, double t1, int samples) {
@@ -649,9 +649,9 @@ std::pair<double, double> value_range(std::span<const Channel* const> channels,
     const Channel& c = *channels[i];
     take_curve(c, t0, t1, samples, lo, hi);
     for (glm::dvec2 p : drawn_keys(c)) take(p);
+    for (glm::dvec2 p : c.phantoms()) take(p);
     if (is_bspline(c)) {
       for (glm::dvec2 p : c.points()) take(p);
-      for (glm::dvec2 p : c.phantoms()) take(p);
     }
     for (const Handle& h : *handles[i]) {
       take(h.key);

@@ -244,6 +244,11 @@ void expect_handles_inside(const std::vector<Element>& all) {
     EXPECT_TRUE(inside(l.number("x1"), l.number("y1")));
     EXPECT_TRUE(inside(l.number("x2"), l.number("y2")));
   }
+  for (const char* marker : {"key", "phantom"}) {
+    for (const Element& k : with_class(all, marker)) {
+      EXPECT_TRUE(inside(k.number("cx"), k.number("cy"))) << marker;
+    }
+  }
 }
 
 TEST(PlotSvg, HandlesAreNeverCutOff) {
@@ -253,9 +258,12 @@ TEST(PlotSvg, HandlesAreNeverCutOff) {
   steep.slopes = {{60, 60}, {0, 0}, {60, 60}};
   ChannelSpec wide = points_spec("wide", CurveType::bezier,
                                  {{0, 0}, {0.2, 9}, {0.8, -9}, {1, 0}, {1.3, 0.1}, {1.7, 0}, {2, 0}});
-  for (const ChannelSpec& spec : {steep, wide}) {
+  // A Catmull-Rom curve's reflected phantom keys lie beyond the curve's values.
+  ChannelSpec reflected =
+      points_spec("reflected", CurveType::catmull_rom, {{0, 0}, {0.3, 5}, {1.7, 5}, {2, 0}});
+  for (const ChannelSpec& spec : {steep, wide, reflected}) {
     const Channel channel = build(spec);
-    for (auto [start, end] : {std::pair{-0.2, 2.2}, std::pair{0.0, 2.0}, std::pair{0.1, 1.5},
+    for (auto [start, end] : {std::pair{-0.5, 2.5}, std::pair{0.0, 2.0}, std::pair{0.1, 1.5},
                               std::pair{0.5, 0.9}}) {
       SCOPED_TRACE(spec.name + " " + std::to_string(start) + " " + std::to_string(end));
       PlotOptions o;
@@ -263,7 +271,7 @@ TEST(PlotSvg, HandlesAreNeverCutOff) {
       o.end = end;
       const std::vector<Element> all = elements(plot_svg({&channel, 1}, o));
       expect_handles_inside(all);
-      if (start < 0) {
+      if (start < 0 && spec.curve != CurveType::catmull_rom) {
         // With the whole range in view every handle is drawn.
         EXPECT_EQ(with_class(all, "handle").size(), 2 * channel.segments().size());
       }
