@@ -37,6 +37,8 @@
 #include <numbers>
 #include <vector>
 
+#include <animcurve/engine/number.hpp>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
@@ -53,6 +55,13 @@ constexpr std::uint32_t kBlock = 64;
 // Normalised local times are clamped to this, so that the piece before or after the keys never
 // computes 0 · ∞ far away (x is ≥ 0: the piece before the keys runs backwards).
 constexpr float kClampf = 1e38f;
+// Samples are clamped to float's finite range: a value whose exact θ lies beyond it (a linear
+// extrapolation or cycle-offset far away) is the largest float of its sign, never infinity.
+constexpr float kMaxf = std::numeric_limits<float>::max();
+float saturate(double v) {
+  return static_cast<float>(std::clamp(v, -static_cast<double>(kMaxf),
+                                       static_cast<double>(kMaxf)));
+}
 
 bool repeats(Extrapolation e) {
   return e == Extrapolation::cycle || e == Extrapolation::cycle_offset ||
@@ -208,12 +217,12 @@ class PieceFitter {
   // The piece before an open channel's keys: θ = value + slope·(t − key), running backwards
   // from the key (scale −1, x = key − t ≥ 0).
   void before(double value, double slope) {
-    const float c[2] = {static_cast<float>(value), static_cast<float>(-slope)};
+    const float c[2] = {coefficient(value), coefficient(-slope)};
     out_.push(-kInf, c, 2);
   }
   // A piece from t0 on, θ = value + slope·(t − t0) (after the keys; a constant channel).
   void after(double t0, double value, double slope) {
-    const float c[2] = {static_cast<float>(value), static_cast<float>(slope)};
+    const float c[2] = {coefficient(value), coefficient(slope)};
     out_.push(t0, c, 2);
   }
 
@@ -552,17 +561,27 @@ bool jumps(const Channel& ch, double easing_jump) {
   return false;
 }
 
+// The slope of an open channel's linear extrapolation before its first key or after its last
+// (0 for any other end), as Channel extrapolates: evaluated a step away from the key that is
+// never below the time resolution there.
+double extrapolation_slope(const Channel& ch, bool before) {
+  if (ch.wraps() || (before ? ch.pre() : ch.post()) != Extrapolation::linear) return 0.0;
+  const double key = before ? ch.start() : ch.end();
+  const double step = std::max(1.0, std::abs(key) * 0x1p-20);
+  const double slope = ch.evaluate(before ? key - step : key + step).slope;
+  return std::isfinite(slope) ? slope : 0.0;
+}
+
 // Pieces of an open channel on its own time axis: [before, segments…, after]. The ends are
 // Channel's hold/linear extrapolation (for a repeating end: the value at the key, which only
 // the exact end time reaches).
 void fit_open(const Channel& ch, PieceFitter& fit) {
   const auto segs = ch.segments();
-  const double start = ch.start(), end = ch.end();
-  const double pre_slope =
-      ch.pre() == Extrapolation::linear ? ch.evaluate(start - 1.0).slope : 0.0;
+  const double end = ch.end();
+  const double pre_slope = extrapolation_slope(ch, true);
   fit.before(segs.front().bezier.v[0].y, pre_slope);
   for (const Segment& s : segs) fit.segment(s, 0.0, s.t0(), s.t1());
-  const double post_slope = ch.post() == Extrapolation::linear ? ch.evaluate(end + 1.0).slope : 0.0;
+  const double post_slope = extrapolation_slope(ch, false);
   // Starting exactly where the last segment ends, so its normalisation matches.
   fit.after(segs.back().t1(), ch.value(end), post_slope);
 }
@@ -669,6 +688,9 @@ template <bool kFma, bool kPerChannel>
       if constexpr (kFma) v = __builtin_fmaf(v, x, c[k * s + i]);
       else v = v * x + c[k * s + i];
     }
+    // x ≥ 0 and finite coefficients: an overflow is ±inf, never NaN; it saturates.
+    v = v < kMaxf ? v : kMaxf;
+    v = v > -kMaxf ? v : -kMaxf;
     out[i - b.begin] = v;
   }
 }
@@ -767,7 +789,75 @@ bool use_avx2() {
 
 }  // namespace
 
+SamplerRangeError::SamplerRangeError(std::vector<SamplerRefusal> refused)
+    : std::domain_error([&] {
+        std::string m = "the float runtime Sampler cannot represent " +
+                        std::to_string(refused.size()) +
+                        (refused.size() == 1 ? " channel" : " channels") + " (the exact path "
+                        "evaluates them): ";
+        for (std::size_t k = 0; k < refused.size(); ++k) {
+          if (k) m += "; ";
+          m += "channel " + std::to_string(refused[k].index) + " '" + refused[k].name + "': " +
+               refused[k].reason;
+        }
+        return m;
+      }()),
+      refused_(std::move(refused)) {}
+
+std::string Sampler::range_problem(const Channel& ch) {
+  const auto segs = ch.segments();
+  double magnitude = segs.empty() ? std::abs(ch.value(ch.start())) : 0.0;
+  double at = ch.start();
+  for (const Segment& s : segs) {
+    for (const glm::dvec2& v : s.bezier.v) {
+      if (!(std::abs(v.y) <= magnitude)) {
+        magnitude = std::abs(v.y);
+        at = v.x;
+      }
+    }
+  }
+  if (!(magnitude <= kMaxValue)) {
+    return "its control values reach " + format_number(magnitude) + " (near t = " +
+           format_number(at) + "), beyond the float runtime's |θ| ≤ " +
+           format_number(kMaxValue);
+  }
+  for (const Segment& s : segs) {
+    const double d = s.t1() - s.t0();
+    if (!(d >= kMinSpacing && d <= kMaxSpacing)) {
+      return "keys " + format_number(d) + " s apart at t = " + format_number(s.t0()) +
+             ": the float runtime resolves segments from " + format_number(kMinSpacing) +
+             " s to " + format_number(kMaxSpacing) + " s long";
+    }
+  }
+  if (ch.wraps() && !(ch.period() <= kMaxSpacing)) {
+    return "its period " + format_number(ch.period()) + " s is longer than the float "
+           "runtime's " + format_number(kMaxSpacing) + " s";
+  }
+  for (const bool before : {true, false}) {
+    const double slope = extrapolation_slope(ch, before);
+    if (!(std::abs(slope) <= kMaxSlope)) {
+      return std::string("its linear extrapolation ") +
+             (before ? "before the first key" : "after the last key") + " has slope " +
+             format_number(slope) + " per second, beyond the float runtime's |dθ/dt| ≤ " +
+             format_number(kMaxSlope);
+    }
+  }
+  return {};
+}
+
+std::vector<SamplerRefusal> Sampler::refusals(std::span<const Channel> channels) {
+  std::vector<SamplerRefusal> out;
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    std::string reason = range_problem(channels[i]);
+    if (!reason.empty()) out.push_back({i, channels[i].name(), std::move(reason)});
+  }
+  return out;
+}
+
 Sampler::Sampler(std::span<const Channel> channels) {
+  if (std::vector<SamplerRefusal> refused = refusals(channels); !refused.empty()) {
+    throw SamplerRangeError(std::move(refused));
+  }
   static std::atomic<std::uint64_t> serial{0};
   id_ = ++serial;
   avx2_ = use_avx2();
@@ -822,8 +912,8 @@ Sampler::Sampler(std::span<const Channel> channels) {
     if (ch.segments().empty()) {
       // One key: held, or a line on either side (a key-form key's tangents).
       const double key = ch.start(), value = ch.value(key);
-      const double pre = ch.pre() == Extrapolation::linear ? ch.evaluate(key - 1.0).slope : 0.0;
-      const double post = ch.post() == Extrapolation::linear ? ch.evaluate(key + 1.0).slope : 0.0;
+      const double pre = extrapolation_slope(ch, true);
+      const double post = extrapolation_slope(ch, false);
       fit.before(value, pre);
       if (pre != 0.0 || post != 0.0) fit.after(key, value, post);
     } else if (kind == Group::Kind::wrapped) {
@@ -1099,7 +1189,7 @@ void Sampler::sample_range(double t, double next, std::uint32_t begin, std::uint
         if (any_offset) {
           for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
             if (offsets[j] != 0.0) {
-              values[j] = static_cast<float>(static_cast<double>(values[j]) + offsets[j]);
+              values[j] = saturate(static_cast<double>(values[j]) + offsets[j]);
             }
           });
         }
@@ -1178,7 +1268,7 @@ void Sampler::sample(double t, SamplerCursor& cursor, std::span<const std::uint3
     b.end = i + 1;
     float v;
     k.evaluate(b, &u, &v);
-    if (offset != 0.0) v = static_cast<float>(static_cast<double>(v) + offset);
+    if (offset != 0.0) v = saturate(static_cast<double>(v) + offset);
     out[j] = v;
   }
   for (std::size_t j = n; j < out.size(); ++j) out[j] = kNaNf;

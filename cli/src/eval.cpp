@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <unordered_map>
 
@@ -126,15 +127,30 @@ int run_eval(const EvalOptions& o) {
   // printed in its place rather than an infinity.
   std::unordered_map<std::size_t, double> beyond_float;
   if (o.runtime) {
-    const Sampler sampler(loaded->channels);
+    // The Sampler of the chosen channels only: one it refuses (beyond float's range) is an
+    // error naming it, whichever other channels the scene has.
+    std::vector<Channel> chosen;
+    chosen.reserve(width);
+    for (const std::size_t index : *picked) chosen.push_back(loaded->channels[index]);
+    Sampler sampler;
+    try {
+      sampler = Sampler(chosen);
+    } catch (const SamplerRangeError& e) {
+      for (const SamplerRefusal& r : e.refused()) {
+        print_error("--runtime: the float runtime cannot represent channel '" + r.name +
+                    "' (/channels/" + std::to_string((*picked)[r.index]) + "): " + r.reason +
+                    "; its exact values are printed without --runtime");
+      }
+      return kExitInvalid;
+    }
     SamplerCursor cursor = sampler.make_cursor();
-    const std::vector<std::uint32_t> subset(picked->begin(), picked->end());
     runtime.resize(times.size() * width);
     for (std::size_t f = 0; f < times.size(); ++f) {
       std::span<float> row(runtime.data() + f * width, width);
-      sampler.sample(times[f], cursor, subset, row);
+      sampler.sample(times[f], cursor, row);
       for (std::size_t k = 0; k < width; ++k) {
-        if (!std::isfinite(row[k])) {
+        // Saturated at float's largest magnitude: the exact value lies beyond float's range.
+        if (!(std::abs(row[k]) < std::numeric_limits<float>::max())) {
           beyond_float[f * width + k] = loaded->channels[(*picked)[k]].value(times[f]);
         }
       }

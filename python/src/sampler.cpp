@@ -139,10 +139,17 @@ std::unique_ptr<PySampler> make_sampler(py::handle source) {
     }
   }
   for (const Channel& c : *channels) out->names.push_back(c.name());
+  std::string refused;
   {
     py::gil_scoped_release release;
-    out->sampler = std::make_shared<const Sampler>(*channels);
+    try {
+      out->sampler = std::make_shared<const Sampler>(*channels);
+    } catch (const SamplerRangeError& e) {
+      refused = e.what();  // raised once the GIL is held again
+    }
   }
+  // A channel beyond the float runtime's range: ValueError naming it (Channel still evaluates it).
+  if (!refused.empty()) throw py::value_error(refused);
   return out;
 }
 

@@ -14,6 +14,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <animcurve/channels/channel.hpp>
@@ -21,6 +23,26 @@
 namespace animcurve {
 
 class Sampler;
+
+// A channel the float runtime cannot represent (docs/performance.md, "What the Sampler
+// refuses"): its index in the channels the Sampler was built from, its name, and why.
+struct SamplerRefusal {
+  std::size_t index = 0;
+  std::string name;
+  std::string reason;
+};
+
+// Thrown by the Sampler's constructor when some channels are outside the float runtime's
+// domain; what() names every refused channel ("channel 2 'arm.x': …; channel 5 …"). The exact
+// path (Channel) still evaluates them.
+class SamplerRangeError : public std::domain_error {
+ public:
+  explicit SamplerRangeError(std::vector<SamplerRefusal> refused);
+  std::span<const SamplerRefusal> refused() const { return refused_; }
+
+ private:
+  std::vector<SamplerRefusal> refused_;
+};
 
 // Caller-owned playback state: one per playback (per thread). Never stale: a cursor whose
 // remembered piece does not contain the requested time falls back to a search.
@@ -55,8 +77,24 @@ class SamplerCursor {
 class Sampler {
  public:
   Sampler() = default;
-  // Compiles the channels. The sampler keeps no reference to them.
+  // Compiles the channels. The sampler keeps no reference to them. Throws SamplerRangeError
+  // when any channel is outside the domain below (refusals()).
   explicit Sampler(std::span<const Channel> channels);
+
+  // The float runtime's domain, per channel: every segment between kMinSpacing and
+  // kMaxSpacing seconds long (a wrapped channel's period at most kMaxSpacing), every control
+  // value |θ| ≤ kMaxValue, and a linear extrapolation's slope |dθ/dt| ≤ kMaxSlope. Inside it
+  // the pieces are floats of normal range, the local time float(t − t0) · scale resolves
+  // every piece, and a sample is within the accuracy bound of Channel::value (or, where its
+  // exact value lies beyond float's range, ±FLT_MAX: sample never returns inf or NaN).
+  static constexpr double kMaxValue = 1e32;
+  static constexpr double kMaxSlope = 1e30;
+  static constexpr double kMinSpacing = 1e-30;
+  static constexpr double kMaxSpacing = 1e30;
+  // Why the float runtime cannot represent this channel, or "" when it can.
+  static std::string range_problem(const Channel& channel);
+  // The channels the constructor would refuse (empty: it compiles them all).
+  static std::vector<SamplerRefusal> refusals(std::span<const Channel> channels);
 
   std::size_t channel_count() const;
   SamplerCursor make_cursor() const;
