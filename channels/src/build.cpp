@@ -31,6 +31,20 @@ std::string pointer(std::string_view member, std::size_t index) {
   return p;
 }
 
+// The exact path's numeric domain (docs/channels.md, "Numeric domain"): every input time, value
+// and period within ±kMaxInput, so that no sum of a few of them (phantom keys t ± L, handles,
+// reflected Catmull-Rom ends, u-derivatives 3·(differences)) can overflow; and every built
+// control coordinate within ±kMaxBuilt (slopes × key spacing, handles of given widths).
+constexpr double kMaxInput = 1e300;
+constexpr double kMaxBuilt = 1e302;
+
+// "the keys cannot be told apart": keys closer than the resolution of double at their time.
+std::string resolution_note(double t) {
+  const double ulp = std::nextafter(std::abs(t), INFINITY) - std::abs(t);
+  return " (keys closer than " + format_number(ulp) + ", the resolution of double precision at "
+         "t = " + format_number(t) + ", cannot be resolved)";
+}
+
 // Straight segment from a to b: handles on the chord at thirds, so t(u) is linear.
 CubicBezier straight(dvec2 a, dvec2 b) {
   const dvec2 d = (b - a) / 3.0;
@@ -84,6 +98,7 @@ class ChannelBuilder {
       case CurveType::hermite: build_hermite(); break;
     }
     repair();
+    if (errors_.empty()) check_built_range();
     if (!errors_.empty()) return fail(out);
     seal();
     return finish(out);
@@ -156,11 +171,48 @@ class ChannelBuilder {
       c_.phantoms_ = {c_.keys_.back() - shift(), c_.keys_.front() + shift()};
     }
     repair();
+    if (errors_.empty()) check_built_range();
     if (!errors_.empty()) return fail(out);
     c_.start_ = c_.segments_.front().t0();
     c_.end_ = c_.segments_.back().t1();
     c_.end_value_ = spec_.wrap ? keys_.front().v : keys_.back().v;
     return finish(out);
+  }
+
+  // A finite input number beyond the exact path's domain.
+  void in_domain(const std::string& where, const char* what, double x) {
+    if (std::isfinite(x) && !(std::abs(x) <= kMaxInput)) {
+      error(where, std::string(what) + " = " + number(x) + " is beyond ±" + number(kMaxInput) +
+                       ", the range evaluated in double precision without overflow (docs/"
+                       "channels.md, \"Numeric domain\")");
+    }
+  }
+  void period_in_domain() {
+    if (spec_.wrap && std::isfinite(spec_.period) && spec_.period > kMaxInput) {
+      error("/wrap", "the period (the animation length) " + number(spec_.period) +
+                         " is beyond " + number(kMaxInput) +
+                         ", the range evaluated in double precision without overflow (docs/"
+                         "channels.md, \"Numeric domain\")");
+    }
+  }
+
+  // Every built control coordinate finite and within ±kMaxBuilt: given slopes or handle widths
+  // that are too steep for the key spacing (slope × spacing) would overflow the evaluation.
+  void check_built_range() {
+    for (std::size_t s = 0; s < c_.segments_.size(); ++s) {
+      const Segment& seg = c_.segments_[s];
+      for (const dvec2& v : seg.bezier.v) {
+        if (std::abs(v.x) <= kMaxBuilt && std::abs(v.y) <= kMaxBuilt) continue;
+        const std::size_t at = source_[s] + (spec_.curve == CurveType::bezier && !spec_.key_form() ? 1 : 0);
+        error(spec_.key_form() ? pointer("keys", source_[s]) : pointer("points", at),
+              "segment " + std::to_string(s) + " (t = " + number(seg.t0()) + " to " +
+                  number(seg.t1()) + ") has a control point at (" + number(v.x) + ", " +
+                  number(v.y) + "), beyond ±" + number(kMaxBuilt) +
+                  ": its slopes or handles are too steep for the key spacing to be evaluated "
+                  "in double precision (docs/channels.md, \"Numeric domain\")");
+        break;
+      }
+    }
   }
 
   void validate_keys() {
@@ -174,6 +226,7 @@ class ChannelBuilder {
       error("/wrap", "wrapping needs a finite period (the animation length) > 0, got " +
                          number(spec_.period));
     }
+    period_in_domain();
     for (std::size_t i = 0; i < spec_.keys.size(); ++i) {
       const Key& k = spec_.keys[i];
       const std::string at = pointer("keys", i);
@@ -185,10 +238,10 @@ class ChannelBuilder {
         }
         return true;
       };
-      finite("t", k.t);
-      finite("v", k.v);
+      if (finite("t", k.t)) in_domain(at + "/t", "t", k.t);
+      if (finite("v", k.v)) in_domain(at + "/v", "v", k.v);
       if (k.v_in) {
-        finite("v_in", *k.v_in);
+        if (finite("v_in", *k.v_in)) in_domain(at + "/v_in", "v_in", *k.v_in);
         if (i == 0 && !spec_.wrap) {
           error(at + "/v_in", "the first key of a channel that does not wrap has no segment "
                               "arriving at it; v_in is allowed on its other keys, or on the "
@@ -253,7 +306,8 @@ class ChannelBuilder {
       if (!(keys_[k].t > keys_[k - 1].t)) {
         error(pointer("keys", k) + "/t",
               "t = " + number(keys_[k].t) + " is not after the previous key's t = " +
-                  number(keys_[k - 1].t) + "; keys must have strictly increasing t");
+                  number(keys_[k - 1].t) + "; keys must have strictly increasing t" +
+                  (keys_[k].t == keys_[k - 1].t ? resolution_note(keys_[k].t) : ""));
       }
     }
     if (spec_.wrap && errors_.empty() && keys_.size() > 1) {
@@ -353,6 +407,13 @@ class ChannelBuilder {
       error("/wrap", "wrapping needs a finite period (the animation length) > 0, got " +
                          number(spec_.period));
     }
+    for (std::size_t i = 0; i < spec_.points.size(); ++i) {
+      for (int k = 0; k < 2; ++k) {
+        in_domain(pointer("points", i) + "/" + std::to_string(k), k == 0 ? "t" : "θ",
+                  spec_.points[i][k]);
+      }
+    }
+    period_in_domain();
     if (spec_.curve == CurveType::catmull_rom &&
         !(spec_.tension >= 0.0 && spec_.tension <= 1.0)) {
       error("/tension", "tension = " + number(spec_.tension) + " is outside 0..1");
@@ -423,7 +484,8 @@ class ChannelBuilder {
       if (!(t > prev)) {
         error(pointer("points", keys[k]),
               "t = " + number(t) + " is not after the previous key's t = " + number(prev) +
-                  "; keys must have strictly increasing t");
+                  "; keys must have strictly increasing t" +
+                  (t == prev ? resolution_note(t) : ""));
       }
     }
     if (spec_.wrap && errors_.empty() && pts_.size() > 1) {

@@ -1,6 +1,7 @@
 // `animcurve check`: validates a scene and reports per channel what building it did (repairs,
 // a dropped closing key) and, for a loop, how smooth the seam at t = L → 0 is.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -11,6 +12,13 @@
 namespace animcurve::cli {
 
 namespace {
+
+// Six significant digits: the text report is read by people (the JSON form keeps every digit).
+std::string readable(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", x);
+  return buffer;
+}
 
 std::string_view repair_kind(Repair::Kind k) {
   switch (k) {
@@ -78,18 +86,34 @@ PointCount point_count(const Channel& c) {
   return {c.keys().size(), false};
 }
 
+// Double precision at the channel's largest time resolves its shortest segment to worse than
+// this fraction of its length: check warns (docs/channels.md, "Numeric domain").
+constexpr double kResolutionWarning = 1e-9;
+
+// The warning for a channel whose times are so large for its key spacing that double precision
+// resolves its shortest segment coarsely: ulp(max |t|) / shortest segment > 1e-9. "" if none.
+std::string resolution_warning(const Channel& c) {
+  double largest = std::max(std::abs(c.start()), std::abs(c.end()));
+  double shortest = INFINITY;
+  for (const Segment& s : c.segments()) shortest = std::min(shortest, s.t1() - s.t0());
+  if (!(shortest < INFINITY)) return {};
+  const double ulp = std::nextafter(largest, INFINITY) - largest;
+  const double relative = ulp / shortest;
+  if (!(relative > kResolutionWarning)) return {};
+  return "times up to " + readable(largest) + " s with segments as short as " +
+         readable(shortest) + " s: double precision there resolves time to " +
+         readable(ulp) + " s, " + readable(relative) +
+         " of the shortest segment (more than 1e-9); keys nearer t = 0 or wider apart evaluate "
+         "more precisely";
+}
+
 struct ChannelVerdict {
+  std::string warning;  // resolution_warning
   std::optional<SeamReport> seam;
   bool pops = false;   // discontinuous seam
   bool kinks = false;  // C0 seam
 };
 
-// Six significant digits: the text report is read by people (the JSON form keeps every digit).
-std::string readable(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", x);
-  return buffer;
-}
 
 std::string point_text(glm::dvec2 p) { return "(" + readable(p.x) + ", " + readable(p.y) + ")"; }
 
@@ -114,6 +138,7 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
       std::cout << ", pre " << to_string(c.pre()) << ", post " << to_string(c.post());
     }
     std::cout << '\n';
+    if (!verdicts[i].warning.empty()) std::cout << "    warning: " << verdicts[i].warning << '\n';
     if (const SeamReport* seam = verdicts[i].seam ? &*verdicts[i].seam : nullptr) {
       std::cout << "    seam: " << to_string(seam->continuity) << " (jumps: value "
                 << readable(seam->value_jump) << ", slope " << readable(seam->slope_jump)
@@ -215,6 +240,16 @@ void print_json(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
     }
     text += "}";
   }
+  text += "],\n \"warnings\": [";
+  bool first_warning = true;
+  for (std::size_t i = 0; i < s.channels.size(); ++i) {
+    if (verdicts[i].warning.empty()) continue;
+    text += first_warning ? "\n  " : ",\n  ";
+    first_warning = false;
+    text += "{\"channel\": " + json_string(s.channels[i].name()) + ", \"pointer\": " +
+            json_string("/channels/" + std::to_string(i)) + ", \"message\": " +
+            json_string(verdicts[i].warning) + "}";
+  }
   text += "]}\n";
   std::cout << text;
 }
@@ -252,6 +287,7 @@ int run_check(const CheckOptions& o) {
   for (std::size_t i = 0; i < loaded->channels.size(); ++i) {
     const Channel& c = loaded->channels[i];
     repairs = repairs || !c.repairs().empty();
+    verdicts[i].warning = resolution_warning(c);
     if (!looping) continue;
     const SeamReport seam = analyze_loop_seam(c, loaded->scene.duration);
     verdicts[i].seam = seam;

@@ -243,3 +243,60 @@ TEST(CliCheck, TextReportListsRepairsAndTheDroppedClosingKey) {
 
 }  // namespace
 }  // namespace animcurve::cli_test
+
+namespace animcurve::cli_test {
+namespace {
+
+// Times so large for the key spacing that double precision resolves the shortest segment to
+// worse than 1e-9 of its length (ulp(1e6) ≈ 1.2e-10 against a segment of 1e-6 s): a warning,
+// exit 0, and in the JSON report a "warnings" entry naming the channel.
+TEST(CliCheck, CoarseTimeResolutionWarnsButPasses) {
+  TempDir dir;
+  write_text(dir / "far.json", R"({"animcurve": 1, "duration": 1, "channels": [
+    {"name": "near", "curve": "linear", "points": [[0, 0], [1, 1]]},
+    {"name": "far", "curve": "linear", "points": [[1e6, 0], [1000000.000001, 1]]}]})");
+  const CliRun text = run_cli({"check", dir / "far.json"});
+  EXPECT_EQ(text.exit, 0) << text.err;
+  const std::size_t far = text.out.find("  far: ");
+  ASSERT_NE(far, std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("    warning: times up to 1e+06 s", far), std::string::npos) << text.out;
+  EXPECT_EQ(text.out.find("warning"), text.out.find("warning", far)) << "only far warns";
+  EXPECT_NE(text.out.find("\nok"), std::string::npos) << text.out;
+
+  const CliRun json = run_cli({"check", dir / "far.json", "--format", "json"});
+  EXPECT_EQ(json.exit, 0);
+  const std::size_t w = json.out.find("\"warnings\": [");
+  ASSERT_NE(w, std::string::npos) << json.out;
+  EXPECT_NE(json.out.find("{\"channel\": \"far\", \"pointer\": \"/channels/1\", \"message\": \"times up to",
+                          w), std::string::npos) << json.out;
+  EXPECT_EQ(json.out.find("\"near\"", w), std::string::npos) << json.out;
+}
+
+TEST(CliCheck, FineResolutionHasNoWarningAndAnEmptyWarningsArray) {
+  const CliRun text = run_cli({"check", kData + "seamless.json"});
+  EXPECT_EQ(text.out.find("warning"), std::string::npos) << text.out;
+  const CliRun json = run_cli({"check", kData + "seamless.json", "--format", "json"});
+  EXPECT_NE(json.out.find("\"warnings\": []"), std::string::npos) << json.out;
+}
+
+// A channel the float runtime cannot represent: eval --runtime refuses it by name with exit 2;
+// without --runtime its exact values print.
+TEST(CliCheck, RuntimeEvalNamesAChannelBeyondFloat) {
+  TempDir dir;
+  write_text(dir / "huge.json", R"({"animcurve": 1, "duration": 1, "channels": [
+    {"name": "ok", "curve": "linear", "points": [[0, 0], [1, 1]]},
+    {"name": "f", "curve": "linear", "points": [[0, 1e38], [1, -1e38]]}]})");
+  const CliRun runtime = run_cli({"eval", dir / "huge.json", "--runtime", "--times", "0,0.5"});
+  EXPECT_EQ(runtime.exit, 2);
+  EXPECT_TRUE(runtime.out.empty()) << runtime.out;
+  EXPECT_NE(runtime.err.find("animcurve: error: --runtime: the float runtime cannot represent "
+                             "channel 'f' (/channels/1): "), std::string::npos) << runtime.err;
+  const CliRun exact = run_cli({"eval", dir / "huge.json", "--times", "0,0.5"});
+  EXPECT_EQ(exact.exit, 0);
+  EXPECT_EQ(exact.out, "time,ok,f\n0,0,1e+38\n0.5,0.5,0\n");
+  // The channel in range alone samples with --runtime.
+  EXPECT_EQ(run_cli({"eval", dir / "huge.json", "--runtime", "--channels", "ok"}).exit, 0);
+}
+
+}  // namespace
+}  // namespace animcurve::cli_test
