@@ -39,10 +39,37 @@ function(animcurve_fuzz_target name)
   set(animcurve_fuzz_targets ${animcurve_fuzz_targets} PARENT_SCOPE)
 endfunction()
 
+# The command (cli/, less main.cpp) and the plot library it draws with, compiled the same way
+# for fuzz_cli. The HTML view's page is embedded here as plot/ embeds it.
+file(GLOB command_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/src/*.cpp
+     ${PROJECT_SOURCE_DIR}/plot/src/*.cpp)
+list(REMOVE_ITEM command_sources ${PROJECT_SOURCE_DIR}/cli/src/main.cpp)
+set(view_dir ${PROJECT_SOURCE_DIR}/plot/src/view)
+if(EXISTS ${view_dir}/embed.cmake)
+  set(view_page_files ${view_dir}/page.html ${view_dir}/page.css ${view_dir}/page.js)
+  string(REPLACE ";" "|" view_page_list "${view_page_files}")
+  add_custom_command(
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/view_page.cpp
+    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/view_page.cpp
+            "-DFILES=${view_page_list}" -P ${view_dir}/embed.cmake
+    DEPENDS ${view_page_files} ${view_dir}/embed.cmake VERBATIM)
+  list(APPEND command_sources ${CMAKE_CURRENT_BINARY_DIR}/view_page.cpp)
+endif()
+add_library(animcurve_fuzz_command STATIC ${command_sources})
+target_include_directories(animcurve_fuzz_command PUBLIC ${PROJECT_SOURCE_DIR}/cli/src
+                           ${PROJECT_SOURCE_DIR}/plot/include)
+target_link_libraries(animcurve_fuzz_command PUBLIC animcurve_fuzz_runtime CLI11::CLI11
+                      PRIVATE animcurve_warnings)
+target_compile_definitions(animcurve_fuzz_command PRIVATE ANIMCURVE_VERSION="${PROJECT_VERSION}")
+target_compile_options(animcurve_fuzz_command PRIVATE -fsanitize=fuzzer-no-link
+                       ${animcurve_fuzz_sanitizers})
+
 set(animcurve_fuzz_targets)
 animcurve_fuzz_target(fuzz_load)
 animcurve_fuzz_target(fuzz_evaluate)
 animcurve_fuzz_target(fuzz_channel)
+animcurve_fuzz_target(fuzz_cli)
+target_link_libraries(fuzz_cli PRIVATE animcurve_fuzz_command)
 
 # `cmake --build build-fuzz --target fuzz` builds every fuzz target and nothing else.
 add_custom_target(fuzz DEPENDS ${animcurve_fuzz_targets})

@@ -1,5 +1,6 @@
 // Fuzz target, structured: the bytes drive a ChannelSpec directly — curve type, point count,
-// the time origin and key spacing (1e-9 .. 1e6), value magnitude (up to 1e30), Bézier handles
+// the time origin and key spacing (1e-9 .. 1e6; sometimes anything from 1e-320 to 1e308, at
+// times up to ±1.7e308), value magnitude (up to 1e30, sometimes 1e308), Bézier handles
 // anywhere (backward, bold, regressive, vertical), wrap, extrapolation, tension, slopes,
 // regression mode — and the times to evaluate at. Reaching deep evaluation states through
 // JSON text is slow; here almost every input is a valid, hard channel. Sometimes the spec is
@@ -48,10 +49,17 @@ ChannelSpec make_spec(FuzzedDataProvider& in) {
   const std::size_t count = in.ConsumeIntegralInRange<std::size_t>(1, 13);
   const bool invalid = in.ConsumeIntegralInRange(0, 15) == 0;
 
+  // One spec in eight goes to the edges of double: times up to ±1.7e308, spacings from 1e-320
+  // to 1e308, values up to 1e308 — inside the exact path's domain (docs/channels.md, "Numeric
+  // domain") or refused with a located error, and inside the Sampler's or refused by it.
+  const bool extreme = in.ConsumeIntegralInRange(0, 7) == 0;
   const double origins[] = {0.0, 1.0, -1.0, 1e6, -1e6, 1e4};
-  const double origin = origins[in.ConsumeIntegralInRange(0, 5)] + (unit(in) - 0.5);
-  const double spacing = std::pow(10.0, in.ConsumeIntegralInRange(-9, 6));
-  const double magnitude = std::pow(10.0, in.ConsumeIntegralInRange(0, 30));
+  const double far[] = {1e15, -7.92e16, 1e20, 1e30, -1e299, 1e300, 1e306, -1.7e308};
+  const double origin = extreme ? far[in.ConsumeIntegralInRange(0, 7)] * (0.5 + unit(in))
+                                : origins[in.ConsumeIntegralInRange(0, 5)] + (unit(in) - 0.5);
+  const double spacing = std::pow(10.0, extreme ? in.ConsumeIntegralInRange(-320, 308)
+                                                : in.ConsumeIntegralInRange(-9, 6));
+  const double magnitude = std::pow(10.0, in.ConsumeIntegralInRange(0, extreme ? 308 : 30));
   const bool all_equal = in.ConsumeIntegralInRange(0, 7) == 0;
   const double level = magnitude * (2 * unit(in) - 1);
 
@@ -94,7 +102,7 @@ ChannelSpec make_spec(FuzzedDataProvider& in) {
   s.regression = static_cast<RegressionMode>(in.ConsumeIntegralInRange(0, 3));
   s.slope_rule = static_cast<SlopeRule>(in.ConsumeIntegralInRange(0, 2));
   if (s.slope_rule == SlopeRule::given) {
-    const double slope_scale = std::pow(10.0, in.ConsumeIntegralInRange(-3, 12));
+    const double slope_scale = std::pow(10.0, in.ConsumeIntegralInRange(-3, extreme ? 308 : 12));
     const std::size_t slopes = invalid ? in.ConsumeIntegralInRange<std::size_t>(0, count + 1)
                                        : count;
     for (std::size_t i = 0; i < slopes; ++i) {

@@ -105,19 +105,63 @@ inline bool sampler_bound_applies(const Channel& c, double t, double range) {
          range < 1e30 && std::abs(c.value(t)) < 1e30;
 }
 
-// Everything about a set of built channels: the reference at every probe time, then the
-// Sampler compiled from them in forward, backward and given order through one cursor, the
-// subset, batch and parallel entry points, all against the reference.
+// The Sampler of the channels in its domain, in forward, backward and given order through one
+// cursor, the subset, batch and parallel entry points, all against the reference.
+inline void check_sampler(std::span<const Channel> channels, std::vector<double> times);
+
+// Everything about a set of built channels: the reference at every probe time; the Sampler
+// refuses exactly the channels Sampler::refusals names (with SamplerRangeError, each with its
+// index and name), and compiles the others, which are then checked against the reference.
 inline void check_channels(std::span<const Channel> channels, std::span<const double> extra) {
   std::vector<double> times;
-  std::vector<double> ranges;
   for (const Channel& c : channels) {
-    ranges.push_back(value_range(c));
     for (double t : probe_times(c, extra)) {
       check_reference(c, t);
       times.push_back(t);
     }
   }
+  // Exploring the reference path alone is a local debugging aid; scripts/fuzz never sets it.
+  if (std::getenv("ANIMCURVE_FUZZ_SKIP_SAMPLER") != nullptr) return;
+  const std::vector<SamplerRefusal> refused = Sampler::refusals(channels);
+  if (refused.empty()) {
+    check_sampler(channels, std::move(times));
+    return;
+  }
+  try {
+    const Sampler sampler(channels);
+    std::fprintf(stderr, "fuzz violation: the Sampler compiled %zu channel(s) it refuses\n",
+                 refused.size());
+    std::abort();
+  } catch (const SamplerRangeError& e) {
+    if (e.refused().size() != refused.size()) {
+      std::fprintf(stderr, "fuzz violation: SamplerRangeError names %zu channels, refusals %zu\n",
+                   e.refused().size(), refused.size());
+      std::abort();
+    }
+  }
+  std::vector<Channel> kept;
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    if (next < refused.size() && refused[next].index == i) {
+      if (refused[next].reason.empty() || refused[next].name != channels[i].name()) {
+        std::fprintf(stderr, "fuzz violation: a refusal without reason or name\n");
+        std::abort();
+      }
+      ++next;
+      continue;
+    }
+    kept.push_back(channels[i]);
+  }
+  if (next != refused.size()) {
+    std::fprintf(stderr, "fuzz violation: refusals out of order or out of range\n");
+    std::abort();
+  }
+  check_sampler(kept, std::move(times));
+}
+
+inline void check_sampler(std::span<const Channel> channels, std::vector<double> times) {
+  std::vector<double> ranges;
+  for (const Channel& c : channels) ranges.push_back(value_range(c));
   // Across channels the probes are shared, so cap them for inputs with many channels.
   if (times.size() > 256) {
     const std::size_t stride = times.size() / 256 + 1;
@@ -126,9 +170,6 @@ inline void check_channels(std::span<const Channel> channels, std::span<const do
     times.swap(kept);
   }
 
-  // Exploring the reference path alone (while a Sampler bug is open) is a local debugging aid;
-  // scripts/fuzz never sets it.
-  if (std::getenv("ANIMCURVE_FUZZ_SKIP_SAMPLER") != nullptr) return;
   const Sampler sampler(channels);
   if (sampler.channel_count() != channels.size()) {
     std::fprintf(stderr, "fuzz violation: Sampler has %zu channels, built from %zu\n",
@@ -144,8 +185,8 @@ inline void check_channels(std::span<const Channel> channels, std::span<const do
   auto compare = [&](double t, std::size_t c, float got) {
     const Channel& ch = channels[c];
     if (std::isnan(got)) fail("Sampler value is NaN", ch, t, got, ch.value(t));
-    if (!sampler_bound_applies(ch, t, ranges[c])) return;
     if (!std::isfinite(got)) fail("Sampler value is not finite", ch, t, got, ch.value(t));
+    if (!sampler_bound_applies(ch, t, ranges[c])) return;
     if (fitted_within_bound && !sample_agrees(ch, ranges[c], t, got))
       fail("Sampler disagrees with Channel::value beyond 1e-5 (1 + range)", ch, t, got,
            ch.value(t));
