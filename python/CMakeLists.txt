@@ -11,7 +11,8 @@ set_target_properties(animcurve_engine animcurve_channels animcurve_io PROPERTIE
 file(GLOB python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # pybind11's headers come in as SYSTEM includes, so our warning flags apply to our code only.
 pybind11_add_module(animcurve_python MODULE NO_EXTRAS ${python_sources})
-target_link_libraries(animcurve_python PRIVATE animcurve::animcurve animcurve_warnings)
+target_link_libraries(animcurve_python PRIVATE animcurve::animcurve nlohmann_json::nlohmann_json
+                      animcurve_warnings)
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/animcurve)
 set_target_properties(animcurve_python PROPERTIES
   OUTPUT_NAME _animcurve

@@ -1,6 +1,8 @@
 // Internals of the `animcurve` command shared by its subcommands: their options, loading a
-// scene into built channels with located errors, JSON strings; output.hpp writes the results.
-// Numbers are printed by format_number (animcurve/engine/number.hpp).
+// scene into built channels with located errors, choosing channels; output.hpp writes the
+// results.
+// Numbers are printed by format_number and strings quoted by json_string
+// (animcurve/engine/number.hpp).
 #pragma once
 
 #include <cstdio>
@@ -49,6 +51,8 @@ struct PlotCommandOptions {
   std::optional<double> start, end;
   int width = 900;
   int height = 0;
+  bool overlay = false;  // every chosen channel in one panel
+  std::optional<std::string> title;  // instead of the scene's name
 };
 
 // The whole command: parses argv, runs one subcommand and returns the exit status. Installs the
@@ -79,8 +83,5 @@ void print_error(std::string_view message);
 // An empty list selects every channel.
 std::optional<std::vector<std::size_t>> select_channels(const std::vector<Channel>& channels,
                                                         const std::vector<std::string>& names);
-
-// A JSON string literal.
-std::string json_string(std::string_view s);
 
 }  // namespace animcurve::cli

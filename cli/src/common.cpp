@@ -1,4 +1,4 @@
-// Scene loading, channel selection and JSON strings for every subcommand.
+// Scene loading and channel selection for every subcommand.
 #include "cli.hpp"
 
 #include <iostream>
@@ -25,7 +25,7 @@ void rethrow_out_of_memory(const std::vector<SceneError>& errors) {
 
 std::optional<LoadedScene> load_and_build(const std::string& path,
                                           std::vector<SceneError>* errors_out) {
-  const std::string file = path == "-" ? std::string("<stdin>") : path;
+  const std::string file = file_label(path);
   set_stage("loading ", file);
   std::vector<SceneError> errors;
   SceneLoad load = load_scene_file(path);
@@ -66,45 +66,16 @@ std::optional<std::vector<std::size_t>> select_channels(const std::vector<Channe
       ok = false;
       continue;
     }
-    std::size_t i = 0;
-    while (i < channels.size() && channels[i].name() != name) ++i;
-    if (i == channels.size()) {
-      std::string known;
-      for (std::size_t k = 0; k < channels.size() && k < 20; ++k) {
-        known += (k ? ", " : "") + channels[k].name();
-      }
-      if (channels.size() > 20) known += ", ...";
-      print_error("--channels: the scene has no channel '" + name + "' (it has: " + known + ")");
+    const std::optional<std::size_t> i = find_channel(channels, name);
+    if (!i) {
+      print_error("--channels: " + unknown_channel_message(channels, name));
       ok = false;
       continue;
     }
-    picked.push_back(i);
+    picked.push_back(*i);
   }
   if (!ok) return std::nullopt;
   return picked;
-}
-
-std::string json_string(std::string_view s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (c < 0x20) {
-          char esc[8];
-          std::snprintf(esc, sizeof esc, "\\u%04x", c);
-          out += esc;
-        } else {
-          out += ch;
-        }
-    }
-  }
-  return out + "\"";
 }
 
 }  // namespace animcurve::cli

@@ -2,7 +2,8 @@
 // "regression", and "tension" / "slopes" where they apply), so the file loads back to the
 // same specs whatever the defaults become. The text is laid out by hand to keep points on
 // one line per channel when short; numbers are the shortest text that reads back to the same
-// double (format_number), strings go through nlohmann's dump.
+// double (format_number), strings are quoted by json_string; "extras" is re-indented by
+// nlohmann.
 #include <animcurve/io/scene.hpp>
 
 #include <animcurve/engine/number.hpp>
@@ -10,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string_view>
+
+#include <nlohmann/json.hpp>
 
 namespace animcurve {
 namespace {
@@ -20,8 +23,6 @@ std::string text_of(const json& v, int indent = -1) {
   // Names set in code may hold invalid UTF-8: replace it rather than throw.
   return v.dump(indent, ' ', false, json::error_handler_t::replace);
 }
-
-std::string json_string(std::string_view s) { return text_of(json(s)); }
 
 // JSON has no infinities or NaN: null, which the loader rejects, as nlohmann writes them. A
 // JSON reader takes "-0" for the integer 0, so a negative zero is written as a float.
@@ -145,8 +146,8 @@ std::string save_scene(const Scene& scene) {
     out += (i > 0 ? ",\n" : "\n") + channel(scene.channels[i]);
   }
   out += scene.channels.empty() ? "]" : "\n  ]";
-  if (!scene.extras.is_null()) {
-    std::string extras = text_of(scene.extras, 2);
+  if (!scene.extras.empty()) {
+    std::string extras = text_of(json::parse(scene.extras, nullptr, false), 2);
     for (std::size_t at = extras.find('\n'); at != std::string::npos;
          at = extras.find('\n', at + 3)) {
       extras.insert(at + 1, "  ");

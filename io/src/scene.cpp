@@ -1,10 +1,13 @@
-// Scene errors and building a scene's channels: Channel::build checks the curve semantics of
-// each spec; its channel-relative pointers get the channel's "/channels/N" prefix here.
+// Scene errors, building a scene's channels (Channel::build checks the curve semantics of
+// each spec; its channel-relative pointers get the channel's "/channels/N" prefix here), the
+// file label, and the units read from "extras".
 #include <animcurve/io/scene.hpp>
 
 #include <cstdint>
 #include <exception>
 #include <utility>
+
+#include <nlohmann/json.hpp>
 
 #include "error_sink.hpp"
 
@@ -106,7 +109,7 @@ SceneChannels build_channels(const Scene& scene, std::string_view file,
     built.reserve(scene.channels.size());
     for (std::size_t i = 0; i < scene.channels.size() && !sink.stopped(); ++i) {
       ChannelSpec spec = scene.channels[i];
-      spec.period = scene.duration;
+      apply_scene_timing(scene, spec);
       ChannelBuild build = Channel::build(spec);
       const std::string prefix = "/channels/" + std::to_string(i);
       for (const SpecError& e : build.errors) sink.at(prefix + e.where, e.message);
@@ -119,6 +122,59 @@ SceneChannels build_channels(const Scene& scene, std::string_view file,
     out.errors.push_back({std::string(file), 0, 0, "",
                           std::string("cannot build the channels: ") + e.what()});
   }
+  return out;
+}
+
+void apply_scene_timing(const Scene& scene, ChannelSpec& spec) {
+  spec.period = scene.duration;
+  spec.fps = scene.fps;
+}
+
+std::string file_label(std::string_view path) {
+  return path == "-" ? std::string("<stdin>") : std::string(path);
+}
+
+std::string channel_unit(const Scene& scene, std::string_view channel_name) {
+  if (scene.extras.empty()) return {};
+  const nlohmann::json extras = nlohmann::json::parse(scene.extras, nullptr, false);
+  if (!extras.is_object()) return {};
+  const auto units = extras.find("units");
+  if (units == extras.end() || !units->is_object()) return {};
+  const std::size_t dot = channel_name.rfind('.');
+  const std::string_view attribute =
+      dot == std::string_view::npos ? channel_name : channel_name.substr(dot + 1);
+  std::string unit;
+  std::size_t best = 0;
+  bool found = false;
+  for (const auto& [key, value] : units->items()) {
+    if (!value.is_string() || !attribute.starts_with(key)) continue;
+    if (!found || key.size() > best) {
+      unit = value.get<std::string>();
+      best = key.size();
+      found = true;
+    }
+  }
+  return unit;
+}
+
+std::vector<std::string> LoadedChannels::names() const {
+  std::vector<std::string> out;
+  out.reserve(channels.size());
+  for (const Channel& c : channels) out.push_back(c.name());
+  return out;
+}
+
+LoadedChannels load_channels(const std::string& path, const LoadLimits& limits) {
+  LoadedChannels out;
+  SceneLoad load = load_scene_file(path, limits);
+  if (!load.ok()) {
+    out.errors = std::move(load.errors);
+    return out;
+  }
+  SceneChannels built = build_channels(*load.scene, file_label(path), limits);
+  out.scene = std::move(load.scene);
+  out.channels = std::move(built.channels);
+  out.errors = std::move(built.errors);
   return out;
 }
 

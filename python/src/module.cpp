@@ -303,7 +303,7 @@ std::shared_ptr<PyScene> load_path(py::handle path) {
     py::gil_scoped_release release;
     load = load_scene_file(p);
   }
-  return make_scene(std::move(load), p == "-" ? std::string("<stdin>") : p);
+  return make_scene(std::move(load), file_label(p));
 }
 
 std::shared_ptr<PyScene> load_text(py::handle text, const std::string& file) {
@@ -362,17 +362,9 @@ std::vector<std::size_t> pick_channels(const PyScene& s, py::handle names) {
     }
   }
   for (const std::string& name : wanted) {
-    std::size_t i = 0;
-    while (i < channels.size() && channels[i].name() != name) ++i;
-    if (i == channels.size()) {
-      std::string known;
-      for (std::size_t k = 0; k < channels.size() && k < 20; ++k) {
-        known += (k ? ", " : "") + channels[k].name();
-      }
-      if (channels.size() > 20) known += ", ...";
-      throw py::key_error("the scene has no channel '" + name + "' (it has: " + known + ")");
-    }
-    picked.push_back(i);
+    const std::optional<std::size_t> i = find_channel(channels, name);
+    if (!i) throw py::key_error(unknown_channel_message(channels, name));
+    picked.push_back(*i);
   }
   return picked;
 }
@@ -595,7 +587,11 @@ PYBIND11_MODULE(_animcurve, m) {
       .def_property_readonly("file", [](const ap::PyScene& s) { return s.file; },
                              "The name the scene was loaded under (a path, or loads()' name).")
       .def_property_readonly(
-          "extras", [](const ap::PyScene& s) { return ap::json_to_python(s.scene.extras); })
+          "extras",
+          [](const ap::PyScene& s) {
+            if (s.scene.extras.empty()) return py::object(py::none());
+            return ap::json_to_python(nlohmann::json::parse(s.scene.extras));
+          })
       .def_property_readonly(
           "channels",
           [](ap::PyScene& s) {

@@ -2,6 +2,7 @@
 // from its recipe) is refused with the message and the place the manifest names, through the
 // same path a program takes: load_scene_file / load_scene_text, then build_channels.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <fstream>
 #include <sstream>

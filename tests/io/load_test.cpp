@@ -2,6 +2,7 @@
 // defaults, errors reported together, line and column of syntax errors, file handling, and
 // the JSON Schema in docs/ listing exactly the members the loader accepts.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <fstream>
@@ -62,7 +63,7 @@ TEST(LoadScene, TheIssueExampleLoadsWithEveryMemberInItsSpec) {
   EXPECT_EQ(s.duration, 2.0);
   EXPECT_EQ(s.fps, 30.0);
   EXPECT_TRUE(s.loop);
-  EXPECT_EQ(s.extras, nlohmann::json({{"anything", "free-form, kept on save"}}));
+  EXPECT_EQ(nlohmann::json::parse(s.extras), nlohmann::json({{"anything", "free-form, kept on save"}}));
   ASSERT_EQ(s.channels.size(), 3u);
 
   const ChannelSpec& hip = s.channels[0];
@@ -116,7 +117,7 @@ TEST(LoadScene, DefaultsOfOptionalMembers) {
   EXPECT_EQ(s.name, "");
   EXPECT_EQ(s.fps, 30.0);
   EXPECT_FALSE(s.loop);
-  EXPECT_TRUE(s.extras.is_null());
+  EXPECT_TRUE(s.extras.empty());
   const ChannelSpec& a = s.channels[0];
   EXPECT_FALSE(a.wrap);
   EXPECT_EQ(a.pre, Extrapolation::hold);
@@ -181,7 +182,7 @@ TEST(LoadScene, ExtrasKeepAnyJson) {
       R"({"animcurve": 1, "duration": 1, "channels": [], "extras": [1, "x", {"y": [null, true]}, -2.5e-7]})",
       "t.json");
   ASSERT_TRUE(load.ok());
-  EXPECT_EQ(load.scene->extras,
+  EXPECT_EQ(nlohmann::json::parse(load.scene->extras),
             nlohmann::json::parse(R"([1, "x", {"y": [null, true]}, -2.5e-7])"));
 }
 

@@ -3,6 +3,7 @@
 // option, for awkward doubles, and for every scene in samples/ and the bad-input suite's
 // loadable files.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -167,7 +168,7 @@ Scene random_scene(std::mt19937_64& rng) {
   s.duration = 0.5 + 4.0 * unit(rng);
   s.fps = 12.0 + 108.0 * unit(rng);
   s.loop = rng() % 2 == 0;
-  s.extras = {{"seed", rng() % 100}, {"tags", {"a", unit(rng)}}};
+  s.extras = nlohmann::json({{"seed", rng() % 100}, {"tags", {"a", unit(rng)}}}).dump();
   for (std::size_t c = 0; c < std::size(kCurveNames) * 3; ++c) {
     ChannelSpec spec;
     spec.name = "ch" + std::to_string(c) + (c % 4 == 0 ? ".θ \"quoted\"" : "");
@@ -261,7 +262,7 @@ Scene random_key_scene(std::mt19937_64& rng) {
   s.duration = 0.5 + 4.0 * unit(rng);
   s.fps = 12.0 + 108.0 * unit(rng);
   s.loop = rng() % 2 == 0;
-  if (rng() % 3 == 0) s.extras = {{"tool", "test"}};
+  if (rng() % 3 == 0) s.extras = R"({"tool":"test"})";
   for (std::size_t c = 0; c < std::size(kInterpNames) * 2; ++c) {
     ChannelSpec spec;
     spec.name = "keys" + std::to_string(c);

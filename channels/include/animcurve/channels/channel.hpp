@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -158,6 +159,12 @@ struct SeamReport {
   double curvature_jump = 0.0;
 };
 SeamReport analyze_loop_seam(const Channel& channel, double length, double tol = 1e-6);
+
+// The index of the first channel named `name`, if any.
+std::optional<std::size_t> find_channel(std::span<const Channel> channels, std::string_view name);
+// The message for a name find_channel did not find: "the scene has no channel 'NAME'; did you
+// mean 'X'? (it has: A, B, ...)", with the closest name when one is close and up to 20 names.
+std::string unknown_channel_message(std::span<const Channel> channels, std::string_view name);
 
 // The monotonic-time test of a segment (HandleWidths, handle_widths, is_regressive) is
 // engine's, declared in <animcurve/engine/bezier.hpp>.

@@ -1,10 +1,13 @@
-// Numbers as text: the shortest decimal that reads back (strtod / strtof, or any correctly
+// Numbers and names as text for programs to read back.
+//
+// Numbers: the shortest decimal that reads back (strtod / strtof, or any correctly
 // rounding parser) as exactly the same number, as std::to_chars writes it — "25", "0.1",
 // "1e+06", "-0", "2.5e-07". Every place that prints a number for a program to read back, and
 // every message that quotes one, goes through these so the text means the stored value.
 #pragma once
 
 #include <string>
+#include <string_view>
 
 namespace animcurve {
 
@@ -15,5 +18,10 @@ std::string format_number(double x);
 // The shortest text that reads back to the same float (strtof), e.g. 25.000273f → "25.000273"
 // where the double overload of the same value would need 17 digits.
 std::string format_number(float x);
+
+// A JSON string literal of `text`, quotes included: '"' and '\\' escaped, control characters as
+// \n, \t, \r or \u00XX, and every byte sequence that is not UTF-8 replaced by U+FFFD, so the
+// result is always valid JSON whatever the input (a name set in code may hold any bytes).
+std::string json_string(std::string_view text);
 
 }  // namespace animcurve

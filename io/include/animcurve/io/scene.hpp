@@ -9,8 +9,6 @@
 #include <string_view>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include <animcurve/channels/channel.hpp>
 #include <animcurve/channels/channel_spec.hpp>
 
@@ -38,11 +36,29 @@ struct Scene {
   double duration = 1.0;            // "duration": the animation length L
   double fps = 30.0;                // "fps"
   bool loop = false;                // "loop"
-  // The loader resolves every option: "wrap" (defaulting to "loop", false when "pre" or
-  // "post" is set) and period = duration, so a spec is complete without the scene around it.
+  // The loader resolves every option of a channel ("wrap" defaults to "loop", false when
+  // "pre" or "post" is set) and applies apply_scene_timing, so a spec is complete without the
+  // scene around it.
   std::vector<ChannelSpec> channels;
-  nlohmann::json extras;            // "extras", round-tripped untouched (null when absent)
+  // "extras" as compact JSON text ("" when absent), round-tripped untouched; the library
+  // reads one thing from it, the units (channel_unit).
+  std::string extras;
 };
+
+// What a channel takes from its scene: the duration is its period (the length a wrapped
+// channel repeats with) and the frame rate its fps. The loader and build_channels both apply
+// this one rule.
+void apply_scene_timing(const Scene& scene, ChannelSpec& spec);
+
+// The unit of a channel's values from the scene's "extras": {"units": {PREFIX: UNIT, ...}}.
+// A key applies to every channel whose attribute — the part of its name after the last '.'
+// (the whole name when there is none) — starts with the key; the longest key wins. "" when
+// no key applies or the scene has no units: {"rotate": "degrees"} gives "degrees" for
+// "hips.rotate_z". Values that are not strings are ignored.
+std::string channel_unit(const Scene& scene, std::string_view channel_name);
+
+// How errors name a file: "<stdin>" for "-", the path otherwise.
+std::string file_label(std::string_view path);
 
 // A located error. `line`/`column` are set for JSON syntax errors (1-based, 0 = unknown; the
 // column counts UTF-8 code points); `pointer` (a JSON pointer such as "/channels/3/points/7",
@@ -91,8 +107,26 @@ struct SceneChannels {
   std::vector<SceneError> errors;
   bool ok() const { return errors.empty(); }
 };
+// Builds each spec after apply_scene_timing, so a scene changed in code after loading (its
+// duration, its fps) builds the channels of the changed scene.
 SceneChannels build_channels(const Scene& scene, std::string_view file,
                              const LoadLimits& limits = {});
+
+// A scene file loaded and built in one call: load_scene_file, then build_channels.
+struct LoadedChannels {
+  std::optional<Scene> scene;     // the scene when the file loaded, even if a channel failed
+  std::vector<Channel> channels;  // every channel, in file order (which is the Sampler's
+                                  // order when a Sampler is built from them), or none
+  std::vector<SceneError> errors;
+  bool ok() const { return scene.has_value() && errors.empty(); }
+  // The index of the channel with this name (names are unique in a scene), if any.
+  std::optional<std::size_t> index_of(std::string_view name) const {
+    return find_channel(channels, name);
+  }
+  // The channel names in order.
+  std::vector<std::string> names() const;
+};
+LoadedChannels load_channels(const std::string& path, const LoadLimits& limits = {});
 
 // The JSON text of a scene, every member written explicitly; loading it gives back the same
 // specs and therefore the same channels.
