@@ -177,8 +177,10 @@ int run(int argc, char** argv) {
   PlotCommandOptions plot;
   CLI::App* plot_cmd = app.add_subcommand(
       "plot",
-      "Draw the channels as an SVG graph-editor view: one panel per channel with the curve, its "
-      "keys and handles, phantom keys (faded), extrapolation (dashed) and the window [0, L].");
+      "Draw the channels as an SVG graph-editor view: one panel per channel (or all in one with "
+      "--overlay) with the curve, its keys and handles, B-spline control points, phantom keys "
+      "(faded), extrapolation (dashed), the window [0, L] and the units of the scene's "
+      "extras.units on the value axis.");
   add_scene(plot_cmd, plot.scene);
   plot_cmd->add_option("-o,--output", plot.output, "SVG file to write (complete or not at all)")
       ->required();
@@ -190,10 +192,10 @@ int run(int argc, char** argv) {
                    "Only these channels, in this order, comma-separated [default: all]")
       ->delimiter(',');
   add_number(plot_cmd, "--start", plot.start,
-             "Left edge of the time axis [default: 0 or the first key, less a margin]");
+             "Left edge of the time axis [default: 0 or the first key or handle, less a margin]");
   add_number(plot_cmd, "--end", plot.end,
-             "Right edge of the time axis [default: the duration or the last key, plus a "
-             "margin]");
+             "Right edge of the time axis [default: the duration or the last key or handle, "
+             "plus a margin]");
   plot_cmd->add_option("--width", plot.width, "Picture width in pixels")
       ->check(CLI::Range(200, 20000))
       ->capture_default_str();
@@ -203,11 +205,17 @@ int run(int argc, char** argv) {
                    "panels is an error that names the least height they fit in")
       ->check(CLI::Range(0, 200000))
       ->capture_default_str();
+  plot_cmd->add_flag("--overlay", plot.overlay,
+                     "All the chosen channels in one panel, each in its own colour, with a "
+                     "legend naming them");
+  plot_cmd->add_option("--title", plot.title, "Title of the picture [default: the scene's name]");
   plot_cmd->footer(
       "Examples:\n"
       "  animcurve plot samples/curve_gallery.json -o gallery.svg\n"
       "  animcurve plot samples/walk_cycle.json -o hips.svg --channels hips.rotate_z --start -1 "
-      "--end 3");
+      "--end 3\n"
+      "  animcurve plot samples/walk_cycle.json -o legs.svg --overlay --channels "
+      "thigh_l.rotate_x,thigh_r.rotate_x,knee_l.rotate_x,knee_r.rotate_x");
 
   try {
     app.parse(argc, argv);

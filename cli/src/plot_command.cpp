@@ -1,7 +1,6 @@
 // `animcurve plot`: the graph-editor SVG of a scene's channels (animcurve/plot/svg.hpp draws it).
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
 #include <animcurve/plot/svg.hpp>
 
@@ -12,15 +11,15 @@ namespace animcurve::cli {
 namespace {
 // One panel per channel: beyond this the picture is unreadable and the file enormous.
 constexpr std::size_t kMaxPanels = 500;
+// One colour and one legend entry per channel: beyond this nobody can tell them apart.
+constexpr std::size_t kMaxOverlay = 60;
 
-// The height attribute of the document's <svg> element, or 0 when it has none.
-double svg_height(const std::string& svg) {
-  const std::size_t element = svg.find("<svg ");
-  if (element == std::string::npos) return 0;
-  const std::size_t close = svg.find('>', element);
-  const std::size_t attribute = svg.find(" height=\"", element);
-  if (attribute == std::string::npos || attribute > close) return 0;
-  return std::strtod(svg.c_str() + attribute + 9, nullptr);
+std::string panels_text(std::size_t channels, bool overlay) {
+  if (overlay) {
+    return "the overlay of " + std::to_string(channels) +
+           (channels == 1 ? " channel" : " channels");
+  }
+  return std::to_string(channels) + (channels == 1 ? " panel" : " panels");
 }
 }  // namespace
 
@@ -36,23 +35,41 @@ int run_plot(const PlotCommandOptions& o) {
   const std::optional<std::vector<std::size_t>> picked =
       select_channels(loaded->channels, o.channels);
   if (!picked) return kExitInvalid;
-  if (picked->size() > kMaxPanels) {
+  if (!o.overlay && picked->size() > kMaxPanels) {
     print_error("the scene has " + std::to_string(picked->size()) +
                 " channels; plot at most " + std::to_string(kMaxPanels) +
                 " at once (choose them with --channels)");
+    return kExitInvalid;
+  }
+  if (o.overlay && picked->size() > kMaxOverlay) {
+    print_error("--overlay of " + std::to_string(picked->size()) +
+                " channels: at most " + std::to_string(kMaxOverlay) +
+                " can be told apart in one panel (choose them with --channels)");
     return kExitInvalid;
   }
   std::vector<Channel> shown;
   shown.reserve(picked->size());
   for (std::size_t i : *picked) shown.push_back(loaded->channels[i]);
 
-  // By default the animation [0, L] and every key, with a margin that shows how each channel
-  // continues beyond its keys.
+  // By default the animation [0, L] and every key and control point (handles included, so
+  // that none is left out at the edges), with a margin that shows how each channel continues
+  // beyond its keys.
   const double duration = loaded->scene.duration;
   double lo = 0.0, hi = duration;
+  auto take = [&](double t) {
+    if (std::isfinite(t)) {
+      lo = std::min(lo, t);
+      hi = std::max(hi, t);
+    }
+  };
   for (const Channel& c : shown) {
-    lo = std::min(lo, c.start());
-    hi = std::max(hi, c.end());
+    take(c.start());
+    take(c.end());
+    for (glm::dvec2 p : c.points()) take(p.x);
+    for (const Segment& s : c.segments()) {
+      take(s.bezier.v[1].x);
+      take(s.bezier.v[2].x);
+    }
   }
   const double margin = 0.1 * (hi - lo);
   PlotOptions options;
@@ -63,23 +80,31 @@ int run_plot(const PlotCommandOptions& o) {
                 format_number(options.start));
     return kExitInvalid;
   }
+  if (!std::isfinite(options.end - options.start)) {
+    print_error("--start " + format_number(options.start) + " to --end " +
+                format_number(options.end) + " is too long a time range to draw");
+    return kExitInvalid;
+  }
   options.loop_length = duration;
   options.loop = loaded->scene.loop;
   options.width = o.width;
   options.height = o.height;
-  options.title = loaded->scene.name;
+  options.title = o.title.value_or(loaded->scene.name);
+  options.overlay = o.overlay;
+  for (const Channel& c : shown) options.units.push_back(channel_unit(loaded->scene, c.name()));
 
-  set_stage("drawing the plot");
-  const std::string svg = plot_svg(shown, options);
-  // The panels' plot areas have a least height: a smaller --height is not silently overridden.
-  if (const double drawn = svg_height(svg); o.height > 0 && drawn > o.height + 0.5) {
+  // The plot areas have a least height: a smaller --height is refused, never overridden.
+  if (const double least = std::ceil(plot_least_height(shown, options) - 1e-9);
+      o.height > 0 && least > o.height) {
     print_error("--height " + std::to_string(o.height) + " is too small for " +
-                std::to_string(shown.size()) + (shown.size() == 1 ? " panel" : " panels") +
-                ": they need at least " + format_number(std::ceil(drawn)) +
+                panels_text(shown.size(), o.overlay) +
+                (o.overlay ? ": it needs at least " : ": they need at least ") +
+                format_number(least) +
                 " pixels (--height 0 fits the picture to the panels; --channels shows fewer)");
     return kExitInvalid;
   }
-  out.write(svg);
+  set_stage("drawing the plot");
+  out.write(plot_svg(shown, options));
   return out.commit() ? kExitOk : kExitInvalid;
 }
 

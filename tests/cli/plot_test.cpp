@@ -1,7 +1,10 @@
 // `animcurve plot` end to end: well-formed SVG (parsed), one curve path per channel, the curve
 // passing through the channel's keys, and no file left behind on failure.
 #include <cmath>
+#include <map>
 #include <regex>
+#include <set>
+#include <sstream>
 
 #include "cli_run.hpp"
 
@@ -68,9 +71,9 @@ TEST(CliPlot, NamesAreEscaped) {
   EXPECT_EQ(paths[1]->attribute("data-channel"), "say &quot;hi&quot; &lt;&amp;&gt;");
 }
 
-// The polyline of a linear channel goes through its keys: with a time range of exactly
-// [0, 1] and a given width, the key t = 0.5 sits at the middle of the plot area, so the path
-// must pass through some x near the middle; checked on the curve's own vertices.
+// The path of a linear channel goes through its keys: with a time range of exactly [0, 1] and
+// a given width, the key t = 0.5 sits at the middle of the plot area, so the path must pass
+// through some x near the middle; checked on the end points of the path's own commands.
 TEST(CliPlot, TheCurvePassesThroughTheKeysInPixelSpace) {
   TempDir dir;
   write_text(dir / "v.json", R"({"animcurve": 1, "duration": 1, "channels": [
@@ -82,10 +85,15 @@ TEST(CliPlot, TheCurvePassesThroughTheKeysInPixelSpace) {
   ASSERT_EQ(paths.size(), 1u);
   std::vector<std::pair<double, double>> vertices;
   const std::string d = paths[0]->attribute("d");
-  const std::regex number_pair(R"([ML](-?[0-9.]+) (-?[0-9.]+))");
-  for (auto it = std::sregex_iterator(d.begin(), d.end(), number_pair);
+  // Each command's last coordinate pair is where it ends (M x y, L x y, C x1 y1 x2 y2 x y).
+  const std::regex command(R"([MLC]((?:-?[0-9.]+[ ,]?)+))");
+  for (auto it = std::sregex_iterator(d.begin(), d.end(), command);
        it != std::sregex_iterator(); ++it) {
-    vertices.emplace_back(std::stod((*it)[1]), std::stod((*it)[2]));
+    std::istringstream numbers((*it)[1].str());
+    std::vector<double> values;
+    for (double v; numbers >> v;) values.push_back(v);
+    ASSERT_GE(values.size(), 2u);
+    vertices.emplace_back(values[values.size() - 2], values.back());
   }
   ASSERT_GE(vertices.size(), 3u);
   // The apex is the topmost vertex (smallest y), and it is halfway between the ends in x.
@@ -95,6 +103,123 @@ TEST(CliPlot, TheCurvePassesThroughTheKeysInPixelSpace) {
   EXPECT_NEAR(apex->first, 0.5 * (left + right), 0.6);
   // Both ends are at the same height: θ(0) = θ(1).
   EXPECT_NEAR(vertices.front().second, vertices.back().second, 0.6);
+}
+
+// The text of the <text> elements of a class, in document order.
+std::vector<std::string> texts_of_class(const std::string& svg, const std::string& cls) {
+  std::vector<std::string> out;
+  const std::string marker = "class=\"" + cls + "\"";
+  for (std::size_t i = svg.find(marker); i != std::string::npos; i = svg.find(marker, i + 1)) {
+    const std::size_t begin = svg.find('>', i) + 1;
+    out.push_back(svg.substr(begin, svg.find('<', begin) - begin));
+  }
+  return out;
+}
+
+std::size_t count_class(const std::vector<XmlElement>& elements, const std::string& cls) {
+  return static_cast<std::size_t>(std::count_if(
+      elements.begin(), elements.end(), [&](const XmlElement& e) { return e.attribute("class") == cls; }));
+}
+
+// The scene's extras.units label the value axes: "rotate" applies to hips.rotate_z (the
+// attribute after the last '.' starts with it), "translate" to hips.translate_y.
+TEST(CliPlot, TheScenesUnitsLabelTheValueAxes) {
+  TempDir dir;
+  write_text(dir / "walk.json", R"({"animcurve": 1, "duration": 1, "loop": true, "channels": [
+    {"name": "hips.rotate_z", "curve": "c2-interpolating", "points": [[0, 4], [0.5, -4]]},
+    {"name": "hips.translate_y", "curve": "linear", "points": [[0, 0], [0.5, 0.03]]},
+    {"name": "foot.contact", "curve": "step", "points": [[0, 1], [0.6, 0]]}],
+    "extras": {"units": {"translate": "m", "rotate": "degrees", "rot": "turns"}}})");
+  std::string svg;
+  plot_elements({dir / "walk.json"}, svg);
+  EXPECT_EQ(texts_of_class(svg, "y-label"), (std::vector<std::string>{"degrees", "m"}));
+  // Overlaid, the mixed units are named rather than one of them claimed for all.
+  plot_elements({dir / "walk.json", "--overlay"}, svg);
+  const std::vector<std::string> label = texts_of_class(svg, "y-label");
+  ASSERT_EQ(label.size(), 1u);
+  EXPECT_NE(label[0].find("mixed units"), std::string::npos) << label[0];
+  EXPECT_NE(label[0].find("degrees"), std::string::npos) << label[0];
+  EXPECT_NE(label[0].find("m"), std::string::npos) << label[0];
+  plot_elements({dir / "walk.json", "--overlay", "--channels", "hips.rotate_z"}, svg);
+  EXPECT_EQ(texts_of_class(svg, "y-label"), std::vector<std::string>{"degrees"});
+}
+
+TEST(CliPlot, OverlayDrawsTheChannelsInOnePanelWithALegend) {
+  const Reference ref = load_reference(kSamples + "walk_cycle.json");
+  std::string svg;
+  const auto elements = plot_elements({kSamples + "walk_cycle.json", "--overlay"}, svg);
+  EXPECT_EQ(count_class(elements, "panel"), 1u);
+  const auto paths = curves(elements);
+  ASSERT_EQ(paths.size(), ref.channels.size());
+  std::vector<std::string> colours;
+  for (const XmlElement* p : paths) colours.push_back(p->attribute("stroke"));
+  std::sort(colours.begin(), colours.end());
+  EXPECT_EQ(std::unique(colours.begin(), colours.end()), colours.end()) << "a colour twice";
+  const std::vector<std::string> legend = texts_of_class(svg, "legend");
+  for (const Channel& c : ref.channels) {
+    EXPECT_TRUE(std::any_of(legend.begin(), legend.end(), [&](const std::string& text) {
+      return text.rfind(c.name(), 0) == 0;
+    })) << c.name();
+  }
+
+  // Chosen channels only, and a title of one's own.
+  const auto two = plot_elements({kSamples + "walk_cycle.json", "--overlay", "--channels",
+                                  "knee_l.rotate_x,knee_r.rotate_x", "--title", "knees"},
+                                 svg);
+  EXPECT_EQ(curves(two).size(), 2u);
+  EXPECT_EQ(texts_of_class(svg, "title"), std::vector<std::string>{"knees"});
+}
+
+// A request the picture cannot honour is refused with the reason, and nothing is written.
+TEST(CliPlot, SizesThatCannotBeHonouredAreRefused) {
+  TempDir dir;
+  const std::string scene = kSamples + "walk_cycle.json";
+  const CliRun small = run_cli({"plot", scene, "--overlay", "--height", "120", "-o", dir / "s.svg"});
+  EXPECT_EQ(small.exit, 2);
+  EXPECT_EQ(small.err.rfind("animcurve: error: --height 120 is too small for the overlay of 17 "
+                            "channels: it needs at least ",
+                            0),
+            0u)
+      << small.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(small.err, m, std::regex(R"(at least (\d+) pixels)"))) << small.err;
+  const CliRun fits = run_cli({"plot", scene, "--overlay", "--height", m[1], "-o", dir / "f.svg"});
+  EXPECT_EQ(fits.exit, 0) << fits.err;
+
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--width", "100"}, {"--width", "1000000"},
+        {"--height", "10000000"}, {"--start", "-1e308", "--end", "1e308"}}) {
+    std::vector<std::string> all = {"plot", scene, "-o", dir / "x.svg"};
+    all.insert(all.end(), args.begin(), args.end());
+    const CliRun r = run_cli(all);
+    EXPECT_EQ(r.exit, 2) << args[0];
+    EXPECT_EQ(r.err.rfind("animcurve: error: ", 0), 0u) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.svg"));
+  }
+}
+
+// The pictures of the docs each say what they show: no two share a title, and each curve
+// type's picture names its type.
+TEST(CliPlot, TheDocImagesHaveTitlesOfTheirOwn) {
+  // The pictures scripts/make-doc-images draws with `animcurve plot`.
+  std::vector<std::string> files = {"curve_gallery", "dcc_curves", "walk_cycle_overlay"};
+  files.insert(files.end(), std::begin(kCurveNames), std::end(kCurveNames));
+  std::map<std::string, std::string> titles;  // file → title
+  for (const std::string& file : files) {
+    const std::string svg = read_text(kSource + "/docs/images/" + file + ".svg");
+    const std::vector<std::string> title = texts_of_class(svg, "title");
+    ASSERT_EQ(title.size(), 1u) << file;
+    titles[file] = title[0];
+  }
+  std::set<std::string> distinct;
+  for (const auto& [file, title] : titles) {
+    EXPECT_TRUE(distinct.insert(title).second) << file << ": " << title;
+  }
+  for (std::string_view curve : kCurveNames) {
+    const auto it = titles.find(std::string(curve));
+    ASSERT_NE(it, titles.end()) << curve;
+    EXPECT_NE(it->second.find(curve), std::string::npos) << it->second;
+  }
 }
 
 TEST(CliPlot, NeedsAnOutputAndLeavesNothingBehindOnFailure) {
