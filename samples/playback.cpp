@@ -11,30 +11,25 @@ int main(int argc, char** argv) {
   const std::string path =
       argc > 1 ? argv[1] : std::string(ANIMCURVE_SAMPLES_DIR) + "/walk_cycle.json";
 
-  // Authoring side: JSON → specs → channels (validated, repaired, reported).
-  const animcurve::SceneLoad load = animcurve::load_scene_file(path);
-  if (!load.ok()) {
-    for (const animcurve::SceneError& e : load.errors) std::fprintf(stderr, "%s\n", e.format().c_str());
-    return 2;
-  }
-  const animcurve::SceneChannels built = animcurve::build_channels(*load.scene, path);
-  if (!built.ok()) {
-    for (const animcurve::SceneError& e : built.errors) std::fprintf(stderr, "%s\n", e.format().c_str());
+  // Authoring side: JSON → specs → channels (validated, repaired, reported), in one call.
+  const animcurve::LoadedChannels scene = animcurve::load_channels(path);
+  if (!scene.ok()) {
+    for (const animcurve::SceneError& e : scene.errors) std::fprintf(stderr, "%s\n", e.format().c_str());
     return 2;
   }
 
   // Runtime side: compiled once, read-only; the cursor is this playback's own state.
-  const animcurve::Sampler sampler(built.channels);
+  const animcurve::Sampler sampler(scene.channels);
   animcurve::SamplerCursor cursor = sampler.make_cursor();
   std::vector<float> pose(sampler.channel_count());
 
   std::printf("%s: %zu channels, %zu compiled segments, %zu bytes\n", path.c_str(),
               sampler.channel_count(), sampler.segment_count(), sampler.memory_bytes());
   std::printf("%8s", "time");
-  for (const animcurve::Channel& c : built.channels) std::printf(" %s", c.name().c_str());
+  for (const std::string& name : scene.names()) std::printf(" %s", name.c_str());  // pose order
   std::printf("\n");
 
-  const double fps = load.scene->fps;
+  const double fps = scene.scene->fps;
   for (int frame = 0; frame <= static_cast<int>(fps); ++frame) {
     const double t = frame / fps;
     sampler.sample(t, cursor, pose);
