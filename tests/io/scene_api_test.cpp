@@ -100,6 +100,16 @@ TEST(SceneApi, ExtrasComeBackAsTheSameJsonValue) {
   EXPECT_EQ(nlohmann::json::parse(again.scene->extras), nlohmann::json::parse(extras));
 }
 
+TEST(SceneApi, AMisspelledCurveTypeGetsTheNearestName) {
+  const SceneLoad load = load_scene_text(R"({"animcurve": 1, "duration": 1, "channels": [
+      {"name": "a", "curve": "catmul-rom", "points": [[0, 0], [1, 1]]}]})",
+                                         "t.json");
+  ASSERT_EQ(load.errors.size(), 1u);
+  EXPECT_EQ(load.errors[0].pointer, "/channels/0/curve");
+  EXPECT_NE(load.errors[0].message.find("did you mean \"catmull-rom\"?"), std::string::npos)
+      << load.errors[0].message;
+}
+
 TEST(SceneApi, FileLabelNamesStandardInput) {
   EXPECT_EQ(file_label("-"), "<stdin>");
   EXPECT_EQ(file_label("a/b.json"), "a/b.json");
