@@ -45,6 +45,19 @@ std::string resolution_note(double t) {
          "t = " + format_number(t) + ", cannot be resolved)";
 }
 
+// A wrapped channel closes with a segment from its last key to its first key one period later:
+// that phantom key must land after the last key in double precision, or the closing segment
+// would have no length (a period below the time resolution at the keys). "" when it does.
+std::string closing_problem(double first, double last, double period) {
+  const double phantom = first + period;
+  if (phantom > last) return {};
+  const double ulp = std::nextafter(std::abs(first), INFINITY) - std::abs(first);
+  return "the period " + format_number(period) + " cannot be resolved in double precision at "
+         "t = " + format_number(first) + " (resolution " + format_number(ulp) + "): the first "
+         "key one period later, t = " + format_number(phantom) + ", is not after the last key "
+         "at t = " + format_number(last);
+}
+
 // Straight segment from a to b: handles on the chord at thirds, so t(u) is linear.
 CubicBezier straight(dvec2 a, dvec2 b) {
   const dvec2 d = (b - a) / 3.0;
@@ -318,6 +331,8 @@ class ChannelBuilder {
                   " is not within one period of the first key (t0 = " + number(t0) +
                   ", duration = " + number(L) +
                   "); a wrapped channel needs t_last − t_first < duration");
+      } else if (std::string why = closing_problem(t0, keys_.back().t, L); !why.empty()) {
+        error("/wrap", why);
       }
     }
   }
@@ -497,6 +512,8 @@ class ChannelBuilder {
               "t = " + number(pts_[last].x) + " is not within one period of the first key (t0 = " +
                   number(t0) + ", duration = " + number(L) +
                   "); a wrapped channel needs t_last − t_first < duration");
+      } else if (std::string why = closing_problem(t0, pts_[last].x, L); !why.empty()) {
+        error("/wrap", why);
       }
     }
   }

@@ -162,3 +162,30 @@ TEST(RegressionExactNumericDomain, KeysSpanningTheWholeDomain) {
 
 }  // namespace
 }  // namespace animcurve
+
+namespace animcurve {
+namespace {
+
+// fuzz_channel (seed 731): a wrapped Bézier whose one key is at t ≈ −5.09e16 with period 1,
+// below the time resolution there (8): the closing segment to the key one period later had
+// no length, and its repair left t′(u) < 0. Expected: refused at /wrap, saying why.
+TEST(RegressionExactNumericDomain, WrapPeriodBelowTheTimeResolutionIsRefusedAtWrap) {
+  ChannelSpec s = spec(CurveType::bezier, {{-50875284356659720.0, -7.7398582830203966e+99},
+                                           {4.9985500256247769e+154, 8.1939778592998168e+99},
+                                           {5.9985500256247774e+154, -2.3215328121804468e+99}});
+  s.wrap = true;
+  s.period = 1;
+  expect_refused(s, "/wrap", "cannot be resolved in double precision at t = -50875284356659720");
+  // (A last key the phantom would land on is within the closing-key tolerance: refused at
+  // that key as a closing key of another value, or dropped as one of the same value.)
+  ChannelSpec linear = spec(CurveType::linear, {{1e17, 0}, {1e17 + 16, 1}});
+  linear.wrap = true;
+  // A period the resolution holds builds, and is exact at its keys.
+  linear.period = 1e6;
+  const Channel c = build_ok(linear);
+  EXPECT_EQ(c.value(1e17 + 16), 1.0);
+  EXPECT_EQ(c.value(1e17 + 1e6), 0.0);
+}
+
+}  // namespace
+}  // namespace animcurve
