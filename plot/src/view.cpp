@@ -1,0 +1,397 @@
+// The interactive HTML view (animcurve/plot/view.hpp): the page files of plot/src/view/,
+// compiled in by plot/src/view/embed.cmake, with the scene's data as JSON.
+#include <animcurve/plot/view.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string_view>
+
+#include <animcurve/engine/number.hpp>
+#include <animcurve/plot/pieces.hpp>
+
+#include "view/page.hpp"
+
+namespace animcurve {
+
+namespace {
+
+// Exact samples per channel on the shared grid: at most this many per channel and in all
+// (between the samples the page interpolates values and slopes by cubic Hermite).
+constexpr double kMaxGridPerChannel = 1200;
+constexpr double kMinGridPerChannel = 200;
+constexpr double kGridBudget = 30000;
+// The key times repeated by wrapping or cycling, per channel and side.
+constexpr double kMaxRepetitions = 200;
+// The page's initial graph is about this many pixels across and high; the flattened pieces
+// are made fine enough for a zoom of kDeepZoom times that.
+constexpr double kFramePixelsT = 1000;
+constexpr double kFramePixelsV = 600;
+constexpr double kDeepZoom = 16;
+
+// A number for the page: the shortest round-trip text, null when not finite (JSON has no
+// infinities; the page reads null as "no value").
+void number(std::string& out, double x) {
+  if (std::isfinite(x)) {
+    out += format_number(x);
+  } else {
+    out += "null";
+  }
+}
+
+// A slope for the page's interpolation between exact samples: 9 significant digits are
+// plenty, and keep the file small.
+void slope(std::string& out, double x) {
+  if (!std::isfinite(x)) {
+    out += "null";
+    return;
+  }
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", x);
+  out += buffer;
+}
+
+void points(std::string& out, std::span<const glm::dvec2> ps) {
+  out += '[';
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (i) out += ',';
+    number(out, ps[i].x);
+    out += ',';
+    number(out, ps[i].y);
+  }
+  out += ']';
+}
+
+// The shared grid of sample times t_k = (k · num) / den for k0 ≤ k ≤ k1: one correctly rounded
+// multiplication and division, which the page repeats in its own doubles to get the same t.
+struct Grid {
+  double k0 = 0, k1 = -1, num = 1, den = 1;
+  double time(double k) const { return (k * num) / den; }
+  bool empty() const { return k1 < k0; }
+};
+
+// The finest 1-2-5 step giving at most `count` samples over [r0, r1].
+Grid make_grid(double r0, double r1, double count) {
+  Grid g;
+  const double raw = (r1 - r0) / count;
+  if (!(raw > 0) || !std::isfinite(raw)) return g;
+  const int e = static_cast<int>(std::floor(std::log10(raw)));
+  const double magnitude = std::pow(10.0, std::abs(e));
+  double mantissa = 10;
+  for (double m : {1.0, 2.0, 5.0}) {
+    const double step = e >= 0 ? m * magnitude : m / magnitude;
+    if (step >= raw) {
+      mantissa = m;
+      break;
+    }
+  }
+  g.num = e >= 0 ? mantissa * magnitude : mantissa;
+  g.den = e >= 0 ? 1.0 : magnitude;
+  if (!std::isfinite(g.num) || !std::isfinite(g.den) || !(g.num > 0) || !(g.den > 0)) return {};
+  const double step = g.num / g.den;
+  g.k0 = std::ceil(r0 / step);
+  g.k1 = std::floor(r1 / step);
+  // Integers exactly representable, and no runaway count from rounding.
+  if (!(std::abs(g.k0) < 0x1p52 && std::abs(g.k1) < 0x1p52 && g.k1 - g.k0 <= 4 * count)) return {};
+  while (g.k0 <= g.k1 && g.time(g.k0) < r0) ++g.k0;
+  while (g.k1 >= g.k0 && g.time(g.k1) > r1) --g.k1;
+  return g;
+}
+
+bool repeats(Extrapolation e) { return e != Extrapolation::hold && e != Extrapolation::linear; }
+
+// The times in [r0, r1] where the channel takes a key's place: its keys and phantom keys, and
+// their images in the repetitions of a wrapped or cycling channel.
+void key_times(const Channel& c, double r0, double r1, std::vector<double>& out) {
+  auto take = [&](double t) {
+    if (t >= r0 && t <= r1 && std::isfinite(t)) out.push_back(t);
+  };
+  for (glm::dvec2 k : c.keys()) take(k.x);
+  for (glm::dvec2 k : c.phantoms()) take(k.x);
+  if (c.segments().empty()) return;
+  const double a = c.start(), b = c.end();
+  const double span = c.wraps() ? c.period() : b - a;
+  if (!(span > 0) || !std::isfinite(span)) return;
+  const double first = std::floor((r0 - a) / span), last = std::floor((r1 - a) / span);
+  if (!(last - first <= 2 * kMaxRepetitions)) return;
+  for (double k = first; k <= last; ++k) {
+    if (k == 0) continue;
+    const Extrapolation mode = k < 0 ? c.pre() : c.post();
+    if (!c.wraps() && !repeats(mode)) continue;
+    const bool mirrored = !c.wraps() && mode == Extrapolation::oscillate &&
+                          std::fmod(std::abs(k), 2.0) == 1.0;
+    for (glm::dvec2 key : c.keys()) take(mirrored ? a + k * span + b - key.x : key.x + k * span);
+  }
+}
+
+// The value range of a channel over its keyed range, from samples: the scale of its pieces.
+double value_scale(const Channel& c) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  const double a = c.start(), b = c.end();
+  for (int k = 0; k <= 64; ++k) {
+    const double v = c.value(a + (b - a) * k / 64);
+    if (std::isfinite(v)) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  if (!(hi >= lo)) return 1.0;
+  const double range = hi - lo;
+  const double magnitude = std::max(std::abs(lo), std::abs(hi));
+  return range > 1e-9 * magnitude && range > 0 ? range : std::max(magnitude, 1.0) * 0.2;
+}
+
+const char* region_code(CurvePiece::Region r) {
+  switch (r) {
+    case CurvePiece::Region::before: return "b";
+    case CurvePiece::Region::after: return "a";
+    case CurvePiece::Region::inside: break;
+  }
+  return "i";
+}
+
+void channel_json(std::string& out, const Channel& c, std::string_view unit,
+                  const ViewOptions& o, double r0, double r1, double frame_width,
+                  const Grid& grid, const std::vector<double>& specials) {
+  out += "{\"name\":" + json_string(c.name());
+  out += ",\"unit\":" + json_string(unit);
+  out += ",\"curve\":" + json_string(c.key_form() ? std::string_view("keys") : to_string(c.curve()));
+  out += c.wraps() ? ",\"wraps\":true" : ",\"wraps\":false";
+  out += ",\"pre\":" + json_string(to_string(c.pre()));
+  out += ",\"post\":" + json_string(to_string(c.post()));
+  out += ",\"span\":[";
+  number(out, c.start());
+  out += ',';
+  number(out, c.end());
+  out += "],\"keys\":";
+  points(out, c.keys());
+  out += ",\"phantoms\":";
+  points(out, c.phantoms());
+
+  // Handles: the inner control points of the Bézier and Hermite segments of the curves that
+  // have handles (Bézier and Hermite curves, key-form channels).
+  out += ",\"handles\":[";
+  const bool has_handles =
+      c.key_form() || c.curve() == CurveType::bezier || c.curve() == CurveType::hermite;
+  bool first = true;
+  for (const Segment& s : has_handles ? c.segments() : std::span<const Segment>()) {
+    if (s.kind != SegmentKind::bezier && s.kind != SegmentKind::hermite) continue;
+    for (glm::dvec2 p : s.bezier.v) {
+      if (!first) out += ',';
+      first = false;
+      number(out, p.x);
+      out += ',';
+      number(out, p.y);
+    }
+  }
+  out += ']';
+
+  out += ",\"seam\":";
+  if (o.loop && std::isfinite(o.duration) && o.duration > 0) {
+    const SeamReport seam = analyze_loop_seam(c, o.duration);
+    out += "{\"continuity\":" + json_string(to_string(seam.continuity)) + ",\"value_jump\":";
+    number(out, seam.value_jump);
+    out += ",\"slope_jump\":";
+    number(out, seam.slope_jump);
+    out += ",\"curvature_jump\":";
+    number(out, seam.curvature_jump);
+    out += '}';
+  } else {
+    out += "null";
+  }
+
+  // The drawn pieces over the exported range, polylines flattened for a deep zoom of the
+  // initial frame (kDeepZoom times), so that zooming in keeps them within the tolerance.
+  PieceOptions po;
+  po.t0 = r0;
+  po.t1 = r1;
+  po.t_per_px = frame_width / kFramePixelsT / kDeepZoom;
+  po.v_per_px = value_scale(c) / kFramePixelsV / kDeepZoom;
+  po.tolerance_px = 0.25;
+  out += ",\"pieces\":[";
+  first = true;
+  for (const CurvePiece& p : curve_pieces(c, po)) {
+    if (!first) out += ',';
+    first = false;
+    out += "{\"r\":\"";
+    out += region_code(p.region);
+    out += '"';
+    if (p.phantom) out += ",\"f\":1";
+    if (p.jump) out += ",\"j\":1";
+    if (p.kind == CurvePiece::Kind::cubic) {
+      out += ",\"c\":";
+      points(out, p.cubic);
+    } else {
+      out += ",\"p\":";
+      points(out, p.points);
+    }
+    out += '}';
+  }
+  out += ']';
+
+  // Exact values (and slopes, for interpolating between them) on the grid and at the
+  // special times; at a special time whose left limit differs, that limit too.
+  out += ",\"values\":[";
+  std::string slopes = ",\"slopes\":[";
+  for (double k = grid.k0; k <= grid.k1; ++k) {
+    if (k != grid.k0) {
+      out += ',';
+      slopes += ',';
+    }
+    const Evaluation e = c.evaluate(grid.time(k));
+    number(out, e.value);
+    slope(slopes, e.slope);
+  }
+  out += ']';
+  out += slopes;
+  out += ']';
+  std::string sv = ",\"sv\":[", ss = ",\"ss\":[", left = ",\"left\":[";
+  bool any_left = false;
+  for (std::size_t j = 0; j < specials.size(); ++j) {
+    if (j) {
+      sv += ',';
+      ss += ',';
+    }
+    const Evaluation right = c.evaluate(specials[j]);
+    const Evaluation before = c.evaluate_left(specials[j]);
+    number(sv, right.value);
+    slope(ss, right.slope);
+    const bool same_value = before.value == right.value ||
+                            (!std::isfinite(before.value) && !std::isfinite(right.value));
+    const bool same_slope = before.slope == right.slope ||
+                            (!std::isfinite(before.slope) && !std::isfinite(right.slope));
+    if (!same_value || !same_slope) {
+      if (any_left) left += ',';
+      any_left = true;
+      left += '[' + std::to_string(j) + ',';
+      number(left, before.value);
+      left += ',';
+      slope(left, before.slope);
+      left += ']';
+    }
+  }
+  out += sv + ']' + ss + ']' + left + "]}";
+}
+
+// JSON inside <script>: '<' only occurs inside strings, where \u003c means the same and
+// cannot end the element ("</script>") or open a comment.
+std::string script_safe(std::string json) {
+  std::string out;
+  out.reserve(json.size());
+  for (char ch : json) {
+    if (ch == '<') {
+      out += "\\u003c";
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string view_html(std::span<const Channel> channels, const ViewOptions& o) {
+  const double duration = std::isfinite(o.duration) && o.duration > 0 ? o.duration : 1.0;
+  // The initial frame: the animation [0, L] and every key, with a margin showing how each
+  // channel continues; the data cover one more half frame on each side for panning.
+  double lo = 0.0, hi = duration;
+  for (const Channel& c : channels) {
+    if (std::isfinite(c.start())) lo = std::min(lo, c.start());
+    if (std::isfinite(c.end())) hi = std::max(hi, c.end());
+  }
+  double margin = 0.1 * (hi - lo);
+  if (!(margin > 0) || !std::isfinite(margin)) margin = 0.1;
+  double f0 = lo - margin, f1 = hi + margin;
+  if (o.start && std::isfinite(*o.start)) f0 = *o.start;
+  if (o.end && std::isfinite(*o.end)) f1 = *o.end;
+  if (!(f1 > f0) || !std::isfinite(f1 - f0)) {
+    f0 = lo - margin;
+    f1 = hi + margin;
+  }
+  double r0 = f0 - (f1 - f0) / 2, r1 = f1 + (f1 - f0) / 2;
+  if (!std::isfinite(r0) || !std::isfinite(r1)) {
+    r0 = f0;
+    r1 = f1;
+  }
+  const double per_channel =
+      channels.empty()
+          ? kMaxGridPerChannel
+          : std::clamp(kGridBudget / static_cast<double>(channels.size()), kMinGridPerChannel,
+                       kMaxGridPerChannel);
+  const Grid grid = make_grid(r0, r1, per_channel);
+
+  std::vector<double> specials = {0.0, duration};
+  for (const Channel& c : channels) key_times(c, r0, r1, specials);
+  std::sort(specials.begin(), specials.end());
+  specials.erase(std::unique(specials.begin(), specials.end()), specials.end());
+
+  std::string data = "{\"title\":" + json_string(o.title) + ",\"duration\":";
+  number(data, duration);
+  data += o.loop ? ",\"loop\":true" : ",\"loop\":false";
+  data += ",\"fps\":";
+  number(data, std::isfinite(o.fps) && o.fps > 0 ? o.fps : 30.0);
+  data += ",\"frame\":[";
+  number(data, f0);
+  data += ',';
+  number(data, f1);
+  data += "],\"range\":[";
+  number(data, r0);
+  data += ',';
+  number(data, r1);
+  data += "],\"grid\":";
+  if (grid.empty()) {
+    data += "null";
+  } else {
+    data += "{\"k0\":";
+    number(data, grid.k0);
+    data += ",\"k1\":";
+    number(data, grid.k1);
+    data += ",\"num\":";
+    number(data, grid.num);
+    data += ",\"den\":";
+    number(data, grid.den);
+    data += '}';
+  }
+  data += ",\"specials\":[";
+  for (std::size_t j = 0; j < specials.size(); ++j) {
+    if (j) data += ',';
+    number(data, specials[j]);
+  }
+  data += "],\"channels\":[";
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    if (i) data += ",\n";
+    const std::string_view unit = i < o.units.size() ? std::string_view(o.units[i]) : "";
+    channel_json(data, channels[i], unit, o, r0, r1, f1 - f0, grid, specials);
+  }
+  data += "]}";
+
+  // The page: the template with its style, script and data in place of the markers.
+  std::string page = view_page::file("page.html");
+  const std::string style = view_page::file("page.css");
+  const std::string script = view_page::file("page.js");
+  const std::string safe = script_safe(std::move(data));
+  std::string out;
+  out.reserve(page.size() + style.size() + script.size() + safe.size());
+  const std::string_view markers[] = {"@STYLE@", "@DATA@", "@SCRIPT@"};
+  const std::string_view contents[] = {style, safe, script};
+  std::size_t at = 0;
+  for (;;) {
+    std::size_t best = std::string::npos, which = 0;
+    for (std::size_t m = 0; m < 3; ++m) {
+      const std::size_t found = page.find(markers[m], at);
+      if (found < best) {
+        best = found;
+        which = m;
+      }
+    }
+    if (best == std::string::npos) break;
+    out.append(page, at, best - at);
+    out += contents[which];
+    at = best + markers[which].size();
+  }
+  out.append(page, at, std::string::npos);
+  return out;
+}
+
+}  // namespace animcurve

@@ -1,0 +1,265 @@
+// The HTML view: one self-contained page whose embedded data name every channel in order and
+// hold the evaluator's own doubles (keys as format_number prints them, samples equal to
+// Channel::value at their times), with no external URL and nothing that could end its script.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <animcurve/engine/number.hpp>
+#include <animcurve/io/scene.hpp>
+#include <animcurve/plot/view.hpp>
+
+namespace animcurve {
+namespace {
+
+Channel build(const ChannelSpec& spec) {
+  ChannelBuild b = Channel::build(spec);
+  EXPECT_TRUE(b.ok()) << (b.errors.empty() ? "" : b.errors.front().message);
+  if (b.ok()) return *b.channel;
+  ChannelSpec fallback;
+  fallback.points = {{0, 0}};
+  return *Channel::build(fallback).channel;
+}
+
+ChannelSpec points_spec(std::string name, CurveType curve, std::vector<glm::dvec2> points) {
+  ChannelSpec s;
+  s.name = std::move(name);
+  s.curve = curve;
+  s.points = std::move(points);
+  return s;
+}
+
+ViewOptions options(std::string title, double duration, bool loop = false) {
+  ViewOptions o;
+  o.title = std::move(title);
+  o.duration = duration;
+  o.loop = loop;
+  return o;
+}
+
+std::vector<Channel> load(const std::string& name, Scene* scene_out = nullptr) {
+  const std::string path = std::string(ANIMCURVE_SOURCE_DIR) + "/samples/" + name;
+  SceneLoad load = load_scene_file(path);
+  EXPECT_TRUE(load.ok()) << path;
+  if (!load.ok()) return {};
+  SceneChannels built = build_channels(*load.scene, path);
+  EXPECT_TRUE(built.ok()) << path;
+  if (scene_out) *scene_out = *load.scene;
+  return std::move(built.channels);
+}
+
+// The page's data: the JSON inside <script type="application/json" id="animcurve-data">.
+nlohmann::json page_data(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"animcurve-data\">";
+  const std::size_t begin = html.find(open);
+  EXPECT_NE(begin, std::string::npos);
+  if (begin == std::string::npos) return {};
+  const std::size_t start = begin + open.size();
+  const std::size_t end = html.find("</script>", start);
+  EXPECT_NE(end, std::string::npos);
+  return nlohmann::json::parse(html.substr(start, end - start));
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(View, OneEntryPerChannelInOrder) {
+  const std::vector<Channel> channels = load("walk_cycle.json");
+  ASSERT_EQ(channels.size(), 17u);
+  const std::string html = view_html(channels, options("walk", 1, true));
+  const nlohmann::json data = page_data(html);
+  ASSERT_EQ(data["channels"].size(), channels.size());
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    EXPECT_EQ(data["channels"][i]["name"], channels[i].name());
+  }
+  EXPECT_EQ(data["title"], "walk");
+  EXPECT_EQ(data["duration"], 1.0);
+  EXPECT_EQ(data["loop"], true);
+}
+
+TEST(View, SelfContainedWithoutAnyUrl) {
+  const std::vector<Channel> channels = load("walk_cycle.json");
+  const std::string html = view_html(channels, options("walk", 1));
+  EXPECT_LT(html.size(), 2u << 20);
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  for (const char* url : {"http:", "https:", "//cdn", "ftp:", "ws:", "src=", "href=", "@import",
+                          "url(", "fetch(", "XMLHttpRequest", "WebSocket"}) {
+    EXPECT_EQ(html.find(url), std::string::npos) << url;
+  }
+  // One inline style and two scripts (the data and the program), nothing loaded.
+  EXPECT_EQ(count(html, "<script"), 2u);
+  EXPECT_EQ(count(html, "</script>"), 2u);
+  EXPECT_EQ(count(html, "<style>"), 1u);
+  // The page files are ASCII; with ASCII names so is the whole page.
+  EXPECT_TRUE(std::all_of(html.begin(), html.end(),
+                          [](char c) { return static_cast<unsigned char>(c) < 0x80; }));
+}
+
+TEST(View, KeyValuesAsFormatNumberPrintsThem) {
+  // Values whose shortest text is long, and a dual-valued step.
+  const double a = 0.1 + 0.2, b = 1.0 / 3.0, c = -2.5e-7;
+  const std::vector<Channel> channels = {
+      build(points_spec("linear", CurveType::linear, {{0, a}, {0.5, b}, {1, c}})),
+      build(points_spec("step", CurveType::step, {{0, 1}, {0.25, -7.125}, {0.75, 3}}))};
+  const std::string html = view_html(channels, options("t", 1));
+  for (const char* text : {"0.30000000000000004", "0.3333333333333333", "-2.5e-07", "-7.125"}) {
+    EXPECT_NE(html.find(text), std::string::npos) << text;
+  }
+  EXPECT_EQ(format_number(a), "0.30000000000000004");
+  const nlohmann::json data = page_data(html);
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    const nlohmann::json& keys = data["channels"][i]["keys"];
+    ASSERT_EQ(keys.size(), 2 * channels[i].keys().size());
+    for (std::size_t k = 0; k < channels[i].keys().size(); ++k) {
+      EXPECT_EQ(keys[2 * k].get<double>(), channels[i].keys()[k].x);
+      EXPECT_EQ(keys[2 * k + 1].get<double>(), channels[i].keys()[k].y);
+    }
+  }
+}
+
+// Every sample the page reads out is the evaluator's double at the sample's time: the grid
+// times (k · num) / den and the special times, which hold every key time; at a jump the left
+// limit comes with it.
+TEST(View, SamplesAreTheEvaluatorsValuesAtEveryKeyTime) {
+  std::vector<Channel> channels = load("walk_cycle.json");
+  channels.push_back(build(points_spec("step", CurveType::step, {{0, 1}, {0.25, -7.125}, {0.75, 3}})));
+  const std::string html = view_html(channels, options("walk", 1, true));
+  const nlohmann::json data = page_data(html);
+  const nlohmann::json& grid = data["grid"];
+  ASSERT_TRUE(grid.is_object());
+  const double k0 = grid["k0"], k1 = grid["k1"], num = grid["num"], den = grid["den"];
+  ASSERT_GT(k1 - k0, 100);
+  std::vector<double> specials = data["specials"].get<std::vector<double>>();
+  ASSERT_TRUE(std::is_sorted(specials.begin(), specials.end()));
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    SCOPED_TRACE(channels[i].name());
+    const nlohmann::json& c = data["channels"][i];
+    ASSERT_EQ(c["values"].size(), static_cast<std::size_t>(k1 - k0 + 1));
+    for (double k = k0; k <= k1; ++k) {
+      const double t = (k * num) / den;
+      ASSERT_EQ(c["values"][static_cast<std::size_t>(k - k0)].get<double>(), channels[i].value(t))
+          << t;
+    }
+    for (glm::dvec2 key : channels[i].keys()) {
+      const auto at = std::find(specials.begin(), specials.end(), key.x);
+      ASSERT_NE(at, specials.end()) << key.x;
+      const std::size_t j = static_cast<std::size_t>(at - specials.begin());
+      EXPECT_EQ(c["sv"][j].get<double>(), channels[i].value(key.x));
+    }
+  }
+  // The step's jump at 0.25: the value there is the new key's, the left limit the old one's.
+  const nlohmann::json& step = data["channels"].back();
+  const std::size_t j = static_cast<std::size_t>(
+      std::find(specials.begin(), specials.end(), 0.25) - specials.begin());
+  ASSERT_LT(j, specials.size());
+  EXPECT_EQ(step["sv"][j].get<double>(), -7.125);
+  bool found = false;
+  for (const nlohmann::json& left : step["left"]) {
+    if (left[0].get<std::size_t>() == j) {
+      EXPECT_EQ(left[1].get<double>(), 1.0);
+      found = true;
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(View, BezierPiecesCarryTheChannelsOwnControlPoints) {
+  const std::vector<glm::dvec2> points = {{0, 0}, {0.3, 2.5}, {0.6, 3}, {1, 2}};
+  const std::vector<Channel> channels = {build(points_spec("b", CurveType::bezier, points))};
+  const nlohmann::json data = page_data(view_html(channels, options("b", 1)));
+  bool found = false;
+  for (const nlohmann::json& p : data["channels"][0]["pieces"]) {
+    if (!p.contains("c") || p["r"] != "i") continue;
+    std::vector<double> c = p["c"].get<std::vector<double>>();
+    ASSERT_EQ(c.size(), 8u);
+    found = found || c == std::vector<double>{0, 0, 0.3, 2.5, 0.6, 3, 1, 2};
+  }
+  EXPECT_TRUE(found);
+  // The handles drawn are the same control points.
+  EXPECT_EQ(data["channels"][0]["handles"].get<std::vector<double>>(),
+            (std::vector<double>{0, 0, 0.3, 2.5, 0.6, 3, 1, 2}));
+}
+
+TEST(View, LoopSeamClassified) {
+  // A wrapped catmull-rom closes smoothly; the bouncing ball pops as a loop.
+  Scene scene;
+  std::vector<Channel> channels = load("bouncing_ball.json", &scene);
+  ASSERT_FALSE(channels.empty());
+  const nlohmann::json data = page_data(view_html(channels, options("ball", scene.duration, true)));
+  bool pops = false;
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    const SeamReport seam = analyze_loop_seam(channels[i], scene.duration);
+    EXPECT_EQ(data["channels"][i]["seam"]["continuity"], to_string(seam.continuity));
+    pops = pops || data["channels"][i]["seam"]["continuity"] == "discontinuous";
+  }
+  EXPECT_TRUE(pops);
+  // Not a loop: no seam.
+  const nlohmann::json open = page_data(view_html(channels, options("ball", 1)));
+  EXPECT_TRUE(open["channels"][0]["seam"].is_null());
+}
+
+TEST(View, NamesCannotBreakThePage) {
+  // A name that would end the script, bytes that are not UTF-8, quotes and a control character.
+  std::vector<Channel> channels = {
+      build(points_spec("x</script><script>alert(1)</script>", CurveType::linear, {{0, 0}, {1, 1}})),
+      build(points_spec(std::string("bad \xff\xfe utf-8 \"q\" \x01 <!--"), CurveType::linear,
+                        {{0, 1}, {1, 0}}))};
+  ViewOptions o = options("</script>", 1);
+  o.units = {"</style>", "\xc3"};
+  const std::string html = view_html(channels, o);
+  EXPECT_EQ(count(html, "</script>"), 2u);
+  EXPECT_EQ(count(html, "</style>"), 1u);
+  EXPECT_EQ(html.find("<!--"), std::string::npos);
+  const nlohmann::json data = page_data(html);
+  EXPECT_EQ(data["channels"][0]["name"], "x</script><script>alert(1)</script>");
+  EXPECT_EQ(data["title"], "</script>");
+  EXPECT_EQ(data["channels"][0]["unit"], "</style>");
+  // Invalid UTF-8 comes out as U+FFFD, so the JSON parses.
+  EXPECT_NE(data["channels"][1]["name"].get<std::string>().find("\xef\xbf\xbd"), std::string::npos);
+}
+
+TEST(View, InitialFrameAndTheDataAroundIt) {
+  const std::vector<Channel> channels = {
+      build(points_spec("a", CurveType::linear, {{0.5, 0}, {1.5, 2}}))};
+  // By default [0, L] and every key, with a tenth of that on each side.
+  const nlohmann::json data = page_data(view_html(channels, options("a", 1)));
+  EXPECT_DOUBLE_EQ(data["frame"][0].get<double>(), -0.15);
+  EXPECT_DOUBLE_EQ(data["frame"][1].get<double>(), 1.65);
+  // Given: that range, and the data reach half its width beyond it on each side.
+  ViewOptions o = options("a", 1);
+  o.start = -2;
+  o.end = 6;
+  const nlohmann::json given = page_data(view_html(channels, o));
+  EXPECT_EQ(given["frame"][0].get<double>(), -2.0);
+  EXPECT_EQ(given["frame"][1].get<double>(), 6.0);
+  EXPECT_EQ(given["range"][0].get<double>(), -6.0);
+  EXPECT_EQ(given["range"][1].get<double>(), 10.0);
+  // A reversed range is not a frame: the default is used.
+  o.start = 3;
+  o.end = 1;
+  EXPECT_DOUBLE_EQ(page_data(view_html(channels, o))["frame"][0].get<double>(), -0.15);
+}
+
+TEST(View, DegenerateInputGivesAValidPage) {
+  // No channels; a constant; a bad duration: a page all the same, never NaN or infinity.
+  for (const std::vector<Channel>& channels :
+       {std::vector<Channel>{}, std::vector<Channel>{build(points_spec("k", CurveType::linear, {{2, 5}}))}}) {
+    for (double duration : {1.0, 0.0, -3.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+      const std::string html = view_html(channels, options("", duration, true));
+      const nlohmann::json data = page_data(html);
+      EXPECT_EQ(data["channels"].size(), channels.size());
+      EXPECT_GT(data["duration"].get<double>(), 0.0);
+      EXPECT_EQ(html.find("nan"), std::string::npos);
+      EXPECT_EQ(html.find("inf,"), std::string::npos);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace animcurve
