@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.hpp"
+#include "view_command.hpp"
 
 namespace {
 
@@ -28,14 +29,14 @@ CLI::Option* add_number(CLI::App* cmd, const std::string& name, std::optional<do
       name, [&target](const double& v) { target = v; }, help);
 }
 
-constexpr std::string_view kSubcommands[] = {"eval", "check", "plot"};
+constexpr std::string_view kSubcommands[] = {"eval", "check", "plot", "view"};
 
 // The first argument names the subcommand unless it is an option (--help, --version): an
 // unknown name is refused here with a suggestion, before CLI11 would only say that a
 // subcommand is required.
 bool check_subcommand_name(int argc, char** argv) {
   if (argc < 2) {
-    print_error("a subcommand is required: eval, check or plot (see 'animcurve --help')");
+    print_error("a subcommand is required: eval, check, plot or view (see 'animcurve --help')");
     return false;
   }
   const std::string_view name = argv[1];
@@ -53,7 +54,7 @@ bool check_subcommand_name(int argc, char** argv) {
   if (!best.empty()) {
     message += "; did you mean '" + std::string(best) + "'?";
   } else {
-    message += " (the subcommands are eval, check and plot; see 'animcurve --help')";
+    message += " (the subcommands are eval, check, plot and view; see 'animcurve --help')";
   }
   print_error(message);
   return false;
@@ -100,7 +101,7 @@ bool parse_times(const std::vector<std::string>& texts, std::vector<double>& tim
 int run(int argc, char** argv) {
   if (!check_subcommand_name(argc, argv)) return kExitInvalid;
   CLI::App app{
-      "animcurve: evaluate, check and plot keyframe-animation scenes (JSON channels θ(t)).",
+      "animcurve: evaluate, check, plot and view keyframe-animation scenes (JSON channels θ(t)).",
       "animcurve"};
   app.set_version_flag("--version", std::string("animcurve ") + ANIMCURVE_VERSION,
                        "Print the version and exit");
@@ -111,6 +112,7 @@ int run(int argc, char** argv) {
       "  animcurve eval samples/walk_cycle.json --fps 10\n"
       "  animcurve check samples/walk_cycle.json --loop\n"
       "  animcurve plot samples/curve_gallery.json -o gallery.svg\n"
+      "  animcurve view samples/walk_cycle.json -o walk_cycle.html\n"
       "Run 'animcurve SUBCOMMAND --help' for the options of each.");
 
   EvalOptions eval;
@@ -217,6 +219,39 @@ int run(int argc, char** argv) {
       "  animcurve plot samples/walk_cycle.json -o legs.svg --overlay --channels "
       "thigh_l.rotate_x,thigh_r.rotate_x,knee_l.rotate_x,knee_r.rotate_x");
 
+  ViewCommandOptions view;
+  CLI::App* view_cmd = app.add_subcommand(
+      "view",
+      "Write one self-contained HTML page (no network access) that shows every channel in an "
+      "interactive graph editor: a channel list to show, hide and filter them, normalise, zoom "
+      "and pan (wheel, drag), a time cursor reading out each channel's exact value, and a play "
+      "head over [0, L]. Open the file in any current browser.");
+  add_scene(view_cmd, view.scene);
+  view_cmd
+      ->add_option("-o,--output", view.output,
+                   "HTML file to write (complete or not at all); - for standard output")
+      ->required();
+  view_cmd->add_flag("--force", view.force,
+                     "-o may replace a file without write permission, or write a hard-linked "
+                     "file in place");
+  view_cmd
+      ->add_option("--channels", view.channels,
+                   "Only these channels, in this order, comma-separated [default: all]")
+      ->delimiter(',');
+  add_number(view_cmd, "--start", view.start,
+             "Left edge of the time range shown at first [default: 0 or the first key, less a "
+             "margin]");
+  add_number(view_cmd, "--end", view.end,
+             "Right edge of the time range shown at first [default: the duration or the last "
+             "key, plus a margin]; the page holds the curves for half that range again on "
+             "either side");
+  view_cmd->footer(
+      "Examples:\n"
+      "  animcurve view samples/walk_cycle.json -o walk_cycle.html\n"
+      "  animcurve view samples/dcc_curves.json -o dcc.html --channels easing.all,interp.mixed\n"
+      "  animcurve view samples/pendulum.json -o pendulum.html --start -2 --end 6\n"
+      "  cat samples/bouncing_ball.json | animcurve view - -o ball.html");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -237,6 +272,7 @@ int run(int argc, char** argv) {
 
   if (eval_cmd->parsed()) return run_eval(eval);
   if (check_cmd->parsed()) return run_check(check);
+  if (view_cmd->parsed()) return run_view(view);
   return run_plot(plot);
 }
 

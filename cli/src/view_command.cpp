@@ -1,0 +1,49 @@
+// `animcurve view`: one self-contained HTML page showing every channel of a scene in an
+// interactive graph editor (animcurve/plot/view.hpp builds it).
+#include "view_command.hpp"
+
+#include <cmath>
+
+#include <animcurve/plot/view.hpp>
+
+#include "cli.hpp"
+
+namespace animcurve::cli {
+
+int run_view(const ViewCommandOptions& o) {
+  if ((o.start && !std::isfinite(*o.start)) || (o.end && !std::isfinite(*o.end))) {
+    print_error("--start and --end must be finite numbers");
+    return kExitInvalid;
+  }
+  if (o.start && o.end && !(*o.end > *o.start)) {
+    print_error("--end " + format_number(*o.end) + " must be after --start " +
+                format_number(*o.start));
+    return kExitInvalid;
+  }
+  Output out;  // checked and opened before any work
+  if (!out.open(o.output, o.force)) return kExitInvalid;
+  std::optional<LoadedScene> loaded = load_and_build(o.scene);
+  if (!loaded) return kExitInvalid;
+  const std::optional<std::vector<std::size_t>> picked =
+      select_channels(loaded->channels, o.channels);
+  if (!picked) return kExitInvalid;
+  std::vector<Channel> shown;
+  ViewOptions options;
+  shown.reserve(picked->size());
+  for (std::size_t i : *picked) {
+    shown.push_back(loaded->channels[i]);
+    options.units.push_back(channel_unit(loaded->scene, shown.back().name()));
+  }
+  options.title = loaded->scene.name.empty() ? file_label(o.scene) : loaded->scene.name;
+  options.duration = loaded->scene.duration;
+  options.loop = loaded->scene.loop;
+  options.fps = loaded->scene.fps;
+  options.start = o.start;
+  options.end = o.end;
+
+  set_stage("writing the view");
+  out.write(view_html(shown, options));
+  return out.commit() ? kExitOk : kExitInvalid;
+}
+
+}  // namespace animcurve::cli

@@ -1,0 +1,20 @@
+// `animcurve view`: the interactive HTML graph editor of a scene (animcurve/plot/view.hpp).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace animcurve::cli {
+
+struct ViewCommandOptions {
+  std::string scene;
+  std::string output;  // "-": standard output
+  bool force = false;  // -o may replace a file without write permission (output.hpp)
+  std::vector<std::string> channels;  // empty: every channel
+  std::optional<double> start, end;   // the time range shown at first
+};
+
+int run_view(const ViewCommandOptions& options);
+
+}  // namespace animcurve::cli
