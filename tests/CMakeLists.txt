@@ -27,3 +27,5 @@ animcurve_test_suite(cli)
 if(TARGET test_cli)
   add_dependencies(test_cli animcurve_cli)
 endif()
+# The HTML view in a real browser (label "browser").
+add_subdirectory(browser)
