@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include <animcurve/channels/report.hpp>
 #include <animcurve/engine/continuity.hpp>
 
 #include "cli.hpp"
@@ -14,11 +15,6 @@ namespace animcurve::cli {
 namespace {
 
 // Six significant digits: the text report is read by people (the JSON form keeps every digit).
-std::string readable(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", x);
-  return buffer;
-}
 
 std::string_view repair_kind(Repair::Kind k) {
   switch (k) {
@@ -49,79 +45,21 @@ std::string curve_text(const Channel& c) {
   return used.empty() ? "keys" : "keys (" + used + ")";
 }
 
-// A value jump inside the keyed range: a dual-valued key, the end of a held segment whose
-// next key has another value, or the step right after a held-next key.
-struct Jump {
-  double t = 0.0, from = 0.0, to = 0.0;
-  bool after = false;  // the jump is just after t (held-next), not at t
-};
-std::vector<Jump> jumps(const Channel& c) {
-  std::vector<Jump> out;
-  const auto segs = c.segments();
-  for (std::size_t i = 0; i < segs.size(); ++i) {
-    const Segment& s = segs[i];
-    if (s.kind == SegmentKind::constant_next && s.bezier.v[0].y != s.bezier.v[3].y) {
-      out.push_back({s.t0(), s.bezier.v[0].y, s.bezier.v[3].y, true});
-    }
-    if (i == 0) continue;
-    const double left = segs[i - 1].bezier.v[3].y;
-    const double right = s.bezier.v[0].y;
-    if (left != right) out.push_back({s.t0(), left, right, false});
-  }
-  std::stable_sort(out.begin(), out.end(), [](const Jump& a, const Jump& b) {
-    return a.t < b.t || (a.t == b.t && !a.after && b.after);
-  });
-  return out;
-}
-
-// How many points a channel is made of, as the report names them: a b-spline's de Boor points
-// are "control points" (its keys, the joints of its segments, are more: the ends are tripled),
-// every other curve's count is of its keys.
-struct PointCount {
-  std::size_t count;
-  bool control_points;
-};
-PointCount point_count(const Channel& c) {
-  if (!c.key_form() && c.curve() == CurveType::b_spline) return {c.points().size(), true};
-  return {c.keys().size(), false};
-}
-
-// Double precision at the channel's largest time resolves its shortest segment to worse than
-// this fraction of its length: check warns (docs/channels.md, "Numeric domain").
-constexpr double kResolutionWarning = 1e-9;
-
-// The warning for a channel whose times are so large for its key spacing that double precision
-// resolves its shortest segment coarsely: ulp(max |t|) / shortest segment > 1e-9. "" if none.
-std::string resolution_warning(const Channel& c) {
-  double largest = std::max(std::abs(c.start()), std::abs(c.end()));
-  double shortest = INFINITY;
-  for (const Segment& s : c.segments()) shortest = std::min(shortest, s.t1() - s.t0());
-  if (!(shortest < INFINITY)) return {};
-  const double ulp = std::nextafter(largest, INFINITY) - largest;
-  const double relative = ulp / shortest;
-  if (!(relative > kResolutionWarning)) return {};
-  return "times up to " + readable(largest) + " s with segments as short as " +
-         readable(shortest) + " s: double precision there resolves time to " +
-         readable(ulp) + " s, " + readable(relative) +
-         " of the shortest segment (more than 1e-9); keys nearer t = 0 or wider apart evaluate "
-         "more precisely";
-}
-
 struct ChannelVerdict {
-  std::string warning;  // resolution_warning
+  std::string warning;  // time_resolution_warning
   std::optional<SeamReport> seam;
   bool pops = false;   // discontinuous seam
   bool kinks = false;  // C0 seam
 };
 
 
-std::string point_text(glm::dvec2 p) { return "(" + readable(p.x) + ", " + readable(p.y) + ")"; }
+std::string point_text(glm::dvec2 p) { return "(" + format_readable(p.x) + ", " + format_readable(p.y) + ")"; }
 
 void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdicts, bool looping,
                 int status, bool strict) {
   std::cout << (s.scene.name.empty() ? std::string("scene") : '"' + s.scene.name + '"') << ": "
             << s.channels.size() << " channel" << (s.channels.size() == 1 ? "" : "s")
-            << ", duration " << readable(s.scene.duration) << " s, " << readable(s.scene.fps)
+            << ", duration " << format_readable(s.scene.duration) << " s, " << format_readable(s.scene.fps)
             << " fps" << (looping ? ", played as a loop" : "") << '\n';
   std::size_t pops = 0, kinks = 0, repairs = 0;
   for (std::size_t i = 0; i < s.channels.size(); ++i) {
@@ -130,10 +68,10 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
     std::cout << "  " << c.name() << ": " << curve_text(c) << ", " << n.count
               << (n.control_points ? (n.count == 1 ? " control point" : " control points")
                                    : (n.count == 1 ? " key" : " keys"))
-              << ", t in [" << readable(c.start())
-              << ", " << readable(c.end()) << "]";
+              << ", t in [" << format_readable(c.start())
+              << ", " << format_readable(c.end()) << "]";
     if (c.wraps()) {
-      std::cout << ", wraps with period " << readable(c.period());
+      std::cout << ", wraps with period " << format_readable(c.period());
     } else {
       std::cout << ", pre " << to_string(c.pre()) << ", post " << to_string(c.post());
     }
@@ -141,26 +79,26 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
     if (!verdicts[i].warning.empty()) std::cout << "    warning: " << verdicts[i].warning << '\n';
     if (const SeamReport* seam = verdicts[i].seam ? &*verdicts[i].seam : nullptr) {
       std::cout << "    seam: " << to_string(seam->continuity) << " (jumps: value "
-                << readable(seam->value_jump) << ", slope " << readable(seam->slope_jump)
-                << ", curvature " << readable(seam->curvature_jump) << ")";
+                << format_readable(seam->value_jump) << ", slope " << format_readable(seam->slope_jump)
+                << ", curvature " << format_readable(seam->curvature_jump) << ")";
       if (verdicts[i].pops) std::cout << "  <- pops";
       if (verdicts[i].kinks) std::cout << "  <- kinks";
       std::cout << '\n';
     }
     for (const Segment& seg : c.segments()) {
       if (seg.kind != SegmentKind::constant || !c.key_form()) continue;
-      std::cout << "    held: t in [" << readable(seg.t0()) << ", " << readable(seg.t1())
-                << "] at " << readable(seg.bezier.v[0].y) << '\n';
+      std::cout << "    held: t in [" << format_readable(seg.t0()) << ", " << format_readable(seg.t1())
+                << "] at " << format_readable(seg.bezier.v[0].y) << '\n';
     }
-    for (const Jump& j : jumps(c)) {
-      std::cout << "    jump " << (j.after ? "right after" : "at") << " t = " << readable(j.t)
-                << ": value " << readable(j.from) << " → " << readable(j.to) << '\n';
+    for (const ValueJump& j : value_jumps(c)) {
+      std::cout << "    jump " << (j.after ? "right after" : "at") << " t = " << format_readable(j.t)
+                << ": value " << format_readable(j.from) << " → " << format_readable(j.to) << '\n';
     }
     for (const Repair& r : c.repairs()) {
       std::cout << "    repair: segment " << r.segment << ", " << repair_kind(r.kind) << ", "
-                << to_string(r.mode) << ": widths (" << readable(r.old_l1) << ", "
-                << readable(r.old_l2) << ") → (" << readable(r.new_l1) << ", "
-                << readable(r.new_l2) << ")\n";
+                << to_string(r.mode) << ": widths (" << format_readable(r.old_l1) << ", "
+                << format_readable(r.old_l2) << ") → (" << format_readable(r.new_l1) << ", "
+                << format_readable(r.new_l2) << ")\n";
     }
     if (const auto& key = c.dropped_closing_key()) {
       std::cout << "    dropped closing key " << point_text(*key)
@@ -220,7 +158,7 @@ void print_json(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
     }
     text += "], \"jumps\": [";
     first = true;
-    for (const Jump& j : jumps(c)) {
+    for (const ValueJump& j : value_jumps(c)) {
       text += first ? "" : ", ";
       first = false;
       text += "{\"t\": " + format_number(j.t) + ", \"from\": " + format_number(j.from) + ", \"to\": " +
@@ -287,7 +225,7 @@ int run_check(const CheckOptions& o) {
   for (std::size_t i = 0; i < loaded->channels.size(); ++i) {
     const Channel& c = loaded->channels[i];
     repairs = repairs || !c.repairs().empty();
-    verdicts[i].warning = resolution_warning(c);
+    verdicts[i].warning = time_resolution_warning(c);
     if (!looping) continue;
     const SeamReport seam = analyze_loop_seam(c, loaded->scene.duration);
     verdicts[i].seam = seam;

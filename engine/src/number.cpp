@@ -1,6 +1,7 @@
 #include <animcurve/engine/number.hpp>
 
 #include <charconv>
+#include <cstdio>
 #include <system_error>
 
 namespace animcurve {
@@ -19,6 +20,12 @@ std::string shortest(T x) {
 
 std::string format_number(double x) { return shortest(x); }
 std::string format_number(float x) { return shortest(x); }
+
+std::string format_readable(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", x);
+  return buffer;
+}
 
 namespace {
 

@@ -167,6 +167,11 @@ class ChannelReport(TypedDict, total=False):
     dropped_closing_key: list[float] | None
     seam: Seam
 
+class CheckWarning(TypedDict):
+    channel: str
+    pointer: str
+    message: str
+
 class CheckReport(TypedDict):
     ok: bool
     name: str
@@ -174,6 +179,7 @@ class CheckReport(TypedDict):
     fps: float
     loop: bool
     channels: list[ChannelReport]
+    warnings: list[CheckWarning]
 
 def load(path: str | PathLike[str]) -> Scene: ...
 def loads(text: str | bytes, file: str = "<string>") -> Scene: ...

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include <animcurve/channels/report.hpp>
 #include <animcurve/engine/continuity.hpp>
 
 #include "common.hpp"
@@ -22,30 +23,9 @@ const char* repair_kind(Repair::Kind k) {
   return "regressive";
 }
 
-// The value jumps inside the keyed range: where a segment ends at another value than the next
-// one starts (a dual-valued key, the end of a held stretch), and right after a held-next key.
 py::list jumps(const Channel& c) {
-  struct Jump {
-    double t, from, to;
-    bool after;
-  };
-  std::vector<Jump> found;
-  const auto segs = c.segments();
-  for (std::size_t i = 0; i < segs.size(); ++i) {
-    const Segment& s = segs[i];
-    if (s.kind == SegmentKind::constant_next && s.bezier.v[0].y != s.bezier.v[3].y) {
-      found.push_back({s.t0(), s.bezier.v[0].y, s.bezier.v[3].y, true});
-    }
-    if (i == 0) continue;
-    const double left = segs[i - 1].bezier.v[3].y;
-    const double right = s.bezier.v[0].y;
-    if (left != right) found.push_back({s.t0(), left, right, false});
-  }
-  std::stable_sort(found.begin(), found.end(), [](const Jump& a, const Jump& b) {
-    return a.t < b.t || (a.t == b.t && !a.after && b.after);
-  });
   py::list out;
-  for (const Jump& j : found) {
+  for (const ValueJump& j : value_jumps(c)) {
     py::dict d;
     d["t"] = j.t;
     d["from"] = j.from;
@@ -61,11 +41,8 @@ py::dict channel_report(const Channel& c, const std::optional<SeamReport>& seam)
   d["name"] = c.name();
   d["curve"] = c.key_form() ? std::string("keys") : std::string(to_string(c.curve()));
   // A b-spline's de Boor points are its control points (as `animcurve check` reports them).
-  if (!c.key_form() && c.curve() == CurveType::b_spline) {
-    d["control_points"] = c.points().size();
-  } else {
-    d["keys"] = c.keys().size();
-  }
+  const PointCount points = point_count(c);
+  d[points.control_points ? "control_points" : "keys"] = points.count;
   d["start"] = c.start();
   d["end"] = c.end();
   d["wraps"] = c.wraps();
@@ -122,6 +99,17 @@ py::dict check(const PyScene& s, std::optional<bool> loop, bool strict) {
   py::list list;
   for (std::size_t i = 0; i < channels.size(); ++i) list.append(channel_report(channels[i], seams[i]));
   out["channels"] = list;
+  py::list warnings;
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    const std::string message = time_resolution_warning(channels[i]);
+    if (message.empty()) continue;
+    py::dict w;
+    w["channel"] = channels[i].name();
+    w["pointer"] = "/channels/" + std::to_string(i);
+    w["message"] = message;
+    warnings.append(w);
+  }
+  out["warnings"] = warnings;
   return out;
 }
 
@@ -133,7 +121,9 @@ void bind_check(py::module_& m) {
         "The report of `animcurve check --format json` as a dict: ok, name, duration, fps, loop "
         "and per channel name, curve, keys (the count), start, end, wraps, pre and post (open "
         "channels), repairs, jumps, dropped_closing_key and, when played as a loop, seam "
-        "(continuity and the value, slope and curvature jumps from t = duration to 0). "
+        "(continuity and the value, slope and curvature jumps from t = duration to 0); and "
+        "warnings (channel, pointer, message) where double precision resolves a channel's "
+        "times coarsely. "
         "loop=None checks the seam when the scene loops, True or False decide; ok is False "
         "when a looping channel pops (with strict=True also a C0 seam or any repair).");
 }

@@ -110,3 +110,17 @@ def test_check_loop_false_overrides_the_scene():
 def test_check_argument_types():
     with pytest.raises(TypeError):
         animcurve.check("samples/walk_cycle.json")  # a Scene, not a path
+
+
+def test_check_warns_about_coarse_time_resolution_as_the_command_does(tmp_path):
+    # ulp(1e6) is about 1.2e-10 s against a segment of 1e-6 s: worse than 1e-9 of it.
+    path = tmp_path / "far.json"
+    path.write_text('{"animcurve": 1, "duration": 1, "channels": ['
+                    '{"name": "near", "curve": "linear", "points": [[0, 0], [1, 1]]},'
+                    '{"name": "far", "curve": "linear", '
+                    '"points": [[1e6, 0], [1000000.000001, 1]]}]}')
+    report = animcurve.check(animcurve.load(path))
+    assert report == run_cli("check", str(path), "--format", "json")
+    assert [w["channel"] for w in report["warnings"]] == ["far"]
+    assert report["warnings"][0]["pointer"] == "/channels/1"
+    assert report["ok"] is True

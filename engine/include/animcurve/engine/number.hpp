@@ -19,6 +19,10 @@ std::string format_number(double x);
 // where the double overload of the same value would need 17 digits.
 std::string format_number(float x);
 
+// A number for people to read in a message or report, six significant digits as printf's
+// "%.6g" writes it ("1e+06", "0.333333", "25"): not for reading back.
+std::string format_readable(double x);
+
 // A JSON string literal of `text`, quotes included: '"' and '\\' escaped, control characters as
 // \n, \t, \r or \u00XX, and every byte sequence that is not UTF-8 replaced by U+FFFD, so the
 // result is always valid JSON whatever the input (a name set in code may hold any bytes).

@@ -1,0 +1,40 @@
+// What `animcurve check` (and Python's animcurve.check) reports about a built channel beyond
+// its repairs: the value jumps inside its keyed range, how many points define it, and whether
+// double precision resolves its times well (docs/channels.md, "Numeric domain").
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <animcurve/channels/channel.hpp>
+
+namespace animcurve {
+
+// A value jump inside the keyed range: a dual-valued key, the end of a held segment whose next
+// key has another value, or the step right after a held-next key.
+struct ValueJump {
+  double t = 0.0, from = 0.0, to = 0.0;
+  bool after = false;  // the jump is just after t (held-next), not at t
+};
+// In time order; at one time the jump at t comes before the one just after it.
+std::vector<ValueJump> value_jumps(const Channel& channel);
+
+// How many points define a channel, as reports name them: a b-spline's de Boor points are
+// "control points" (its keys, the joints of its segments, are more: the ends are tripled);
+// every other curve counts its keys.
+struct PointCount {
+  std::size_t count = 0;
+  bool control_points = false;
+};
+PointCount point_count(const Channel& channel);
+
+// Double precision at the channel's largest time resolves its shortest segment to worse than
+// this fraction of its length: time_resolution_warning says so.
+inline constexpr double kTimeResolutionWarning = 1e-9;
+// The warning for a channel whose times are so large for its key spacing that double
+// precision resolves its shortest segment coarsely (ulp(max |t|) / shortest segment >
+// kTimeResolutionWarning), "" when there is none.
+std::string time_resolution_warning(const Channel& channel);
+
+}  // namespace animcurve
