@@ -179,7 +179,18 @@ void check_period(const Channel& c, FuzzedDataProvider& in) {
     const double got = c.value(shifted);
     const double a = c.value(t - dt), b = c.value(t), d = c.value(t + dt);
     const double tol = 1e-9 * (1 + range) + 4 * std::numeric_limits<double>::epsilon() * std::abs(b);
-    if (got < std::min({a, b, d}) - tol || got > std::max({a, b, d}) + tol)
+    // θ over the whole window, not only at its ends and middle: the convex hull of every
+    // segment it touches (a steep curve may peak between the three times), the window taken
+    // modulo the period at either end.
+    double lo = std::min({a, b, d}), hi = std::max({a, b, d});
+    for (const Segment& s : c.segments()) {
+      const bool touches = (s.t1() >= t - dt && s.t0() <= t + dt) ||
+                           (s.t1() >= t - dt + L && s.t0() <= t + dt + L) ||
+                           (s.t1() >= t - dt - L && s.t0() <= t + dt - L);
+      if (!touches) continue;
+      for (const auto& p : s.bezier.v) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+    }
+    if (got < lo - tol || got > hi + tol)
       fuzz::fail("theta(t + kL) differs from theta(t)", c, shifted, got, b);
   }
 }

@@ -26,12 +26,15 @@ namespace animcurve::fuzz {
 }
 
 // The accuracy bound for the Sampler is 1e-5 × (1 + the channel's value range); the
-// range is taken over the Bézier control values, which contain the curve (convex hull).
+// range is taken over the Bézier control values, which contain the curve (convex hull), and
+// the keys.
 inline double value_range(const Channel& c) {
   if (c.segments().empty()) return 0.0;
   double lo = c.segments().front().bezier.v[0].y, hi = lo;
   for (const Segment& s : c.segments())
     for (const auto& p : s.bezier.v) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+  // The keys too: a step channel's last key is in no segment, yet a cycle-offset end rises by it.
+  for (const auto& k : c.keys()) lo = std::min(lo, k.y), hi = std::max(hi, k.y);
   return hi - lo;
 }
 
