@@ -180,3 +180,38 @@ TEST(RegressionSamplerFloatRange, NeverInfOrNaNAtAnyFiniteTime) {
 
 }  // namespace
 }  // namespace animcurve
+
+namespace animcurve {
+namespace {
+
+// fuzz_channel (seed 731): a step channel with values ~1e28 whose cycle-offset end rises by
+// its last key, 5.3e27, a key no step segment holds. The Sampler adds the offset to the float
+// piece value (rounded by ~6e20): within the bound 1e-5 × (1 + key range), as documented —
+// the fuzz oracle had taken the range from the segments alone.
+TEST(RegressionSamplerFloatRange, StepCycleOffsetIsWithinTheBoundOfItsKeyRange) {
+  ChannelSpec s;
+  s.name = "step";
+  s.curve = CurveType::step;
+  s.points = {{-0.20616069939047332, 9.9999999999999996e+27},
+              {0.79383930060952668, 9.9999999999999996e+27},
+              {1.7938393006095268, 9.9999999999999996e+27},
+              {2.7938393006095268, 9.9999999999999996e+27},
+              {3.7938393006095268, 9.9998967025534209e+27},
+              {4.7938393006095268, 5.3310376994601505e+27}};
+  s.pre = Extrapolation::cycle;
+  s.post = Extrapolation::cycle_offset;
+  const std::vector<Channel> channels{build(s)};
+  const Sampler sampler(channels);
+  const double range = 9.9999999999999996e+27 - 5.3310376994601505e+27;
+  for (double t : {9.7938393006095268, 7.0, 12.5, -3.0}) {
+    EXPECT_NEAR(sample_one(sampler, t), channels[0].value(t), 1e-5 * (1 + range)) << t;
+  }
+  // At t = 9.79…: two repetitions (of 5 s) on, at the first key: its value plus twice the
+  // rise last − first.
+  EXPECT_NEAR(channels[0].value(9.7938393006095268),
+              9.9999999999999996e+27 + 2 * (5.3310376994601505e+27 - 9.9999999999999996e+27),
+              1e15);
+}
+
+}  // namespace
+}  // namespace animcurve
