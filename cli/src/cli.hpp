@@ -79,6 +79,19 @@ void rethrow_out_of_memory(const std::vector<SceneError>& errors);
 // Prints "animcurve: error: message" on stderr.
 void print_error(std::string_view message);
 
+// A scene loaded and built with the channels --channels chose (all when none are named).
+struct SelectedScene {
+  LoadedScene scene;
+  std::vector<std::size_t> picked;  // indices into scene.channels, in the order named
+};
+// load_and_build, then select_channels: nothing after the errors went to stderr.
+std::optional<SelectedScene> load_selected(const std::string& path,
+                                           const std::vector<std::string>& names);
+
+// --start and --end of a subcommand that shows a time range: both finite when given and end
+// after start when both are; false after saying why.
+bool check_time_range(const std::optional<double>& start, const std::optional<double>& end);
+
 // Indices of the named channels in order, or nothing after naming the unknown ones on stderr.
 // An empty list selects every channel.
 std::optional<std::vector<std::size_t>> select_channels(const std::vector<Channel>& channels,

@@ -1,6 +1,7 @@
 // Scene loading and channel selection for every subcommand.
 #include "cli.hpp"
 
+#include <cmath>
 #include <iostream>
 #include <new>
 #include <set>
@@ -49,6 +50,28 @@ std::optional<LoadedScene> load_and_build(const std::string& path,
   }
   if (errors_out != nullptr) *errors_out = std::move(errors);
   return std::nullopt;
+}
+
+std::optional<SelectedScene> load_selected(const std::string& path,
+                                           const std::vector<std::string>& names) {
+  std::optional<LoadedScene> loaded = load_and_build(path);
+  if (!loaded) return std::nullopt;
+  std::optional<std::vector<std::size_t>> picked = select_channels(loaded->channels, names);
+  if (!picked) return std::nullopt;
+  return SelectedScene{std::move(*loaded), std::move(*picked)};
+}
+
+bool check_time_range(const std::optional<double>& start, const std::optional<double>& end) {
+  if ((start && !std::isfinite(*start)) || (end && !std::isfinite(*end))) {
+    print_error("--start and --end must be finite numbers");
+    return false;
+  }
+  if (start && end && !(*end > *start)) {
+    print_error("--end " + format_number(*end) + " must be after --start " +
+                format_number(*start));
+    return false;
+  }
+  return true;
 }
 
 std::optional<std::vector<std::size_t>> select_channels(const std::vector<Channel>& channels,

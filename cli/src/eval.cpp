@@ -93,11 +93,10 @@ int run_eval(const EvalOptions& o) {
   // refused at once.
   Output out;
   if (!out.open(o.output, o.force)) return kExitInvalid;
-  std::optional<LoadedScene> loaded = load_and_build(o.scene);
-  if (!loaded) return kExitInvalid;
-  const std::optional<std::vector<std::size_t>> picked =
-      select_channels(loaded->channels, o.channels);
-  if (!picked) return kExitInvalid;
+  std::optional<SelectedScene> selected = load_selected(o.scene, o.channels);
+  if (!selected) return kExitInvalid;
+  const LoadedScene* loaded = &selected->scene;
+  const std::vector<std::size_t>* picked = &selected->picked;
 
   std::vector<double> times = o.times;
   if (!o.times_given) {

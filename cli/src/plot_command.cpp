@@ -24,17 +24,13 @@ std::string panels_text(std::size_t channels, bool overlay) {
 }  // namespace
 
 int run_plot(const PlotCommandOptions& o) {
-  if ((o.start && !std::isfinite(*o.start)) || (o.end && !std::isfinite(*o.end))) {
-    print_error("--start and --end must be finite numbers");
-    return kExitInvalid;
-  }
+  if (!check_time_range(o.start, o.end)) return kExitInvalid;
   Output out;  // checked and opened before any work
   if (!out.open(o.output, o.force)) return kExitInvalid;
-  std::optional<LoadedScene> loaded = load_and_build(o.scene);
-  if (!loaded) return kExitInvalid;
-  const std::optional<std::vector<std::size_t>> picked =
-      select_channels(loaded->channels, o.channels);
-  if (!picked) return kExitInvalid;
+  std::optional<SelectedScene> selected = load_selected(o.scene, o.channels);
+  if (!selected) return kExitInvalid;
+  const LoadedScene* loaded = &selected->scene;
+  const std::vector<std::size_t>* picked = &selected->picked;
   if (!o.overlay && picked->size() > kMaxPanels) {
     print_error("the scene has " + std::to_string(picked->size()) +
                 " channels; plot at most " + std::to_string(kMaxPanels) +

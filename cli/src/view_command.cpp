@@ -11,22 +11,13 @@
 namespace animcurve::cli {
 
 int run_view(const ViewCommandOptions& o) {
-  if ((o.start && !std::isfinite(*o.start)) || (o.end && !std::isfinite(*o.end))) {
-    print_error("--start and --end must be finite numbers");
-    return kExitInvalid;
-  }
-  if (o.start && o.end && !(*o.end > *o.start)) {
-    print_error("--end " + format_number(*o.end) + " must be after --start " +
-                format_number(*o.start));
-    return kExitInvalid;
-  }
+  if (!check_time_range(o.start, o.end)) return kExitInvalid;
   Output out;  // checked and opened before any work
   if (!out.open(o.output, o.force)) return kExitInvalid;
-  std::optional<LoadedScene> loaded = load_and_build(o.scene);
-  if (!loaded) return kExitInvalid;
-  const std::optional<std::vector<std::size_t>> picked =
-      select_channels(loaded->channels, o.channels);
-  if (!picked) return kExitInvalid;
+  std::optional<SelectedScene> selected = load_selected(o.scene, o.channels);
+  if (!selected) return kExitInvalid;
+  const LoadedScene* loaded = &selected->scene;
+  const std::vector<std::size_t>* picked = &selected->picked;
   std::vector<Channel> shown;
   ViewOptions options;
   shown.reserve(picked->size());
