@@ -12,6 +12,8 @@
 
 #include <animcurve/channels/channel.hpp>
 
+#include "channel_builders.hpp"
+
 #include "reference_curve.hpp"
 
 namespace animcurve {
@@ -33,16 +35,7 @@ Tangent given(double slope, std::optional<double> width = std::nullopt) {
   return g;
 }
 
-Channel build(const ChannelSpec& spec) {
-  ChannelBuild b = Channel::build(spec);
-  if (!b.ok()) {
-    ADD_FAILURE() << "build failed: " << b.errors.front().where << ": " << b.errors.front().message;
-    ChannelSpec fallback;
-    fallback.points = {{0, 0}};
-    return *Channel::build(fallback).channel;
-  }
-  return std::move(*b.channel);
-}
+using test_support::build;
 
 std::vector<SpecError> errors_of(const ChannelSpec& spec) {
   ChannelBuild b = Channel::build(spec);

@@ -21,6 +21,8 @@
 #include <animcurve/channels/channel.hpp>
 #include <animcurve/channels/sampler.hpp>
 
+#include "channel_builders.hpp"
+
 namespace animcurve {
 namespace {
 
@@ -40,18 +42,7 @@ Key key(double t, double v, Interp interp = Interp::bezier) {
   return k;
 }
 
-Channel build(const ChannelSpec& spec) {
-  ChannelBuild b = Channel::build(spec);
-  EXPECT_TRUE(b.ok()) << spec.name << ": "
-                      << (b.errors.empty() ? "" : b.errors[0].where + " " + b.errors[0].message);
-  if (!b.ok()) {
-    ChannelSpec fallback;
-    fallback.name = spec.name;
-    fallback.points = {{0, 0}};
-    return *Channel::build(fallback).channel;
-  }
-  return std::move(*b.channel);
-}
+using test_support::build;
 
 // Keys at jittered times over [t0, t0 + 0.85 L], values in [−2, 3], every key with `interp`.
 std::vector<Key> random_keys(Interp interp, int n, std::mt19937& rng, double t0 = 0.3) {

@@ -19,6 +19,8 @@
 #include <animcurve/channels/channel.hpp>
 #include <animcurve/channels/sampler.hpp>
 
+#include "channel_builders.hpp"
+
 namespace animcurve {
 namespace {
 
@@ -54,11 +56,7 @@ ChannelSpec random_spec(CurveType curve, int n, std::mt19937& rng, double t0 = 0
   return s;
 }
 
-Channel build(const ChannelSpec& spec) {
-  ChannelBuild b = Channel::build(spec);
-  EXPECT_TRUE(b.ok()) << spec.name << ": " << (b.errors.empty() ? "" : b.errors[0].message);
-  return std::move(*b.channel);
-}
+using test_support::build;
 
 // Every curve type, wrapped and open with all 25 pre/post pairs.
 std::vector<Channel> every_kind_of_channel(int points, std::uint32_t seed) {

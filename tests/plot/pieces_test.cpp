@@ -10,25 +10,14 @@
 
 #include <animcurve/plot/pieces.hpp>
 
+#include "channel_builders.hpp"
+
 namespace animcurve {
 namespace {
 
-Channel build(const ChannelSpec& spec) {
-  ChannelBuild b = Channel::build(spec);
-  EXPECT_TRUE(b.ok()) << (b.errors.empty() ? "" : b.errors.front().message);
-  if (b.ok()) return *b.channel;
-  ChannelSpec fallback;
-  fallback.points = {{0, 0}};
-  return *Channel::build(fallback).channel;
-}
+using test_support::build;
 
-ChannelSpec points_spec(CurveType curve, std::vector<glm::dvec2> points) {
-  ChannelSpec s;
-  s.name = "c";
-  s.curve = curve;
-  s.points = std::move(points);
-  return s;
-}
+using test_support::points_spec;
 
 // A few points for each curve type (bezier: key, handle, handle, key, …).
 std::vector<glm::dvec2> points_for(CurveType c) {

@@ -12,25 +12,14 @@
 #include <animcurve/io/scene.hpp>
 #include <animcurve/plot/view.hpp>
 
+#include "channel_builders.hpp"
+
 namespace animcurve {
 namespace {
 
-Channel build(const ChannelSpec& spec) {
-  ChannelBuild b = Channel::build(spec);
-  EXPECT_TRUE(b.ok()) << (b.errors.empty() ? "" : b.errors.front().message);
-  if (b.ok()) return *b.channel;
-  ChannelSpec fallback;
-  fallback.points = {{0, 0}};
-  return *Channel::build(fallback).channel;
-}
+using test_support::build;
 
-ChannelSpec points_spec(std::string name, CurveType curve, std::vector<glm::dvec2> points) {
-  ChannelSpec s;
-  s.name = std::move(name);
-  s.curve = curve;
-  s.points = std::move(points);
-  return s;
-}
+using test_support::points_spec;
 
 ViewOptions options(std::string title, double duration, bool loop = false) {
   ViewOptions o;
