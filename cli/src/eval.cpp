@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iostream>
 #include <limits>
 #include <string>
 #include <unordered_map>
@@ -141,6 +142,15 @@ int run_eval(const EvalOptions& o) {
                     "; its exact values are printed without --runtime");
       }
       return kExitInvalid;
+    }
+    // Outside the domain where the bound holds the values are still printed, never silently.
+    if (sampler.fit_error() > Sampler::kAccuracyBound) {
+      std::cerr << "animcurve: warning: --runtime: the float runtime misses the exact values by "
+                   "up to "
+                << format_readable(sampler.fit_error())
+                << " of (1 + the value range) here, beyond its bound of 1e-05 (times too large "
+                   "for their key spacing: see 'animcurve check'); the exact values are printed "
+                   "without --runtime\n";
     }
     SamplerCursor cursor = sampler.make_cursor();
     runtime.resize(times.size() * width);

@@ -447,3 +447,36 @@ TEST(CliEval, OutputFileHoldsExactlyWhatStandardOutputWould) {
 
 }  // namespace
 }  // namespace animcurve::cli_test
+
+namespace animcurve {
+namespace {
+
+using namespace cli_test;
+
+// Keys 1 s apart at t = 1e15, where double resolves time to 0.125 s: the float runtime cannot
+// meet its bound there (fit_error reports it), so --runtime says so on stderr, still printing
+// its values, while the exact path gives the exact 0.75 (1e15 + 0.75 is a double).
+TEST(CliEval, RuntimeBeyondItsBoundWarnsAndTheExactValueStaysExact) {
+  TempDir dir;
+  write_text(dir / "far.json", R"({"animcurve": 1, "duration": 1, "channels": [
+    {"name": "ramp", "curve": "linear", "points": [[1e15, 0], [1000000000000001, 1]]}]})");
+  const CliRun exact = run_cli({"eval", dir / "far.json", "--times=1000000000000000.75"});
+  EXPECT_EQ(exact.exit, 0) << exact.err;
+  EXPECT_EQ(exact.out, "time,ramp\n1000000000000000.8,0.75\n");
+  EXPECT_EQ(exact.err, "");
+  const CliRun runtime =
+      run_cli({"eval", dir / "far.json", "--times=1000000000000000.75", "--runtime"});
+  EXPECT_EQ(runtime.exit, 0) << runtime.err;
+  EXPECT_EQ(runtime.err.rfind("animcurve: warning: --runtime: the float runtime misses the "
+                              "exact values by up to ", 0),
+            0u)
+      << runtime.err;
+  // Inside the domain there is no warning.
+  const CliRun near = run_cli({"eval", std::string(ANIMCURVE_SOURCE_DIR) + "/samples/walk_cycle.json",
+                               "--runtime", "--fps", "10"});
+  EXPECT_EQ(near.exit, 0);
+  EXPECT_EQ(near.err, "");
+}
+
+}  // namespace
+}  // namespace animcurve

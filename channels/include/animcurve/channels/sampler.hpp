@@ -125,6 +125,10 @@ class Sampler {
   // has them) or "portable" (x86-64 baseline). Setting the environment variable
   // ANIMCURVE_SAMPLER_PORTABLE=1 before compiling a sampler forces the portable loop (tests).
   const char* kernel() const { return avx2_ ? "avx2" : "portable"; }
+  // The documented accuracy bound: |sample − Channel::value| ≤ kAccuracyBound × (1 + the
+  // channel's key value range) (docs/performance.md). fit_error() above it means some piece
+  // could not meet it (times so large that double no longer resolves the key spacing).
+  static constexpr double kAccuracyBound = 1e-5;
   // A piece whose relative error exceeds this is split (six tenths of the 1e-5 bound,
   // leaving room for the float rounding of time and value and for the error between the
   // points of the verification grid).
