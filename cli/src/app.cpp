@@ -22,6 +22,18 @@ void add_scene(CLI::App* cmd, std::string& scene) {
       ->required();
 }
 
+// The options every subcommand that writes a file or chooses channels shares.
+void add_force(CLI::App* cmd, bool& force) {
+  cmd->add_flag("--force", force,
+                "-o may replace a file without write permission, or write a hard-linked file "
+                "in place");
+}
+void add_channels(CLI::App* cmd, std::vector<std::string>& channels) {
+  cmd->add_option("--channels", channels,
+                  "Only these channels, in this order, comma-separated [default: all]")
+      ->delimiter(',');
+}
+
 // Stores a number option into an optional so "not given" stays distinguishable from any value.
 CLI::Option* add_number(CLI::App* cmd, const std::string& name, std::optional<double>& target,
                         const std::string& help) {
@@ -132,10 +144,7 @@ int run(int argc, char** argv) {
       eval_cmd->add_option("--times", times_text,
                            "Evaluate at these times instead of frames, comma-separated (T1,T2,...)")
           ->allow_extra_args(false);
-  eval_cmd
-      ->add_option("--channels", eval.channels,
-                   "Only these channels, in this order, comma-separated [default: all]")
-      ->delimiter(',');
+  add_channels(eval_cmd, eval.channels);
   eval_cmd->add_option("--format", eval.format, "Output format")
       ->check(CLI::IsMember({"csv", "json"}))
       ->capture_default_str();
@@ -144,9 +153,7 @@ int run(int argc, char** argv) {
                      "text of its float) instead of the exact double values");
   eval_cmd->add_option("-o,--output", eval.output,
                        "Write to FILE (complete or not at all) [default: standard output]");
-  eval_cmd->add_flag("--force", eval.force,
-                     "-o may replace a file without write permission, or write a hard-linked "
-                     "file in place");
+  add_force(eval_cmd, eval.force);
   eval_cmd->footer(
       "Examples:\n"
       "  animcurve eval samples/walk_cycle.json --fps 10 --channels hips.rotate_z,hips.translate_y\n"
@@ -186,13 +193,8 @@ int run(int argc, char** argv) {
   add_scene(plot_cmd, plot.scene);
   plot_cmd->add_option("-o,--output", plot.output, "SVG file to write (complete or not at all)")
       ->required();
-  plot_cmd->add_flag("--force", plot.force,
-                     "-o may replace a file without write permission, or write a hard-linked "
-                     "file in place");
-  plot_cmd
-      ->add_option("--channels", plot.channels,
-                   "Only these channels, in this order, comma-separated [default: all]")
-      ->delimiter(',');
+  add_force(plot_cmd, plot.force);
+  add_channels(plot_cmd, plot.channels);
   add_number(plot_cmd, "--start", plot.start,
              "Left edge of the time axis [default: 0 or the first key or handle, less a margin]");
   add_number(plot_cmd, "--end", plot.end,
@@ -231,13 +233,8 @@ int run(int argc, char** argv) {
       ->add_option("-o,--output", view.output,
                    "HTML file to write (complete or not at all); - for standard output")
       ->required();
-  view_cmd->add_flag("--force", view.force,
-                     "-o may replace a file without write permission, or write a hard-linked "
-                     "file in place");
-  view_cmd
-      ->add_option("--channels", view.channels,
-                   "Only these channels, in this order, comma-separated [default: all]")
-      ->delimiter(',');
+  add_force(view_cmd, view.force);
+  add_channels(view_cmd, view.channels);
   add_number(view_cmd, "--start", view.start,
              "Left edge of the time range shown at first [default: 0 or the first key, less a "
              "margin]");
