@@ -1,4 +1,4 @@
-// The sampler benchmark (issue 5, docs/performance.md): the runtime Sampler against the
+// The sampler benchmark (docs/performance.md): the runtime Sampler against the
 // double-precision reference path and GSL's natural cubic spline on the same points, in ns per
 // channel-sample, medians of repetitions; plus the sampler's error and memory, and a memcpy of
 // its per-frame hot bytes as a roofline. Run through scripts/bench.
@@ -42,7 +42,7 @@ constexpr int kRepetitions = 5;
 constexpr const auto& kCurves = kCurveTypes;
 constexpr const auto& kModes = kExtrapolations;
 
-// The default workload of issue 5: the seven curve types in equal shares, jittered key spacing
+// The default workload (docs/performance.md): the seven curve types in equal shares, jittered key spacing
 // (gaps 0.5–1.5 × the mean), half of them wrapped with period L, the open half with every
 // pre/post pair in turn. Points are strictly increasing in t (bezier handles jitter by at
 // most 0.15 gaps) so the same points also make a 1-D function for GSL.
@@ -316,7 +316,7 @@ int main(int argc, char** argv) {
     return it == reporter.median_real_ns.end() ? NAN : it->second / samples;
   };
   const auto [err_rel, err_abs] = max_error(g);
-  // Issue 5's bytes per segment: the compiled memory per channel segment
+  // Bytes per segment: the compiled memory per channel segment
   // (Channel::segments() summed over the channels), whatever the pieces they became.
   const double bytes_per_segment = static_cast<double>(g.sampler.memory_bytes()) /
                                    static_cast<double>(g.source_segments);

@@ -1,4 +1,4 @@
-// The monotonic-time repair on constructed segments: each mode lands where the issue's
+// The monotonic-time repair on constructed segments: each mode lands where the documented
 // formulas say, keeps what it promises to keep (the ratio L1/L2, the start width, the handle
 // directions), reports every change, and the region test agrees with a brute-force search for
 // a negative t'(u).

@@ -414,7 +414,7 @@ TEST(SamplerApi, FiniteTimesGiveFiniteValues) {
   }
 }
 
-// Issue 6: one shared Sampler, eight threads, each with its own cursor and playback pattern,
+// Concurrency (docs/robustness.md): one shared Sampler, eight threads, each with its own cursor and playback pattern,
 // give exactly the single-threaded results. Run alone under ThreadSanitizer with
 // --gtest_filter='SamplerThreads.*'.
 TEST(SamplerThreads, EightThreadsShareOneSamplerExactly) {

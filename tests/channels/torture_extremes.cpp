@@ -1,4 +1,4 @@
-// Numeric torture, named cases (issue 6): far times, tiny key spacing, huge values, vertical
+// Numeric torture, named cases: far times, tiny key spacing, huge values, vertical
 // and near-vertical tangents, one- and two-point channels of every type, all-equal values, the
 // bold S and a cusp — each through every property of torture_support.hpp, open and wrapped,
 // and through the Sampler where its accuracy is promised.

@@ -1,4 +1,4 @@
-// Numeric torture, random channels (issue 6): per curve type, a thousand channels from
+// Numeric torture, random channels: per curve type, a thousand channels from
 // the shared generator (fixed seed; handles backward, bold and regressive; open and wrapped;
 // every extrapolation; 1 to 12 points), some moved to far times or scaled to huge values.
 // Each must have finite values, exact keys (interpolating types), segments inside the convex

@@ -1,6 +1,6 @@
 // The property checks the numeric torture tests (torture_*.cpp) run on every channel they
 // build: finite values, exact keys, convex hull per segment, t'(u) ≥ 0, periodicity, and the
-// Sampler against Channel::value within the issue's accuracy bound.
+// Sampler against Channel::value within the documented accuracy bound (docs/performance.md).
 #pragma once
 
 #include <algorithm>
@@ -130,7 +130,7 @@ inline void expect_periodic(const Channel& c, const std::string& what, int count
 
 // The Sampler within 1e-5 × (1 + value range) of Channel::value — plus a few float roundings
 // of the value itself (a float cubic rounds its coefficients, x and each step; extrapolated
-// values can lie far outside the range) — for the times where the issue promises it (|t| ≤ 1e4), in forward,
+// values can lie far outside the range) — for the times where the bound is promised (|t| ≤ 1e4), in forward,
 // backward and shuffled order through one cursor.
 inline void expect_sampler_agrees(std::span<const Channel> channels, std::span<const double> times,
                                   const std::string& what) {

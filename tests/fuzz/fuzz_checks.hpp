@@ -25,7 +25,7 @@ namespace animcurve::fuzz {
   std::abort();
 }
 
-// The issue's accuracy bound for the Sampler is 1e-5 × (1 + the channel's value range); the
+// The documented accuracy bound of the Sampler is 1e-5 × (1 + the channel's value range); the
 // range is taken over the Bézier control values, which contain the curve (convex hull), and
 // the keys.
 inline double value_range(const Channel& c) {
@@ -100,7 +100,7 @@ inline bool sample_agrees(const Channel& c, double range, double t, float sample
   return double(sample) >= lo - tol && double(sample) <= hi + tol;
 }
 
-// The issue states the Sampler's accuracy for |t| up to 1e4 s; beyond, only finiteness and
+// The documented Sampler accuracy holds for |t| up to 1e4 s; beyond, only finiteness and
 // the absence of crashes are asserted. Values beyond float's range cannot be samples at all.
 inline bool sampler_bound_applies(const Channel& c, double t, double range) {
   const double limit = 1e4;

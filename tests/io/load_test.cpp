@@ -1,4 +1,4 @@
-// The scene loader: the example of the scenes issue, how each member maps onto a ChannelSpec,
+// The scene loader: the format's example scene, how each member maps onto a ChannelSpec,
 // defaults, errors reported together, line and column of syntax errors, file handling, and
 // the JSON Schema in docs/ listing exactly the members the loader accepts.
 #include <gtest/gtest.h>
@@ -22,7 +22,7 @@ std::string read_file(const std::string& path) {
   return text.str();
 }
 
-// The example of issue 4, verbatim.
+// The scene format's example scene, every member used.
 constexpr const char* kExample = R"({
   "animcurve": 1,
   "name": "walk cycle",

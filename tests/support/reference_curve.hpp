@@ -1,7 +1,7 @@
-// An independent reference evaluator of θ(t) for a ChannelSpec, written from the contract of
-// issue 3 and the lecture, never from channels/src: it builds its own cubic Bézier segments
+// An independent reference evaluator of θ(t) for a ChannelSpec, written from the documented
+// contract (docs/channels.md) and the lecture, never from channels/src: it builds its own cubic Bézier segments
 // per curve type (the lecture's basis matrices and a dense Gaussian elimination instead of the
-// tridiagonal solver), applies the monotonic-time repair from the issue's formulas, inverts
+// tridiagonal solver), applies the monotonic-time repair from the documented formulas, inverts
 // t(u) by plain bisection on de Casteljau and wraps / extrapolates straight from the
 // definitions. It is slow on purpose and knows nothing about the implementation's layout.
 //
@@ -137,7 +137,7 @@ inline std::vector<Point> solve_dense(std::vector<std::vector<double>> a, std::v
 }
 
 // ---------------------------------------------------------------------------------------------
-// The monotonic-time region and the repair modes, from the issue's formulas.
+// The monotonic-time region and the repair modes, from the documented formulas (docs/channels.md).
 
 // Zero on the boundary ellipse where t'(u) has a double root, negative inside it.
 inline double ellipse(double l1, double l2) {
