@@ -11,6 +11,7 @@
 
 #include <animcurve/channels/channel.hpp>
 #include <animcurve/channels/channel_spec.hpp>
+#include <animcurve/channels/track.hpp>
 
 namespace animcurve {
 
@@ -40,6 +41,9 @@ struct Scene {
   // "pre" or "post" is set) and applies apply_scene_timing, so a spec is complete without the
   // scene around it.
   std::vector<ChannelSpec> channels;
+  // The tracks of several components ("type" vec2, vec3, vec4, quat): each names a run of
+  // consecutive component specs in `channels`; scalar channels have no entry.
+  std::vector<Track> tracks;
   // "extras" as compact JSON text ("" when absent), round-tripped untouched; the library
   // reads one thing from it, the units (channel_unit).
   std::string extras;
@@ -117,6 +121,7 @@ struct LoadedChannels {
   std::optional<Scene> scene;     // the scene when the file loaded, even if a channel failed
   std::vector<Channel> channels;  // every channel, in file order (which is the Sampler's
                                   // order when a Sampler is built from them), or none
+  std::vector<Track> tracks;      // the scene's tracks, indices into `channels`
   std::vector<SceneError> errors;
   bool ok() const { return scene.has_value() && errors.empty(); }
   // The index of the channel with this name (names are unique in a scene), if any.
