@@ -373,6 +373,7 @@ class ChannelBuilder {
       case Interp::held: add(SegmentKind::constant, straight(a, {b.x, a.y}), i); break;
       case Interp::held_next: add(SegmentKind::constant_next, straight(a, b), i); break;
       case Interp::linear: add(SegmentKind::linear, straight(a, b), i); break;
+      case Interp::slerp: add(SegmentKind::linear, straight(a, b), i); break;
       case Interp::hermite: add(SegmentKind::hermite, hermite_in_t(a, out.slope, b, in.slope), i); break;
       case Interp::bezier:
         add(SegmentKind::bezier,

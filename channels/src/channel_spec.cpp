@@ -68,7 +68,10 @@ std::string_view to_string(SlopeRule s) {
   return "auto";
 }
 
-std::string_view to_string(Interp i) { return kInterpNames[static_cast<std::size_t>(i)]; }
+std::string_view to_string(Interp i) {
+  if (i == Interp::slerp) return "slerp";
+  return kInterpNames[static_cast<std::size_t>(i)];
+}
 std::string_view to_string(Ease e) { return kEaseNames[static_cast<std::size_t>(e)]; }
 std::string_view to_string(TangentRule r) {
   return kTangentRuleNames[static_cast<std::size_t>(r)];

@@ -10,5 +10,6 @@
 #include <animcurve/channels/channel.hpp>
 #include <animcurve/channels/channel_spec.hpp>
 #include <animcurve/channels/sampler.hpp>
+#include <animcurve/channels/track.hpp>
 
 #include <animcurve/io/scene.hpp>

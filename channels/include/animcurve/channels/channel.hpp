@@ -28,6 +28,9 @@ enum class SegmentKind : std::uint8_t {
   bezier,    // general parametric segment: t(u) must be inverted
   constant_next,  // θ = V0.θ at t0 and V3.θ after it (held-next): handles on the chord
   easing,         // θ = evaluate_easing(easing, t − t0, V0.θ, V3.θ − V0.θ, t1 − t0)
+  // θ = (θ0 sin((1 − s)Ω) + θ1 sin(sΩ)) / sin Ω, s = (t − t0)/(t1 − t0), Ω = Segment::arc: one
+  // component of a quaternion slerp (docs/channels.md, "Tracks"); handles on the chord
+  slerp,
 };
 
 struct Segment {
@@ -36,6 +39,7 @@ struct Segment {
   // segment's θ0 (a dual-valued key); for constant, V3.θ = θ0.
   CubicBezier bezier;
   Easing easing{};  // SegmentKind::easing only
+  double arc = 0.0;  // SegmentKind::slerp only: Ω in radians, 0 ≤ Ω ≤ π
   double t0() const { return bezier.v[0].x; }
   double t1() const { return bezier.v[3].x; }
 };

@@ -72,6 +72,9 @@ enum class Interp : std::uint8_t {
   hermite,    // cubic Hermite in t: the slopes only, widths one third of the interval
   // Blender's easing interpolations (Robert Penner's equations), from v to the next value.
   sine, quad, cubic, quart, quint, expo, circ, back, bounce, elastic,
+  // Spherical linear interpolation of a quaternion track's component (docs/channels.md,
+  // "Tracks"): produced by prepare_tracks only, never read from a scalar channel's file.
+  slerp,
 };
 // Which end of an easing segment eases; automatic: out for back, bounce and elastic, else in.
 enum class Ease : std::uint8_t { automatic, in, out, in_out };
@@ -110,8 +113,13 @@ struct Key {
   double back = 1.70158;         // back: overshoot
   double amplitude = 0.8;        // elastic: amplitude in value units
   std::optional<double> period;  // elastic: period in seconds; unset: 4.1 frames at `fps`
+  // Interp::slerp only: the angle Ω (radians, 0 ≤ Ω ≤ π) between the segment's normalised end
+  // quaternions after the shorter-arc flip (set by prepare_tracks).
+  double arc = 0.0;
 };
 
+// The interpolation names of the scene format (Interp::slerp, produced by prepare_tracks, is
+// not among them; to_string gives "slerp").
 inline constexpr std::string_view kInterpNames[] = {
     "held", "held-next", "linear", "bezier", "hermite", "sine", "quad", "cubic",
     "quart", "quint", "expo", "circ", "back", "bounce", "elastic"};
@@ -136,7 +144,7 @@ std::optional<Smoothing> parse_smoothing(std::string_view name);
 std::string_view closest_name(std::string_view name, std::span<const std::string_view> names);
 
 // True for the easing interpolations (sine … elastic).
-constexpr bool is_easing(Interp i) { return i >= Interp::sine; }
+constexpr bool is_easing(Interp i) { return i >= Interp::sine && i <= Interp::elastic; }
 
 // dθ/dt on either side of a hermite key; a single number sets both.
 struct KeySlope {
