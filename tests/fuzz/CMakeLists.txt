@@ -23,8 +23,11 @@ target_include_directories(animcurve_fuzz_runtime PUBLIC
   ${PROJECT_SOURCE_DIR}/engine/include
   ${PROJECT_SOURCE_DIR}/channels/include
   ${PROJECT_SOURCE_DIR}/io/include)
+# io/ reads glTF with Debian's tinygltf library (not instrumented; its input reaches it only
+# after io/'s own checks of the container, the JSON depth and the buffers).
+find_package(TinyGLTF CONFIG REQUIRED)
 target_link_libraries(animcurve_fuzz_runtime
-  PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
+  PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb TinyGLTF::TinyGLTF
   PRIVATE animcurve_warnings)
 target_compile_options(animcurve_fuzz_runtime PRIVATE -fsanitize=fuzzer-no-link
                        ${animcurve_fuzz_sanitizers})

@@ -20,7 +20,7 @@ namespace animcurve {
 inline constexpr std::string_view kSceneMembers[] = {"animcurve", "name", "duration", "fps",
                                                      "loop", "time", "channels", "extras"};
 inline constexpr std::string_view kChannelMembers[] = {
-    "name", "curve", "points", "keys", "wrap", "pre", "post", "tension", "slopes",
+    "name", "type", "curve", "points", "keys", "wrap", "pre", "post", "tension", "slopes",
     "smoothing", "regression"};
 // The members of a key object (format version 2).
 inline constexpr std::string_view kKeyMembers[] = {
@@ -103,6 +103,17 @@ SceneLoad load_scene_text(std::string_view text, std::string_view file,
                           const LoadLimits& limits = {});
 // Reads a file ("-" is standard input, named "<stdin>" in errors) and loads it.
 SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits = {});
+
+// What to read from a glTF 2.0 file (docs/interop.md, "Reading glTF").
+struct GltfOptions {
+  // The animation: its exact name, else its index ("0", "1", ...); "" for the first.
+  std::string animation;
+};
+// As above; a file whose content is glTF (.gltf JSON with an "asset" member, or .glb, whatever
+// its name) is read as one animation of it, with its external buffers resolved relative to
+// the file's directory.
+SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits,
+                          const GltfOptions& gltf);
 
 // Builds every channel of a scene (the scene's duration is each channel's period); errors
 // carry "/channels/N..." pointers. Either all channels or errors.
