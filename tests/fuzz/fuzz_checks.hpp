@@ -25,18 +25,9 @@ namespace animcurve::fuzz {
   std::abort();
 }
 
-// The documented accuracy bound of the Sampler is 1e-5 × (1 + the channel's value range); the
-// range is taken over the Bézier control values, which contain the curve (convex hull), and
-// the keys.
-inline double value_range(const Channel& c) {
-  if (c.segments().empty()) return 0.0;
-  double lo = c.segments().front().bezier.v[0].y, hi = lo;
-  for (const Segment& s : c.segments())
-    for (const auto& p : s.bezier.v) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
-  // The keys too: a step channel's last key is in no segment, yet a cycle-offset end rises by it.
-  for (const auto& k : c.keys()) lo = std::min(lo, k.y), hi = std::max(hi, k.y);
-  return hi - lo;
-}
+// The range the fuzz targets report alongside a violation: the one in the Sampler's documented
+// bound (Sampler::accuracy_bound).
+inline double value_range(const Channel& c) { return Sampler::accuracy_bound(c).range; }
 
 // Times worth evaluating a channel at: its joints and their neighbouring doubles, the middle
 // of each segment, the ends shifted by whole periods, and the caller's extra times, capped so
@@ -76,14 +67,13 @@ inline double check_reference(const Channel& c, double t) {
   return e.value;
 }
 
-// Whether a float sample agrees with the double reference within the bound. Two allowances
-// the bound cannot avoid: a few float roundings of the value itself (coefficients, x, each
-// Horner step; extrapolated values may lie far outside the range), and the reference's own
-// spread over t ± a few ulps of the time scale (a steep curve is only as exact as its time).
-inline bool sample_agrees(const Channel& c, double range, double t, float sample) {
+// Whether a float sample agrees with the double reference within the documented bound
+// (Sampler::Bound: the relative bound plus float's resolution of the value and of the keys),
+// or with the reference's own spread over t ± a few ulps of the time scale (a steep curve is
+// only as exact as its time).
+inline bool sample_agrees(const Channel& c, const Sampler::Bound& bound, double t, float sample) {
   const double expected = c.value(t);
-  const double tol = 1e-5 * (1.0 + range) +
-                     4 * std::abs(expected) * std::numeric_limits<float>::epsilon();
+  const double tol = bound.at(expected);
   if (std::abs(double(sample) - expected) <= tol) return true;
   const double scale = std::max({std::abs(t), std::abs(c.start()), std::abs(c.end()),
                                  c.wraps() ? c.period() : 0.0});
@@ -163,8 +153,8 @@ inline void check_channels(std::span<const Channel> channels, std::span<const do
 }
 
 inline void check_sampler(std::span<const Channel> channels, std::vector<double> times) {
-  std::vector<double> ranges;
-  for (const Channel& c : channels) ranges.push_back(value_range(c));
+  std::vector<Sampler::Bound> bounds;
+  for (const Channel& c : channels) bounds.push_back(Sampler::accuracy_bound(c));
   // Across channels the probes are shared, so cap them for inputs with many channels.
   if (times.size() > 256) {
     const std::size_t stride = times.size() / 256 + 1;
@@ -184,14 +174,14 @@ inline void check_sampler(std::span<const Channel> channels, std::vector<double>
   // by more than the bound within a time rounding step, or float evaluation of a steep piece
   // no better than the bound). Then only soundness is asserted, not agreement — a documented
   // limit (docs/performance.md), not a silent one.
-  const bool fitted_within_bound = sampler.fit_error() <= 1e-5;
+  const bool fitted_within_bound = sampler.fit_error() <= Sampler::kAccuracyBound;
   auto compare = [&](double t, std::size_t c, float got) {
     const Channel& ch = channels[c];
     if (std::isnan(got)) fail("Sampler value is NaN", ch, t, got, ch.value(t));
     if (!std::isfinite(got)) fail("Sampler value is not finite", ch, t, got, ch.value(t));
-    if (!sampler_bound_applies(ch, t, ranges[c])) return;
-    if (fitted_within_bound && !sample_agrees(ch, ranges[c], t, got))
-      fail("Sampler disagrees with Channel::value beyond 1e-5 (1 + range)", ch, t, got,
+    if (!sampler_bound_applies(ch, t, bounds[c].range)) return;
+    if (fitted_within_bound && !sample_agrees(ch, bounds[c], t, got))
+      fail("Sampler disagrees with Channel::value beyond its documented bound", ch, t, got,
            ch.value(t));
   };
 

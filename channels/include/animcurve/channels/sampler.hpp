@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <animcurve/channels/channel.hpp>
+#include <animcurve/channels/track.hpp>
 
 namespace animcurve {
 
@@ -72,6 +73,8 @@ class SamplerCursor {
   std::vector<float> c_;
   // Per channel: the index of that piece in the sampler's pieces (read on a miss only).
   std::vector<std::uint32_t> piece_;
+  // Per channel (caller's order), scratch for normalising quaternion tracks in a subset.
+  std::vector<float> norm_;
 };
 
 class Sampler {
@@ -79,7 +82,15 @@ class Sampler {
   Sampler() = default;
   // Compiles the channels. The sampler keeps no reference to them. Throws SamplerRangeError
   // when any channel is outside the domain below (refusals()).
-  explicit Sampler(std::span<const Channel> channels);
+  //
+  // `tracks` (indices into `channels`; docs/channels.md, "Tracks"): every entry point that
+  // returns all channels (sample, sample_frames, sample_parallel) writes each quaternion
+  // track's four components normalised to unit length (in double, then rounded to float: |q|
+  // = 1 within a few float epsilon; a sample whose four components are all 0 stays 0, never
+  // NaN). Vector tracks need nothing beyond their component channels. Slerp segments are
+  // fitted within the accuracy bound like easing segments. Throws std::invalid_argument for a
+  // track beyond the channels or a channel in two quaternion tracks.
+  explicit Sampler(std::span<const Channel> channels, std::span<const Track> tracks = {});
 
   // The float runtime's domain, per channel: every segment between kMinSpacing and
   // kMaxSpacing seconds long (a wrapped channel's period at most kMaxSpacing), every control
@@ -101,7 +112,10 @@ class Sampler {
 
   // All channels at time t: out.size() must equal channel_count().
   void sample(double t, SamplerCursor& cursor, std::span<float> out) const;
-  // The chosen channels (indices) at time t: out[k] is channel subset[k].
+  // The chosen channels (indices) at time t: out[k] is channel subset[k]. A quaternion
+  // track is normalised here only when all four of its components are in the subset (in any
+  // order and position); a subset with some of them returns those unnormalised, as the
+  // component channels give them.
   void sample(double t, SamplerCursor& cursor, std::span<const std::uint32_t> subset,
               std::span<float> out) const;
   // A batch of times: out is frames × channels, row-major (out[f * channel_count() + c]).
@@ -125,10 +139,22 @@ class Sampler {
   // has them) or "portable" (x86-64 baseline). Setting the environment variable
   // ANIMCURVE_SAMPLER_PORTABLE=1 before compiling a sampler forces the portable loop (tests).
   const char* kernel() const { return avx2_ ? "avx2" : "portable"; }
-  // The documented accuracy bound: |sample − Channel::value| ≤ kAccuracyBound × (1 + the
-  // channel's key value range) (docs/performance.md). fit_error() above it means some piece
-  // could not meet it (times so large that double no longer resolves the key spacing).
+  // The documented accuracy bound (docs/performance.md, "Accuracy"): a sample of a channel
+  // whose exact value is θ is within accuracy_bound(channel).at(θ) of it, that is
+  // kAccuracyBound × (1 + R) + 4 float roundings of |θ| + 2M, R the range and M the largest
+  // magnitude of the channel's control values and keys. The second term is float's own
+  // resolution: a value near 0 reached from keys far from 0 (linear extrapolation,
+  // cycle-offset) is a sum of float terms as large as the keys. fit_error() above
+  // kAccuracyBound means some piece could not meet it (times so large that double no longer
+  // resolves the key spacing).
   static constexpr double kAccuracyBound = 1e-5;
+  struct Bound {
+    double range = 0.0;      // R
+    double magnitude = 0.0;  // M
+    double at(double exact) const;
+  };
+  // R and M of one channel: a pass over its segments, not meant for a sampling loop.
+  static Bound accuracy_bound(const Channel& channel);
   // A piece whose relative error exceeds this is split (six tenths of the 1e-5 bound,
   // leaving room for the float rounding of time and value and for the error between the
   // points of the verification grid).
@@ -161,6 +187,11 @@ class Sampler {
   };
 
   void prepare(SamplerCursor& cursor) const;
+  // Normalises the quaternion tracks in a full sample (caller's channel order) …
+  void normalise_all(float* out) const;
+  // … and in a subset sample, those whose four components are all requested.
+  void normalise_subset(std::span<const std::uint32_t> subset, std::span<float> out,
+                        SamplerCursor& cursor) const;
   // The group of internal channel i (subset sampling; full sampling walks the groups).
   const Group& group_of(std::uint32_t i) const;
   // Remembers t in the cursor and returns the predicted time of the next frame.
@@ -212,6 +243,10 @@ class Sampler {
   // closed for an open channel, [start, end) for a wrapped one): the common case, tested
   // for a whole block at once before any channel replays its map.
   std::vector<double> inside_lo_, inside_hi_;
+  // The first channel (caller's order) of each quaternion track; per caller channel, the
+  // first channel of the quaternion track it belongs to, or −1 (empty without quaternions).
+  std::vector<std::uint32_t> quats_;
+  std::vector<std::int64_t> quat_first_;
   double fit_error_ = 0.0;
   bool avx2_ = false;
   // The serial number cursors are checked against (0: the empty sampler).
