@@ -12,6 +12,7 @@
 #include <animcurve/engine/tridiagonal.hpp>
 
 #include "regression.hpp"
+#include "slerp.hpp"
 #include "tangents.hpp"
 
 namespace animcurve {
@@ -37,6 +38,8 @@ std::string pointer(std::string_view member, std::size_t index) {
 // control coordinate within ±kMaxBuilt (slopes × key spacing, handles of given widths).
 constexpr double kMaxInput = 1e300;
 constexpr double kMaxBuilt = 1e302;
+// The largest slerp arc Ω: sin Ω ≥ 1e-9, so the slerp weights stay below 1e9.
+constexpr double kMaxArc = 3.141592652589793;
 
 // "the keys cannot be told apart": keys closer than the resolution of double at their time.
 std::string resolution_note(double t) {
@@ -273,6 +276,12 @@ class ChannelBuilder {
                 "width = " + number(*tangent->width) + " must be a finite number ≥ 0 (seconds)");
         }
       }
+      if (k.interp == Interp::slerp && !(k.arc >= 0.0 && k.arc <= kMaxArc)) {
+        error(at + "/arc", "arc = " + number(k.arc) + " must be an angle from 0 to " +
+                               number(kMaxArc) + " radians (within 1e-9 of π the two ends of "
+                               "a slerp are opposite and the arc between them has no "
+                               "direction)");
+      }
       if (is_easing(k.interp)) {
         if (k.interp == Interp::back) finite("back", k.back);
         if (k.interp == Interp::elastic) {
@@ -352,6 +361,20 @@ class ChannelBuilder {
     if (last.interp == Interp::held || last.interp == Interp::held_next) c_.post_slope_ = 0.0;
     else if (last.interp == Interp::linear && n > 1) c_.post_slope_ = chord(n - 2, n - 1);
     else c_.post_slope_ = tangents_.back().out.slope;
+    // A slerp end: the slope of its sinusoid at the key, (θ1 − θ0 cos Ω)·Ω/sin Ω per interval.
+    if (n > 1 && first.interp == Interp::slerp) {
+      const Key& next = keys_[1];
+      const double h = next.t - first.t;
+      const double v1 = next.v_in.value_or(next.v);
+      c_.pre_slope_ = (v1 - first.v * std::cos(first.arc)) / detail::sinc(first.arc) / h;
+    }
+    if (n > 1 && keys_[n - 2].interp == Interp::slerp &&
+        (last.interp == Interp::slerp || last.interp == Interp::linear)) {
+      const Key& before = keys_[n - 2];
+      const double h = last.t - before.t;
+      const double v1 = last.v_in.value_or(last.v);
+      c_.post_slope_ = (v1 * std::cos(before.arc) - before.v) / detail::sinc(before.arc) / h;
+    }
     if (!std::isfinite(c_.pre_slope_)) c_.pre_slope_ = 0.0;
     if (!std::isfinite(c_.post_slope_)) c_.post_slope_ = 0.0;
   }
@@ -373,7 +396,10 @@ class ChannelBuilder {
       case Interp::held: add(SegmentKind::constant, straight(a, {b.x, a.y}), i); break;
       case Interp::held_next: add(SegmentKind::constant_next, straight(a, b), i); break;
       case Interp::linear: add(SegmentKind::linear, straight(a, b), i); break;
-      case Interp::slerp: add(SegmentKind::linear, straight(a, b), i); break;
+      case Interp::slerp:
+        add(SegmentKind::slerp, straight(a, b), i);
+        c_.segments_.back().arc = k.arc;
+        break;
       case Interp::hermite: add(SegmentKind::hermite, hermite_in_t(a, out.slope, b, in.slope), i); break;
       case Interp::bezier:
         add(SegmentKind::bezier,

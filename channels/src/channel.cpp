@@ -6,6 +6,8 @@
 
 #include <animcurve/channels/channel.hpp>
 
+#include "slerp.hpp"
+
 namespace animcurve {
 namespace {
 
@@ -75,6 +77,17 @@ Evaluation Channel::evaluate_segment(std::size_t index, double t) const {
     e.value = x <= 0.0 ? b.v[0].y : (x >= duration ? b.v[3].y : v.value);
     e.slope = v.d1;
     e.curvature = v.d2;
+    return e;
+  }
+  if (s.kind == SegmentKind::slerp) {
+    const double h = b.v[3].x - b.v[0].x;
+    double u = std::clamp((t - b.v[0].x) / h, 0.0, 1.0);
+    if (t <= b.v[0].x) u = 0.0;
+    if (t >= b.v[3].x) u = 1.0;
+    const detail::SlerpValue v = detail::slerp_component(b.v[0].y, b.v[3].y, s.arc, u);
+    e.value = v.value;
+    e.slope = v.d1 / h;
+    e.curvature = v.d2 / (h * h);
     return e;
   }
   double u;

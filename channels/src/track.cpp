@@ -1,9 +1,235 @@
-// Tracks: validation and quaternion preparation of component specs, whole-track evaluation.
+// Tracks (docs/channels.md, "Tracks"): validation of a track's component specs, the
+// quaternion preparation (normalised keys, slerp segments along the shorter arc), and
+// whole-track evaluation.
 #include <animcurve/channels/track.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <iterator>
+#include <limits>
 
 namespace animcurve {
+namespace {
+
+std::string pointer(std::size_t channel, std::string_view rest) {
+  std::string p = "/channels/";
+  p.append(std::to_string(channel)).append(rest);
+  return p;
+}
+std::string key_pointer(std::size_t channel, std::size_t key, std::string_view member) {
+  std::string rest = "/keys/";
+  rest.append(std::to_string(key)).append(1, '/').append(member);
+  return pointer(channel, rest);
+}
+
+// |q| without overflow or underflow of the squares; 0 for a zero quaternion, NaN when a
+// component is not finite.
+double length(const std::array<double, 4>& q) {
+  double scale = 0.0;
+  for (const double c : q) scale = std::max(scale, std::abs(c));
+  if (!std::isfinite(scale)) return std::numeric_limits<double>::quiet_NaN();
+  if (scale == 0.0) return 0.0;
+  double sum = 0.0;
+  for (const double c : q) sum += (c / scale) * (c / scale);
+  return scale * std::sqrt(sum);
+}
+
+bool same_tangent(const Tangent& a, const Tangent& b) {
+  return a.rule == b.rule && a.width == b.width;
+}
+
+// What every component of a track shares, key by key and as a whole; the first difference
+// found, or "" when there is none.
+std::string key_difference(const Key& a, const Key& b) {
+  if (a.t != b.t) return "t";
+  if (a.interp != b.interp) return "interp";
+  if (a.v_in.has_value() != b.v_in.has_value()) return "v_in";
+  if (!same_tangent(a.in, b.in)) return "in";
+  if (!same_tangent(a.out, b.out)) return "out";
+  if (a.ease != b.ease) return "ease";
+  if (a.back != b.back) return "back";
+  if (a.amplitude != b.amplitude) return "amplitude";
+  if (a.period != b.period) return "period";
+  return {};
+}
+
+std::string spec_difference(const ChannelSpec& a, const ChannelSpec& b) {
+  if (a.wrap != b.wrap) return "wrap";
+  if (a.wrap && a.period != b.period) return "wrap";
+  if (a.pre != b.pre) return "pre";
+  if (a.post != b.post) return "post";
+  if (a.smoothing != b.smoothing) return "smoothing";
+  if (a.fps != b.fps) return "fps";
+  if (a.regression != b.regression) return "regression";
+  return {};
+}
+
+class TrackPreparer {
+ public:
+  TrackPreparer(std::span<ChannelSpec> specs, std::vector<SpecError>& errors)
+      : specs_(specs), errors_(errors) {}
+
+  void run(const Track& track) {
+    const std::size_t n = component_count(track.type);
+    if (track.type == ValueType::scalar) return;
+    if (track.first >= specs_.size() || n > specs_.size() - track.first) {
+      error(pointer(track.first, ""),
+            "the " + std::string(to_string(track.type)) + " track '" + track.name +
+                "' needs " + std::to_string(n) + " component channels from channel " +
+                std::to_string(track.first) + ", but there are " +
+                std::to_string(specs_.size()) + " channels");
+      return;
+    }
+    const std::size_t before = errors_.size();
+    check_components(track, n);
+    if (errors_.size() != before) return;
+    if (track.type == ValueType::quat) prepare_quaternion(track);
+  }
+
+ private:
+  void error(std::string where, std::string message) {
+    errors_.push_back({std::move(where), std::move(message)});
+  }
+
+  void check_components(const Track& track, std::size_t n) {
+    const ChannelSpec& first = specs_[track.first];
+    for (std::size_t c = 0; c < n; ++c) {
+      const ChannelSpec& s = specs_[track.first + c];
+      if (!s.key_form() || !s.points.empty()) {
+        error(pointer(track.first + c, ""),
+              "component '" + s.name + "' of the track '" + track.name +
+                  "' must be a key-form channel (keys, not points)");
+        return;
+      }
+    }
+    for (std::size_t c = 1; c < n; ++c) {
+      const ChannelSpec& s = specs_[track.first + c];
+      const std::size_t at = track.first + c;
+      const std::string what = "component '" + s.name + "' of the track '" + track.name + "'";
+      if (std::string d = spec_difference(first, s); !d.empty()) {
+        error(pointer(at, "/" + d), what + " differs from component '" + first.name +
+                                         "' in \"" + d + "\"; every component of a track has "
+                                         "the same options");
+        return;
+      }
+      if (s.keys.size() != first.keys.size()) {
+        error(pointer(at, "/keys"), what + " has " + std::to_string(s.keys.size()) +
+                                        " keys but component '" + first.name + "' has " +
+                                        std::to_string(first.keys.size()) +
+                                        "; every component of a track has the same keys");
+        return;
+      }
+      for (std::size_t k = 0; k < s.keys.size(); ++k) {
+        if (std::string d = key_difference(first.keys[k], s.keys[k]); !d.empty()) {
+          error(key_pointer(at, k, d),
+                what + " differs from component '" + first.name + "' in key " +
+                    std::to_string(k) + "'s \"" + d + "\"; the components of a track share "
+                    "their key times, interpolations, tangent rules and options");
+          return;
+        }
+      }
+    }
+  }
+
+  std::array<double, 4> quaternion(const Track& track, std::size_t k, bool in) const {
+    std::array<double, 4> q{};
+    for (std::size_t c = 0; c < 4; ++c) {
+      const Key& key = specs_[track.first + c].keys[k];
+      q[c] = in ? key.v_in.value_or(key.v) : key.v;
+    }
+    return q;
+  }
+  void store(const Track& track, std::size_t k, const std::array<double, 4>& q, bool in) {
+    for (std::size_t c = 0; c < 4; ++c) {
+      Key& key = specs_[track.first + c].keys[k];
+      if (in) key.v_in = q[c];
+      else key.v = q[c];
+    }
+  }
+
+  void prepare_quaternion(const Track& track) {
+    const ChannelSpec& first = specs_[track.first];
+    if (!first.wrap) {
+      const std::pair<const char*, Extrapolation> ends[] = {{"pre", first.pre},
+                                                            {"post", first.post}};
+      for (const auto& [side, mode] : ends) {
+        if (mode == Extrapolation::linear || mode == Extrapolation::cycle_offset) {
+          error(pointer(track.first, std::string("/") + side),
+                "the quaternion track '" + track.name + "' has " + side + " = \"" +
+                    std::string(to_string(mode)) +
+                    "\": a quaternion track cannot extrapolate linearly; use hold, cycle or "
+                    "oscillate");
+        }
+      }
+    }
+    const std::size_t n = first.keys.size();
+    // Every key value (and v_in) of unit length; a zero-length one is refused. Non-finite
+    // components are left for Channel::build to report.
+    bool finite = true;
+    for (std::size_t k = 0; k < n; ++k) {
+      for (const bool in : {false, true}) {
+        if (in && !first.keys[k].v_in) continue;
+        std::array<double, 4> q = quaternion(track, k, in);
+        const double len = length(q);
+        if (std::isnan(len)) {
+          finite = false;
+          continue;
+        }
+        if (len == 0.0) {
+          error(key_pointer(track.first, k, in ? "v_in" : "v"),
+                "a quaternion key of zero length (track '" + track.name +
+                    "'): a rotation needs a quaternion [x, y, z, w] other than [0, 0, 0, 0]");
+          finite = false;
+          continue;
+        }
+        for (double& c : q) c /= len;
+        store(track, k, q, in);
+      }
+    }
+    if (!finite || n < 2) return;
+    // Linear segments become slerps along the shorter arc: the end quaternion flipped when
+    // its dot product with the start is negative (stored as the end key's v_in, the same
+    // rotation). A wrapped track's closing segment runs from the last key to the first.
+    // A wrapped track's last key at t0 + L that repeats the first is its closing key, which
+    // Channel::build drops (its v_in becomes the first key's): no segment leaves it.
+    const Key& a = first.keys.front();
+    const Key& z = first.keys.back();
+    const double scale = std::max({1.0, std::abs(a.t), std::abs(first.period)});
+    const bool closing = first.wrap && std::abs(z.t - (a.t + first.period)) <= 1e-12 * scale;
+    const std::size_t segments = first.wrap && !closing ? n : n - 1;
+    for (std::size_t k = 0; k < segments; ++k) {
+      if (first.keys[k].interp != Interp::linear) continue;
+      const std::size_t next = (k + 1) % n;
+      const std::array<double, 4> q0 = quaternion(track, k, false);
+      std::array<double, 4> q1 = quaternion(track, next, true);
+      double dot = 0.0;
+      for (std::size_t c = 0; c < 4; ++c) dot += q0[c] * q1[c];
+      if (dot < 0.0) {
+        for (double& c : q1) c = -c;
+        store(track, next, q1, true);
+      }
+      // Ω = 2 atan2(|q1 − q0|, |q1 + q0|): accurate for nearly equal and nearly opposite
+      // pairs alike, where acos(q0 · q1) loses half the digits.
+      std::array<double, 4> diff{}, sum{};
+      for (std::size_t c = 0; c < 4; ++c) {
+        diff[c] = q1[c] - q0[c];
+        sum[c] = q1[c] + q0[c];
+      }
+      const double arc = 2.0 * std::atan2(length(diff), length(sum));
+      for (std::size_t c = 0; c < 4; ++c) {
+        Key& key = specs_[track.first + c].keys[k];
+        key.interp = Interp::slerp;
+        key.arc = std::clamp(arc, 0.0, 0.5 * 3.141592653589793);
+      }
+    }
+  }
+
+  std::span<ChannelSpec> specs_;
+  std::vector<SpecError>& errors_;
+};
+
+}  // namespace
 
 std::string_view to_string(ValueType t) { return kValueTypeNames[static_cast<std::size_t>(t)]; }
 
@@ -20,18 +246,24 @@ std::string component_name(std::string_view track, std::size_t component) {
   return s;
 }
 
-std::vector<SpecError> prepare_tracks(std::span<ChannelSpec>, std::span<const Track>) {
-  return {};
+std::vector<SpecError> prepare_tracks(std::span<ChannelSpec> specs,
+                                      std::span<const Track> tracks) {
+  std::vector<SpecError> errors;
+  TrackPreparer preparer(specs, errors);
+  for (const Track& track : tracks) preparer.run(track);
+  return errors;
 }
 
 glm::dvec4 evaluate_track(std::span<const Channel> channels, const Track& track, double t) {
   glm::dvec4 v(0.0);
   const std::size_t n = component_count(track.type);
-  for (std::size_t c = 0; c < n && track.first + c < channels.size(); ++c) {
+  if (track.first >= channels.size() || n > channels.size() - track.first) return v;
+  for (std::size_t c = 0; c < n; ++c) {
     v[static_cast<glm::length_t>(c)] = channels[track.first + c].value(t);
   }
   if (track.type == ValueType::quat) {
-    const double len = std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z + v.w * v.w);
+    const double len = length({v.x, v.y, v.z, v.w});
+    // A zero quaternion (components interpolated through the origin) stays zero: never NaN.
     if (len > 0.0 && std::isfinite(len)) v /= len;
   }
   return v;
@@ -39,6 +271,7 @@ glm::dvec4 evaluate_track(std::span<const Channel> channels, const Track& track,
 
 glm::dquat evaluate_rotation(std::span<const Channel> channels, const Track& track, double t) {
   const glm::dvec4 v = evaluate_track(channels, track, t);
+  // glm's constructor takes (w, x, y, z); the track's components are x, y, z, w.
   return glm::dquat(v.w, v.x, v.y, v.z);
 }
 
