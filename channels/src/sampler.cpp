@@ -39,6 +39,8 @@
 
 #include <animcurve/engine/number.hpp>
 
+#include "slerp.hpp"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
@@ -418,7 +420,17 @@ class PieceFitter {
     if (u == 0.0) return v[0].y;
     if (u == 1.0) return v[3].y;
     if (kind_ == SegmentKind::easing) return easing_value(*segment_, t_of(u) - v[0].x);
+    if (kind_ == SegmentKind::slerp) return slerp_value(u);
     return bezier_coordinate(v[0].y, v[1].y, v[2].y, v[3].y, u);
+  }
+  // θ of a slerp segment at u as Channel evaluates it (u = (t − t0)/(t1 − t0)).
+  double slerp_value(double u) const {
+    const auto& v = b_->v;
+    const double t = t_of(u);
+    double s = std::clamp((t - v[0].x) / (v[3].x - v[0].x), 0.0, 1.0);
+    if (t <= v[0].x) s = 0.0;
+    if (t >= v[3].x) s = 1.0;
+    return detail::slerp_component(v[0].y, v[3].y, segment_->arc, s).value;
   }
   // The u in [lo, hi] with t(u) = t (as Channel does it: for the segments with t linear in u,
   // u = (t − t0)/(t1 − t0)).
@@ -854,9 +866,28 @@ std::vector<SamplerRefusal> Sampler::refusals(std::span<const Channel> channels)
   return out;
 }
 
-Sampler::Sampler(std::span<const Channel> channels) {
+Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> tracks) {
   if (std::vector<SamplerRefusal> refused = refusals(channels); !refused.empty()) {
     throw SamplerRangeError(std::move(refused));
+  }
+  for (const Track& track : tracks) {
+    const std::size_t count = component_count(track.type);
+    if (track.first >= channels.size() || count > channels.size() - track.first) {
+      throw std::invalid_argument("the Sampler's track '" + track.name + "' needs channels " +
+                                  std::to_string(track.first) + " to " +
+                                  std::to_string(track.first + count - 1) + " of " +
+                                  std::to_string(channels.size()));
+    }
+    if (track.type != ValueType::quat) continue;
+    if (quat_first_.empty()) quat_first_.assign(channels.size(), -1);
+    for (std::size_t c = 0; c < count; ++c) {
+      if (quat_first_[track.first + c] >= 0) {
+        throw std::invalid_argument("the Sampler's channel " + std::to_string(track.first + c) +
+                                    " is in two quaternion tracks");
+      }
+      quat_first_[track.first + c] = static_cast<std::int64_t>(track.first);
+    }
+    quats_.push_back(static_cast<std::uint32_t>(track.first));
   }
   static std::atomic<std::uint64_t> serial{0};
   id_ = ++serial;
@@ -987,6 +1018,66 @@ void Sampler::prepare(SamplerCursor& cursor) const {
   cursor.c_.assign(n * kCoefs, 0.0f);
   cursor.piece_.resize(n);
   for (std::size_t i = 0; i < n; ++i) cursor.piece_[i] = first_[i];
+  cursor.norm_.assign(quat_first_.empty() ? 0 : n, 0.0f);
+}
+
+namespace {
+
+// A quaternion's four floats scaled to unit length (in double); all zero stays zero.
+void normalise_quaternion(float* q) {
+  const double x = q[0], y = q[1], z = q[2], w = q[3];
+  const double n2 = x * x + y * y + z * z + w * w;  // floats: the squares cannot overflow
+  if (!(n2 > 0.0) || !std::isfinite(n2)) return;
+  const double inv = 1.0 / std::sqrt(n2);
+  for (int c = 0; c < 4; ++c) q[c] = static_cast<float>(static_cast<double>(q[c]) * inv);
+}
+
+}  // namespace
+
+void Sampler::normalise_all(float* out) const {
+  for (const std::uint32_t f : quats_) normalise_quaternion(out + f);
+}
+
+void Sampler::normalise_subset(std::span<const std::uint32_t> subset, std::span<float> out,
+                               SamplerCursor& cursor) const {
+  const std::size_t n = std::min(subset.size(), out.size());
+  const std::size_t count = channel_count();
+  // First every requested quaternion component's normalised value (per channel, from the
+  // raw samples; a channel requested twice has the same raw sample twice), then the writes.
+  bool any = false;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint32_t ch = subset[j];
+    if (ch >= count || quat_first_[ch] < 0) continue;
+    const auto first = static_cast<std::uint32_t>(quat_first_[ch]);
+    const std::size_t c = ch - first;
+    float q[4];
+    bool complete = true;
+    for (std::size_t m = 0; m < 4 && complete; ++m) {
+      // Usually the components are requested together, x y z w: the neighbours first.
+      std::size_t at = j + m - c;  // wraps around (then fails the bound) when j + m < c
+      if (!(at < n && subset[at] == first + m)) {
+        at = static_cast<std::size_t>(
+            std::find(subset.begin(), subset.begin() + static_cast<std::ptrdiff_t>(n),
+                      first + m) -
+            subset.begin());
+      }
+      complete = at < n;
+      if (complete) q[m] = out[at];
+    }
+    if (!complete) {
+      cursor.norm_[ch] = kNaNf;
+      continue;
+    }
+    normalise_quaternion(q);
+    cursor.norm_[ch] = q[c];
+    any = true;
+  }
+  if (!any) return;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint32_t ch = subset[j];
+    if (ch >= count || quat_first_[ch] < 0 || std::isnan(cursor.norm_[ch])) continue;
+    out[j] = cursor.norm_[ch];
+  }
 }
 
 void Sampler::load(std::uint32_t p, std::uint32_t i, SamplerCursor& cursor) const {
@@ -1239,6 +1330,7 @@ void Sampler::sample(double t, SamplerCursor& cursor, std::span<float> out) cons
   prepare(cursor);
   const double next = advance(t, cursor);
   sample_range(t, next, 0, static_cast<std::uint32_t>(channel_count()), cursor, out);
+  normalise_all(out.data());
 }
 
 void Sampler::sample(double t, SamplerCursor& cursor, std::span<const std::uint32_t> subset,
@@ -1271,6 +1363,7 @@ void Sampler::sample(double t, SamplerCursor& cursor, std::span<const std::uint3
     if (offset != 0.0) v = saturate(static_cast<double>(v) + offset);
     out[j] = v;
   }
+  if (!quat_first_.empty()) normalise_subset(subset, out, cursor);
   for (std::size_t j = n; j < out.size(); ++j) out[j] = kNaNf;
 }
 
@@ -1285,6 +1378,7 @@ void Sampler::sample_frames(std::span<const double> times, SamplerCursor& cursor
   for (std::size_t f = 0; f < times.size(); ++f) {
     const double next = advance(times[f], cursor);
     sample_range(times[f], next, 0, static_cast<std::uint32_t>(n), cursor, out.subspan(f * n, n));
+    normalise_all(out.data() + f * n);
   }
 }
 
@@ -1305,6 +1399,7 @@ void Sampler::sample_parallel(double t, SamplerCursor& cursor, std::span<float> 
         sample_range(t, next, r.begin(), r.end(), cursor, out);
       },
       tbb::static_partitioner());
+  normalise_all(out.data());
 }
 
 }  // namespace animcurve
