@@ -37,6 +37,29 @@ std::string joined(std::span<const std::string_view> names) {
   return out;
 }
 
+// The component values of one key of a track (component 0 also stands in Key::v etc.).
+struct KeyValues {
+  std::array<double, 4> v{};
+  std::optional<std::array<double, 4>> v_in;
+  std::array<double, 4> in{}, out{};  // explicit tangents' slopes
+};
+
+// A channel object as read: one spec, and for a track ("type" other than float) its type and
+// each key's component values, expanded into component specs by Validator::channels.
+struct ParsedChannel {
+  ChannelSpec spec;
+  ValueType type = ValueType::scalar;
+  std::vector<KeyValues> values;  // one per key of a track
+};
+
+// Who holds a name in a scene: the channel object at `channel`, with its own name (`track`
+// empty) or as a component of the track `track` of type `type`.
+struct NameOwner {
+  std::size_t channel = 0;
+  std::string track;
+  ValueType type = ValueType::scalar;
+};
+
 class Validator {
  public:
   Validator(ErrorSink& sink, const LoadLimits& limits) : sink_(sink), limits_(limits) {}
@@ -177,25 +200,83 @@ class Validator {
                                 " (LoadLimits::max_channels)");
       return;
     }
-    std::map<std::string, std::size_t, std::less<>> first_with_name;
+    std::map<std::string, NameOwner, std::less<>> owners;
+    std::size_t components = 0;
+    bool over = false;
     for (std::size_t i = 0; i < v.size() && !sink_.stopped(); ++i) {
       const std::string pointer = child("/channels", i);
-      std::optional<ChannelSpec> spec = channel(v[i], pointer, scene);
-      if (!spec) continue;
-      const auto [it, fresh] = first_with_name.emplace(spec->name, i);
-      if (!fresh) {
-        sink_.at(child(pointer, "name"),
-                 "duplicate channel name " + describe(json(spec->name)) + ": " +
-                     child("/channels", it->second) +
-                     " has it already; channel names must be unique in a scene");
+      std::optional<ParsedChannel> parsed = channel(v[i], pointer, scene);
+      if (!parsed) continue;
+      if (!claim_names(*parsed, i, child(pointer, "name"), owners)) continue;
+      const std::size_t n = component_count(parsed->type);
+      components += n;
+      if (components > limits_.max_channels) {
+        if (!over) {
+          sink_.at("/channels", "the channels and track components exceed the limit of " +
+                                    std::to_string(limits_.max_channels) +
+                                    " (LoadLimits::max_channels; a track counts each "
+                                    "component)");
+        }
+        over = true;
         continue;
       }
-      scene.channels.push_back(std::move(*spec));
+      if (parsed->type == ValueType::scalar) {
+        scene.channels.push_back(std::move(parsed->spec));
+        continue;
+      }
+      scene.tracks.push_back({parsed->spec.name, parsed->type, scene.channels.size()});
+      for (std::size_t c = 0; c < n; ++c) {
+        ChannelSpec component = parsed->spec;
+        component.name = component_name(parsed->spec.name, c);
+        for (std::size_t k = 0; k < component.keys.size(); ++k) {
+          Key& key = component.keys[k];
+          const KeyValues& values = parsed->values[k];
+          key.v = values.v[c];
+          if (values.v_in) key.v_in = (*values.v_in)[c];
+          if (key.in.rule == TangentRule::given) key.in.slope = values.in[c];
+          if (key.out.rule == TangentRule::given) key.out.slope = values.out[c];
+        }
+        scene.channels.push_back(std::move(component));
+      }
     }
   }
 
-  std::optional<ChannelSpec> channel(const json& v, const std::string& pointer,
-                                     const Scene& scene) {
+  // Records the names a channel object gives the scene's outputs — its own name, and for a
+  // track each component's — or reports the first one another channel object already has.
+  bool claim_names(const ParsedChannel& parsed, std::size_t index, const std::string& pointer,
+                   std::map<std::string, NameOwner, std::less<>>& owners) {
+    const std::string& name = parsed.spec.name;
+    std::vector<std::pair<std::string, NameOwner>> names{{name, {index, "", parsed.type}}};
+    for (std::size_t c = 0; parsed.type != ValueType::scalar &&
+                            c < component_count(parsed.type); ++c) {
+      names.push_back({component_name(name, c), {index, name, parsed.type}});
+    }
+    for (const auto& [claimed, owner] : names) {
+      const auto it = owners.find(claimed);
+      if (it == owners.end()) continue;
+      const NameOwner& held = it->second;
+      const std::string there = child("/channels", held.channel);
+      const auto track_text = [](const NameOwner& o) {
+        return "the " + std::string(to_string(o.type)) + " track " + describe(json(o.track));
+      };
+      if (!held.track.empty()) {
+        sink_.at(pointer, describe(json(claimed)) + " is also a component of " +
+                              track_text(held) + " (" + there + ")");
+      } else if (!owner.track.empty()) {
+        sink_.at(pointer, describe(json(claimed)) + ", a component of " + track_text(owner) +
+                              ", is also the name of " + there);
+      } else {
+        sink_.at(pointer, "duplicate channel name " + describe(json(claimed)) + ": " + there +
+                              " has it already; channel names must be unique in a scene");
+      }
+      return false;
+    }
+    for (auto& [claimed, owner] : names) owners.emplace(std::move(claimed), std::move(owner));
+    return true;
+  }
+
+  std::optional<ParsedChannel> channel(const json& v, const std::string& pointer,
+                                       const Scene& scene) {
     if (!v.is_object()) {
       sink_.at(pointer, "a channel must be an object {\"name\": ..., \"curve\": ..., "
                         "\"points\": [...]}, got " + describe(v));
@@ -203,7 +284,8 @@ class Validator {
     }
     const std::size_t before = sink_.count();
     unknown_members(v, pointer, kChannelMembers, "a channel");
-    ChannelSpec spec;
+    ParsedChannel parsed;
+    ChannelSpec& spec = parsed.spec;
     apply_scene_timing(scene, spec);
 
     if (const json* name = required(v, pointer, "name", "a non-empty string")) {
@@ -216,6 +298,16 @@ class Validator {
     }
     std::optional<CurveType> curve;
     const json* keys_member = member(v, "keys");
+    if (const json* t = member(v, "type")) {
+      if (keys_member == nullptr) {
+        sink_.at(child(pointer, "type"), "\"type\" applies only to key-form channels "
+                                         "(\"keys\"); a curve channel is a float; remove it");
+      } else {
+        parsed.type = keyword(*t, child(pointer, "type"), "\"type\"", kValueTypeNames,
+                              parse_value_type)
+                          .value_or(ValueType::scalar);
+      }
+    }
     if (keys_member != nullptr) {
       if (member(v, "curve") != nullptr || member(v, "points") != nullptr) {
         sink_.at(child(pointer, member(v, "curve") != nullptr ? "curve" : "points"),
@@ -223,7 +315,7 @@ class Validator {
                  "remove one");
       }
       if (needs_version_2(child(pointer, "keys"), "\"keys\"")) {
-        keys(*keys_member, child(pointer, "keys"), spec);
+        keys(*keys_member, child(pointer, "keys"), parsed);
       }
     } else {
       if (const json* c = required(v, pointer, "curve",
@@ -270,6 +362,15 @@ class Validator {
                           parse_extrapolation)
                       .value_or(spec.post);
     }
+    if (parsed.type == ValueType::quat) {
+      for (const auto& [side, mode] : {std::pair{"pre", spec.pre}, std::pair{"post", spec.post}}) {
+        if (mode != Extrapolation::linear && mode != Extrapolation::cycle_offset) continue;
+        sink_.at(child(pointer, side),
+                 "\"" + std::string(side) + "\" of a quat track must be hold, cycle or "
+                 "oscillate, got \"" + std::string(to_string(mode)) +
+                     "\" (a rotation has no linear continuation or offset)");
+      }
+    }
 
     if (const json* t = member(v, "tension")) {
       if (keys_member != nullptr) {
@@ -301,7 +402,7 @@ class Validator {
                             .value_or(spec.regression);
     }
     if (sink_.count() != before) return std::nullopt;
-    return spec;
+    return parsed;
   }
 
   // Members that only format 2 has: an error in a file that declares version 1.
@@ -322,7 +423,39 @@ class Validator {
     return std::nullopt;
   }
 
-  void keys(const json& v, const std::string& pointer, ChannelSpec& spec) {
+  // A track key's "v" or "v_in" (or a tangent's "slope"): an array of exactly n numbers.
+  std::optional<std::array<double, 4>> numbers(const json& v, const std::string& pointer,
+                                               ValueType type, std::string_view what) {
+    const std::size_t n = component_count(type);
+    const std::string head = "a " + std::string(to_string(type)) + " " + std::string(what);
+    if (!v.is_array()) {
+      sink_.at(pointer, head + " needs an array of " + std::to_string(n) + " numbers, got " +
+                            describe(v));
+      return std::nullopt;
+    }
+    if (v.size() != n) {
+      sink_.at(pointer, head + " needs " + std::to_string(n) + " numbers, got " +
+                            std::to_string(v.size()));
+      return std::nullopt;
+    }
+    std::array<double, 4> out{};
+    bool ok = true;
+    for (std::size_t c = 0; c < n; ++c) {
+      if (v[c].is_number()) {
+        out[c] = v[c].get<double>();
+      } else {
+        sink_.at(child(pointer, c), head + "'s " + std::string(kComponentNames[c]) +
+                                        " must be a number, got " + describe(v[c]));
+        ok = false;
+      }
+    }
+    if (!ok) return std::nullopt;
+    return out;
+  }
+
+  void keys(const json& v, const std::string& pointer, ParsedChannel& parsed) {
+    ChannelSpec& spec = parsed.spec;
+    const bool track = parsed.type != ValueType::scalar;
     if (!v.is_array() || v.empty()) {
       sink_.at(pointer, "\"keys\" must be an array of at least one key {\"t\": ..., \"v\": "
                         "...}, got " + describe(v));
@@ -344,11 +477,24 @@ class Validator {
       }
       unknown_members(k, at, kKeyMembers, "a key");
       Key key;
+      KeyValues values;
       const char* unit = frames_ ? "the time in frames" : "the time in seconds";
       if (auto t = number_member(k, at, "t", unit, true)) key.t = seconds(*t, child(at, "t"));
-      if (auto x = number_member(k, at, "v", "the value", true)) key.v = *x;
-      if (auto x = number_member(k, at, "v_in", "the value approached from the left", false)) {
-        key.v_in = *x;
+      if (!track) {
+        if (auto x = number_member(k, at, "v", "the value", true)) key.v = *x;
+        if (auto x = number_member(k, at, "v_in", "the value approached from the left",
+                                   false)) {
+          key.v_in = *x;
+        }
+      } else {
+        if (const json* x = required(k, at, "v", "the value, an array of numbers")) {
+          if (auto a = numbers(*x, child(at, "v"), parsed.type, "key")) values.v = *a;
+        }
+        if (const json* x = member(k, "v_in")) {
+          values.v_in = numbers(*x, child(at, "v_in"), parsed.type, "key");
+          if (values.v_in) key.v_in = (*values.v_in)[0];
+        }
+        key.v = values.v[0];
       }
       if (const json* m = member(k, "interp")) {
         key.interp = keyword(*m, child(at, "interp"), "\"interp\"", kInterpNames, parse_interp)
@@ -389,12 +535,14 @@ class Validator {
         sink_.at(child(at, "tangent"), "\"tangent\" sets both sides; it cannot be combined "
                                        "with \"in\" or \"out\"");
       } else if (both != nullptr) {
-        key.in = key.out = tangent(*both, child(at, "tangent"));
+        key.in = key.out = tangent(*both, child(at, "tangent"), parsed.type, values.in);
+        values.out = values.in;
       } else {
-        if (in != nullptr) key.in = tangent(*in, child(at, "in"));
-        if (out != nullptr) key.out = tangent(*out, child(at, "out"));
+        if (in != nullptr) key.in = tangent(*in, child(at, "in"), parsed.type, values.in);
+        if (out != nullptr) key.out = tangent(*out, child(at, "out"), parsed.type, values.out);
       }
       spec.keys.push_back(key);
+      if (track) parsed.values.push_back(values);
     }
   }
 
@@ -411,7 +559,10 @@ class Validator {
     return s;
   }
 
-  Tangent tangent(const json& v, const std::string& pointer) {
+  // A tangent; for a track, an explicit tangent's "slope" is an array of one slope per
+  // component, stored in `slopes` (the first also in Tangent::slope).
+  Tangent tangent(const json& v, const std::string& pointer, ValueType type,
+                  std::array<double, 4>& slopes) {
     Tangent t;
     static constexpr std::string_view kRules[] = {"flat",   "linear",    "vector",  "auto",
                                                   "auto-clamped", "spline", "auto-ease",
@@ -435,7 +586,15 @@ class Validator {
     }
     unknown_members(v, pointer, kTangentMembers, "a tangent");
     t.rule = TangentRule::given;
-    if (auto s = number_member(v, pointer, "slope", "dθ/dt per second", true)) t.slope = *s;
+    if (type == ValueType::scalar) {
+      if (auto s = number_member(v, pointer, "slope", "dθ/dt per second", true)) t.slope = *s;
+    } else if (const json* s = required(v, pointer, "slope",
+                                        "dθ/dt per second, an array of numbers")) {
+      if (auto a = numbers(*s, child(pointer, "slope"), type, "tangent's \"slope\"")) {
+        slopes = *a;
+        t.slope = slopes[0];
+      }
+    }
     if (auto w = number_member(v, pointer, "width",
                                frames_ ? "the handle width in frames, ≥ 0"
                                        : "the handle width in seconds, ≥ 0",

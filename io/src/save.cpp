@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <span>
 #include <string_view>
 
 #include <nlohmann/json.hpp>
@@ -62,10 +64,45 @@ std::string tangent(const Tangent& t) {
   return out + "}";
 }
 
-// One key on one line, every member that applies written (times in seconds).
-std::string key(const Key& k) {
-  std::string out = "{\"t\": " + number(k.t) + ", \"v\": " + number(k.v);
-  if (k.v_in) out += ", \"v_in\": " + number(*k.v_in);
+// A track's values at one key: [x, y, ...] from its component specs `parts`.
+template <class Get>
+std::string components(std::span<const ChannelSpec> parts, Get get) {
+  std::string out = "[";
+  for (std::size_t c = 0; c < parts.size(); ++c) out += (c > 0 ? ", " : "") + number(get(parts[c]));
+  return out + "]";
+}
+
+std::string tangent(const Tangent& t, std::span<const ChannelSpec> parts, std::size_t index,
+                    bool in) {
+  if (t.rule != TangentRule::given || parts.size() <= 1) return tangent(t);
+  std::string out = "{\"slope\": " + components(parts, [&](const ChannelSpec& c) {
+    const Key& k = c.keys[index];
+    return (in ? k.in : k.out).slope;
+  });
+  if (t.width) out += ", \"width\": " + number(*t.width);
+  return out + "}";
+}
+
+// One key on one line, every member that applies written (times in seconds). `parts` holds
+// the component specs of a track (the key's values become arrays), or just the channel's.
+std::string key(std::span<const ChannelSpec> parts, std::size_t index) {
+  const Key& k = parts[0].keys[index];
+  const bool track = parts.size() > 1;
+  std::string out = "{\"t\": " + number(k.t) + ", \"v\": ";
+  out += track ? components(parts, [&](const ChannelSpec& c) { return c.keys[index].v; })
+               : number(k.v);
+  const bool dual = std::any_of(parts.begin(), parts.end(), [&](const ChannelSpec& c) {
+    return c.keys[index].v_in.has_value();
+  });
+  if (dual) {
+    out += ", \"v_in\": ";
+    out += track ? components(parts,
+                              [&](const ChannelSpec& c) {
+                                const Key& ck = c.keys[index];
+                                return ck.v_in.value_or(ck.v);
+                              })
+                 : number(*k.v_in);
+  }
   out += ", \"interp\": " + json_string(to_string(k.interp));
   if (is_easing(k.interp)) {
     out += ", \"ease\": " + json_string(to_string(k.ease));
@@ -75,21 +112,25 @@ std::string key(const Key& k) {
       if (k.period) out += ", \"period\": " + number(*k.period);
     }
   }
-  out += ", \"in\": " + tangent(k.in) + ", \"out\": " + tangent(k.out);
+  out += ", \"in\": " + tangent(k.in, parts, index, true) +
+         ", \"out\": " + tangent(k.out, parts, index, false);
   return out + "}";
 }
 
-std::string channel(const ChannelSpec& c) {
+// A channel object: one spec, or a track's component specs (`track` its entry) regrouped.
+std::string channel(std::span<const ChannelSpec> parts, const Track* track) {
+  const ChannelSpec& c = parts[0];
   const std::string indent = "      ";
   std::string out = "    {\n";
   const auto add = [&](std::string_view key, const std::string& value, bool last = false) {
     out += indent + json_string(key) + ": " + value + (last ? "\n" : ",\n");
   };
-  add("name", json_string(c.name));
+  add("name", json_string(track != nullptr ? track->name : c.name));
+  if (track != nullptr) add("type", json_string(to_string(track->type)));
   if (c.key_form()) {
     std::vector<std::string> keys;
     keys.reserve(c.keys.size());
-    for (const Key& k : c.keys) keys.push_back(key(k));
+    for (std::size_t i = 0; i < c.keys.size(); ++i) keys.push_back(key(parts, i));
     out += indent + "\"keys\": [";
     for (std::size_t i = 0; i < keys.size(); ++i) {
       out += (i > 0 ? ",\n" : "\n") + indent + "  " + keys[i];
@@ -142,8 +183,24 @@ std::string save_scene(const Scene& scene) {
   out += "  \"fps\": " + number(scene.fps) + ",\n";
   out += std::string("  \"loop\": ") + (scene.loop ? "true" : "false") + ",\n";
   out += "  \"channels\": [";
-  for (std::size_t i = 0; i < scene.channels.size(); ++i) {
-    out += (i > 0 ? ",\n" : "\n") + channel(scene.channels[i]);
+  // A track is written once, as one channel object, at its first component.
+  std::map<std::size_t, const Track*> tracks;
+  for (const Track& t : scene.tracks) {
+    const std::size_t n = component_count(t.type);
+    if (t.type == ValueType::scalar || t.first + n > scene.channels.size()) continue;
+    const bool same_keys = std::all_of(
+        scene.channels.begin() + static_cast<std::ptrdiff_t>(t.first),
+        scene.channels.begin() + static_cast<std::ptrdiff_t>(t.first + n),
+        [&](const ChannelSpec& c) { return c.keys.size() == scene.channels[t.first].keys.size(); });
+    if (same_keys && scene.channels[t.first].key_form()) tracks.emplace(t.first, &t);
+  }
+  const std::span<const ChannelSpec> all(scene.channels);
+  for (std::size_t i = 0; i < scene.channels.size();) {
+    out += (i > 0 ? ",\n" : "\n");
+    const auto it = tracks.find(i);
+    const std::size_t n = it != tracks.end() ? component_count(it->second->type) : 1;
+    out += channel(all.subspan(i, n), it != tracks.end() ? it->second : nullptr);
+    i += n;
   }
   out += scene.channels.empty() ? "]" : "\n  ]";
   if (!scene.extras.empty()) {

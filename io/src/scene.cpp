@@ -3,6 +3,7 @@
 // file label, and the units read from "extras".
 #include <animcurve/io/scene.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <exception>
 #include <utility>
@@ -100,19 +101,91 @@ void ErrorSink::at_line(std::size_t line, std::size_t column, std::string_view m
 
 }  // namespace detail
 
+namespace {
+
+// Where each spec of a scene stands in its file: the index of the channel object (a track's
+// components share their track's) and the component (-1 for a scalar channel), as save_scene
+// writes the scene. Tracks that do not fit the specs are ignored here (prepare_tracks reports
+// them).
+struct FilePlace {
+  std::size_t channel = 0;
+  int component = -1;
+};
+std::vector<FilePlace> file_places(const Scene& scene) {
+  std::vector<const Track*> starting(scene.channels.size(), nullptr);
+  for (const Track& t : scene.tracks) {
+    if (t.type != ValueType::scalar && t.first < scene.channels.size() &&
+        component_count(t.type) <= scene.channels.size() - t.first) {
+      starting[t.first] = &t;
+    }
+  }
+  std::vector<FilePlace> places(scene.channels.size());
+  std::size_t file = 0;
+  for (std::size_t i = 0; i < scene.channels.size(); ++file) {
+    const std::size_t n = starting[i] != nullptr ? component_count(starting[i]->type) : 1;
+    for (std::size_t c = 0; c < n; ++c) {
+      places[i + c] = {file, n > 1 ? static_cast<int>(c) : -1};
+    }
+    i += n;
+  }
+  return places;
+}
+
+bool ends_with(std::string_view s, std::string_view tail) {
+  return s.size() >= tail.size() && s.substr(s.size() - tail.size()) == tail;
+}
+
+// A component spec's error as the file locates it: the channel object's pointer, and the
+// component's element of an array value ("/keys/3/v" → "/keys/3/v/1").
+std::string file_pointer(const FilePlace& place, const std::string& where) {
+  std::string out = "/channels/" + std::to_string(place.channel) + where;
+  if (place.component >= 0 &&
+      (ends_with(where, "/v") || ends_with(where, "/v_in") || ends_with(where, "/slope"))) {
+    out += "/" + std::to_string(place.component);
+  }
+  return out;
+}
+
+// prepare_tracks locates its errors as "/channels/K..." with K a spec index: K becomes the
+// index of the channel object in the file.
+std::string track_pointer(const std::vector<FilePlace>& places, const std::string& where) {
+  constexpr std::string_view head = "/channels/";
+  if (where.compare(0, head.size(), head) != 0) return where;
+  std::size_t end = head.size();
+  std::size_t k = 0;
+  while (end < where.size() && where[end] >= '0' && where[end] <= '9' && k < places.size()) {
+    k = k * 10 + static_cast<std::size_t>(where[end] - '0');
+    ++end;
+  }
+  if (end == head.size() || k >= places.size()) return where;
+  return "/channels/" + std::to_string(places[k].channel) + where.substr(end);
+}
+
+}  // namespace
+
 SceneChannels build_channels(const Scene& scene, std::string_view file,
                              const LoadLimits& limits) {
   SceneChannels out;
   detail::ErrorSink sink(out.errors, file, limits.max_errors);
   try {
+    std::vector<ChannelSpec> specs = scene.channels;
+    for (ChannelSpec& spec : specs) apply_scene_timing(scene, spec);
+    const std::vector<FilePlace> places = file_places(scene);
+    const std::vector<SpecError> track_errors = prepare_tracks(specs, scene.tracks);
+    for (const SpecError& e : track_errors) sink.at(track_pointer(places, e.where), e.message);
     std::vector<Channel> built;
-    built.reserve(scene.channels.size());
-    for (std::size_t i = 0; i < scene.channels.size() && !sink.stopped(); ++i) {
-      ChannelSpec spec = scene.channels[i];
-      apply_scene_timing(scene, spec);
-      ChannelBuild build = Channel::build(spec);
-      const std::string prefix = "/channels/" + std::to_string(i);
-      for (const SpecError& e : build.errors) sink.at(prefix + e.where, e.message);
+    built.reserve(specs.size());
+    // A track's components often fail alike (a key time out of order): each message once.
+    std::vector<std::pair<std::string, std::string>> reported;
+    for (std::size_t i = 0; i < specs.size() && !sink.stopped() && track_errors.empty(); ++i) {
+      if (places[i].component <= 0) reported.clear();
+      ChannelBuild build = Channel::build(specs[i]);
+      for (const SpecError& e : build.errors) {
+        std::pair<std::string, std::string> error{file_pointer(places[i], e.where), e.message};
+        if (std::find(reported.begin(), reported.end(), error) != reported.end()) continue;
+        sink.at(error.first, error.second);
+        reported.push_back(std::move(error));
+      }
       if (build.ok()) built.push_back(std::move(*build.channel));
     }
     if (sink.count() == 0) out.channels = std::move(built);
@@ -174,6 +247,7 @@ LoadedChannels load_channels(const std::string& path, const LoadLimits& limits) 
   SceneChannels built = build_channels(*load.scene, file_label(path), limits);
   out.scene = std::move(load.scene);
   out.channels = std::move(built.channels);
+  if (built.ok()) out.tracks = out.scene->tracks;
   out.errors = std::move(built.errors);
   return out;
 }

@@ -743,6 +743,7 @@ TEST(SceneSchema, TheLoaderAcceptsEveryListedMemberAndNoOther) {
   used.insert("slopes");
   used.insert("keys");
   used.insert("smoothing");
+  used.insert("type");  // key-form channels only: format 2 below
   EXPECT_EQ(used, names(kChannelMembers));
   const SceneLoad load = load_scene_text(all, "t.json");
   EXPECT_TRUE(load.ok()) << load.errors.at(0).format();
@@ -750,7 +751,7 @@ TEST(SceneSchema, TheLoaderAcceptsEveryListedMemberAndNoOther) {
   // Format 2: every scene, channel, key and tangent member.
   const std::string all2 = R"({"animcurve": 2, "name": "n", "duration": 1, "fps": 24, "loop": false,
     "time": "frames", "extras": null, "channels": [
-      {"name": "k", "keys": [
+      {"name": "k", "type": "float", "keys": [
          {"t": 0, "v": 0, "interp": "elastic", "ease": "out", "amplitude": 1, "period": 3,
           "in": "flat", "out": {"slope": 1, "width": 2}},
          {"t": 12, "v": 1, "v_in": 2, "interp": "back", "back": 1, "tangent": "auto"},

@@ -20,7 +20,7 @@ namespace animcurve {
 inline constexpr std::string_view kSceneMembers[] = {"animcurve", "name", "duration", "fps",
                                                      "loop", "time", "channels", "extras"};
 inline constexpr std::string_view kChannelMembers[] = {
-    "name", "curve", "points", "keys", "wrap", "pre", "post", "tension", "slopes",
+    "name", "type", "curve", "points", "keys", "wrap", "pre", "post", "tension", "slopes",
     "smoothing", "regression"};
 // The members of a key object (format version 2).
 inline constexpr std::string_view kKeyMembers[] = {
