@@ -224,9 +224,13 @@ std::optional<Container> read_container(std::string_view bytes, ErrorSink& sink)
                     " bytes, " + std::to_string(length - 20) + " follow its header");
     return std::nullopt;
   }
+  if (json_length % 4 != 0) {
+    sink.at("", "wrong glb chunk length: the JSON chunk's " + std::to_string(json_length) +
+                    " bytes are not a multiple of 4 (chunks end on a 4-byte boundary)");
+    return std::nullopt;
+  }
   c.json = bytes.substr(20, json_length);
-  std::size_t at = 20 + static_cast<std::size_t>(json_length);
-  at = (at + 3) & ~static_cast<std::size_t>(3);
+  const std::size_t at = 20 + static_cast<std::size_t>(json_length);
   if (at < length) {
     if (length - at < 8) {
       sink.at("", "truncated glb: " + std::to_string(length - at) +
@@ -235,16 +239,18 @@ std::optional<Container> read_container(std::string_view bytes, ErrorSink& sink)
     }
     const std::uint32_t bin_length = read_u32(bytes, at);
     const std::uint32_t bin_type = read_u32(bytes, at + 4);
-    if (bin_type == kChunkBin) {
-      if (bin_length > length - at - 8) {
-        sink.at("", "wrong glb chunk length: the BIN chunk claims " +
-                        std::to_string(bin_length) + " bytes, " +
-                        std::to_string(length - at - 8) + " follow its header");
-        return std::nullopt;
-      }
-      c.has_bin = true;
-      c.bin_size = bin_length;
+    if (bin_type != kChunkBin) {
+      sink.at("", "wrong glb chunk: the chunk after the JSON chunk must be BIN (0x004E4942)");
+      return std::nullopt;
     }
+    if (bin_length > length - at - 8 || bin_length < 4 || bin_length % 4 != 0) {
+      sink.at("", "wrong glb chunk length: the BIN chunk claims " + std::to_string(bin_length) +
+                      " bytes, " + std::to_string(length - at - 8) +
+                      " follow its header (a multiple of 4, at least 4)");
+      return std::nullopt;
+    }
+    c.has_bin = true;
+    c.bin_size = bin_length;
   }
   return c;
 }

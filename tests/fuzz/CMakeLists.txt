@@ -72,6 +72,7 @@ animcurve_fuzz_target(fuzz_load)
 animcurve_fuzz_target(fuzz_evaluate)
 animcurve_fuzz_target(fuzz_channel)
 animcurve_fuzz_target(fuzz_cli)
+animcurve_fuzz_target(fuzz_gltf)
 target_link_libraries(fuzz_cli PRIVATE animcurve_fuzz_command)
 
 # `cmake --build build-fuzz --target fuzz` builds every fuzz target and nothing else.
