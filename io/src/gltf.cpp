@@ -415,6 +415,20 @@ std::optional<std::size_t> json_index(const nlohmann::json& v) {
   return std::nullopt;
 }
 
+// A required extension that changes nothing an animation reads (materials, textures, lights,
+// mesh compression and quantisation): the file can be read without it.
+bool harmless_extension(std::string_view name) {
+  for (const std::string_view prefix : {"KHR_materials_", "KHR_texture_", "EXT_texture_"}) {
+    if (name.starts_with(prefix)) return true;
+  }
+  for (const std::string_view known :
+       {"KHR_mesh_quantization", "KHR_draco_mesh_compression", "KHR_lights_punctual",
+        "EXT_lights_image_based", "EXT_mesh_gpu_instancing"}) {
+    if (name == known) return true;
+  }
+  return false;
+}
+
 // The checks tinygltf does not make, on the JSON before tinygltf reads buffers: each buffer's
 // URI (refused paths, files that are missing or shorter than byteLength), and each buffer view
 // inside its buffer. Returns false after an error.
@@ -425,6 +439,18 @@ bool check_json(const nlohmann::json& root, const Container& c, const std::strin
     return false;
   }
   const std::size_t before = sink.count();
+  const auto required = root.find("extensionsRequired");
+  if (required != root.end() && required->is_array()) {
+    for (std::size_t i = 0; i < required->size(); ++i) {
+      const nlohmann::json& name = (*required)[i];
+      if (name.is_string() && !harmless_extension(name.get_ref<const std::string&>())) {
+        sink.at("/extensionsRequired/" + std::to_string(i),
+                "the file requires the extension " +
+                    in_quotes(name.get_ref<const std::string&>()) +
+                    ", which this reader does not support");
+      }
+    }
+  }
   std::vector<std::optional<std::size_t>> buffer_lengths;
   const auto buffers = root.find("buffers");
   if (buffers != root.end() && buffers->is_array()) {
@@ -806,8 +832,11 @@ void report_lines(const std::string& text, std::string_view prefix, ErrorSink& s
     if (end == std::string::npos) end = text.size();
     std::string line = text.substr(start, end - start);
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+    // Warnings about images, and the "File not found" of an external image (a buffer's
+    // missing file is an error, reported before tinygltf runs), are not about animations.
     const bool image = line.find("image") != std::string::npos ||
-                       line.find("Image") != std::string::npos;
+                       line.find("Image") != std::string::npos ||
+                       line.starts_with("File not found");
     if (!line.empty() && !(skip_images && image)) sink.at("", std::string(prefix) + line);
     start = end + 1;
   }

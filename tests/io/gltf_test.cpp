@@ -242,6 +242,17 @@ TEST(Gltf, NodeNamesWeightsAndAnimationChoice) {
   EXPECT_EQ(w1.keys[1].v, unorm8(102));
   EXPECT_EQ(w0.keys[1].t, 0.5);
   EXPECT_EQ(all.duration, 1.0);
+  // arm's scale: STEP keys read through a 16-byte stride, (1, 1, 1) then (2, 3, 4).
+  EXPECT_EQ(all.channels[3].keys[0].v, 1.0);
+  EXPECT_EQ(all.channels[3].keys[1].v, 2.0);
+  EXPECT_EQ(all.channels[4].keys[1].v, 3.0);
+  EXPECT_EQ(all.channels[5].keys[1].v, 4.0);
+  EXPECT_EQ(all.channels[5].keys[1].interp, Interp::held);
+  // arm#2's translation: a sparse accessor over zeros, element 1 replaced by (4, 5, 6).
+  for (std::size_t c = 0; c < 3; ++c) {
+    EXPECT_EQ(all.channels[6 + c].keys[0].v, 0.0);
+    EXPECT_EQ(all.channels[6 + c].keys[1].v, 4.0 + static_cast<double>(c));
+  }
   // node0's translation: LINEAR (the default interpolation) (0,0,0) → (1,2,3).
   EXPECT_EQ(all.channels[2].keys[1].v, 3.0);
   EXPECT_EQ(all.channels[2].keys[0].interp, Interp::linear);
@@ -299,6 +310,8 @@ const BadCase kBadCases[] = {
      "animated by an earlier channel"},
     {"sampler_missing.gltf", "/animations/0/channels/0/sampler", "sampler 9 does not exist"},
     {"node_missing.gltf", "/animations/0/channels/0/target/node", "node 40 does not exist"},
+    {"extension_required.gltf", "/extensionsRequired/0",
+     "requires the extension 'KHR_animation_pointer'"},
     {"no_animation.gltf", "", "no animation"},
     {"accessor_type_unknown.gltf", "", "glTF: Unsupported `type`"},
     {"bad_json.gltf", "", "not valid JSON"},
@@ -334,6 +347,66 @@ TEST(Gltf, EveryBadFileIsRefusedAtItsPointer) {
         << entry.path().filename() << " is not in the table";
   }
   EXPECT_GE(listed.size(), 15u);
+}
+
+TEST(Gltf, ImagesAreNeitherReadNorDecoded) {
+  // Its images point outside the directory, at a missing file and at bytes that are no PNG;
+  // its one required extension (a material's) changes nothing an animation reads.
+  expect_same(load_ok(kData + "with_images.gltf"), load_ok(kData + "robot_arm_embedded.gltf"));
+}
+
+TEST(Gltf, OneKeyAtTimeZero) {
+  const Scene scene = load_ok(kData + "single_key.gltf");
+  EXPECT_EQ(scene.duration, 1.0 / 30.0);  // 1/fps when the last key time is 0
+  ASSERT_EQ(scene.tracks.size(), 1u);
+  EXPECT_EQ(scene.tracks[0].name, "lamp.scale");
+  SceneChannels built = build_channels(scene, "single_key.gltf");
+  ASSERT_TRUE(built.ok()) << all_errors(built.errors);
+  for (const double t : {-1.0, 0.0, 0.5, 10.0}) {
+    const glm::dvec4 v = evaluate_track(built.channels, scene.tracks[0], t);
+    EXPECT_EQ(v.x, 1.0);
+    EXPECT_EQ(v.y, 2.0);
+    EXPECT_EQ(v.z, 3.0);
+  }
+}
+
+TEST(Gltf, ExternalBufferRelativeToTheFileNotTheWorkingDirectory) {
+  const std::string relative =
+      std::filesystem::relative(kSamples + "robot_arm.gltf", std::filesystem::current_path())
+          .generic_string();
+  ASSERT_NE(std::filesystem::path(relative).parent_path(), "");
+  expect_same(load_ok(relative), load_ok(kSamples + "robot_arm.gltf"));
+}
+
+TEST(Gltf, LoadLimitsApply) {
+  const std::string path = kSamples + "robot_arm.glb";
+  LoadLimits keys;
+  keys.max_points = 2;
+  SceneLoad load = load_scene_file(path, keys, {});
+  ASSERT_FALSE(load.ok());
+  EXPECT_EQ(load.errors[0].pointer, "/animations/0/samplers/0/input");
+  EXPECT_NE(load.errors[0].message.find("LoadLimits::max_points"), std::string::npos);
+  LoadLimits channels;
+  channels.max_channels = 5;
+  load = load_scene_file(path, channels, {});
+  ASSERT_FALSE(load.ok());
+  EXPECT_NE(load.errors[0].message.find("LoadLimits::max_channels"), std::string::npos);
+  LoadLimits depth;
+  depth.max_depth = 3;
+  load = load_scene_file(path, depth, {});
+  ASSERT_FALSE(load.ok());
+  EXPECT_NE(load.errors[0].message.find("LoadLimits::max_depth"), std::string::npos);
+  LoadLimits bytes;
+  bytes.max_file_bytes = 1000;
+  load = detail::load_gltf(read_file(path), "robot_arm.glb", "", {}, bytes);
+  ASSERT_FALSE(load.ok());
+  EXPECT_NE(load.errors[0].message.find("LoadLimits::max_file_bytes"), std::string::npos);
+  LoadLimits errors;
+  errors.max_errors = 1;
+  const std::string deep = "{\"asset\": " + std::string(100, '[') + std::string(100, ']') + "}";
+  load = detail::load_gltf(deep, "deep.gltf", "", {}, errors);
+  ASSERT_FALSE(load.ok());
+  EXPECT_EQ(load.errors.size(), 1u);
 }
 
 TEST(Gltf, LocatedMessageFormat) {
