@@ -28,6 +28,71 @@ std::vector<ValueJump> value_jumps(const Channel& c) {
   return out;
 }
 
+namespace {
+
+// The four values' dot product divided by their norms (0 when one is zero).
+double normalised_dot(const std::array<double, 4>& a, const std::array<double, 4>& b) {
+  double dot = 0, na = 0, nb = 0;
+  for (std::size_t c = 0; c < 4; ++c) {
+    dot += a[c] * b[c];
+    na += a[c] * a[c];
+    nb += b[c] * b[c];
+  }
+  if (!(na > 0) || !(nb > 0)) return 0.0;
+  return dot / (std::sqrt(na) * std::sqrt(nb));
+}
+
+// analyze_loop_seam's tests (channel.cpp).
+bool agree(double a, double b, double tol) {
+  if (std::isinf(a) || std::isinf(b)) return a == b;
+  return std::abs(a - b) <= tol * std::max({1.0, std::abs(a), std::abs(b)});
+}
+double jump(double left, double right) {
+  if (left == right) return 0.0;
+  const double d = right - left;
+  return std::isnan(d) ? 0.0 : d;
+}
+
+}  // namespace
+
+bool is_sign_flip(std::span<const Channel> rotation, const ValueJump& j) {
+  if (rotation.size() != 4) return false;
+  std::array<double, 4> from{}, to{};
+  const double after = std::nextafter(j.t, std::numeric_limits<double>::infinity());
+  for (std::size_t c = 0; c < 4; ++c) {
+    from[c] = j.after ? rotation[c].value(j.t) : rotation[c].evaluate_left(j.t).value;
+    to[c] = rotation[c].value(j.after ? after : j.t);
+  }
+  return std::abs(normalised_dot(from, to)) >= 1.0 - 1e-9;
+}
+
+std::array<SeamReport, 4> analyze_rotation_seam(std::span<const Channel> rotation,
+                                                double length, double tol) {
+  std::array<SeamReport, 4> out{};
+  if (rotation.size() != 4) return out;
+  std::array<Evaluation, 4> l{}, r{};
+  std::array<double, 4> lv{}, rv{};
+  for (std::size_t c = 0; c < 4; ++c) {
+    l[c] = rotation[c].evaluate_left(length);
+    r[c] = rotation[c].evaluate(0.0);
+    lv[c] = l[c].value;
+    rv[c] = r[c].value;
+  }
+  const double sign = normalised_dot(lv, rv) < 0 ? -1.0 : 1.0;
+  for (std::size_t c = 0; c < 4; ++c) {
+    const Evaluation a{sign * l[c].value, sign * l[c].slope, sign * l[c].curvature};
+    SeamReport& s = out[c];
+    s.value_jump = jump(a.value, r[c].value);
+    s.slope_jump = jump(a.slope, r[c].slope);
+    s.curvature_jump = jump(a.curvature, r[c].curvature);
+    if (!agree(a.value, r[c].value, tol)) s.continuity = Continuity::discontinuous;
+    else if (!agree(a.slope, r[c].slope, tol)) s.continuity = Continuity::C0;
+    else if (!agree(a.curvature, r[c].curvature, tol)) s.continuity = Continuity::C1;
+    else s.continuity = Continuity::C2;
+  }
+  return out;
+}
+
 PointCount point_count(const Channel& c) {
   if (!c.key_form() && c.curve() == CurveType::b_spline) return {c.points().size(), true};
   return {c.keys().size(), false};

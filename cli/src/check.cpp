@@ -32,7 +32,8 @@ std::string curve_text(const Channel& c) {
   const std::pair<SegmentKind, const char*> kinds[] = {
       {SegmentKind::bezier, "bezier"},        {SegmentKind::hermite, "hermite"},
       {SegmentKind::linear, "linear"},        {SegmentKind::constant, "held"},
-      {SegmentKind::constant_next, "held-next"}, {SegmentKind::easing, "easing"}};
+      {SegmentKind::constant_next, "held-next"}, {SegmentKind::easing, "easing"},
+      {SegmentKind::slerp, "slerp"}};
   std::string used;
   for (const auto& [kind, name] : kinds) {
     for (const Segment& seg : c.segments()) {
@@ -47,6 +48,7 @@ std::string curve_text(const Channel& c) {
 
 struct ChannelVerdict {
   std::string warning;  // time_resolution_warning
+  std::vector<ValueJump> jumps;  // value_jumps, less a quaternion track's sign flips
   std::optional<SeamReport> seam;
   bool pops = false;   // discontinuous seam
   bool kinks = false;  // C0 seam
@@ -90,7 +92,7 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
       std::cout << "    held: t in [" << format_readable(seg.t0()) << ", " << format_readable(seg.t1())
                 << "] at " << format_readable(seg.bezier.v[0].y) << '\n';
     }
-    for (const ValueJump& j : value_jumps(c)) {
+    for (const ValueJump& j : verdicts[i].jumps) {
       std::cout << "    jump " << (j.after ? "right after" : "at") << " t = " << format_readable(j.t)
                 << ": value " << format_readable(j.from) << " → " << format_readable(j.to) << '\n';
     }
@@ -158,7 +160,7 @@ void print_json(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
     }
     text += "], \"jumps\": [";
     first = true;
-    for (const ValueJump& j : value_jumps(c)) {
+    for (const ValueJump& j : verdicts[i].jumps) {
       text += first ? "" : ", ";
       first = false;
       text += "{\"t\": " + format_number(j.t) + ", \"from\": " + format_number(j.from) + ", \"to\": " +
@@ -222,12 +224,24 @@ int run_check(const CheckOptions& o) {
   const bool looping = o.loop || loaded->scene.loop;
   std::vector<ChannelVerdict> verdicts(loaded->channels.size());
   bool pops = false, kinks = false, repairs = false;
-  for (std::size_t i = 0; i < loaded->channels.size(); ++i) {
-    const Channel& c = loaded->channels[i];
+  const std::span<const Channel> channels(loaded->channels);
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    const Channel& c = channels[i];
     repairs = repairs || !c.repairs().empty();
     verdicts[i].warning = time_resolution_warning(c);
+    // A quaternion track's components all changing sign is the same rotation: no jump, and
+    // at the seam the rotation is compared (report.hpp).
+    const Track* track = track_of(loaded->scene.tracks, i);
+    const std::span<const Channel> rotation =
+        track != nullptr && track->type == ValueType::quat ? channels.subspan(track->first, 4)
+                                                           : std::span<const Channel>();
+    for (const ValueJump& j : value_jumps(c)) {
+      if (rotation.empty() || !is_sign_flip(rotation, j)) verdicts[i].jumps.push_back(j);
+    }
     if (!looping) continue;
-    const SeamReport seam = analyze_loop_seam(c, loaded->scene.duration);
+    const SeamReport seam =
+        rotation.empty() ? analyze_loop_seam(c, loaded->scene.duration)
+                         : analyze_rotation_seam(rotation, loaded->scene.duration)[i - track->first];
     verdicts[i].seam = seam;
     verdicts[i].pops = seam.continuity == Continuity::discontinuous;
     verdicts[i].kinks = seam.continuity == Continuity::C0;

@@ -63,7 +63,8 @@ int run_eval(const EvalOptions& options);
 int run_check(const CheckOptions& options);
 int run_plot(const PlotCommandOptions& options);
 
-// A scene with its channels built, or nothing after its errors went to stderr.
+// A scene with its channels built, or nothing after its errors went to stderr. The scene's
+// tracks (scene.tracks) index `channels`.
 struct LoadedScene {
   Scene scene;
   std::vector<Channel> channels;
@@ -93,8 +94,23 @@ std::optional<SelectedScene> load_selected(const std::string& path,
 bool check_time_range(const std::optional<double>& start, const std::optional<double>& end);
 
 // Indices of the named channels in order, or nothing after naming the unknown ones on stderr.
-// An empty list selects every channel.
+// A track's name selects all its components, in order; a component's name ("NAME.x") that
+// one. An empty list selects every channel.
 std::optional<std::vector<std::size_t>> select_channels(const std::vector<Channel>& channels,
+                                                        const std::vector<Track>& tracks,
                                                         const std::vector<std::string>& names);
+
+// The track whose components include channel `index`, if any.
+const Track* track_of(const std::vector<Track>& tracks, std::size_t index);
+
+// The picked channels as the outputs group them: a whole track (its components picked in
+// order, consecutively) is one group with `track` set; every other picked channel is a group
+// of one.
+struct OutputGroup {
+  std::size_t begin = 0, count = 1;  // positions in `picked`
+  const Track* track = nullptr;
+};
+std::vector<OutputGroup> output_groups(const std::vector<std::size_t>& picked,
+                                       const std::vector<Track>& tracks);
 
 }  // namespace animcurve::cli

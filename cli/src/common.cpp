@@ -1,6 +1,7 @@
 // Scene loading and channel selection for every subcommand.
 #include "cli.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <new>
@@ -56,7 +57,8 @@ std::optional<SelectedScene> load_selected(const std::string& path,
                                            const std::vector<std::string>& names) {
   std::optional<LoadedScene> loaded = load_and_build(path);
   if (!loaded) return std::nullopt;
-  std::optional<std::vector<std::size_t>> picked = select_channels(loaded->channels, names);
+  std::optional<std::vector<std::size_t>> picked =
+      select_channels(loaded->channels, loaded->scene.tracks, names);
   if (!picked) return std::nullopt;
   return SelectedScene{std::move(*loaded), std::move(*picked)};
 }
@@ -74,7 +76,70 @@ bool check_time_range(const std::optional<double>& start, const std::optional<do
   return true;
 }
 
+namespace {
+
+// "the scene has no channel or track 'NAME'; did you mean 'X'? (it has: a (vec3), b, ...)":
+// the names a user may choose, a track once with its type in place of its components.
+std::string unknown_name_message(const std::vector<Channel>& channels,
+                                 const std::vector<Track>& tracks, std::string_view name) {
+  if (tracks.empty()) return unknown_channel_message(channels, name);
+  constexpr std::size_t kListed = 20;
+  std::vector<std::string_view> names;  // every name --channels takes, for the closest one
+  std::vector<std::string> listed;
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    names.push_back(channels[i].name());
+    const Track* t = track_of(tracks, i);
+    if (t == nullptr) {
+      listed.push_back(channels[i].name());
+    } else if (t->first == i) {
+      names.push_back(t->name);
+      listed.push_back(t->name + " (" + std::string(to_string(t->type)) + ")");
+    }
+  }
+  std::string message = "the scene has no channel or track '" + std::string(name) + "'";
+  if (const std::string_view best = closest_name(name, names); !best.empty()) {
+    message += "; did you mean '" + std::string(best) + "'?";
+  }
+  message += " (it has: ";
+  for (std::size_t k = 0; k < listed.size() && k < kListed; ++k) {
+    message += (k ? ", " : "") + listed[k];
+  }
+  if (listed.size() > kListed) message += ", ...";
+  return message + ")";
+}
+
+}  // namespace
+
+const Track* track_of(const std::vector<Track>& tracks, std::size_t index) {
+  for (const Track& t : tracks) {
+    if (t.type != ValueType::scalar && index >= t.first &&
+        index - t.first < component_count(t.type)) {
+      return &t;
+    }
+  }
+  return nullptr;
+}
+
+std::vector<OutputGroup> output_groups(const std::vector<std::size_t>& picked,
+                                       const std::vector<Track>& tracks) {
+  std::vector<OutputGroup> groups;
+  for (std::size_t k = 0; k < picked.size();) {
+    OutputGroup g{k, 1, nullptr};
+    const Track* t = track_of(tracks, picked[k]);
+    if (t != nullptr && t->first == picked[k]) {
+      const std::size_t n = component_count(t->type);
+      bool whole = k + n <= picked.size();
+      for (std::size_t c = 0; whole && c < n; ++c) whole = picked[k + c] == t->first + c;
+      if (whole) g = {k, n, t};
+    }
+    groups.push_back(g);
+    k += g.count;
+  }
+  return groups;
+}
+
 std::optional<std::vector<std::size_t>> select_channels(const std::vector<Channel>& channels,
+                                                        const std::vector<Track>& tracks,
                                                         const std::vector<std::string>& names) {
   std::vector<std::size_t> picked;
   if (names.empty()) {
@@ -83,19 +148,37 @@ std::optional<std::vector<std::size_t>> select_channels(const std::vector<Channe
   }
   bool ok = true;
   std::set<std::string> seen;
+  std::set<std::size_t> taken;
   for (const std::string& name : names) {
     if (!seen.insert(name).second) {
       print_error("--channels names '" + name + "' twice");
       ok = false;
       continue;
     }
-    const std::optional<std::size_t> i = find_channel(channels, name);
-    if (!i) {
-      print_error("--channels: " + unknown_channel_message(channels, name));
+    const auto track = std::find_if(tracks.begin(), tracks.end(), [&](const Track& t) {
+      return t.type != ValueType::scalar && t.name == name;
+    });
+    std::vector<std::size_t> chosen;
+    if (track != tracks.end()) {
+      for (std::size_t c = 0; c < component_count(track->type); ++c) {
+        chosen.push_back(track->first + c);
+      }
+    } else if (const std::optional<std::size_t> i = find_channel(channels, name)) {
+      chosen.push_back(*i);
+    } else {
+      print_error("--channels: " + unknown_name_message(channels, tracks, name));
       ok = false;
       continue;
     }
-    picked.push_back(*i);
+    for (const std::size_t i : chosen) {
+      if (!taken.insert(i).second) {
+        print_error("--channels names '" + channels[i].name() +
+                    "' twice (once as a component of its track)");
+        ok = false;
+        break;
+      }
+      picked.push_back(i);
+    }
   }
   if (!ok) return std::nullopt;
   return picked;

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include <animcurve/channels/sampler.hpp>
+#include <animcurve/channels/track.hpp>
 
 #include "cli.hpp"
 
@@ -98,6 +99,7 @@ int run_eval(const EvalOptions& o) {
   if (!selected) return kExitInvalid;
   const LoadedScene* loaded = &selected->scene;
   const std::vector<std::size_t>* picked = &selected->picked;
+  const std::vector<Track>& tracks = loaded->scene.tracks;
 
   std::vector<double> times = o.times;
   if (!o.times_given) {
@@ -120,25 +122,60 @@ int run_eval(const EvalOptions& o) {
     return kExitInvalid;
   }
 
-  // The runtime values, row-major: runtime[f * width + k] is channel picked[k] at times[f].
-  // The exact values need no table: each is evaluated where it is printed.
+  // The quaternion track of each picked column, if any: its exact values come normalised
+  // from evaluate_track, and the Sampler gets the whole track so that it normalises it.
+  std::vector<const Track*> rotation(width, nullptr);
+  for (std::size_t k = 0; k < width; ++k) {
+    const Track* t = track_of(tracks, (*picked)[k]);
+    if (t != nullptr && t->type == ValueType::quat) rotation[k] = t;
+  }
+
+  // The runtime values, row-major: runtime[f * stride + column[k]] is channel picked[k] at
+  // times[f]. The exact values need no table: each is evaluated where it is printed.
   std::vector<float> runtime;
+  std::vector<std::size_t> column(width);
+  std::size_t stride = width;
   // A value beyond float's range cannot come from the runtime sampler; the double value is
   // printed in its place rather than an infinity.
   std::unordered_map<std::size_t, double> beyond_float;
   if (o.runtime) {
     // The Sampler of the chosen channels only: one it refuses (beyond float's range) is an
-    // error naming it, whichever other channels the scene has.
+    // error naming it, whichever other channels the scene has. A quaternion track is given
+    // whole (all four components, consecutive), even when only some are printed, so that the
+    // Sampler normalises it.
     std::vector<Channel> chosen;
+    std::vector<std::size_t> chosen_index;  // the scene channel of each chosen channel
+    std::vector<Track> chosen_tracks;
     chosen.reserve(width);
-    for (const std::size_t index : *picked) chosen.push_back(loaded->channels[index]);
+    for (std::size_t k = 0; k < width; ++k) {
+      const std::size_t index = (*picked)[k];
+      const auto at = std::find(chosen_index.begin(), chosen_index.end(), index);
+      if (at != chosen_index.end()) {
+        column[k] = static_cast<std::size_t>(at - chosen_index.begin());
+        continue;
+      }
+      if (rotation[k] != nullptr) {
+        const Track& t = *rotation[k];
+        chosen_tracks.push_back({t.name, t.type, chosen.size()});
+        column[k] = chosen.size() + (index - t.first);
+        for (std::size_t c = 0; c < component_count(t.type); ++c) {
+          chosen.push_back(loaded->channels[t.first + c]);
+          chosen_index.push_back(t.first + c);
+        }
+        continue;
+      }
+      column[k] = chosen.size();
+      chosen.push_back(loaded->channels[index]);
+      chosen_index.push_back(index);
+    }
+    stride = chosen.size();
     Sampler sampler;
     try {
-      sampler = Sampler(chosen);
+      sampler = Sampler(chosen, chosen_tracks);
     } catch (const SamplerRangeError& e) {
       for (const SamplerRefusal& r : e.refused()) {
         print_error("--runtime: the float runtime cannot represent channel '" + r.name +
-                    "' (/channels/" + std::to_string((*picked)[r.index]) + "): " + r.reason +
+                    "' (/channels/" + std::to_string(chosen_index[r.index]) + "): " + r.reason +
                     "; its exact values are printed without --runtime");
       }
       return kExitInvalid;
@@ -153,27 +190,40 @@ int run_eval(const EvalOptions& o) {
                    "without --runtime\n";
     }
     SamplerCursor cursor = sampler.make_cursor();
-    runtime.resize(times.size() * width);
+    runtime.resize(times.size() * stride);
     for (std::size_t f = 0; f < times.size(); ++f) {
-      std::span<float> row(runtime.data() + f * width, width);
+      std::span<float> row(runtime.data() + f * stride, stride);
       sampler.sample(times[f], cursor, row);
       for (std::size_t k = 0; k < width; ++k) {
         // Saturated at float's largest magnitude: the exact value lies beyond float's range.
-        if (!(std::abs(row[k]) < std::numeric_limits<float>::max())) {
+        if (!(std::abs(row[column[k]]) < std::numeric_limits<float>::max())) {
           beyond_float[f * width + k] = loaded->channels[(*picked)[k]].value(times[f]);
         }
       }
     }
   }
+  // The exact value of column k at times[f]: a quaternion's component normalised (the
+  // whole quaternion is evaluated once per time and track, for its columns printed in a row).
+  const Track* cached_track = nullptr;
+  std::size_t cached_f = 0;
+  glm::dvec4 cached{};
+  auto exact = [&](std::size_t f, std::size_t k) {
+    if (rotation[k] == nullptr) return loaded->channels[(*picked)[k]].value(times[f]);
+    if (cached_track != rotation[k] || cached_f != f) {
+      cached = evaluate_track(loaded->channels, *rotation[k], times[f]);
+      cached_track = rotation[k];
+      cached_f = f;
+    }
+    return cached[static_cast<glm::length_t>((*picked)[k] - rotation[k]->first)];
+  };
   auto value_text = [&](std::size_t f, std::size_t k) {
-    if (!o.runtime) return format_number(loaded->channels[(*picked)[k]].value(times[f]));
-    const std::size_t index = f * width + k;
+    if (!o.runtime) return format_number(exact(f, k));
     if (!beyond_float.empty()) {
-      if (auto it = beyond_float.find(index); it != beyond_float.end()) {
+      if (auto it = beyond_float.find(f * width + k); it != beyond_float.end()) {
         return format_number(it->second);
       }
     }
-    return format_number(runtime[index]);
+    return format_number(runtime[f * stride + column[k]]);
   };
 
   std::string text;
@@ -185,13 +235,30 @@ int run_eval(const EvalOptions& o) {
     }
     text += "],\n \"channels\": [";
     out.write(text);
-    for (std::size_t k = 0; k < width; ++k) {
-      text = k ? ",\n  " : "\n  ";
-      text += "{\"name\": " + json_string(loaded->channels[(*picked)[k]].name()) +
-              ", \"values\": [";
+    // A whole track is one entry with its type and one array of components per time.
+    const std::vector<OutputGroup> groups = output_groups(*picked, tracks);
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      const OutputGroup& group = groups[g];
+      text = g ? ",\n  " : "\n  ";
+      if (group.track == nullptr) {
+        text += "{\"name\": " + json_string(loaded->channels[(*picked)[group.begin]].name()) +
+                ", \"values\": [";
+      } else {
+        text += "{\"name\": " + json_string(group.track->name) + ", \"type\": " +
+                json_string(to_string(group.track->type)) + ", \"values\": [";
+      }
       for (std::size_t f = 0; f < times.size(); ++f) {
         if (f) text += ", ";
-        text += value_text(f, k);
+        if (group.track == nullptr) {
+          text += value_text(f, group.begin);
+          continue;
+        }
+        text += '[';
+        for (std::size_t c = 0; c < group.count; ++c) {
+          if (c) text += ", ";
+          text += value_text(f, group.begin + c);
+        }
+        text += ']';
       }
       text += "]}";
       out.write(text);

@@ -3,7 +3,9 @@
 // double precision resolves its times well (docs/channels.md, "Numeric domain").
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,18 @@ struct ValueJump {
 };
 // In time order; at one time the jump at t comes before the one just after it.
 std::vector<ValueJump> value_jumps(const Channel& channel);
+
+// A quaternion track's components (x, y, z, w, channels/track.hpp) may all change sign at a
+// key — q and −q are the same rotation — where the rotation does not jump. True when the four
+// components `rotation` on the two sides of `jump` (a value jump of one of them) are the same
+// rotation: |q̂_from · q̂_to| ≥ 1 − 1e-9.
+bool is_sign_flip(std::span<const Channel> rotation, const ValueJump& jump);
+
+// The loop seam of each component of a quaternion track (`rotation`: x, y, z, w), as
+// analyze_loop_seam reports it, with the left side's sign flipped when the rotation arrives
+// at the seam as −q (q̂_left · q̂_right < 0): the seam of the rotation, written with one sign.
+std::array<SeamReport, 4> analyze_rotation_seam(std::span<const Channel> rotation,
+                                                double length, double tol = 1e-6);
 
 // How many points define a channel, as reports name them: a b-spline's de Boor points are
 // "control points" (its keys, the joints of its segments, are more: the ends are tripled);
