@@ -59,7 +59,10 @@ double saturate(double x) {
 }  // namespace
 
 Evaluation Channel::evaluate_segment(std::size_t index, double t) const {
-  const Segment& s = segments_[index];
+  return animcurve::evaluate_segment(segments_[index], t);
+}
+
+Evaluation evaluate_segment(const Segment& s, double t) {
   const CubicBezier& b = s.bezier;
   Evaluation e;
   if (s.kind == SegmentKind::constant) {

@@ -351,6 +351,9 @@ TEST(Track, SlerpSegmentFormulaAndDerivatives) {
       const double s = j / 40.0, t = t0 + h * s;
       const double want = (v0 * std::sin((1 - s) * arc) + v1 * std::sin(s * arc)) / std::sin(arc);
       const Evaluation e = c.evaluate(t);
+      ASSERT_EQ(c.segments().size(), 1u);
+      EXPECT_EQ(c.segments()[0].kind, SegmentKind::slerp);
+      EXPECT_EQ(evaluate_segment(c.segments()[0], t).value, e.value);
       // Near π the weights are ~1/sin Ω ≈ 1e6 and sin Ω itself is known to ~1e-10 relative.
       const double tol = arc > 3.0 ? 1e-8 * std::abs(want) : 1e-14 * (1 + std::abs(want));
       EXPECT_NEAR(e.value, want, tol) << "arc " << arc << " s " << s;

@@ -65,6 +65,11 @@ struct Evaluation {
   double curvature = 0.0;  // d²θ/dt² (±infinity at a vertical tangent, never NaN)
 };
 
+// θ, dθ/dt, d²θ/dt² of one segment at a time t in [t0(), t1()] (clamped), as Channel evaluates
+// it inside its keyed range: for drawing the segments that are no cubic in (t, θ) — easing,
+// slerp — point by point.
+Evaluation evaluate_segment(const Segment& segment, double t);
+
 struct ChannelBuild;
 
 class Channel {
