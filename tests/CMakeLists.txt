@@ -29,3 +29,5 @@ if(TARGET test_cli)
 endif()
 # The HTML view in a real browser (label "browser").
 add_subdirectory(browser)
+# The files `animcurve export` writes, checked by the Khronos glTF-Validator (label "gltf").
+add_subdirectory(gltf)

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.hpp"
+#include "export_command.hpp"
 #include "view_command.hpp"
 
 namespace {
@@ -41,14 +42,16 @@ CLI::Option* add_number(CLI::App* cmd, const std::string& name, std::optional<do
       name, [&target](const double& v) { target = v; }, help);
 }
 
-constexpr std::string_view kSubcommands[] = {"eval", "check", "plot", "view"};
+constexpr std::string_view kSubcommands[] = {"eval", "check", "plot", "view", "export", "import"};
 
 // The first argument names the subcommand unless it is an option (--help, --version): an
 // unknown name is refused here with a suggestion, before CLI11 would only say that a
 // subcommand is required.
 bool check_subcommand_name(int argc, char** argv) {
   if (argc < 2) {
-    print_error("a subcommand is required: eval, check, plot or view (see 'animcurve --help')");
+    print_error(
+        "a subcommand is required: eval, check, plot, view, export or import (see 'animcurve "
+        "--help')");
     return false;
   }
   const std::string_view name = argv[1];
@@ -66,7 +69,9 @@ bool check_subcommand_name(int argc, char** argv) {
   if (!best.empty()) {
     message += "; did you mean '" + std::string(best) + "'?";
   } else {
-    message += " (the subcommands are eval, check, plot and view; see 'animcurve --help')";
+    message +=
+        " (the subcommands are eval, check, plot, view, export and import; see 'animcurve "
+        "--help')";
   }
   print_error(message);
   return false;
@@ -125,6 +130,7 @@ int run(int argc, char** argv) {
       "  animcurve check samples/walk_cycle.json --loop\n"
       "  animcurve plot samples/curve_gallery.json -o gallery.svg\n"
       "  animcurve view samples/walk_cycle.json -o walk_cycle.html\n"
+      "  animcurve export samples/robot_arm.glb -o robot_arm.gltf\n"
       "Run 'animcurve SUBCOMMAND --help' for the options of each.");
 
   EvalOptions eval;
@@ -249,6 +255,59 @@ int run(int argc, char** argv) {
       "  animcurve view samples/pendulum.json -o pendulum.html --start -2 --end 6\n"
       "  cat samples/bouncing_ball.json | animcurve view - -o ball.html");
 
+  ExportCommandOptions export_options;
+  CLI::App* export_cmd = app.add_subcommand(
+      "export",
+      "Write the scene's animation as a glTF 2.0 file (.glb binary, else .gltf JSON with the "
+      "buffer embedded): one node per NODE of tracks NODE.translation, NODE.rotation, "
+      "NODE.scale or channels NODE.translate_x|y|z, NODE.rotate_x|y|z (Euler angles, composed "
+      "into a quaternion), NODE.scale_x|y|z. Keys glTF holds as they are (all held, all linear, "
+      "all cubic) are written exactly; everything else is baked into CUBICSPLINE keys within "
+      "the tolerance. Prints the key counts and the largest deviation measured.");
+  add_scene(export_cmd, export_options.scene);
+  export_cmd
+      ->add_option("-o,--output", export_options.output,
+                   "glTF file to write (complete or not at all): .glb for binary glTF, "
+                   "otherwise .gltf JSON; - for standard output (JSON)")
+      ->required();
+  add_force(export_cmd, export_options.force);
+  export_cmd
+      ->add_option("--tolerance", export_options.tolerance,
+                   "Baked keys deviate from the exact curve by at most REL x (1 + the "
+                   "property's value range)")
+      ->capture_default_str();
+  export_cmd
+      ->add_option("--rotation-order", export_options.rotation_order,
+                   "The order Euler angles are applied in (xyz: X first, q = qz*qy*qx)")
+      ->check(CLI::IsMember({"xyz", "xzy", "yxz", "yzx", "zxy", "zyx"}))
+      ->capture_default_str();
+  export_cmd->add_flag("--strict", export_options.strict,
+                       "Refuse (exit 2) channels that map to no node property instead of "
+                       "skipping them with a warning");
+  export_cmd->footer(
+      "Examples:\n"
+      "  animcurve export samples/robot_arm.glb -o robot_arm.gltf --tolerance 1e-6\n"
+      "  animcurve export samples/tracks.json -o tracks.glb --strict   # exit status 2: "
+      "light.intensity maps to no node property");
+
+  ImportCommandOptions import_options;
+  CLI::App* import_cmd = app.add_subcommand(
+      "import",
+      "Read one animation of a glTF 2.0 file (.gltf or .glb) and write it as a scene file "
+      "(format version 2): each animated node property a track NODE.translation, "
+      "NODE.rotation or NODE.scale.");
+  import_cmd->add_option("FILE", import_options.file, "glTF file (.gltf or .glb)")->required();
+  import_cmd->add_option("-o,--output", import_options.output,
+                         "Scene file to write (complete or not at all) [default: standard "
+                         "output]");
+  import_cmd->add_option("--animation", import_options.animation,
+                         "The animation: its name, else its index [default: the first]");
+  add_force(import_cmd, import_options.force);
+  import_cmd->footer(
+      "Examples:\n"
+      "  animcurve import samples/robot_arm.glb -o robot_arm.json\n"
+      "  animcurve import samples/robot_arm.gltf --animation wave");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -270,6 +329,8 @@ int run(int argc, char** argv) {
   if (eval_cmd->parsed()) return run_eval(eval);
   if (check_cmd->parsed()) return run_check(check);
   if (view_cmd->parsed()) return run_view(view);
+  if (export_cmd->parsed()) return run_export(export_options);
+  if (import_cmd->parsed()) return run_import(import_options);
   return run_plot(plot);
 }
 

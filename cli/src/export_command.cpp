@@ -1,0 +1,125 @@
+// `animcurve export`: a scene as a glTF 2.0 file (docs/interop.md, "Writing glTF"): the exact
+// keys where glTF holds them, baked CUBICSPLINE keys within the tolerance elsewhere, and a
+// report of what was written and how far it deviates.
+#include "export_command.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include <animcurve/io/gltf.hpp>
+
+#include "cli.hpp"
+
+namespace animcurve::cli {
+namespace {
+
+bool ends_with_glb(const std::string& path) {
+  if (path.size() < 4) return false;
+  std::string tail = path.substr(path.size() - 4);
+  std::transform(tail.begin(), tail.end(), tail.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return tail == ".glb";
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+}  // namespace
+
+// The range the tolerance may take: below 1e-7 float values cannot follow the curve.
+constexpr double kMinTolerance = 1e-7;
+constexpr double kMaxTolerance = 0.1;
+
+int run_export(const ExportCommandOptions& o) {
+  if (!(std::isfinite(o.tolerance) && o.tolerance >= kMinTolerance &&
+        o.tolerance <= kMaxTolerance)) {
+    print_error("--tolerance " + format_number(o.tolerance) + ": must be between " +
+                format_number(kMinTolerance) + " (float's resolution) and " +
+                format_number(kMaxTolerance));
+    return kExitInvalid;
+  }
+  const std::optional<RotationOrder> order = parse_rotation_order(o.rotation_order);
+  if (!order) {
+    print_error("--rotation-order '" + o.rotation_order + "': one of xyz, xzy, yxz, yzx, zxy, zyx");
+    return kExitInvalid;
+  }
+  Output out;  // checked and opened before any work
+  if (!out.open(o.output, o.force)) return kExitInvalid;
+  std::optional<LoadedScene> loaded = load_and_build(o.scene);
+  if (!loaded) return kExitInvalid;
+
+  GltfExportOptions options;
+  options.tolerance = o.tolerance;
+  options.rotation_order = *order;
+  options.binary = ends_with_glb(o.output);
+  options.generator = std::string("animcurve ") + ANIMCURVE_VERSION;
+  set_stage("writing glTF");
+  const GltfExport result = export_gltf(loaded->scene, loaded->channels, options);
+  const std::string file = file_label(o.scene);
+  if (!result.ok()) {
+    for (const std::string& e : result.errors) print_error(file + ": " + e);
+    return kExitInvalid;
+  }
+  if (!result.unmapped.empty()) {
+    const std::string message = "channels that map to no node property (NODE.translate_x|y|z, "
+                                "rotate_x|y|z, scale_x|y|z or translation, rotation, scale "
+                                "tracks): " + joined(result.unmapped);
+    if (o.strict) {
+      print_error(file + ": --strict: " + message);
+      return kExitInvalid;
+    }
+    std::cerr << "animcurve: warning: " << file << ": skipped " << message << '\n';
+  }
+  if (!result.weights.empty()) {
+    if (o.strict) {
+      print_error(file + ": --strict: morph-target weights are not exported: " +
+                  joined(result.weights));
+      return kExitInvalid;
+    }
+    std::cerr << "animcurve: warning: " << file << ": skipped morph-target weights (not exported): "
+              << joined(result.weights) << '\n';
+  }
+
+  out.write(result.bytes);
+  if (!out.commit()) return kExitInvalid;
+
+  std::ostringstream report;
+  std::size_t keys = 0, source_keys = 0;
+  double worst = 0;
+  for (const GltfPropertyReport& p : result.properties) {
+    keys += p.keys;
+    source_keys += p.source_keys;
+    worst = std::max(worst, p.relative_deviation);
+  }
+  const std::string shown = o.output.empty() || o.output == "-" ? "standard output" : o.output;
+  report << "wrote " << shown << ": glTF 2.0" << (options.binary ? " (binary)" : "") << ", "
+         << result.nodes << (result.nodes == 1 ? " node, " : " nodes, ")
+         << result.properties.size() << " animated properties, " << keys << " keys ("
+         << source_keys << " in the scene)\n";
+  for (const GltfPropertyReport& p : result.properties) {
+    report << "  " << p.node << '.' << p.path << ": " << p.interpolation << ' '
+           << (p.exact ? "exact" : "baked") << ", " << p.keys << " keys (" << p.source_keys
+           << " in the scene), deviation " << format_readable(p.deviation) << " (relative "
+           << format_readable(p.relative_deviation) << "), from " << joined(p.sources) << '\n';
+    for (double t : p.jumps) {
+      report << "    a jump at t = " << format_number(t)
+             << ": two keys one float time step apart\n";
+    }
+  }
+  report << "largest relative deviation " << format_readable(worst) << " (tolerance "
+         << format_readable(o.tolerance) << ")\n";
+  if (shown == "standard output") {
+    std::cerr << report.str();
+  } else {
+    std::cout << report.str();
+  }
+  return kExitOk;
+}
+
+}  // namespace animcurve::cli

@@ -1,0 +1,27 @@
+// `animcurve export` (a scene as a glTF 2.0 animation, animcurve/io/gltf.hpp) and
+// `animcurve import` (one animation of a glTF file as a scene).
+#pragma once
+
+#include <string>
+
+namespace animcurve::cli {
+
+struct ExportCommandOptions {
+  std::string scene;
+  std::string output;           // .glb: binary glTF; anything else (or -): .gltf JSON
+  double tolerance = 1e-5;      // relative to 1 + each property's value range
+  std::string rotation_order = "xyz";
+  bool strict = false;          // refuse channels that map to no node property
+  bool force = false;           // -o may replace a file without write permission (output.hpp)
+};
+int run_export(const ExportCommandOptions& options);
+
+struct ImportCommandOptions {
+  std::string file;
+  std::string output;     // "" or "-": standard output
+  std::string animation;  // name or index; "" for the first
+  bool force = false;
+};
+int run_import(const ImportCommandOptions& options);
+
+}  // namespace animcurve::cli

@@ -1,0 +1,36 @@
+// `animcurve import`: one animation of a glTF 2.0 file (load_scene_file with GltfOptions,
+// docs/interop.md, "Reading glTF") written as a scene file of format version 2.
+#include <iostream>
+
+#include "cli.hpp"
+#include "export_command.hpp"
+
+namespace animcurve::cli {
+
+int run_import(const ImportCommandOptions& o) {
+  Output out;  // checked and opened before any work
+  if (!out.open(o.output, o.force)) return kExitInvalid;
+  const std::string file = file_label(o.file);
+  set_stage("loading ", file);
+  GltfOptions gltf;
+  gltf.animation = o.animation;
+  SceneLoad load = load_scene_file(o.file, LoadLimits{}, gltf);
+  rethrow_out_of_memory(load.errors);
+  if (!load.ok()) {
+    for (const SceneError& e : load.errors) std::cerr << e.format() << '\n';
+    if (load.errors.empty()) print_error(file + ": cannot load the file");
+    return kExitInvalid;
+  }
+  set_stage("building channels");
+  SceneChannels built = build_channels(*load.scene, file);
+  rethrow_out_of_memory(built.errors);
+  if (!built.ok()) {
+    for (const SceneError& e : built.errors) std::cerr << e.format() << '\n';
+    return kExitInvalid;
+  }
+  set_stage("writing the scene");
+  out.write(save_scene(*load.scene));
+  return out.commit() ? kExitOk : kExitInvalid;
+}
+
+}  // namespace animcurve::cli

@@ -1,0 +1,39 @@
+# gltf.validate: exports samples with `animcurve export` and validates every file with
+# validate.mjs (0 errors, 0 warnings). The validator itself must refuse a broken file, so a
+# validator that checks nothing cannot pass the test.
+# cmake -DNODE=... -DCLI=... -DSOURCE=... -DOUT=... -P validate.cmake
+set(validate ${SOURCE}/tests/gltf/validate.mjs)
+if(NOT EXISTS ${SOURCE}/tests/gltf/node_modules/gltf-validator)
+  message(FATAL_ERROR "tests/gltf/node_modules/gltf-validator is missing: run scripts/setup")
+endif()
+
+set(files)
+foreach(job "walk_cycle.json;walk_cycle.glb" "walk_cycle.json;walk_cycle.gltf"
+            "tracks.json;tracks.glb" "tracks.json;tracks.gltf")
+  list(GET job 0 scene)
+  list(GET job 1 out)
+  if(NOT EXISTS ${SOURCE}/samples/${scene})
+    message(FATAL_ERROR "samples/${scene} is missing")
+  endif()
+  file(REMOVE ${OUT}/${out})
+  execute_process(COMMAND ${CLI} export ${SOURCE}/samples/${scene} -o ${OUT}/${out}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE report ERROR_VARIABLE errors)
+  message(STATUS "animcurve export samples/${scene} -o ${out}:\n${report}${errors}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "animcurve export samples/${scene} failed with ${rc}")
+  endif()
+  list(APPEND files ${OUT}/${out})
+endforeach()
+
+execute_process(COMMAND ${NODE} ${validate} ${files} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the glTF-Validator found errors or warnings (exit ${rc})")
+endif()
+
+# A file the validator must refuse: two channels animate one node's translation.
+execute_process(COMMAND ${NODE} ${validate} ${SOURCE}/tests/data/bad-gltf/duplicate_target.gltf
+                RESULT_VARIABLE rc OUTPUT_VARIABLE shown)
+message(STATUS "a broken file, which must fail: ${shown}")
+if(NOT rc EQUAL 1)
+  message(FATAL_ERROR "validate.mjs accepted tests/data/bad-gltf/duplicate_target.gltf (exit ${rc})")
+endif()
