@@ -181,6 +181,7 @@ TEST(SamplerTrack, WithinTheBoundAndNormalised) {
     ASSERT_FALSE(s.channels.empty());
     const Sampler sampler(s.channels, s.tracks);
     const Sampler plain(s.channels);
+    EXPECT_LE(sampler.fit_error(), Sampler::kFitTolerance) << "seed " << seed;
     std::mt19937 rng(seed);
     const std::vector<double> times = playback_times(rng);
     std::vector<Sampler::Bound> bounds;

@@ -4,7 +4,7 @@
 //
 // Compiling turns every segment into pieces that are polynomials in normalised local time
 // x = float(t − t0) · scale (0 ≤ x ≤ 1 over the piece): step, held-next, straight and hermite
-// segments exactly (degree 0, 1, 3), parametric Bézier and easing segments as degree-7
+// segments exactly (degree 0, 1, 3), parametric Bézier, easing and slerp segments as degree-7
 // polynomials interpolated at Chebyshev nodes and verified on a dense grid against the exact
 // θ(t), split only where one does not fit.
 // A sample is then: the time map (once per group of channels), the cursor check, Horner — the
