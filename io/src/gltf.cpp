@@ -980,6 +980,11 @@ class Mapper {
         return std::nullopt;
       }
     }
+    if (out.cubic && times->size() < 2) {
+      sink_.at(at + "/input", "CUBICSPLINE needs at least two keys, the sampler has " +
+                                  std::to_string(times->size()));
+      return std::nullopt;
+    }
     out.times = std::move(*times);
     // Output: the path's accessor type and component types, count = keys (× 3) × targets.
     const auto output = accessor_index(s.output, at + "/output");

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -297,6 +298,7 @@ const BadCase kBadCases[] = {
     {"value_inf.gltf", "/animations/0/samplers/4/output", "must be finite"},
     {"cubic_count.gltf", "/animations/0/samplers/2/output", "expected 2"},
     {"cubic_count_short.gltf", "/animations/0/samplers/1/output", "× 3 for CUBICSPLINE"},
+    {"cubic_one_key.gltf", "/animations/0/samplers/5/input", "at least two keys"},
     {"unknown_interpolation.gltf", "/animations/0/samplers/4/interpolation",
      "unknown interpolation 'SMOOTH'"},
     {"unknown_path.gltf", "/animations/0/channels/4/target/path", "unknown path 'colour'"},
@@ -523,7 +525,7 @@ TEST(GltfValues, LinearRotationIsSlerpAlongTheShorterArc) {
     expect_near4(sign * got, want, 4, 1e-12, "t = " + std::to_string(t));
   }
   // Halfway from 90° to 135° about z is 112.5° about z.
-  const double half = 112.5 * M_PI / 360.0;
+  const double half = 112.5 * std::numbers::pi / 360.0;
   expect_near4(value(b, "shoulder.rotation", 1.5), glm::dvec4(0, 0, std::sin(half), std::cos(half)),
                4, 1e-7, "112.5 degrees");
   // The wrist's normalised shorts, slerped.
