@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -26,6 +27,7 @@
 #include <tiny_gltf.h>
 
 #include <animcurve/channels/track.hpp>
+#include <animcurve/engine/number.hpp>
 
 #include "error_sink.hpp"
 
@@ -39,7 +41,6 @@ constexpr int kUnsignedShort = 5123;
 constexpr int kUnsignedInt = 5125;
 constexpr int kFloat = 5126;
 
-constexpr std::uint32_t kGlbMagic = 0x46546C67;      // "glTF"
 constexpr std::uint32_t kChunkJson = 0x4E4F534A;     // "JSON"
 constexpr std::uint32_t kChunkBin = 0x004E4942;      // "BIN\0"
 
@@ -53,12 +54,11 @@ std::uint32_t read_u32(std::string_view bytes, std::size_t at) {
 
 std::string in_quotes(std::string_view s) { return "'" + std::string(s) + "'"; }
 
+// A value read from the file, as its float when it is one (every FLOAT component is).
 std::string number(double v) {
-  if (std::isnan(v)) return "NaN";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", v);
-  return buffer;
+  const auto f = static_cast<float>(v);
+  if (std::isfinite(v) && static_cast<double>(f) == v) return format_number(f);
+  return format_number(v);
 }
 
 std::string component_type_name(int type) {
@@ -189,7 +189,6 @@ std::optional<Container> read_container(std::string_view bytes, ErrorSink& sink)
   }
   const std::uint32_t version = read_u32(bytes, 4);
   const std::uint32_t length = read_u32(bytes, 8);
-  if (read_u32(bytes, 0) != kGlbMagic) return std::nullopt;  // unreachable: checked above
   if (version != 2) {
     sink.at("", "glb version " + std::to_string(version) + ": only version 2 is read");
     return std::nullopt;
@@ -360,7 +359,6 @@ std::string joined_path(const std::string& base_dir, const std::string& relative
 // handed over; the rest of a longer file is not read).
 struct FileAccess {
   std::map<std::string, std::size_t> allowed;
-  std::size_t max_bytes = 0;
 };
 
 bool fs_file_exists(const std::string& path, void* user) {
@@ -1175,7 +1173,6 @@ SceneLoad load(std::string_view bytes, const std::string& base_dir, const GltfOp
     return out;
   }
   FileAccess access;
-  access.max_bytes = limits.max_file_bytes;
   if (!check_json(root, *container, base_dir, limits, access, sink)) return out;
   root = nlohmann::json();  // tinygltf parses again
 
