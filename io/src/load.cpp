@@ -298,14 +298,17 @@ class Validator {
     }
     std::optional<CurveType> curve;
     const json* keys_member = member(v, "keys");
+    bool keys_known = true;
     if (const json* t = member(v, "type")) {
       if (keys_member == nullptr) {
         sink_.at(child(pointer, "type"), "\"type\" applies only to key-form channels "
                                          "(\"keys\"); a curve channel is a float; remove it");
       } else {
-        parsed.type = keyword(*t, child(pointer, "type"), "\"type\"", kValueTypeNames,
-                              parse_value_type)
-                          .value_or(ValueType::scalar);
+        const std::optional<ValueType> type = keyword(*t, child(pointer, "type"), "\"type\"",
+                                                      kValueTypeNames, parse_value_type);
+        parsed.type = type.value_or(ValueType::scalar);
+        // The keys' values are read for a type; without one they would only add errors.
+        if (!type) keys_known = false;
       }
     }
     if (keys_member != nullptr) {
@@ -314,7 +317,7 @@ class Validator {
                  "a channel has either \"curve\" + \"points\" or \"keys\", never both; "
                  "remove one");
       }
-      if (needs_version_2(child(pointer, "keys"), "\"keys\"")) {
+      if (needs_version_2(child(pointer, "keys"), "\"keys\"") && keys_known) {
         keys(*keys_member, child(pointer, "keys"), parsed);
       }
     } else {

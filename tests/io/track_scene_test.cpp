@@ -137,7 +137,7 @@ TEST(TrackScene, TimesInFramesApplyToTracksToo) {
 // ---- errors -------------------------------------------------------------------------------
 
 TEST(TrackSceneErrors, ATypoGetsDidYouMean) {
-  const std::string e = only_error(scene_with(R"({"name": "r", "type": "quatt", "keys": [{"t": 0, "v": 1}]})"));
+  const std::string e = only_error(scene_with(R"({"name": "r", "type": "quatt", "keys": [{"t": 0, "v": [0, 0, 0, 1]}]})"));
   EXPECT_NE(e.find("t.json: /channels/0/type: \"type\" must be one of float, vec2, vec3, vec4, "
                    "quat, got \"quatt\"; did you mean \"quat\"?"),
             std::string::npos)
