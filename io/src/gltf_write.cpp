@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <animcurve/engine/number.hpp>
 #include <animcurve/io/gltf.hpp>
 
 namespace animcurve {
@@ -645,6 +646,15 @@ class PropertyWriter {
         w.keys.push_back(b);
       }
     }
+    for (const GKey& k : w.keys) {
+      for (std::size_t i = 0; i < 4; ++i) {
+        if (!std::isfinite(k.v[i]) || !std::isfinite(k.in[i]) || !std::isfinite(k.out[i])) {
+          error = "values or slopes beyond float's range (near t = " + format_number(k.t) +
+                  "), which glTF accessors cannot hold";
+          return std::nullopt;
+        }
+      }
+    }
     w.report.interpolation = std::string(kInterpolationNames[static_cast<int>(w.interp)]);
     w.report.keys = w.keys.size();
     w.report.deviation = measure(w.keys, w.interp);
@@ -692,8 +702,10 @@ GltfExport export_gltf(const Scene& scene, std::span<const Channel> channels,
     result.errors.push_back("the channels are not the scene's built channels");
     return result;
   }
-  if (!(std::isfinite(scene.duration) && scene.duration > 0)) {
-    result.errors.push_back("the scene's duration must be a positive number for glTF");
+  if (!(std::isfinite(scene.duration) && scene.duration > 0 &&
+        std::isfinite(detail::ceil_to_float(scene.duration)))) {
+    result.errors.push_back("the scene's duration " + format_number(scene.duration) +
+                            " is not a positive time glTF's float key times can hold");
     return result;
   }
   if (!(std::isfinite(options.tolerance) && options.tolerance > 0)) {

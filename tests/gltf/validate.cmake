@@ -8,19 +8,22 @@ if(NOT EXISTS ${SOURCE}/tests/gltf/node_modules/gltf-validator)
 endif()
 
 set(files)
-foreach(job "walk_cycle.json;walk_cycle.glb" "walk_cycle.json;walk_cycle.gltf"
-            "tracks.json;tracks.glb" "tracks.json;tracks.gltf")
+# The samples, and tests/gltf/jumps.json (STEP and LINEAR exact, jumps, easing, a dual-valued
+# Euler key); robot_arm.glb exports its STEP, LINEAR and CUBICSPLINE samplers exactly.
+foreach(job "samples/walk_cycle.json;walk_cycle.glb" "samples/walk_cycle.json;walk_cycle.gltf"
+            "samples/tracks.json;tracks.glb" "samples/tracks.json;tracks.gltf"
+            "samples/robot_arm.glb;robot_arm.gltf" "tests/gltf/jumps.json;jumps.glb")
   list(GET job 0 scene)
   list(GET job 1 out)
-  if(NOT EXISTS ${SOURCE}/samples/${scene})
-    message(FATAL_ERROR "samples/${scene} is missing")
+  if(NOT EXISTS ${SOURCE}/${scene})
+    message(FATAL_ERROR "${scene} is missing")
   endif()
   file(REMOVE ${OUT}/${out})
-  execute_process(COMMAND ${CLI} export ${SOURCE}/samples/${scene} -o ${OUT}/${out}
+  execute_process(COMMAND ${CLI} export ${SOURCE}/${scene} -o ${OUT}/${out}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE report ERROR_VARIABLE errors)
-  message(STATUS "animcurve export samples/${scene} -o ${out}:\n${report}${errors}")
+  message(STATUS "animcurve export ${scene} -o ${out}:\n${report}${errors}")
   if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "animcurve export samples/${scene} failed with ${rc}")
+    message(FATAL_ERROR "animcurve export ${scene} failed with ${rc}")
   endif()
   list(APPEND files ${OUT}/${out})
 endforeach()

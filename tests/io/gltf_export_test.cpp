@@ -521,5 +521,15 @@ TEST(GltfExport, ChannelsWithoutANodePropertyAreListed) {
   EXPECT_FALSE(nothing.ok());
 }
 
+TEST(GltfExport, ValuesBeyondFloatsRangeAreRefusedNotWrittenAsInfinity) {
+  const Built b = build(R"({"animcurve": 2, "duration": 1, "channels": [
+    {"name": "far.translation", "type": "vec3", "keys": [
+      {"t": 0, "v": [0, 0, 0], "interp": "linear"}, {"t": 1, "v": [1e39, 0, 0]}]}]})");
+  const GltfExport out = export_gltf(b.scene, b.channels, {});
+  ASSERT_FALSE(out.ok());
+  EXPECT_NE(out.errors.front().find("float's range"), std::string::npos) << out.errors.front();
+  EXPECT_TRUE(out.bytes.empty());
+}
+
 }  // namespace
 }  // namespace animcurve
