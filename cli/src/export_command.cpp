@@ -90,23 +90,23 @@ int run_export(const ExportCommandOptions& o) {
   if (!out.commit()) return kExitInvalid;
 
   std::ostringstream report;
-  std::size_t keys = 0, source_keys = 0;
+  std::size_t keys = 0;
   double worst = 0;
   for (const GltfPropertyReport& p : result.properties) {
     keys += p.keys;
-    source_keys += p.source_keys;
     worst = std::max(worst, p.relative_deviation);
   }
   const std::string shown = o.output.empty() || o.output == "-" ? "standard output" : o.output;
   report << "wrote " << shown << ": glTF 2.0" << (options.binary ? " (binary)" : "") << ", "
          << result.nodes << (result.nodes == 1 ? " node, " : " nodes, ")
-         << result.properties.size() << " animated properties, " << keys << " keys ("
-         << source_keys << " in the scene)\n";
+         << result.properties.size() << " animated properties, " << keys << " keys\n";
   for (const GltfPropertyReport& p : result.properties) {
-    report << "  " << p.node << '.' << p.path << ": " << p.interpolation << ' '
-           << (p.exact ? "exact" : "baked") << ", " << p.keys << " keys (" << p.source_keys
-           << " in the scene), deviation " << format_readable(p.deviation) << " (relative "
-           << format_readable(p.relative_deviation) << "), from " << joined(p.sources) << '\n';
+    report << "  " << p.node << '.' << p.path << " (from " << joined(p.sources)
+           << "): " << p.interpolation << ' ' << (p.exact ? "exact" : "baked") << ", " << p.keys
+           << " keys (" << p.source_keys
+           << (p.exact ? " in the scene" : " keys and joints of the scene in [0, L]")
+           << "), deviation " << format_readable(p.deviation) << " (relative "
+           << format_readable(p.relative_deviation) << ")\n";
     for (double t : p.jumps) {
       report << "    a jump at t = " << format_number(t)
              << ": two keys one float time step apart\n";

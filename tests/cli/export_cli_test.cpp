@@ -29,7 +29,9 @@ TEST(CliExport, TheWalkCycleExportsWithinTheToleranceAndSaysSo) {
     ASSERT_EQ(r.exit, 0) << r.err;
     EXPECT_LE(largest_deviation(r.out), 1e-5) << r.out;
     EXPECT_NE(r.out.find("12 nodes"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("hips.rotation: CUBICSPLINE baked"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("hips.rotation (from hips.rotate_z, hips.rotate_y): CUBICSPLINE baked"),
+              std::string::npos)
+        << r.out;
     // The foot contacts map to no node property: skipped with a warning that names them.
     EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("foot_l.contact, foot_r.contact"), std::string::npos) << r.err;

@@ -56,7 +56,9 @@ struct GltfPropertyReport {
   std::vector<std::string> sources;  // the scene's channel or track names it comes from
   std::string interpolation;         // "STEP", "LINEAR" or "CUBICSPLINE"
   bool exact = false;                // the keys as they are (else baked)
-  std::size_t source_keys = 0;       // keys of the sources inside [0, duration]
+  // Exact: the sources' keys. Baked: the points it started from, the sources' keys and
+  // segment joints inside [0, duration] (repeated by wrap and cycles) with 0 and duration.
+  std::size_t source_keys = 0;
   std::size_t keys = 0;              // keys written
   double range = 0.0;                // the largest component range over [0, duration]
   double deviation = 0.0;            // the largest measured |glTF − exact| (component-wise)
