@@ -271,6 +271,39 @@ TEST(GltfExport, EulerAnglesComposeLikeTheMatrixProductInEveryOrder) {
   EXPECT_FALSE(parse_rotation_order("xxy"));
 }
 
+TEST(GltfExport, TheRotationOrderChosenIsTheOneWritten) {
+  // Angles that end at (30°, 60°, −45°) about x, y and z.
+  const Built b = build(R"({"animcurve": 2, "duration": 1, "channels": [
+    {"name": "n.rotate_x", "keys": [{"t": 0, "v": 0, "interp": "linear"}, {"t": 1, "v": 30}]},
+    {"name": "n.rotate_y", "keys": [{"t": 0, "v": 0, "interp": "linear"}, {"t": 1, "v": 60}]},
+    {"name": "n.rotate_z", "keys": [{"t": 0, "v": 0, "interp": "linear"}, {"t": 1, "v": -45}]}]})");
+  const double d = std::numbers::pi / 180;
+  const double angles[] = {30 * d, 60 * d, -45 * d};
+  for (std::size_t o = 0; o < std::size(kRotationOrderNames); ++o) {
+    const std::string_view name = kRotationOrderNames[o];
+    GltfExportOptions options;
+    options.rotation_order = *parse_rotation_order(name);
+    const GltfExport out = export_gltf(b.scene, b.channels, options);
+    ASSERT_TRUE(out.ok());
+    const Scene s = read_back(out, std::string(name) + ".glb");
+    glm::dquat q;
+    const char* comps[] = {"x", "y", "z", "w"};
+    for (int c = 0; c < 4; ++c) {
+      const ChannelSpec* spec = spec_named(s, std::string("n.rotation.") + comps[c]);
+      ASSERT_NE(spec, nullptr);
+      q[c] = spec->keys.back().v;
+    }
+    const int first = name[0] - 'x', second = name[1] - 'x', third = name[2] - 'x';
+    const Mat expected = multiply(axis_matrix(third, angles[third]),
+                                  multiply(axis_matrix(second, angles[second]),
+                                           axis_matrix(first, angles[first])));
+    const Mat got = quat_matrix(glm::normalize(q));
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) EXPECT_NEAR(got[i][j], expected[i][j], 1e-6) << name;
+    }
+  }
+}
+
 TEST(GltfExport, EulerUnitsComeFromTheScenesExtras) {
   for (const char* unit : {"degrees", "radians"}) {
     const double quarter = std::string(unit) == "degrees" ? 90.0 : std::numbers::pi / 2;
