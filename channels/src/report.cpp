@@ -114,4 +114,27 @@ std::string time_resolution_warning(const Channel& c) {
          "more precisely";
 }
 
+ChannelFindings channel_findings(std::span<const Channel> channels,
+                                 std::span<const Track> tracks, std::size_t index,
+                                 std::optional<double> loop_length) {
+  ChannelFindings out;
+  std::span<const Channel> rotation;
+  std::size_t component = 0;
+  for (const Track& t : tracks) {
+    if (t.type == ValueType::quat && index >= t.first && index - t.first < 4 &&
+        t.first + 4 <= channels.size()) {
+      rotation = channels.subspan(t.first, 4);
+      component = index - t.first;
+    }
+  }
+  for (const ValueJump& j : value_jumps(channels[index])) {
+    if (rotation.empty() || !is_sign_flip(rotation, j)) out.jumps.push_back(j);
+  }
+  if (loop_length) {
+    out.seam = rotation.empty() ? analyze_loop_seam(channels[index], *loop_length)
+                                : analyze_rotation_seam(rotation, *loop_length)[component];
+  }
+  return out;
+}
+
 }  // namespace animcurve

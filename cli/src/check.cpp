@@ -230,18 +230,13 @@ int run_check(const CheckOptions& o) {
     repairs = repairs || !c.repairs().empty();
     verdicts[i].warning = time_resolution_warning(c);
     // A quaternion track's components all changing sign is the same rotation: no jump, and
-    // at the seam the rotation is compared (report.hpp).
-    const Track* track = track_of(loaded->scene.tracks, i);
-    const std::span<const Channel> rotation =
-        track != nullptr && track->type == ValueType::quat ? channels.subspan(track->first, 4)
-                                                           : std::span<const Channel>();
-    for (const ValueJump& j : value_jumps(c)) {
-      if (rotation.empty() || !is_sign_flip(rotation, j)) verdicts[i].jumps.push_back(j);
-    }
-    if (!looping) continue;
-    const SeamReport seam =
-        rotation.empty() ? analyze_loop_seam(c, loaded->scene.duration)
-                         : analyze_rotation_seam(rotation, loaded->scene.duration)[i - track->first];
+    // at the seam the rotation is compared (report.hpp, channel_findings).
+    ChannelFindings findings =
+        channel_findings(channels, loaded->scene.tracks, i,
+                         looping ? std::optional<double>(loaded->scene.duration) : std::nullopt);
+    verdicts[i].jumps = std::move(findings.jumps);
+    if (!findings.seam) continue;
+    const SeamReport seam = *findings.seam;
     verdicts[i].seam = seam;
     verdicts[i].pops = seam.continuity == Continuity::discontinuous;
     verdicts[i].kinks = seam.continuity == Continuity::C0;

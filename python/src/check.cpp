@@ -23,9 +23,9 @@ const char* repair_kind(Repair::Kind k) {
   return "regressive";
 }
 
-py::list jumps(const Channel& c) {
+py::list jumps(const std::vector<ValueJump>& found) {
   py::list out;
-  for (const ValueJump& j : value_jumps(c)) {
+  for (const ValueJump& j : found) {
     py::dict d;
     d["t"] = j.t;
     d["from"] = j.from;
@@ -36,7 +36,8 @@ py::list jumps(const Channel& c) {
   return out;
 }
 
-py::dict channel_report(const Channel& c, const std::optional<SeamReport>& seam) {
+py::dict channel_report(const Channel& c, const ChannelFindings& findings) {
+  const std::optional<SeamReport>& seam = findings.seam;
   py::dict d;
   d["name"] = c.name();
   d["curve"] = c.key_form() ? std::string("keys") : std::string(to_string(c.curve()));
@@ -61,7 +62,7 @@ py::dict channel_report(const Channel& c, const std::optional<SeamReport>& seam)
     repairs.append(rd);
   }
   d["repairs"] = repairs;
-  d["jumps"] = jumps(c);
+  d["jumps"] = jumps(findings.jumps);
   if (const auto& key = c.dropped_closing_key()) {
     d["dropped_closing_key"] = py::list(py::make_tuple(key->x, key->y));
   } else {
@@ -81,14 +82,15 @@ py::dict channel_report(const Channel& c, const std::optional<SeamReport>& seam)
 py::dict check(const PyScene& s, std::optional<bool> loop, bool strict) {
   const bool looping = loop.value_or(s.scene.loop);
   const std::vector<Channel>& channels = *s.channels;
-  std::vector<std::optional<SeamReport>> seams(channels.size());
+  std::vector<ChannelFindings> findings(channels.size());
   bool pops = false, kinks = false, repairs = false;
   for (std::size_t i = 0; i < channels.size(); ++i) {
     repairs = repairs || !channels[i].repairs().empty();
-    if (!looping) continue;
-    seams[i] = analyze_loop_seam(channels[i], s.scene.duration);
-    pops = pops || seams[i]->continuity == Continuity::discontinuous;
-    kinks = kinks || seams[i]->continuity == Continuity::C0;
+    findings[i] = channel_findings(channels, s.scene.tracks, i,
+                                   looping ? std::optional<double>(s.scene.duration) : std::nullopt);
+    if (!findings[i].seam) continue;
+    pops = pops || findings[i].seam->continuity == Continuity::discontinuous;
+    kinks = kinks || findings[i].seam->continuity == Continuity::C0;
   }
   py::dict out;
   out["ok"] = !(pops || (strict && (kinks || repairs)));
@@ -97,7 +99,7 @@ py::dict check(const PyScene& s, std::optional<bool> loop, bool strict) {
   out["fps"] = s.scene.fps;
   out["loop"] = looping;
   py::list list;
-  for (std::size_t i = 0; i < channels.size(); ++i) list.append(channel_report(channels[i], seams[i]));
+  for (std::size_t i = 0; i < channels.size(); ++i) list.append(channel_report(channels[i], findings[i]));
   out["channels"] = list;
   py::list warnings;
   for (std::size_t i = 0; i < channels.size(); ++i) {

@@ -1,6 +1,7 @@
 // The animcurve Python module: scenes (load, loads, save, to_json, eval), channels (value,
 // derivative, built in code through the scene loader) and the located errors as SceneError.
 // Sampler and check are bound in sampler.cpp and check.cpp.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -13,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <animcurve/channels/track.hpp>
 #include <animcurve/engine/number.hpp>
 
 #include "common.hpp"
@@ -363,35 +365,61 @@ std::vector<std::size_t> pick_channels(const PyScene& s, py::handle names) {
   }
   for (const std::string& name : wanted) {
     const std::optional<std::size_t> i = find_channel(channels, name);
-    if (!i) throw py::key_error(unknown_channel_message(channels, name));
-    picked.push_back(*i);
+    if (i) {
+      picked.push_back(*i);
+      continue;
+    }
+    // A track's name stands for its components, in order.
+    const auto track = std::find_if(s.scene.tracks.begin(), s.scene.tracks.end(),
+                                    [&](const Track& t) { return t.name == name; });
+    if (track == s.scene.tracks.end()) throw py::key_error(unknown_channel_message(channels, name));
+    for (std::size_t c = 0; c < component_count(track->type); ++c) picked.push_back(track->first + c);
   }
   return picked;
 }
 
+// The quaternion track each picked channel belongs to (nullptr for the others): its values are
+// the track's, normalised (docs/channels.md, "Tracks"), as `animcurve eval` prints them.
+std::vector<const Track*> quaternion_tracks(const PyScene& s, const std::vector<std::size_t>& picked) {
+  std::vector<const Track*> out(picked.size(), nullptr);
+  for (std::size_t k = 0; k < picked.size(); ++k) {
+    for (const Track& t : s.scene.tracks) {
+      if (t.type == ValueType::quat && picked[k] >= t.first && picked[k] < t.first + 4) out[k] = &t;
+    }
+  }
+  return out;
+}
+
 // out[f * width + k] = channel picked[k] at t[f], exact or from the runtime sampler; without
-// the GIL.
+// the GIL. A quaternion track's component is the normalised track's.
 void fill_values(const PyScene& s, const double* t, std::size_t count,
                  const std::vector<std::size_t>& picked, bool runtime, double* o) {
   const std::size_t width = picked.size();
   const std::vector<Channel>& channels = *s.channels;
+  const std::vector<const Track*> quats = quaternion_tracks(s, picked);
   py::gil_scoped_release release;
   if (!runtime) {
     for (std::size_t f = 0; f < count; ++f) {
-      for (std::size_t k = 0; k < width; ++k) o[f * width + k] = channels[picked[k]].value(t[f]);
+      for (std::size_t k = 0; k < width; ++k) {
+        o[f * width + k] =
+            quats[k] != nullptr
+                ? evaluate_track(channels, *quats[k], t[f])[static_cast<int>(picked[k] - quats[k]->first)]
+                : channels[picked[k]].value(t[f]);
+      }
     }
     return;
   }
-  const std::vector<std::uint32_t> subset(picked.begin(), picked.end());
+  // Every channel, so that each quaternion track is sampled whole and normalised; then the
+  // picked ones.
   SamplerCursor cursor = s.sampler->make_cursor();
-  std::vector<float> row(width);
+  std::vector<float> row(channels.size());
   for (std::size_t f = 0; f < count; ++f) {
-    s.sampler->sample(t[f], cursor, subset, row);
+    s.sampler->sample(t[f], cursor, row);
     for (std::size_t k = 0; k < width; ++k) {
       // A value beyond float's range cannot come from the sampler: the exact value stands in
       // for the infinity, as `animcurve eval --runtime` prints it.
-      o[f * width + k] = std::isfinite(row[k]) ? static_cast<double>(row[k])
-                                               : channels[picked[k]].value(t[f]);
+      const float v = row[picked[k]];
+      o[f * width + k] = std::isfinite(v) ? static_cast<double>(v) : channels[picked[k]].value(t[f]);
     }
   }
 }
@@ -412,7 +440,7 @@ py::array_t<double> eval_scene(PyScene& s, py::handle times_arg, py::handle name
       {static_cast<py::ssize_t>(count), static_cast<py::ssize_t>(picked.size())});
   if (runtime && !s.sampler) {
     py::gil_scoped_release release;
-    s.sampler = std::make_shared<const Sampler>(*s.channels);
+    s.sampler = std::make_shared<const Sampler>(*s.channels, s.scene.tracks);
   }
   fill_values(s, t, count, picked, runtime, out.mutable_data());
   return out;
@@ -604,7 +632,26 @@ PYBIND11_MODULE(_animcurve, m) {
             }
             return s.mapping;
           },
-          "Channel name → Channel, read-only, in file order.")
+          "Channel name → Channel, read-only, in file order. A vector or quaternion track "
+          "appears as its component channels NAME.x, NAME.y, … (see tracks).")
+      .def_property_readonly(
+          "tracks",
+          [](const ap::PyScene& s) {
+            py::dict d;
+            for (const animcurve::Track& t : s.scene.tracks) {
+              py::list names;
+              for (std::size_t c = 0; c < animcurve::component_count(t.type); ++c) {
+                names.append((*s.channels)[t.first + c].name());
+              }
+              py::dict entry;
+              entry["type"] = std::string(animcurve::to_string(t.type));
+              entry["channels"] = names;
+              d[py::str(t.name)] = entry;
+            }
+            return py::module_::import("types").attr("MappingProxyType")(d);
+          },
+          "Track name → {'type': 'vec3' | 'quat' | …, 'channels': its component channel names}, "
+          "read-only, in file order. eval() gives a quaternion track's components normalised.")
       .def(
           "frames",
           [](const ap::PyScene& s, std::optional<double> fps, double start,
@@ -619,7 +666,8 @@ PYBIND11_MODULE(_animcurve, m) {
       .def("eval", &ap::eval_scene, arg("times") = py::none(), arg("channels") = py::none(),
            arg("runtime") = false,
            "The channels at the times: a float64 array of shape (len(times), channels). times "
-           "defaults to frames(); channels is a list of names (default: all, in file order). "
+           "defaults to frames(); channels is a list of channel or track names (a track gives its "
+           "components; default: all channels, in file order). "
            "Exact double values by default; runtime=True gives what the float runtime Sampler "
            "returns, each float widened exactly to float64 (a value beyond float's range is "
            "the exact double instead of an infinity, as `animcurve eval --runtime` prints it).")

@@ -122,9 +122,12 @@ std::unique_ptr<PySampler> make_sampler(py::handle source) {
   std::vector<Channel> copies;
   const std::vector<Channel>* channels = &copies;
   std::shared_ptr<const std::vector<Channel>> keep;
+  std::vector<Track> tracks;  // a scene's: quaternion tracks come out normalised
   if (py::isinstance<PyScene>(source)) {
-    keep = source.cast<const PyScene&>().channels;
+    const PyScene& scene = source.cast<const PyScene&>();
+    keep = scene.channels;
     channels = keep.get();
+    tracks = scene.scene.tracks;
   } else {
     if (!py::isinstance<py::iterable>(source) || PyUnicode_Check(source.ptr())) {
       throw py::type_error("Sampler() takes a Scene or a list of Channels, got a " +
@@ -143,7 +146,7 @@ std::unique_ptr<PySampler> make_sampler(py::handle source) {
   {
     py::gil_scoped_release release;
     try {
-      out->sampler = std::make_shared<const Sampler>(*channels);
+      out->sampler = std::make_shared<const Sampler>(*channels, tracks);
     } catch (const SamplerRangeError& e) {
       refused = e.what();  // raised once the GIL is held again
     }

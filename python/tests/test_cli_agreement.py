@@ -10,8 +10,24 @@ SCENES = SAMPLES + CLI_SCENES
 IDS = [f"{p.parent.name}/{p.name}" for p in SCENES]
 
 
+def _columns(report):
+    """The command's JSON entries as (name, values) columns: a track's entry ("type", an array
+    per time) becomes one column per component, NAME.x, NAME.y, …"""
+    for c in report["channels"]:
+        if "type" in c:
+            width = len(c["values"][0]) if c["values"] else 0
+            for k in range(width):
+                yield f'{c["name"]}.{"xyzw"[k]}', [row[k] for row in c["values"]]
+        else:
+            yield c["name"], c["values"]
+
+
+def _names(report):
+    return [name for name, _ in _columns(report)]
+
+
 def _table(report):
-    return np.array([c["values"] for c in report["channels"]], dtype=np.float64).T
+    return np.array([values for _, values in _columns(report)], dtype=np.float64).T
 
 
 @pytest.mark.parametrize("path", SCENES, ids=IDS)
@@ -20,7 +36,7 @@ def test_eval_frames_equal_the_commands_doubles(path):
     report = run_cli("eval", path, "--format", "json")
     times = s.frames()
     np.testing.assert_array_equal(times, report["times"])
-    assert [c["name"] for c in report["channels"]] == list(s.channels)
+    assert _names(report) == list(s.channels)
     values = s.eval()
     assert values.dtype == np.float64 and values.shape == (len(times), len(s.channels))
     np.testing.assert_array_equal(values, _table(report))

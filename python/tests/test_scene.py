@@ -169,3 +169,36 @@ def test_save_to_unwritable_path_raises_oserror(tmp_path):
 def test_version():
     assert isinstance(animcurve.__version__, str) and animcurve.__version__.count(".") == 2
     assert pathlib.Path(animcurve.__file__).name == "__init__.py"
+
+
+TRACKS = SOURCE_DIR / "samples" / "tracks.json"
+
+
+def test_tracks_are_their_component_channels():
+    s = animcurve.load(TRACKS)
+    assert dict(s.tracks) == {
+        "hips.translate": {"type": "vec3",
+                           "channels": ["hips.translate.x", "hips.translate.y", "hips.translate.z"]},
+        "hips.rotate": {"type": "quat", "channels": [f"hips.rotate.{c}" for c in "xyzw"]},
+    }
+    assert list(s.channels)[:7] == s.tracks["hips.translate"]["channels"] + s.tracks["hips.rotate"]["channels"]
+    # A track's name picks its components, in order.
+    t = [0.0, 0.25, 0.75, 1.25]
+    np.testing.assert_array_equal(s.eval(t, channels="hips.translate"),
+                                  s.eval(t, channels=s.tracks["hips.translate"]["channels"]))
+    # vec3 linear: the lerp of the keys, written out (0 → 0.5 s: [0, 0.9, 0] → [0.5, 1.0, 0.2]).
+    np.testing.assert_allclose(s.eval([0.25], channels="hips.translate")[0], [0.25, 0.95, 0.1],
+                               rtol=0, atol=1e-15)
+
+
+def test_quaternion_tracks_evaluate_normalised_and_by_slerp():
+    s = animcurve.load(TRACKS)
+    t = np.linspace(-0.5, 2.5, 61)
+    for runtime in (False, True):
+        q = s.eval(t, channels="hips.rotate", runtime=runtime)
+        np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, rtol=0,
+                                   atol=1e-6 if runtime else 1e-12)
+    # Halfway between the identity and 30° about y, slerp gives 15° about y.
+    half = np.radians(15) / 2
+    np.testing.assert_allclose(s.eval([0.25], channels="hips.rotate")[0],
+                               [0, np.sin(half), 0, np.cos(half)], rtol=0, atol=1e-12)

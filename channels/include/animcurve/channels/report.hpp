@@ -5,11 +5,13 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include <animcurve/channels/channel.hpp>
+#include <animcurve/channels/track.hpp>
 
 namespace animcurve {
 
@@ -33,6 +35,19 @@ bool is_sign_flip(std::span<const Channel> rotation, const ValueJump& jump);
 // at the seam as −q (q̂_left · q̂_right < 0): the seam of the rotation, written with one sign.
 std::array<SeamReport, 4> analyze_rotation_seam(std::span<const Channel> rotation,
                                                 double length, double tol = 1e-6);
+
+// What a check reports about channel `index` of a scene's `channels` (with its `tracks`): its
+// value jumps less a quaternion track's sign flips (is_sign_flip), and, for a loop of
+// `loop_length`, its seam — a quaternion component's as analyze_rotation_seam gives it,
+// every other channel's as analyze_loop_seam does. `animcurve check` and the Python check
+// both report this.
+struct ChannelFindings {
+  std::vector<ValueJump> jumps;
+  std::optional<SeamReport> seam;
+};
+ChannelFindings channel_findings(std::span<const Channel> channels,
+                                 std::span<const Track> tracks, std::size_t index,
+                                 std::optional<double> loop_length);
 
 // How many points define a channel, as reports name them: a b-spline's de Boor points are
 // "control points" (its keys, the joints of its segments, are more: the ends are tripled);
