@@ -100,14 +100,20 @@ class Scene:
     def extras(self) -> Any: ...
     @property
     def channels(self) -> Mapping[str, Channel]:
-        """Channel name → Channel, read-only, in file order."""
+        """Channel name → Channel, read-only, in file order; a vector or quaternion track
+        appears as its component channels NAME.x, NAME.y, …"""
+    @property
+    def tracks(self) -> Mapping[str, dict[str, Any]]:
+        """Track name → {"type": "vec2" | "vec3" | "vec4" | "quat", "channels": its component
+        channel names}, read-only, in file order."""
     def frames(self, fps: float | None = None, start: float = 0.0,
                end: float | None = None) -> npt.NDArray[np.float64]: ...
     def eval(self, times: npt.ArrayLike | None = None,
              channels: str | Iterable[str] | None = None,
              runtime: bool = False) -> npt.NDArray[np.float64]:
         """(len(times), channels) float64: exact doubles, or with runtime=True the float
-        Sampler's values widened exactly to float64."""
+        Sampler's values widened exactly to float64. channels names channels or tracks (a
+        track gives its components); a quaternion track's components come out normalised."""
     def to_json(self) -> str: ...
     def save(self, path: str | PathLike[str]) -> None: ...
 
