@@ -164,33 +164,30 @@ class TrackPreparer {
       }
     }
     const std::size_t n = first.keys.size();
-    // Every key value (and v_in) of unit length; a zero-length one is refused. Non-finite
-    // components are left for Channel::build to report.
+    // A zero-length key value (or v_in) is refused. Non-finite components are left for
+    // Channel::build to report. The values stay as stored: held and cubic segments
+    // interpolate them and evaluate_track normalises the result (glTF's rule).
     bool finite = true;
     for (std::size_t k = 0; k < n; ++k) {
       for (const bool in : {false, true}) {
         if (in && !first.keys[k].v_in) continue;
-        std::array<double, 4> q = quaternion(track, k, in);
-        const double len = length(q);
+        const double len = length(quaternion(track, k, in));
         if (std::isnan(len)) {
           finite = false;
-          continue;
-        }
-        if (len == 0.0) {
+        } else if (len == 0.0) {
           error(key_pointer(track.first, k, in ? "v_in" : "v"),
                 "a quaternion key of zero length (track '" + track.name +
                     "'): a rotation needs a quaternion [x, y, z, w] other than [0, 0, 0, 0]");
           finite = false;
-          continue;
         }
-        for (double& c : q) c /= len;
-        store(track, k, q, in);
       }
     }
     if (!finite || n < 2) return;
-    // Linear segments become slerps along the shorter arc: the end quaternion flipped when
-    // its dot product with the start is negative (stored as the end key's v_in, the same
-    // rotation). A wrapped track's closing segment runs from the last key to the first.
+    // Linear segments become slerps between the normalised keys along the shorter arc: the
+    // end quaternion flipped when its dot product with the start is negative, stored as the
+    // end key's v_in (the same rotation). A slerp's start key takes its normalised value; when
+    // the segment before it is not a slerp, that segment keeps ending at the stored value (as
+    // the key's v_in). A wrapped track's closing segment runs from the last key to the first.
     // A wrapped track's last key at t0 + L that repeats the first is its closing key, which
     // Channel::build drops (its v_in becomes the first key's): no segment leaves it.
     const Key& a = first.keys.front();
@@ -198,17 +195,33 @@ class TrackPreparer {
     const double scale = std::max({1.0, std::abs(a.t), std::abs(first.period)});
     const bool closing = first.wrap && std::abs(z.t - (a.t + first.period)) <= 1e-12 * scale;
     const std::size_t segments = first.wrap && !closing ? n : n - 1;
+    std::vector<bool> slerps(n, false);  // before any key becomes Interp::slerp below
+    for (std::size_t k = 0; k < segments; ++k) slerps[k] = first.keys[k].interp == Interp::linear;
+    auto is_slerp = [&](std::size_t k) { return slerps[k]; };
+    auto normalised = [](std::array<double, 4> q) {
+      const double len = length(q);
+      for (double& c : q) c /= len;
+      return q;
+    };
     for (std::size_t k = 0; k < segments; ++k) {
-      if (first.keys[k].interp != Interp::linear) continue;
+      if (!is_slerp(k)) continue;
       const std::size_t next = (k + 1) % n;
-      const std::array<double, 4> q0 = quaternion(track, k, false);
-      std::array<double, 4> q1 = quaternion(track, next, true);
+      // The segment ending at key k: the one before it, or for k = 0 a wrapped track's closing
+      // segment (when it has no closing key).
+      const bool has_previous = k > 0 || (first.wrap && !closing);
+      const std::size_t previous = k > 0 ? k - 1 : n - 1;
+      if (has_previous && !is_slerp(previous) && !first.keys[k].v_in) {
+        store(track, k, quaternion(track, k, false), true);
+      }
+      const std::array<double, 4> q0 = normalised(quaternion(track, k, false));
+      store(track, k, q0, false);
+      std::array<double, 4> q1 = normalised(quaternion(track, next, true));
       double dot = 0.0;
       for (std::size_t c = 0; c < 4; ++c) dot += q0[c] * q1[c];
       if (dot < 0.0) {
         for (double& c : q1) c = -c;
-        store(track, next, q1, true);
       }
+      store(track, next, q1, true);
       // Ω = 2 atan2(|q1 − q0|, |q1 + q0|): accurate for nearly equal and nearly opposite
       // pairs alike, where acos(q0 · q1) loses half the digits.
       std::array<double, 4> diff{}, sum{};

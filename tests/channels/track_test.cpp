@@ -266,6 +266,48 @@ TEST(Track, HermiteAndHeldQuaternions) {
   expect_near(value(held, 1.0), normalised(k1), 1e-15, "held, second key");
 }
 
+// Stored key values are kept: a cubic segment between quaternions that are not of unit
+// length interpolates them as stored, tangents included, and the result is normalised —
+// glTF's CUBICSPLINE rule for rotations, written out here. A slerp after it starts from the
+// normalised key; the rotation is continuous across that key though the components jump.
+TEST(Track, CubicQuaternionsInterpolateTheStoredValues) {
+  const Quat q0 = {0.2, 1.4, -0.4, 1.2};  // length 2
+  const Quat q1 = {0.25, 0.05, 0.15, 0.4};  // length 0.5
+  const Quat q2 = normalised({-0.3, 0.2, 0.6, 0.7});
+  const Quat m0 = {0.4, -0.3, 0.2, 0.1}, m1 = {-0.2, 0.5, 0.1, -0.3};
+  std::vector<ChannelSpec> specs = track_specs(
+      "q", ValueType::quat,
+      {{0.0, q0, Interp::hermite}, {2.0, q1, Interp::linear}, {3.0, q2, Interp::linear}});
+  for (int c = 0; c < 4; ++c) {
+    specs[c].keys[0].out = {TangentRule::given, m0[c], std::nullopt};
+    specs[c].keys[1].in = {TangentRule::given, m1[c], std::nullopt};
+  }
+  const Built b = prepare_and_build(specs, ValueType::quat);
+  const double h = 2.0;
+  for (int j = 0; j <= 20; ++j) {
+    const double s = j / 20.0;
+    const double h00 = 2 * s * s * s - 3 * s * s + 1, h10 = s * s * s - 2 * s * s + s;
+    const double h01 = -2 * s * s * s + 3 * s * s, h11 = s * s * s - s * s;
+    Quat want{};
+    for (int c = 0; c < 4; ++c) {
+      want[c] = h00 * q0[c] + h10 * h * m0[c] + h01 * q1[c] + h11 * h * m1[c];
+    }
+    if (j < 20) expect_near(value(b, h * s), normalised(want), 1e-13, "s = " + std::to_string(s));
+  }
+  // The cubic reaches the stored q1 (its components, before normalisation), the slerp leaves
+  // from q1 normalised: the same rotation on both sides.
+  const double t1 = 2.0;
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_NEAR(b.channels[c].evaluate_left(t1).value, q1[c], 1e-15) << c;
+    EXPECT_NEAR(b.channels[c].value(t1), normalised(q1)[c], 1e-15) << c;
+  }
+  expect_near(value(b, t1), normalised(q1), 1e-15, "at the key");
+  for (const double s : {0.25, 0.5, 0.75}) {
+    expect_near(value(b, t1 + s), gltf_slerp(normalised(q1), q2, s), 1e-12,
+                "slerp s = " + std::to_string(s));
+  }
+}
+
 // A vec3 track is its three component channels, each exactly as a scalar channel with the
 // same keys built on its own.
 TEST(Track, Vec3IsThreeScalarChannels) {
