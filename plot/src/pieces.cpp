@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include <animcurve/engine/bezier.hpp>
-#include <animcurve/engine/easing.hpp>
 
 namespace animcurve {
 
@@ -16,7 +15,7 @@ namespace {
 // where each repetition is a pixel or less wide).
 constexpr double kMaxCopies = 400;
 constexpr double kMaxCubics = 40000;
-// The most points one flattened piece may have (an easing or a sampled zoom-out).
+// The most points one flattened piece may have (an easing, a slerp or a sampled zoom-out).
 constexpr double kMaxSamples = 40000;
 
 using Region = CurvePiece::Region;
@@ -48,14 +47,17 @@ CubicBezier drawable(const Segment& s) {
   return straight_cubic({s.bezier.v[0].x, y}, {s.bezier.v[3].x, y});
 }
 
-// θ of an easing segment at local time t, as the channel evaluates it.
-double easing_value(const Segment& s, double t) {
-  const glm::dvec2 a = s.bezier.v[0], b = s.bezier.v[3];
-  const double duration = b.x - a.x;
-  const double x = std::clamp(t - a.x, 0.0, duration);
-  if (x <= 0.0) return a.y;
-  if (x >= duration) return b.y;
-  return evaluate_easing(s.easing, x, a.y, b.y - a.y, duration).value;
+// θ of a segment that is no cubic in (t, θ) — easing, slerp — at local time t, as the channel
+// evaluates it: the key values exactly at its ends.
+double function_value(const Segment& s, double t) {
+  if (t <= s.t0()) return s.bezier.v[0].y;
+  if (t >= s.t1()) return s.bezier.v[3].y;
+  return evaluate_segment(s, t).value;
+}
+
+// The segments drawn point by point rather than as their Bézier control points.
+bool drawn_by_points(const Segment& s) {
+  return s.kind == SegmentKind::easing || s.kind == SegmentKind::slerp;
 }
 
 // True when two values differ by more than rounding (a jump worth its own piece).
@@ -150,11 +152,12 @@ class Builder {
     push(std::move(p));
   }
 
-  // An easing segment of a copy over the part of [ta, tb] it covers, flattened so that the
-  // polyline is within the tolerance of θ(t) in pixels (checked at the quarter points of each
-  // interval against half the tolerance, so that between them it stays within the whole).
-  void easing(const Segment& s, const Copy& copy, double ta, double tb, Region region,
-              bool phantom) {
+  // An easing or slerp segment of a copy over the part of [ta, tb] it covers, flattened so
+  // that the polyline is within the tolerance of θ(t) in pixels (checked at the quarter
+  // points of each interval against half the tolerance, so that between them it stays within
+  // the whole).
+  void by_points(const Segment& s, const Copy& copy, double ta, double tb, Region region,
+                 bool phantom) {
     const double ga0 = copy.mirrored ? copy.shift - s.t1() : copy.shift + s.t0();
     const double ga1 = copy.mirrored ? copy.shift - s.t0() : copy.shift + s.t1();
     const double from = std::max(ta, ga0), to = std::min(tb, ga1);
@@ -163,7 +166,7 @@ class Builder {
       double local = copy.local(t);
       if (t == ga0) local = copy.mirrored ? s.t1() : s.t0();
       if (t == ga1) local = copy.mirrored ? s.t0() : s.t1();
-      return glm::dvec2{t, easing_value(s, local) + copy.offset};
+      return glm::dvec2{t, function_value(s, local) + copy.offset};
     };
     CurvePiece p;
     p.kind = CurvePiece::Kind::polyline;
@@ -207,8 +210,8 @@ class Builder {
     for (std::size_t n = 0; n < segs.size(); ++n) {
       // In the picture's time order: a mirrored copy runs backwards through the segments.
       const Segment& s = segs[copy.mirrored ? segs.size() - 1 - n : n];
-      if (s.kind == SegmentKind::easing) {
-        easing(s, copy, ta, tb, region, phantom);
+      if (drawn_by_points(s)) {
+        by_points(s, copy, ta, tb, region, phantom);
         continue;
       }
       CubicBezier g = drawable(s);

@@ -2,12 +2,14 @@
 // against Channel::value), clipped ends land on θ(t0) and θ(t1), repetitions are the channel's
 // own cubics moved, easing polylines stay within the tolerance, jumps join what they separate.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include <animcurve/channels/track.hpp>
 #include <animcurve/plot/pieces.hpp>
 
 #include "channel_builders.hpp"
@@ -80,7 +82,9 @@ void expect_follows(const Channel& c, const std::vector<CurvePiece>& pieces, dou
         for (int k = 0; k <= 8; ++k) {
           const double t = a.x + (b.x - a.x) * k / 8;
           const double line = a.y + (b.y - a.y) * k / 8;
-          ASSERT_NEAR(line, c.value(t), tolerance_value) << "t = " << t;
+          // A polyline ends on the left limit (a dual-valued key after it is a jump piece).
+          const double want = k == 8 ? c.evaluate_left(t).value : c.value(t);
+          ASSERT_NEAR(line, want, tolerance_value) << "t = " << t;
         }
       }
     }
@@ -279,6 +283,36 @@ TEST(CurvePieces, EasingIsFlattenedWithinTheTolerance) {
       EXPECT_GE(polylines, 3u);     // inside and the mirrored copies on both sides
       EXPECT_LE(points, 20000u);    // adaptive, not thousands of points per pixel
     }
+  }
+}
+
+// A quaternion track's slerp components are no cubic in (t, θ): drawn point by point, within
+// the tolerance of the channel's own values (not as the chord of their control points).
+TEST(CurvePieces, SlerpComponentsAreFlattenedWithinTheTolerance) {
+  const double s45 = std::sin(3.14159265358979323846 / 4), c45 = std::cos(3.14159265358979323846 / 4);
+  const std::array<std::array<double, 4>, 3> q = {{{0, 0, 0, 1}, {0, s45, 0, c45}, {s45, 0, 0, -c45}}};
+  std::vector<ChannelSpec> specs(4);
+  for (std::size_t c = 0; c < 4; ++c) {
+    specs[c].name = component_name("r", c);
+    for (std::size_t k = 0; k < 3; ++k) specs[c].keys.push_back(key(1.0 * k, q[k][c], Interp::linear));
+  }
+  const std::vector<Track> tracks{{"r", ValueType::quat, 0}};
+  ASSERT_TRUE(prepare_tracks(specs, tracks).empty());
+  ASSERT_EQ(specs[1].keys[0].interp, Interp::slerp);
+  for (std::size_t c = 0; c < 4; ++c) {
+    SCOPED_TRACE(specs[c].name);
+    const Channel ch = build(specs[c]);
+    PieceOptions o;
+    o.t0 = -0.5;
+    o.t1 = 2.5;
+    o.t_per_px = (o.t1 - o.t0) / 600;
+    o.v_per_px = 2.0 / 200;
+    o.tolerance_px = 0.25;
+    const std::vector<CurvePiece> pieces = curve_pieces(ch, o);
+    expect_follows(ch, pieces, o.t0, o.t1, o.tolerance_px * o.v_per_px);
+    std::size_t polylines = 0;
+    for (const CurvePiece& p : pieces) polylines += p.kind == CurvePiece::Kind::polyline && !p.jump;
+    EXPECT_EQ(polylines, 2u);  // the two slerp segments
   }
 }
 

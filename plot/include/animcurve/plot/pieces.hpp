@@ -5,10 +5,10 @@
 // points (after repair), clipped to the range by de Casteljau subdivision at the u whose t is
 // the range's edge; repetitions outside the keyed range (cycle, cycle-offset, oscillate, wrap)
 // are the same cubics moved affinely as Channel::map_time maps them; hold and linear
-// extrapolation are straight cubics. Only what is not a cubic is flattened: easing segments, to
-// within a tolerance in pixels, and a far zoom-out with very many repetitions, sampled per
-// pixel. Value jumps (a step, a held key, a dual-valued key, a cycle that does not close) are
-// vertical pieces of their own.
+// extrapolation are straight cubics. Only what is not a cubic is flattened: easing and slerp
+// segments, to within a tolerance in pixels, and a far zoom-out with very many repetitions,
+// sampled per pixel. Value jumps (a step, a held key, a dual-valued key, a cycle that does not
+// close) are vertical pieces of their own.
 #pragma once
 
 #include <array>
@@ -24,7 +24,7 @@ namespace animcurve {
 struct CurvePiece {
   enum class Kind : std::uint8_t {
     cubic,     // `cubic` holds the piece's control points, t(u) monotonic non-decreasing
-    polyline,  // `points` holds a flattened non-cubic piece (easing, or sampled), t increasing
+    polyline,  // `points` holds a flattened non-cubic piece (easing, slerp, or sampled), t increasing
   };
   // before / after: extrapolation, or a repetition outside [start(), end()] (drawn dashed).
   enum class Region : std::uint8_t { inside, before, after };
