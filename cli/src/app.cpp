@@ -18,9 +18,19 @@ namespace {
 
 using namespace animcurve::cli;
 
-void add_scene(CLI::App* cmd, std::string& scene) {
-  cmd->add_option("SCENE", scene, "Scene file (JSON, format version 1 or 2), or - for standard input")
+// --animation: which animation of a glTF file the command reads.
+void add_animation(CLI::App* cmd, std::string& animation) {
+  cmd->add_option("--animation", animation,
+                  "For a glTF file: the animation, by its name, else its index [default: the "
+                  "first]");
+}
+
+void add_scene(CLI::App* cmd, std::string& scene, animcurve::GltfOptions& gltf) {
+  cmd->add_option("SCENE", scene,
+                  "Scene file (JSON, format version 1 or 2) or glTF 2.0 file (.gltf, .glb; "
+                  "recognised by its content), or - for standard input")
       ->required();
+  add_animation(cmd, gltf.animation);
 }
 
 // The options every subcommand that writes a file or chooses channels shares.
@@ -140,7 +150,7 @@ int run(int argc, char** argv) {
       "--times; print CSV (time,<channels...>) or JSON. Values are the exact double-precision "
       "ones, each the shortest decimal that reads back to the same double; --runtime prints "
       "the float runtime Sampler's instead (what a game gets).");
-  add_scene(eval_cmd, eval.scene);
+  add_scene(eval_cmd, eval.scene, eval.gltf);
   add_number(eval_cmd, "--fps", eval.fps, "Frames per second [default: the scene's \"fps\"]");
   add_number(eval_cmd, "--start", eval.start, "First frame time in seconds [default: 0]");
   add_number(eval_cmd, "--end", eval.end,
@@ -174,7 +184,7 @@ int run(int argc, char** argv) {
       "repairs, a dropped closing key and, for a loop, the continuity of the seam (discontinuous "
       "| C0 | C1 | C2) with the jumps in θ, θ′ and θ″. Exit 0 fine, 1 a pop at the seam (with "
       "--strict also a kink or any repair), 2 invalid scene.");
-  add_scene(check_cmd, check.scene);
+  add_scene(check_cmd, check.scene, check.gltf);
   check_cmd->add_flag("--loop", check.loop,
                       "Check the seam as if played as a loop [default: the scene's \"loop\"]");
   check_cmd->add_flag("--strict", check.strict,
@@ -196,7 +206,7 @@ int run(int argc, char** argv) {
       "--overlay) with the curve, its keys and handles, B-spline control points, phantom keys "
       "(faded), extrapolation (dashed), the window [0, L] and the units of the scene's "
       "extras.units on the value axis.");
-  add_scene(plot_cmd, plot.scene);
+  add_scene(plot_cmd, plot.scene, plot.gltf);
   plot_cmd->add_option("-o,--output", plot.output, "SVG file to write (complete or not at all)")
       ->required();
   add_force(plot_cmd, plot.force);
@@ -234,7 +244,7 @@ int run(int argc, char** argv) {
       "interactive graph editor: a channel list to show, hide and filter them, normalise, zoom "
       "and pan (wheel, drag), a time cursor reading out each channel's exact value, and a play "
       "head over [0, L]. Open the file in any current browser.");
-  add_scene(view_cmd, view.scene);
+  add_scene(view_cmd, view.scene, view.gltf);
   view_cmd
       ->add_option("-o,--output", view.output,
                    "HTML file to write (complete or not at all); - for standard output")
@@ -264,7 +274,7 @@ int run(int argc, char** argv) {
       "into a quaternion), NODE.scale_x|y|z. Keys glTF holds as they are (all held, all linear, "
       "all cubic) are written exactly; everything else is baked into CUBICSPLINE keys within "
       "the tolerance. Prints the key counts and the largest deviation measured.");
-  add_scene(export_cmd, export_options.scene);
+  add_scene(export_cmd, export_options.scene, export_options.gltf);
   export_cmd
       ->add_option("-o,--output", export_options.output,
                    "glTF file to write (complete or not at all): .glb for binary glTF, "
@@ -300,8 +310,7 @@ int run(int argc, char** argv) {
   import_cmd->add_option("-o,--output", import_options.output,
                          "Scene file to write (complete or not at all) [default: standard "
                          "output]");
-  import_cmd->add_option("--animation", import_options.animation,
-                         "The animation: its name, else its index [default: the first]");
+  add_animation(import_cmd, import_options.animation);
   add_force(import_cmd, import_options.force);
   import_cmd->footer(
       "Examples:\n"

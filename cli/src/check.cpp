@@ -215,7 +215,7 @@ void print_json_errors(const std::vector<SceneError>& errors) {
 
 int run_check(const CheckOptions& o) {
   std::vector<SceneError> errors;
-  std::optional<LoadedScene> loaded = load_and_build(o.scene, &errors);
+  std::optional<LoadedScene> loaded = load_and_build(o.scene, o.gltf, &errors);
   if (!loaded) {
     if (o.format == "json") print_json_errors(errors);
     std::cout.flush();

@@ -26,6 +26,7 @@ inline constexpr int kExitInvalid = 2;  // invalid scene or usage
 
 struct EvalOptions {
   std::string scene;
+  GltfOptions gltf;  // --animation, when the scene is a glTF file
   std::optional<double> fps, start, end;
   std::vector<double> times;  // explicit times; frames when empty
   bool times_given = false;
@@ -38,6 +39,7 @@ struct EvalOptions {
 
 struct CheckOptions {
   std::string scene;
+  GltfOptions gltf;
   bool loop = false;
   bool strict = false;
   std::string format = "text";
@@ -45,6 +47,7 @@ struct CheckOptions {
 
 struct PlotCommandOptions {
   std::string scene;
+  GltfOptions gltf;
   std::string output;
   bool force = false;
   std::vector<std::string> channels;
@@ -71,7 +74,8 @@ struct LoadedScene {
 };
 // Loads and builds a scene ("-" is standard input, named "<stdin>"), printing every error on
 // stderr; the errors also go to `errors` when given (check's JSON report).
-std::optional<LoadedScene> load_and_build(const std::string& path,
+// A glTF file is read as the animation `gltf` names (docs/interop.md).
+std::optional<LoadedScene> load_and_build(const std::string& path, const GltfOptions& gltf = {},
                                           std::vector<SceneError>* errors = nullptr);
 // Throws std::bad_alloc when the loader or the builder refused the scene for lack of memory
 // (their "cannot load the scene: std::bad_alloc"), for the command's out-of-memory message.
@@ -86,7 +90,7 @@ struct SelectedScene {
   std::vector<std::size_t> picked;  // indices into scene.channels, in the order named
 };
 // load_and_build, then select_channels: nothing after the errors went to stderr.
-std::optional<SelectedScene> load_selected(const std::string& path,
+std::optional<SelectedScene> load_selected(const std::string& path, const GltfOptions& gltf,
                                            const std::vector<std::string>& names);
 
 // --start and --end of a subcommand that shows a time range: both finite when given and end

@@ -25,12 +25,12 @@ void rethrow_out_of_memory(const std::vector<SceneError>& errors) {
   }
 }
 
-std::optional<LoadedScene> load_and_build(const std::string& path,
+std::optional<LoadedScene> load_and_build(const std::string& path, const GltfOptions& gltf,
                                           std::vector<SceneError>* errors_out) {
   const std::string file = file_label(path);
   set_stage("loading ", file);
   std::vector<SceneError> errors;
-  SceneLoad load = load_scene_file(path);
+  SceneLoad load = load_scene_file(path, LoadLimits{}, gltf);
   rethrow_out_of_memory(load.errors);
   if (load.ok()) {
     set_stage("building channels");
@@ -53,9 +53,9 @@ std::optional<LoadedScene> load_and_build(const std::string& path,
   return std::nullopt;
 }
 
-std::optional<SelectedScene> load_selected(const std::string& path,
+std::optional<SelectedScene> load_selected(const std::string& path, const GltfOptions& gltf,
                                            const std::vector<std::string>& names) {
-  std::optional<LoadedScene> loaded = load_and_build(path);
+  std::optional<LoadedScene> loaded = load_and_build(path, gltf);
   if (!loaded) return std::nullopt;
   std::optional<std::vector<std::size_t>> picked =
       select_channels(loaded->channels, loaded->scene.tracks, names);

@@ -95,7 +95,7 @@ int run_eval(const EvalOptions& o) {
   // refused at once.
   Output out;
   if (!out.open(o.output, o.force)) return kExitInvalid;
-  std::optional<SelectedScene> selected = load_selected(o.scene, o.channels);
+  std::optional<SelectedScene> selected = load_selected(o.scene, o.gltf, o.channels);
   if (!selected) return kExitInvalid;
   const LoadedScene* loaded = &selected->scene;
   const std::vector<std::size_t>* picked = &selected->picked;

@@ -51,7 +51,7 @@ int run_export(const ExportCommandOptions& o) {
   }
   Output out;  // checked and opened before any work
   if (!out.open(o.output, o.force)) return kExitInvalid;
-  std::optional<LoadedScene> loaded = load_and_build(o.scene);
+  std::optional<LoadedScene> loaded = load_and_build(o.scene, o.gltf);
   if (!loaded) return kExitInvalid;
 
   GltfExportOptions options;

@@ -4,10 +4,13 @@
 
 #include <string>
 
+#include <animcurve/io/scene.hpp>
+
 namespace animcurve::cli {
 
 struct ExportCommandOptions {
   std::string scene;
+  GltfOptions gltf;             // --animation, when the scene is a glTF file
   std::string output;           // .glb: binary glTF; anything else (or -): .gltf JSON
   double tolerance = 1e-5;      // relative to 1 + each property's value range
   std::string rotation_order = "xyz";

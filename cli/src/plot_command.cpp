@@ -27,7 +27,7 @@ int run_plot(const PlotCommandOptions& o) {
   if (!check_time_range(o.start, o.end)) return kExitInvalid;
   Output out;  // checked and opened before any work
   if (!out.open(o.output, o.force)) return kExitInvalid;
-  std::optional<SelectedScene> selected = load_selected(o.scene, o.channels);
+  std::optional<SelectedScene> selected = load_selected(o.scene, o.gltf, o.channels);
   if (!selected) return kExitInvalid;
   const LoadedScene* loaded = &selected->scene;
   const std::vector<std::size_t>* picked = &selected->picked;

@@ -5,10 +5,13 @@
 #include <string>
 #include <vector>
 
+#include <animcurve/io/scene.hpp>
+
 namespace animcurve::cli {
 
 struct ViewCommandOptions {
   std::string scene;
+  GltfOptions gltf;  // --animation, when the scene is a glTF file
   std::string output;  // "-": standard output
   bool force = false;  // -o may replace a file without write permission (output.hpp)
   std::vector<std::string> channels;  // empty: every channel
