@@ -12,4 +12,5 @@
 #include <animcurve/channels/sampler.hpp>
 #include <animcurve/channels/track.hpp>
 
+#include <animcurve/io/gltf.hpp>
 #include <animcurve/io/scene.hpp>
