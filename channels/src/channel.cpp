@@ -258,8 +258,10 @@ double jump(double left, double right) {
 }  // namespace
 
 SeamReport analyze_loop_seam(const Channel& channel, double length, double tol) {
-  const Evaluation l = channel.evaluate_left(length);
-  const Evaluation r = channel.evaluate(0.0);
+  return classify_seam(channel.evaluate_left(length), channel.evaluate(0.0), tol);
+}
+
+SeamReport classify_seam(const Evaluation& l, const Evaluation& r, double tol) {
   SeamReport s;
   s.value_jump = jump(l.value, r.value);
   s.slope_jump = jump(l.slope, r.slope);

@@ -42,17 +42,6 @@ double normalised_dot(const std::array<double, 4>& a, const std::array<double, 4
   return dot / (std::sqrt(na) * std::sqrt(nb));
 }
 
-// analyze_loop_seam's tests (channel.cpp).
-bool agree(double a, double b, double tol) {
-  if (std::isinf(a) || std::isinf(b)) return a == b;
-  return std::abs(a - b) <= tol * std::max({1.0, std::abs(a), std::abs(b)});
-}
-double jump(double left, double right) {
-  if (left == right) return 0.0;
-  const double d = right - left;
-  return std::isnan(d) ? 0.0 : d;
-}
-
 }  // namespace
 
 bool is_sign_flip(std::span<const Channel> rotation, const ValueJump& j) {
@@ -81,14 +70,7 @@ std::array<SeamReport, 4> analyze_rotation_seam(std::span<const Channel> rotatio
   const double sign = normalised_dot(lv, rv) < 0 ? -1.0 : 1.0;
   for (std::size_t c = 0; c < 4; ++c) {
     const Evaluation a{sign * l[c].value, sign * l[c].slope, sign * l[c].curvature};
-    SeamReport& s = out[c];
-    s.value_jump = jump(a.value, r[c].value);
-    s.slope_jump = jump(a.slope, r[c].slope);
-    s.curvature_jump = jump(a.curvature, r[c].curvature);
-    if (!agree(a.value, r[c].value, tol)) s.continuity = Continuity::discontinuous;
-    else if (!agree(a.slope, r[c].slope, tol)) s.continuity = Continuity::C0;
-    else if (!agree(a.curvature, r[c].curvature, tol)) s.continuity = Continuity::C1;
-    else s.continuity = Continuity::C2;
+    out[c] = classify_seam(a, r[c], tol);
   }
   return out;
 }

@@ -168,6 +168,10 @@ struct SeamReport {
   double curvature_jump = 0.0;
 };
 SeamReport analyze_loop_seam(const Channel& channel, double length, double tol = 1e-6);
+// The seam between a left side `l` (θ, θ', θ'' arriving) and a right side `r` (leaving): the
+// jumps r − l and the continuity class, each agreement relative to max(1, |l|, |r|) within
+// `tol`. analyze_loop_seam is this at t = length (left) and t = 0 (right).
+SeamReport classify_seam(const Evaluation& l, const Evaluation& r, double tol = 1e-6);
 
 // The index of the first channel named `name`, if any.
 std::optional<std::size_t> find_channel(std::span<const Channel> channels, std::string_view name);
