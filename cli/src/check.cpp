@@ -127,8 +127,9 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
   }
 }
 
-void print_json(const LoadedScene& s, const std::vector<ChannelVerdict>& verdicts, bool looping,
-                int status) {
+// The JSON report of one scene (one animation of a glTF file), without a final newline.
+std::string json_report(const LoadedScene& s, const std::vector<ChannelVerdict>& verdicts,
+                        bool looping, int status) {
   std::string text = "{\"ok\": ";
   text += status == kExitOk ? "true" : "false";
   text += ", \"name\": " + json_string(s.scene.name) +
@@ -190,8 +191,8 @@ void print_json(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
             json_string("/channels/" + std::to_string(i)) + ", \"message\": " +
             json_string(verdicts[i].warning) + "}";
   }
-  text += "]}\n";
-  std::cout << text;
+  text += "]}";
+  return text;
 }
 
 // The report of an invalid scene: its errors, located where the loader could (line and column
@@ -211,16 +212,18 @@ void print_json_errors(const std::vector<SceneError>& errors) {
   std::cout << text;
 }
 
-}  // namespace
+// The verdicts of one loaded scene and its exit status.
+struct Checked {
+  LoadedScene scene;
+  std::vector<ChannelVerdict> verdicts;
+  bool looping = false;
+  int status = kExitOk;
+};
 
-int run_check(const CheckOptions& o) {
-  std::vector<SceneError> errors;
-  std::optional<LoadedScene> loaded = load_and_build(o.scene, o.gltf, &errors);
-  if (!loaded) {
-    if (o.format == "json") print_json_errors(errors);
-    std::cout.flush();
-    return kExitInvalid;
-  }
+Checked check_scene(LoadedScene scene, const CheckOptions& o) {
+  Checked out;
+  out.scene = std::move(scene);
+  const LoadedScene* loaded = &out.scene;
   const bool looping = o.loop || loaded->scene.loop;
   std::vector<ChannelVerdict> verdicts(loaded->channels.size());
   bool pops = false, kinks = false, repairs = false;
@@ -244,11 +247,68 @@ int run_check(const CheckOptions& o) {
     kinks = kinks || verdicts[i].kinks;
   }
   const bool bad = pops || (o.strict && (kinks || repairs));
-  const int status = bad ? kExitPop : kExitOk;
+  out.verdicts = std::move(verdicts);
+  out.looping = looping;
+  out.status = bad ? kExitPop : kExitOk;
+  return out;
+}
+
+}  // namespace
+
+// One scene, or every animation of a glTF file unless --animation names one (each reported in
+// turn; in JSON {"ok", "animations": [report, …]}); the exit status is the worst of them.
+int run_check(const CheckOptions& o) {
+  std::vector<SceneError> errors;
+  std::optional<LoadedScene> loaded = load_and_build(o.scene, o.gltf, &errors);
+  if (!loaded) {
+    if (o.format == "json") print_json_errors(errors);
+    std::cout.flush();
+    return kExitInvalid;
+  }
+  const std::size_t animations = loaded->animations.size();
+  const bool every = o.gltf.animation.empty() && animations > 1 && o.scene != "-";
+  if (o.gltf.animation.empty() && animations > 1 && o.scene == "-") {
+    print_warning("standard input holds " + std::to_string(animations) +
+                  " animations; checking the first (name the file to check every one, or "
+                  "choose one with --animation)");
+  }
+  std::vector<Checked> checked;
+  checked.push_back(check_scene(std::move(*loaded), o));
+  for (std::size_t k = 1; every && k < animations; ++k) {
+    CheckOptions one = o;
+    one.gltf.animation = std::to_string(k);
+    std::optional<LoadedScene> next = load_and_build(o.scene, one.gltf, &errors);
+    if (!next) {
+      if (o.format == "json") print_json_errors(errors);
+      std::cout.flush();
+      return kExitInvalid;
+    }
+    checked.push_back(check_scene(std::move(*next), o));
+  }
+  int status = kExitOk;
+  for (const Checked& c : checked) status = std::max(status, c.status);
   if (o.format == "json") {
-    print_json(*loaded, verdicts, looping, status);
+    if (!every) {
+      std::cout << json_report(checked[0].scene, checked[0].verdicts, checked[0].looping,
+                               checked[0].status)
+                << '\n';
+    } else {
+      std::string text = std::string("{\"ok\": ") + (status == kExitOk ? "true" : "false") +
+                         ", \"animations\": [";
+      for (std::size_t k = 0; k < checked.size(); ++k) {
+        text += (k ? ",\n" : "\n") + json_report(checked[k].scene, checked[k].verdicts,
+                                                 checked[k].looping, checked[k].status);
+      }
+      std::cout << text << "]}\n";
+    }
   } else {
-    print_text(*loaded, verdicts, looping, status, o.strict);
+    for (std::size_t k = 0; k < checked.size(); ++k) {
+      if (every) {
+        std::cout << (k ? "\n" : "") << "animation " << k << " of " << animations << ":\n";
+      }
+      print_text(checked[k].scene, checked[k].verdicts, checked[k].looping, checked[k].status,
+                 o.strict);
+    }
   }
   std::cout.flush();
   return std::cout ? status : kExitInvalid;

@@ -71,6 +71,7 @@ int run_plot(const PlotCommandOptions& options);
 struct LoadedScene {
   Scene scene;
   std::vector<Channel> channels;
+  std::vector<std::string> animations;  // a glTF file's, by name (SceneLoad::animations)
 };
 // Loads and builds a scene ("-" is standard input, named "<stdin>"), printing every error on
 // stderr; the errors also go to `errors` when given (check's JSON report).
@@ -83,6 +84,8 @@ void rethrow_out_of_memory(const std::vector<SceneError>& errors);
 
 // Prints "animcurve: error: message" on stderr.
 void print_error(std::string_view message);
+// Prints "animcurve: warning: message" on stderr.
+void print_warning(std::string_view message);
 
 // A scene loaded and built with the channels --channels chose (all when none are named).
 struct SelectedScene {

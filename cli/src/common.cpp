@@ -13,6 +13,10 @@ void print_error(std::string_view message) {
   std::cerr << "animcurve: error: " << message << '\n';
 }
 
+void print_warning(std::string_view message) {
+  std::cerr << "animcurve: warning: " << message << '\n';
+}
+
 // The loader and the builder report running out of memory as an error of the scene
 // ("cannot load the scene: std::bad_alloc"); the command reports it as what it is.
 void rethrow_out_of_memory(const std::vector<SceneError>& errors) {
@@ -38,7 +42,8 @@ std::optional<LoadedScene> load_and_build(const std::string& path, const GltfOpt
     rethrow_out_of_memory(built.errors);
     if (built.ok()) {
       set_stage("evaluating");
-      return LoadedScene{std::move(*load.scene), std::move(built.channels)};
+      return LoadedScene{std::move(*load.scene), std::move(built.channels),
+                         std::move(load.animations)};
     }
     errors = std::move(built.errors);
   } else {

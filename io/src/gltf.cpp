@@ -1197,6 +1197,7 @@ SceneLoad load(std::string_view bytes, const std::string& base_dir, const GltfOp
   if (!loaded && sink.count() == before) sink.at("", "glTF: the file could not be read");
   if (!loaded || sink.count() != before) return out;
 
+  for (const tinygltf::Animation& a : model.animations) out.animations.push_back(a.name);
   const auto animation = pick_animation(model, options.animation, sink);
   if (!animation) return out;
   Mapper mapper(model, sink, limits);
@@ -1246,6 +1247,7 @@ SceneLoad load_gltf(std::string_view bytes, std::string_view file, const std::st
   try {
     SceneLoad loaded = load(bytes, base_dir, options, limits, sink);
     if (out.errors.empty()) out.scene = std::move(loaded.scene);
+    out.animations = std::move(loaded.animations);
     if (!out.scene && out.errors.empty()) sink.at("", "the file could not be read");
   } catch (const std::exception& e) {
     out.scene.reset();

@@ -295,9 +295,9 @@ constexpr std::size_t kMaxKeys = 1000000;  // per property
 
 class PropertyWriter {
  public:
-  PropertyWriter(const Source& source, std::span<const Channel> channels, double duration,
-                 bool loop, double tolerance)
-      : s_(source), ch_(channels), L_(duration), Lf_(detail::ceil_to_float(duration)),
+  PropertyWriter(const Source& source, std::span<const Channel> channels,
+                 std::span<const ChannelSpec> specs, double duration, bool loop, double tolerance)
+      : s_(source), ch_(channels), specs_(specs), L_(duration), Lf_(detail::ceil_to_float(duration)),
         loop_(loop), rel_(tolerance) {}
 
   // The exact value at float time x: the value at x inside [0, L); from L on, the value at L,
@@ -482,14 +482,22 @@ class PropertyWriter {
             const CubicBezier& b = segs[k - 1].bezier;
             in[ii] = (b.v[3].y - b.v[2].y) / (b.v[3].x - b.v[2].x);
           }
+          // The tangents outside the keyed range glTF stores but never uses (it clamps): the
+          // first key's in and the last key's out, as the scene gives them.
+          const ChannelSpec& spec = specs_[*s_.channel[i]];
+          if (spec.key_form() && spec.keys.size() == times.size()) {
+            if (k == 0 && spec.keys.front().in.rule == TangentRule::given) {
+              in[ii] = spec.keys.front().in.slope;
+            }
+            if (k + 1 == times.size() && spec.keys.back().out.rule == TangentRule::given) {
+              out[ii] = spec.keys.back().out.slope;
+            }
+          }
         }
       }
+      // Cubic quaternion keys stay as stored (interpolated, then normalised: glTF's rule);
+      // slerp and held ones are unit quaternions.
       if (s_.quat() && form != Interpolation::cubic) v = glm::normalize(v);
-      if (s_.quat() && form == Interpolation::cubic) {
-        // The stored values, normalised as the track's keys are; tangents as they are.
-        const double len = glm::length(v);
-        if (len > 0) v /= len;
-      }
       key.v = to_floats(v);
       key.in = to_floats(in);
       key.out = to_floats(out);
@@ -666,6 +674,7 @@ class PropertyWriter {
  private:
   const Source& s_;
   std::span<const Channel> ch_;
+  std::span<const ChannelSpec> specs_;  // the channels' specs: the outer tangents of the ends
   double L_;
   float Lf_;  // the last key time: the smallest float ≥ L
   bool loop_;
@@ -874,7 +883,8 @@ GltfExport export_gltf(const Scene& scene, std::span<const Channel> channels,
     for (std::size_t p = 0; p < 3; ++p) {
       const std::optional<Source>& source = nodes[n].property[p];
       if (!source) continue;
-      PropertyWriter writer(*source, channels, scene.duration, scene.loop, options.tolerance);
+      PropertyWriter writer(*source, channels, scene.channels, scene.duration, scene.loop,
+                            options.tolerance);
       std::string error;
       std::optional<PropertyWriter::Written> w = writer.write(error);
       if (!w) {

@@ -1,6 +1,9 @@
 // glTF files as scenes of every command: recognised by their content, --animation choosing an
 // animation by its exact name or else its index, and an animation that does not exist refused
 // with exit 2 and the file's /animations pointer.
+#include <algorithm>
+#include <cmath>
+
 #include "cli_run.hpp"
 
 namespace animcurve::cli_test {
@@ -54,6 +57,78 @@ TEST(CliGltf, ABinaryGltfIsRecognisedByItsContentWhateverItsName) {
   const CliRun glb = run_cli({"eval", kSamples + "robot_arm.glb", "--times", "0.5"});
   ASSERT_EQ(glb.exit, 0) << glb.err;
   EXPECT_EQ(json_named.out, glb.out);
+}
+
+TEST(CliGltf, CheckReportsEveryAnimationUnlessOneIsChosen) {
+  const std::string file = kGltfData + "names_weights.gltf";  // animations "other", "all"
+  const CliRun text = run_cli({"check", file});
+  ASSERT_EQ(text.exit, 0) << text.err;
+  const std::size_t first = text.out.find("animation 0 of 2:\n\"other\": 3 channels");
+  const std::size_t second = text.out.find("animation 1 of 2:\n\"all\": 11 channels");
+  EXPECT_NE(first, std::string::npos) << text.out;
+  EXPECT_NE(second, std::string::npos) << text.out;
+  EXPECT_LT(first, second);
+  const nlohmann::json json = nlohmann::json::parse(run_cli({"check", file, "--format", "json"}).out);
+  EXPECT_EQ(json["ok"], true);
+  ASSERT_EQ(json["animations"].size(), 2u);
+  EXPECT_EQ(json["animations"][0]["name"], "other");
+  EXPECT_EQ(json["animations"][1]["name"], "all");
+  EXPECT_EQ(json["animations"][1]["channels"].size(), 11u);
+  // One chosen: its report alone, as for a scene file.
+  const nlohmann::json one =
+      nlohmann::json::parse(run_cli({"check", file, "--format", "json", "--animation", "all"}).out);
+  EXPECT_EQ(one["name"], "all");
+  EXPECT_FALSE(one.contains("animations"));
+  // Standard input is read once: the first animation, with a warning that says so.
+  const std::string bytes = read_text(file);
+  const CliRun piped = run_cli_input({"check", "-"}, bytes);
+  EXPECT_EQ(piped.exit, 0);
+  EXPECT_EQ(piped.out.rfind("\"other\": 3 channels", 0), 0u) << piped.out;
+  EXPECT_NE(piped.err.find("warning: standard input holds 2 animations"), std::string::npos);
+}
+
+// import, then export of the scene it wrote, gives the glTF file's keys back exactly: times,
+// values (normalised shorts and sparse accessors read as floats stay those floats),
+// interpolations and CUBICSPLINE tangents. A LINEAR or STEP rotation key is written as its
+// unit quaternion (docs/interop.md): the robot arm's wrist stores one of length 1.118.
+TEST(CliGltf, ImportThenExportGivesTheKeysBackExactly) {
+  TempDir dir;
+  const std::string original = kSamples + "robot_arm.gltf";
+  ASSERT_EQ(run_cli({"import", original, "-o", dir / "arm.json"}).exit, 0);
+  const CliRun exported = run_cli({"export", dir / "arm.json", "-o", dir / "arm.glb"});
+  ASSERT_EQ(exported.exit, 0) << exported.err;
+  const SceneLoad a = load_scene_file(original);
+  const SceneLoad b = load_scene_file(dir / "arm.glb");
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a.scene->channels.size(), b.scene->channels.size());
+  for (const Track& track : a.scene->tracks) {
+    const std::size_t n = component_count(track.type);
+    for (std::size_t c = 0; c < n; ++c) {
+      const ChannelSpec& want = a.scene->channels[track.first + c];
+      SCOPED_TRACE(want.name);
+      const auto got = std::find_if(b.scene->channels.begin(), b.scene->channels.end(),
+                                    [&](const ChannelSpec& s) { return s.name == want.name; });
+      ASSERT_NE(got, b.scene->channels.end());
+      ASSERT_EQ(got->keys.size(), want.keys.size());
+      for (std::size_t k = 0; k < want.keys.size(); ++k) {
+        const Key &x = want.keys[k], &y = got->keys[k];
+        EXPECT_EQ(y.t, x.t) << k;
+        EXPECT_EQ(y.interp, x.interp) << k;
+        EXPECT_EQ(y.in.slope, x.in.slope) << k;
+        EXPECT_EQ(y.out.slope, x.out.slope) << k;
+        if (track.type == ValueType::quat && x.interp != Interp::hermite) {
+          double length = 0;
+          for (std::size_t j = 0; j < 4; ++j) {
+            const double q = a.scene->channels[track.first + j].keys[k].v;
+            length += q * q;
+          }
+          EXPECT_EQ(y.v, static_cast<double>(static_cast<float>(x.v / std::sqrt(length)))) << k;
+        } else {
+          EXPECT_EQ(y.v, x.v) << k;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -93,6 +93,9 @@ struct LoadLimits {
 struct SceneLoad {
   std::optional<Scene> scene;
   std::vector<SceneError> errors;
+  // A glTF file's animations, by name ("" for an unnamed one) in file order, of which the
+  // scene is the one GltfOptions::animation picked; empty for a scene file.
+  std::vector<std::string> animations;
   bool ok() const { return scene.has_value(); }
 };
 
