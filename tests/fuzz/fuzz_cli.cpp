@@ -156,7 +156,10 @@ void run(std::string_view input) {
   for (const fs::directory_entry& e : fs::directory_iterator(".", ec)) {
     const std::string name = e.path().filename().string();
     if (fixed_files().count(name) != 0) continue;
-    if (name.find(".animcurve-tmp-") != std::string::npos) {
+    // The writer's temporary files are ".NAME.animcurve-tmp-PID-XXXXXX", PID this process's
+    // (output.cpp); an output the command line named "out.animcurve-tmp-…" is no leftover.
+    static const std::string marker = ".animcurve-tmp-" + std::to_string(::getpid()) + "-";
+    if (name.starts_with(".") && name.find(marker) != std::string::npos) {
       std::fprintf(stderr, "fuzz violation: a temporary output file was left behind: %s\n",
                    name.c_str());
       std::abort();
