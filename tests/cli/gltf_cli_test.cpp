@@ -89,8 +89,8 @@ TEST(CliGltf, CheckReportsEveryAnimationUnlessOneIsChosen) {
 
 // import, then export of the scene it wrote, gives the glTF file's keys back exactly: times,
 // values (normalised shorts and sparse accessors read as floats stay those floats),
-// interpolations and CUBICSPLINE tangents. A LINEAR or STEP rotation key is written as its
-// unit quaternion (docs/interop.md): the robot arm's wrist stores one of length 1.118.
+// interpolations and CUBICSPLINE tangents. The wrist's normalised shorts are 3.7e-6 off unit
+// length and stay as stored.
 TEST(CliGltf, ImportThenExportGivesTheKeysBackExactly) {
   TempDir dir;
   const std::string original = kSamples + "robot_arm.gltf";
@@ -116,16 +116,9 @@ TEST(CliGltf, ImportThenExportGivesTheKeysBackExactly) {
         EXPECT_EQ(y.interp, x.interp) << k;
         EXPECT_EQ(y.in.slope, x.in.slope) << k;
         EXPECT_EQ(y.out.slope, x.out.slope) << k;
-        if (track.type == ValueType::quat && x.interp != Interp::hermite) {
-          double length = 0;
-          for (std::size_t j = 0; j < 4; ++j) {
-            const double q = a.scene->channels[track.first + j].keys[k].v;
-            length += q * q;
-          }
-          EXPECT_EQ(y.v, static_cast<double>(static_cast<float>(x.v / std::sqrt(length)))) << k;
-        } else {
-          EXPECT_EQ(y.v, x.v) << k;
-        }
+        // Float components read back as themselves; the wrist's shorts as c / 32767 rounded
+        // once to float (the exported accessor is float).
+        EXPECT_EQ(y.v, static_cast<double>(static_cast<float>(x.v))) << k;
       }
     }
   }

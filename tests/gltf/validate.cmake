@@ -1,6 +1,6 @@
-# gltf.validate: exports samples with `animcurve export` and validates every file with
-# validate.mjs (0 errors, 0 warnings). The validator itself must refuse a broken file, so a
-# validator that checks nothing cannot pass the test.
+# gltf.validate: exports samples with `animcurve export` and validates every file, and the
+# committed robot arm samples, with validate.mjs (0 errors, 0 warnings). The validator itself
+# must refuse a broken file, so a validator that checks nothing cannot pass the test.
 # cmake -DNODE=... -DCLI=... -DSOURCE=... -DOUT=... -P validate.cmake
 set(validate ${SOURCE}/tests/gltf/validate.mjs)
 if(NOT EXISTS ${SOURCE}/tests/gltf/node_modules/gltf-validator)
@@ -27,6 +27,11 @@ foreach(job "samples/walk_cycle.json;walk_cycle.glb" "samples/walk_cycle.json;wa
   endif()
   list(APPEND files ${OUT}/${out})
 endforeach()
+
+# The committed glTF files as they are: the robot arm as .gltf with its .bin, as .glb, and
+# with its buffer a data URI.
+list(APPEND files ${SOURCE}/samples/robot_arm.gltf ${SOURCE}/samples/robot_arm.glb
+                  ${SOURCE}/tests/data/gltf/robot_arm_embedded.gltf)
 
 execute_process(COMMAND ${NODE} ${validate} ${files} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)

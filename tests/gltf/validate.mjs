@@ -34,8 +34,14 @@ for (const file of files) {
   const report = await validator.validateBytes(bytes, {
     uri: path.basename(file),
     maxIssues: 0,
-    // External resources are never expected: the exported files embed their buffer.
-    externalResourceFunction: (uri) => Promise.reject(new Error(`external resource ${uri} in ${dir}`)),
+    // A relative URI (a .gltf's .bin beside it) is read from the file's folder; nothing else.
+    externalResourceFunction: async (uri) => {
+      const name = decodeURIComponent(uri);
+      if (path.isAbsolute(name) || name.split(/[\\/]/).includes('..') || /^[a-z][a-z0-9+.-]*:/i.test(name)) {
+        throw new Error(`external resource ${uri} is not a file beside ${file}`);
+      }
+      return new Uint8Array(await readFile(path.join(dir, name)));
+    },
   });
   const issues = report.issues;
   console.log(`${file}: ${issues.numErrors} errors, ${issues.numWarnings} warnings, ` +

@@ -196,6 +196,37 @@ TEST(GltfExport, KeysGltfHoldsComeBackExactly) {
   }
 }
 
+// glTF requires LINEAR and STEP rotation keys of unit length (the Khronos validator allows
+// 0.00769 for normalised-integer rounding). Slerp keys are normalised; a held key that near
+// unit length is written as stored, one further off as its unit quaternion.
+TEST(GltfExport, RotationKeysAreWrittenAsUnitQuaternions) {
+  const Built b = build(R"({"animcurve": 2, "duration": 2, "channels": [
+    {"name": "p.rotation", "type": "quat", "keys": [
+      {"t": 0, "v": [0, 0, 0, 2], "interp": "linear"},
+      {"t": 2, "v": [0.3, 0, 0, 0.4]}]},
+    {"name": "q.rotation", "type": "quat", "keys": [
+      {"t": 0, "v": [0, 0, 0, 2], "interp": "held"},
+      {"t": 1, "v": [0, 0.6, 0, 0.803], "interp": "held"},
+      {"t": 2, "v": [0.3, 0, 0, 0.4]}]}]})");
+  const GltfExport out = export_ok(b, false);
+  const Scene s = read_back(out, "unit.gltf");
+  // |(0, 0, 0, 2)| = 2 and |(0.3, 0, 0, 0.4)| = 0.5: (0, 0, 0, 1) and (0.6, 0, 0, 0.8).
+  // |(0, 0.6, 0, 0.803)| = 1.0024: kept.
+  const std::vector<std::vector<double>> p = {{0, 0, 0, 1}, {0.6, 0, 0, 0.8}};
+  const std::vector<std::vector<double>> q = {{0, 0, 0, 1}, {0, 0.6, 0, 0.803}, {0.6, 0, 0, 0.8}};
+  for (const auto& [track, want] : {std::pair{"p.rotation", p}, std::pair{"q.rotation", q}}) {
+    const char* comps[] = {"x", "y", "z", "w"};
+    for (std::size_t c = 0; c < 4; ++c) {
+      const ChannelSpec* spec = spec_named(s, std::string(track) + "." + comps[c]);
+      ASSERT_NE(spec, nullptr) << track << comps[c];
+      ASSERT_EQ(spec->keys.size(), want.size()) << track;
+      for (std::size_t k = 0; k < want.size(); ++k) {
+        EXPECT_NEAR(spec->keys[k].v, want[k][c], 1e-7) << track << "." << comps[c] << " key " << k;
+      }
+    }
+  }
+}
+
 TEST(GltfExport, BinaryAndJsonHoldTheSameKeys) {
   const Built b = build(kExactScene);
   const GltfExport json = export_ok(b, false);

@@ -118,12 +118,12 @@ TEST(Gltf, RobotArmKeysExactly) {
               Interp::linear);
   expect_keys(scene, "shoulder.rotation", 3, t3, {1, f32(kS), f32(-0.38268343)},
               Interp::linear);
-  // wrist: normalised shorts (0, 0, 0, 32767) and (0, 23170, -16384, 23170).
+  // wrist: normalised shorts (0, 0, 0, 32767) and (15728, -19660, 0, 20971).
   const std::vector<double> t2 = {0.0, 1.0};
-  expect_keys(scene, "wrist.rotation", 0, t2, {snorm16(0), snorm16(0)}, Interp::linear);
-  expect_keys(scene, "wrist.rotation", 1, t2, {snorm16(0), snorm16(23170)}, Interp::linear);
-  expect_keys(scene, "wrist.rotation", 2, t2, {snorm16(0), snorm16(-16384)}, Interp::linear);
-  expect_keys(scene, "wrist.rotation", 3, t2, {snorm16(32767), snorm16(23170)}, Interp::linear);
+  expect_keys(scene, "wrist.rotation", 0, t2, {snorm16(0), snorm16(15728)}, Interp::linear);
+  expect_keys(scene, "wrist.rotation", 1, t2, {snorm16(0), snorm16(-19660)}, Interp::linear);
+  expect_keys(scene, "wrist.rotation", 2, t2, {snorm16(0), snorm16(0)}, Interp::linear);
+  expect_keys(scene, "wrist.rotation", 3, t2, {snorm16(32767), snorm16(20971)}, Interp::linear);
   EXPECT_EQ(snorm16(32767), 1.0);
   // gripper: STEP scale.
   expect_keys(scene, "gripper.scale", 0, t3, {1, 2, 0.5}, Interp::held);
@@ -530,7 +530,7 @@ TEST(GltfValues, LinearRotationIsSlerpAlongTheShorterArc) {
                4, 1e-7, "112.5 degrees");
   // The wrist's normalised shorts, slerped.
   const glm::dvec4 w0(snorm16(0), snorm16(0), snorm16(0), snorm16(32767));
-  const glm::dvec4 w1(snorm16(0), snorm16(23170), snorm16(-16384), snorm16(23170));
+  const glm::dvec4 w1(snorm16(15728), snorm16(-19660), snorm16(0), snorm16(20971));
   for (const double t : {0.0, 0.3, 0.5, 1.0}) {
     expect_near4(value(b, "wrist.rotation", t), slerp(w0, w1, t), 4, 1e-12,
                  "wrist t = " + std::to_string(t));
