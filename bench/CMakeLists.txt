@@ -18,3 +18,10 @@ if(GSL_FOUND)
 else()
   message(STATUS "bench: GSL (libgsl-dev) not found; the benchmark runs without the GSL peer")
 endif()
+
+# The smoke test: a tiny workload through --json, every key checked (no timing judged).
+if(ANIMCURVE_BUILD_TESTS)
+  add_test(NAME bench_smoke
+           COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:animcurve_bench> -DHAVE_GSL=${GSL_FOUND}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake)
+endif()
