@@ -763,6 +763,12 @@ SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits,
         standard_input ? std::string() : std::filesystem::path(path).parent_path().string();
     return detail::load_gltf(text, name, base_dir, gltf, limits);
   }
+  // An animation asked for by name or index where there is none to choose is a mistake (the
+  // wrong file, say), not something to ignore.
+  if (!gltf.animation.empty()) {
+    return fail("is an animcurve scene, not a glTF file: it has no animation '" +
+                gltf.animation + "' to choose (--animation is for .gltf and .glb files)");
+  }
   return load_scene_text(text, name, limits);
 }
 

@@ -52,6 +52,26 @@ TEST(CliGltf, AnAnimationThatDoesNotExistIsRefusedWithItsPointer) {
   EXPECT_TRUE(dir.entries().empty());
 }
 
+// A scene file has no animations to choose from: --animation on one is refused, not ignored.
+TEST(CliGltf, AnAnimationAskedOfASceneFileIsRefused) {
+  TempDir dir;
+  for (const std::string command : {"eval", "check", "plot", "export", "import"}) {
+    SCOPED_TRACE(command);
+    std::vector<std::string> args = {command, kSamples + "walk_cycle.json", "--animation", "0"};
+    if (command == "plot") args.insert(args.end(), {"-o", dir / "p.svg"});
+    if (command == "export") args.insert(args.end(), {"-o", dir / "w.glb"});
+    if (command == "import") args.insert(args.end(), {"-o", dir / "w.json"});
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.exit, 2);
+    EXPECT_NE(r.err.find("walk_cycle.json: is an animcurve scene, not a glTF file: it has no "
+                         "animation '0' to choose"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.out, "");
+  }
+  EXPECT_TRUE(dir.entries().empty());
+}
+
 TEST(CliGltf, ABinaryGltfIsRecognisedByItsContentWhateverItsName) {
   const CliRun json_named = run_cli({"eval", kGltfData + "robot_arm_glb.json", "--times", "0.5"});
   const CliRun glb = run_cli({"eval", kSamples + "robot_arm.glb", "--times", "0.5"});

@@ -114,7 +114,8 @@ struct GltfOptions {
 };
 // As above; a file whose content is glTF (.gltf JSON with an "asset" member, or .glb, whatever
 // its name) is read as one animation of it, with its external buffers resolved relative to
-// the file's directory.
+// the file's directory. A scene file with a non-empty gltf.animation is an error (no
+// animation to choose).
 SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits,
                           const GltfOptions& gltf);
 
