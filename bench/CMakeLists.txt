@@ -6,8 +6,8 @@ if(NOT benchmark_FOUND)
 endif()
 
 add_executable(animcurve_bench sampler_bench.cpp)
-target_link_libraries(animcurve_bench PRIVATE animcurve::animcurve benchmark::benchmark
-                      TBB::tbb animcurve_warnings)
+target_link_libraries(animcurve_bench PRIVATE animcurve::animcurve animcurve::parallel
+                      benchmark::benchmark animcurve_warnings)
 
 # GSL is the peer a user would otherwise reach for; without it the benchmark still runs and
 # says the peer is missing.

@@ -20,7 +20,8 @@ function(animcurve_test_suite folder)
 endfunction()
 
 animcurve_test_suite(engine)
-animcurve_test_suite(channels)
+# channels: the concurrency tests call Sampler::sample_parallel.
+animcurve_test_suite(channels animcurve::parallel)
 animcurve_test_suite(io)
 animcurve_test_suite(plot)
 animcurve_test_suite(cli)

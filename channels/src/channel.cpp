@@ -1,5 +1,6 @@
-// Evaluation of θ(t): time mapping (wrapping, extrapolation), the segment search, the exact
-// inversion of t(u) and the time derivatives dθ/dt, d²θ/dt².
+// Evaluation of θ(t): time mapping (wrapping, extrapolation; the map itself is time_map.hpp,
+// shared with the Sampler), the segment search, the exact inversion of t(u) and the time
+// derivatives dθ/dt, d²θ/dt².
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,6 +8,7 @@
 #include <animcurve/channels/channel.hpp>
 
 #include "slerp.hpp"
+#include "time_map.hpp"
 
 namespace animcurve {
 namespace {
@@ -117,58 +119,23 @@ Channel::TimeMap Channel::map_time_sided(double t, bool left) const {
     m.local_t = start_;
     return m;
   }
-  // Decomposes d = k·T + r with 0 ≤ r < T (right limits) or 0 < r ≤ T (left limits).
-  auto decompose = [left](double d, double T, double& k, double& r) {
-    const double q = d / T;
-    if (!std::isfinite(q)) {
-      // Beyond the double range every phase is as good as another: the start of a repetition.
-      k = std::copysign(kMax, d);
-      r = left ? T : 0.0;
-      return;
-    }
-    k = left ? std::ceil(q) - 1.0 : std::floor(q);
-    r = d - k * T;
-    if (left) {
-      if (!(r > 0.0)) r = T;  // rounding: stay inside (0, T]
-      if (r > T) r = T;
-    } else {
-      if (r < 0.0) r = 0.0;
-      if (!(r < T)) {
-        r = 0.0;
-        k += 1.0;
-      }
-    }
-  };
+  // The one time map (time_map.hpp), shared with the Sampler's replay.
+  detail::TimeSpan span{start_, end_, 0.0, 0.0, pre_, post_};
   if (wrap_) {
-    if (t >= start_ && t < end_ && (!left || t > start_)) return m;  // keys stay exact
-    double r = std::fmod(t - start_, period_);
-    if (!std::isfinite(r)) r = 0.0;  // t − start overflowed
-    if (left) {
-      if (r <= 0.0) r += period_;
-    } else {
-      if (r < 0.0) r += period_;
-      if (!(r < period_)) r = 0.0;
-    }
-    m.local_t = std::clamp(start_ + r, start_, end_);
-    return m;
+    span.period = period_;
+    span.inv_period = 1.0 / period_;
   }
-  const bool before = left ? t <= start_ : t < start_;
-  const bool after = t > end_;
-  if (!before && !after) return m;
-  const Extrapolation mode = before ? pre_ : post_;
-  m.region = before ? TimeMap::Region::before : TimeMap::Region::after;
-  if (mode == Extrapolation::hold || mode == Extrapolation::linear) return m;
-  // Repeat the keyed range [start, end] of length T.
-  double k = 0.0, r = 0.0;
-  decompose(t - start_, end_ - start_, k, r);
-  m.region = TimeMap::Region::inside;
-  m.local_t = std::min(start_ + r, end_);
-  if (mode == Extrapolation::cycle_offset) {
+  const detail::MappedTime mapped = detail::map_time(span, t, left);
+  m.local_t = mapped.local;
+  m.mirrored = mapped.mirrored;
+  switch (mapped.region) {
+    case detail::MappedTime::Region::inside: m.region = TimeMap::Region::inside; break;
+    case detail::MappedTime::Region::before: m.region = TimeMap::Region::before; break;
+    case detail::MappedTime::Region::after: m.region = TimeMap::Region::after; break;
+  }
+  if (mapped.offset) {
     const double rise = end_value_ - segments_.front().bezier.v[0].y;
-    m.value_offset = rise == 0.0 ? 0.0 : saturate(k * rise);
-  } else if (mode == Extrapolation::oscillate && std::fmod(std::abs(k), 2.0) == 1.0) {
-    m.local_t = std::max(end_ - r, start_);
-    m.mirrored = true;
+    m.value_offset = rise == 0.0 ? 0.0 : saturate(mapped.cycles * rise);
   }
   return m;
 }

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -370,24 +372,59 @@ TEST(SamplerApi, ParallelEqualsSerial) {
   }
 }
 
-TEST(SamplerApi, WrongSizesGiveNaNNotACrash) {
+// A span of the wrong size is a precondition failure: std::invalid_argument naming the sizes,
+// thrown before anything is written.
+TEST(SamplerApi, WrongSizesThrowAndWriteNothing) {
   const std::vector<Channel> channels = every_kind_of_channel(5, 17);
   const Sampler sampler(channels);
   SamplerCursor cursor = sampler.make_cursor();
-  std::vector<float> short_out(3, 1.0f);
-  sampler.sample(1.0, cursor, short_out);
-  for (float v : short_out) EXPECT_TRUE(std::isnan(v));
-  const std::vector<std::uint32_t> subset = {0, 99999, 1};
-  std::vector<float> part(4, 1.0f);
-  sampler.sample(1.0, cursor, subset, part);
-  EXPECT_NEAR(part[0], channels[0].value(1.0), 1e-4);
-  EXPECT_TRUE(std::isnan(part[1]));  // no such channel
-  EXPECT_NEAR(part[2], channels[1].value(1.0), 1e-4);
-  EXPECT_TRUE(std::isnan(part[3]));  // no subset entry for it
+  auto expect_refused = [](auto call, std::span<const float> out, const std::string& message) {
+    const std::vector<float> before(out.begin(), out.end());
+    try {
+      call();
+      ADD_FAILURE() << "no exception; expected: " << message;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+    EXPECT_TRUE(std::equal(before.begin(), before.end(), out.begin())) << message;
+  };
+  const std::string n = std::to_string(channels.size());
+  std::vector<float> short_out(3, 1.0f), long_out(channels.size() + 1, 2.0f);
+  expect_refused([&] { sampler.sample(1.0, cursor, short_out); }, short_out,
+                 "Sampler::sample: out has 3 floats, the sampler has " + n + " channels");
+  expect_refused([&] { sampler.sample(1.0, cursor, long_out); }, long_out,
+                 "Sampler::sample: out has " + std::to_string(long_out.size()) +
+                     " floats, the sampler has " + n + " channels");
+  expect_refused([&] { sampler.sample_parallel(1.0, cursor, short_out); }, short_out,
+                 "Sampler::sample_parallel: out has 3 floats, the sampler has " + n +
+                     " channels");
+  // Subsets: an index beyond the channels, out longer or shorter than the subset.
+  const std::vector<std::uint32_t> bad_index = {0, 99999, 1};
+  std::vector<float> part(3, 1.0f);
+  expect_refused([&] { sampler.sample(1.0, cursor, bad_index, part); }, part,
+                 "Sampler::sample: subset[1] is 99999, the sampler has " + n + " channels");
+  const std::vector<std::uint32_t> subset = {0, 1};
+  std::vector<float> longer(3, 1.0f), shorter(1, 1.0f);
+  expect_refused([&] { sampler.sample(1.0, cursor, subset, longer); }, longer,
+                 "Sampler::sample: out has 3 floats, the subset 2 indices");
+  expect_refused([&] { sampler.sample(1.0, cursor, subset, shorter); }, shorter,
+                 "Sampler::sample: out has 1 float, the subset 2 indices");
   std::vector<double> times = {0.0, 1.0};
   std::vector<float> frames(channels.size(), 1.0f);  // one row short
-  sampler.sample_frames(times, cursor, frames);
-  EXPECT_TRUE(std::isnan(frames[0]));
+  expect_refused([&] { sampler.sample_frames(times, cursor, frames); }, frames,
+                 "Sampler::sample_frames: out has " + n + " floats, 2 times × " + n +
+                     " channels need " + std::to_string(2 * channels.size()));
+  // The cursor still works after the refusals, and right sizes still sample.
+  std::vector<float> out(channels.size());
+  sampler.sample(1.0, cursor, out);
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    EXPECT_LE(std::abs(out[c] - channels[c].value(1.0)),
+              Sampler::accuracy_bound(channels[c]).at(channels[c].value(1.0)));
+  }
+  std::vector<float> pair(2);
+  sampler.sample(1.0, cursor, subset, pair);
+  EXPECT_EQ(pair[0], out[0]);
+  EXPECT_EQ(pair[1], out[1]);
   // An empty sampler samples nothing.
   const Sampler none;
   SamplerCursor c = none.make_cursor();

@@ -17,6 +17,9 @@ foreach(folder engine channels io)
   file(GLOB folder_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${folder}/src/*.cpp)
   list(APPEND runtime_sources ${folder_sources})
 endforeach()
+# The Sampler's own folder (sample_parallel's file included: TBB is linked below).
+file(GLOB sampler_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/channels/src/sampler/*.cpp)
+list(APPEND runtime_sources ${sampler_sources})
 
 add_library(animcurve_fuzz_runtime STATIC ${runtime_sources})
 target_include_directories(animcurve_fuzz_runtime PUBLIC

@@ -9,10 +9,14 @@
 // θ(t), split only where one does not fit.
 // A sample is then: the time map (once per group of channels), the cursor check, Horner — the
 // last two in a loop compiled for AVX2/FMA and for portable x86-64, chosen at start-up.
+//
+// This header is the API; the compiled data and the code behind it live in channels/src/sampler/
+// (compile.cpp, kernels.cpp, runtime.cpp, parallel.cpp).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -24,6 +28,13 @@
 namespace animcurve {
 
 class Sampler;
+namespace detail {
+// The compiled channels (channels/src/sampler/data.hpp): immutable once built, shared by the
+// copies of a Sampler.
+struct SamplerData;
+// The sampling code behind Sampler's entry points (channels/src/sampler/runtime.hpp).
+class SamplerRuntime;
+}  // namespace detail
 
 // A channel the float runtime cannot represent (docs/performance.md, "What the Sampler
 // refuses"): its index in the channels the Sampler was built from, its name, and why.
@@ -52,7 +63,7 @@ class SamplerCursor {
   SamplerCursor() = default;
 
  private:
-  friend class Sampler;
+  friend class detail::SamplerRuntime;
   // Which sampler this cursor was made for (a serial number, never reused); any other cursor
   // is rebuilt on first use, so no cursor can make a sample wrong.
   std::uint64_t owner_ = 0;
@@ -110,18 +121,27 @@ class Sampler {
   std::size_t channel_count() const;
   SamplerCursor make_cursor() const;
 
-  // All channels at time t: out.size() must equal channel_count().
+  // All channels at time t into out (out[c] is channel c). Throws std::invalid_argument when
+  // out.size() != channel_count(), before anything is written.
   void sample(double t, SamplerCursor& cursor, std::span<float> out) const;
   // The chosen channels (indices) at time t: out[k] is channel subset[k]. A quaternion
   // track is normalised here only when all four of its components are in the subset (in any
   // order and position); a subset with some of them returns those unnormalised, as the
-  // component channels give them.
+  // component channels give them. Throws std::invalid_argument when out.size() !=
+  // subset.size() or an index is not below channel_count(), before anything is written.
   void sample(double t, SamplerCursor& cursor, std::span<const std::uint32_t> subset,
               std::span<float> out) const;
   // A batch of times: out is frames × channels, row-major (out[f * channel_count() + c]).
+  // Throws std::invalid_argument when out.size() != times.size() × channel_count(), before
+  // anything is written.
   void sample_frames(std::span<const double> times, SamplerCursor& cursor,
                      std::span<float> out) const;
-  // All channels at time t, the channels split across threads (TBB).
+  // All channels at time t, the channels split across threads (TBB); the same values as
+  // sample. Throws std::invalid_argument when out.size() != channel_count(), before anything
+  // is written. Defined in the library animcurve_parallel (CMake target animcurve::parallel;
+  // from an installed package: find_package(animcurve CONFIG REQUIRED COMPONENTS parallel)),
+  // the only part of animcurve that needs TBB: a program that never calls sample_parallel
+  // links animcurve::animcurve alone and needs no TBB.
   void sample_parallel(double t, SamplerCursor& cursor, std::span<float> out) const;
 
   // Memory of the compiled data, and the number of compiled pieces (one polynomial in local
@@ -134,11 +154,11 @@ class Sampler {
   std::size_t hot_bytes_per_frame() const;
   // The largest error of a piece against the exact θ(t) found while compiling (dense grid,
   // float evaluation included), relative to 1 + the channel's key value range.
-  double fit_error() const { return fit_error_; }
+  double fit_error() const;
   // The instruction set of the hot loop this sampler runs: "avx2" (AVX2 and FMA, when the CPU
   // has them) or "portable" (x86-64 baseline). Setting the environment variable
   // ANIMCURVE_SAMPLER_PORTABLE=1 before compiling a sampler forces the portable loop (tests).
-  const char* kernel() const { return avx2_ ? "avx2" : "portable"; }
+  const char* kernel() const;
   // The documented accuracy bound (docs/performance.md, "Accuracy"): a sample of a channel
   // whose exact value is θ is within accuracy_bound(channel).at(θ) of it, that is
   // kAccuracyBound × (1 + R) + 4 float roundings of |θ| + 2M, R the range and M the largest
@@ -164,93 +184,10 @@ class Sampler {
   static constexpr int kDegree = 7;
 
  private:
-  // A run of internal channels sharing one time map, computed once per sample call.
-  struct Group {
-    enum class Kind : std::uint8_t {
-      direct,   // open channels with hold/linear ends, constants: t itself (ends are pieces)
-      wrapped,  // wrapped channels of one period: t mod period; pieces laid out on [0, period)
-      // per channel, replaying Channel::map_time operation for operation: open channels
-      // repeating on a side (cycle, cycle-offset, oscillate), and wrapped channels with jumps
-      // (step), where a time one rounding off the reference's lands on the other side
-      mapped,
-    } kind = Kind::direct;
-    double period = 0.0;
-    std::uint32_t begin = 0, end = 0;  // internal channel range
-  };
-  // What a mapped channel needs to replay Channel::map_time.
-  struct Cycle {
-    double end = 0.0;  // the start is inside_lo_'s
-    double offset = 0.0;  // θ_last − θ_first, added once per repetition (cycle-offset)
-    double period = 0.0;  // > 0: a wrapped channel (pre and post unused)
-    double inv_period = 0.0;
-    Extrapolation pre = Extrapolation::hold, post = Extrapolation::hold;
-  };
-
-  void prepare(SamplerCursor& cursor) const;
-  // Normalises the quaternion tracks in a full sample (caller's channel order) …
-  void normalise_all(float* out) const;
-  // … and in a subset sample, those whose four components are all requested.
-  void normalise_subset(std::span<const std::uint32_t> subset, std::span<float> out,
-                        SamplerCursor& cursor) const;
-  // The group of internal channel i (subset sampling; full sampling walks the groups).
-  const Group& group_of(std::uint32_t i) const;
-  // Remembers t in the cursor and returns the predicted time of the next frame.
-  double advance(double t, SamplerCursor& cursor) const;
-  // Internal channels [begin, end) at time t (next: the predicted next time) into out.
-  void sample_range(double t, double next, std::uint32_t begin, std::uint32_t end,
-                    SamplerCursor& cursor, std::span<float> out) const;
-  // A mapped channel's local time for t, with its piece loaded, and its value offset.
-  double map_one(double t, std::uint32_t i, SamplerCursor& cursor, double& offset) const;
-  // Prefetches the piece channel i enters next frame, if it leaves its piece by then.
-  void predict(double local, double step, std::uint32_t i, SamplerCursor& cursor) const;
-  // Finds channel i's piece holding t (the cursor's piece and the next two first, then a
-  // search of the channel's start times) and copies it into the cursor.
-  void refill(double t, std::uint32_t i, SamplerCursor& cursor) const;
-  // The piece of channel i holding t (the search of refill, without the copy).
-  std::uint32_t find(double t, std::uint32_t i, const SamplerCursor& cursor) const;
-  // Refills the channels begin + j whose flags[j] has bit 0 set, j < n.
-  void refill_block(double t, std::uint32_t begin, const std::uint8_t* flags, std::uint32_t n,
-                    SamplerCursor& cursor) const;
-  // Copies piece p of channel i into the cursor.
-  void load(std::uint32_t p, std::uint32_t i, SamplerCursor& cursor) const;
-  // Asks the memory system for channel i's piece p (its end time and coefficients).
-  void prefetch(std::uint32_t p, std::uint32_t i) const;
-
-  // Per piece, every channel's pieces one after another in internal order, each channel's
-  // followed by its end (where its last piece's normalisation ends; +∞ after an open
-  // channel's keys): the start time t0 (−∞ for the piece before an open channel's keys). Read
-  // alone by the search, so a channel's start times are a few contiguous cache lines; a
-  // piece's x scale follows from its start and the next (piece_scale), so it is not stored.
-  std::vector<double> start_;
-  // Per internal channel i: its pieces (and end) are start_[first_[i] … first_[i + 1] − 1].
-  std::vector<std::uint32_t> first_;
-  // The coefficients: channel i's piece p has coef_count_[i] of them (1 for a step channel, 2
-  // for a straight one, 4 for hermite, 8 for parametric ones: the most any of its pieces
-  // needs) at coef_[coef_first_[i] + (p − first_[i]) · coef_count_[i]].
-  std::vector<float> coef_;
-  std::vector<std::uint32_t> coef_first_;
-  std::vector<std::uint8_t> coef_count_;
-  // Per internal channel: the caller's channel index it writes. Internal order groups the
-  // channels by time map so a group shares one map; this is the permutation back.
-  std::vector<std::uint32_t> output_;
-  // Per caller channel index: its internal index (subset sampling only).
-  std::vector<std::uint32_t> internal_;
-  // The runs of internal channels sharing a time map, in internal order.
-  std::vector<Group> groups_;
-  // Per channel of the mapped group (index i − group.begin): its repetition data …
-  std::vector<Cycle> cycles_;
-  // … and the times that map to themselves, inside_lo ≤ t ≤ inside_hi (the keyed range:
-  // closed for an open channel, [start, end) for a wrapped one): the common case, tested
-  // for a whole block at once before any channel replays its map.
-  std::vector<double> inside_lo_, inside_hi_;
-  // The first channel (caller's order) of each quaternion track; per caller channel, the
-  // first channel of the quaternion track it belongs to, or −1 (empty without quaternions).
-  std::vector<std::uint32_t> quats_;
-  std::vector<std::int64_t> quat_first_;
-  double fit_error_ = 0.0;
-  bool avx2_ = false;
-  // The serial number cursors are checked against (0: the empty sampler).
-  std::uint64_t id_ = 0;
+  friend class detail::SamplerRuntime;
+  // The compiled data (the empty sampler's when null: default-constructed or moved from).
+  const detail::SamplerData& data() const;
+  std::shared_ptr<const detail::SamplerData> data_;
 };
 
 }  // namespace animcurve

@@ -1,0 +1,102 @@
+// The Sampler's compiled data (a detail header, not installed): what compile.cpp builds from the
+// channels and runtime.cpp reads, immutable once built and shared by every copy of a Sampler (so
+// copies are cheap and any number of threads may sample one at once).
+//
+// Layout. Internal order groups the channels by time map, so that a group shares one map:
+//   direct   open channels with hold/linear ends, constants: t itself (their ends are two
+//            extra pieces, before the first key and after the last);
+//   wrapped  wrapped channels of one period: t mod period, computed once per call; their
+//            pieces are laid out on [0, period) rather than on [start, start + period);
+//   mapped   per channel, the time map of time_map.hpp (the one Channel::map_time uses): open
+//            channels repeating on a side (cycle, cycle-offset, oscillate), and wrapped
+//            channels with jumps (step), where a time one rounding off Channel's would land on
+//            the other side of the jump.
+// Every channel's pieces are polynomials in x = float(t − origin) · scale (kernels.hpp).
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <animcurve/channels/sampler.hpp>
+
+#include "../time_map.hpp"
+#include "kernels.hpp"
+
+namespace animcurve::detail {
+
+// A run of internal channels sharing one time map, computed once per sample call.
+struct SamplerGroup {
+  enum class Kind : std::uint8_t { direct, wrapped, mapped } kind = Kind::direct;
+  double period = 0.0;  // wrapped: the period, and its reciprocal for exact_fmod
+  double inv_period = 0.0;
+  // wrapped: below this |t| the group shares t mod period; t − start then rounds by less than
+  // period · 2^−27, which no channel can tell from Channel's own map. Beyond it each channel
+  // maps t itself (wrapped_spans).
+  double shared_below = 0.0;
+  std::uint32_t begin = 0, end = 0;  // internal channel range
+};
+
+// What a channel of the mapped group needs for its time map.
+struct SamplerCycle {
+  TimeSpan span;
+  double offset = 0.0;  // θ_last − θ_first, added once per repetition (cycle-offset)
+};
+
+struct SamplerData {
+  // Per piece, every channel's pieces one after another in internal order, each channel's followed
+  // by its end (where its last piece's normalisation ends; +∞ after an open channel's keys): the
+  // start time t0 (−∞ for the piece before an open channel's keys). Read alone by the search, so a
+  // channel's start times are a few contiguous cache lines; a piece's x scale follows from its
+  // start and the next (piece_scale), so it is not stored.
+  std::vector<double> start;
+  // Per internal channel i: its pieces (and end) are start[first[i] … first[i + 1] − 1].
+  std::vector<std::uint32_t> first;
+  // The coefficients: channel i's piece p has coef_count[i] of them (1 for a step channel, 2 for a
+  // straight one, 4 for hermite, 8 for parametric ones: the most any of its pieces needs) at
+  // coef[coef_first[i] + (p − first[i]) · coef_count[i]].
+  std::vector<float> coef;
+  std::vector<std::uint32_t> coef_first;
+  std::vector<std::uint8_t> coef_count;
+  // Per internal channel: the caller's channel index it writes (the permutation back).
+  std::vector<std::uint32_t> output;
+  // Per caller channel index: its internal index (subset sampling only).
+  std::vector<std::uint32_t> internal;
+  // The runs of internal channels sharing a time map, in internal order.
+  std::vector<SamplerGroup> groups;
+  // Per channel of the mapped group (index i − group.begin): its time map …
+  std::vector<SamplerCycle> cycles;
+  // … and the times that map to themselves, inside_lo ≤ t ≤ inside_hi (the keyed range: closed for
+  // an open channel, [start, end) for a wrapped one): the common case, tested for a whole block at
+  // once before any channel replays its map.
+  std::vector<double> inside_lo, inside_hi;
+  // Per wrapped channel (internal index i − wrapped_begin; the wrapped groups are contiguous):
+  // its time map, for the times beyond a group's shared_below.
+  std::vector<TimeSpan> wrapped_spans;
+  std::uint32_t wrapped_begin = 0;
+  // The first channel (caller's order) of each quaternion track; per caller channel, the first
+  // channel of the quaternion track it belongs to, or −1 (empty without quaternions).
+  std::vector<std::uint32_t> quats;
+  std::vector<std::int64_t> quat_first;
+  double fit_error = 0.0;
+  // The hot loops this sampler runs (kernels.cpp picks them for the CPU).
+  const Kernels* kernels = &portable_kernels();
+  // The serial number cursors are checked against (0: the empty sampler).
+  std::uint64_t id = 0;
+
+  std::size_t channel_count() const { return output.size(); }
+};
+
+// The x scale of a piece from its start and end, at compile and load time alike: ≈ 1/length; −1 for
+// the piece before the keys (it runs backwards from its end), 1 for the one after them.
+inline float piece_scale(double t0, double t1) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (t0 == -kInf) return -1.0f;
+  if (t1 == kInf) return 1.0f;
+  const float s = static_cast<float>(1.0 / (t1 - t0));
+  return std::isfinite(s) ? s : std::numeric_limits<float>::max();
+}
+
+}  // namespace animcurve::detail

@@ -1,0 +1,76 @@
+// The Sampler's hot loops (a detail header, not installed). Per block of channels: a vectorised
+// check of every cursor piece against the time (and against the next frame's predicted time), then
+// — after runtime.cpp's scalar fix-up of the few that left their piece or will leave it next frame
+// — the vectorised Horner loop; for the mapped group, first a vectorised test of which channels'
+// times lie outside their keyed range. kernels.cpp compiles these loops once per instruction set (a
+// Kernels table each: portable x86-64, AVX2 + FMA) and picks one for the CPU when a sampler is
+// built.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include <animcurve/channels/sampler.hpp>
+
+namespace animcurve::detail {
+
+constexpr int kCoefs = Sampler::kDegree + 1;
+// Channels per block of the hot loop: the cursor's arrays for one block stay in L1 between the
+// check and the Horner pass.
+constexpr std::uint32_t kBlock = 64;
+// Normalised local times are clamped to this, so that the piece before or after the keys never
+// computes 0 · ∞ far away (x is ≥ 0: the piece before the keys runs backwards).
+constexpr float kClampf = 1e38f;
+// Samples are clamped to float's finite range: a value whose exact θ lies beyond it (a linear
+// extrapolation or cycle-offset far away) is the largest float of its sign, never infinity.
+constexpr float kMaxf = std::numeric_limits<float>::max();
+
+// The portable runtime arithmetic, for the compiler's verification of every piece (the AVX2 loop
+// fuses the multiply-adds; the fit tolerance leaves room for that difference of an ulp or two).
+inline float local_x(double t, double origin, float scale) {
+  const float x = static_cast<float>(t - origin) * scale;
+  return x < kClampf ? x : kClampf;
+}
+inline float horner(const float* c, int n, float x) {
+  float v = 0.0f;
+  for (int k = n - 1; k >= 0; --k) v = v * x + c[k];
+  return v;
+}
+
+// What the hot loops read: the cursor's arrays and the block.
+struct Block {
+  const double* lo;
+  const double* hi;
+  const float* scale;
+  const float* c;  // coefficient k of channel i at c[k * stride + i]
+  std::size_t stride;
+  std::uint32_t begin, end;
+};
+
+// One instruction set's loops.
+struct Kernels {
+  // Per channel of the block, at one shared time u[0] (check) or its own u[i − begin] (check_each):
+  // flags bit 0 when the cursor's piece does not hold u (refill it first), bit 1 when it will not
+  // hold u + step, the predicted time of the next frame (prefetch the piece after it). Returns the
+  // union of the flags (flags is padded to whole words with zeros).
+  unsigned (*check)(const Block&, const double* u, double step, std::uint8_t* flags);
+  unsigned (*check_each)(const Block&, const double* u, double step, std::uint8_t* flags);
+  // Horner in every channel of the block at u[0] (evaluate) or u[i − begin] (evaluate_each), into
+  // out[i − begin], saturated to float's finite range.
+  void (*evaluate)(const Block&, const double* u, float* out);
+  void (*evaluate_each)(const Block&, const double* u, float* out);
+  // For n mapped channels: times[j] = t, outside[j] set where t is not in [lo[j], hi[j]]; whether
+  // any is. outside needs n + 8 bytes.
+  bool (*outside)(const double* lo, const double* hi, std::uint32_t n, double t, double* times,
+                  std::uint8_t* outside);
+  const char* name;  // Sampler::kernel()
+};
+
+// The x86-64 baseline loops (any CPU).
+const Kernels& portable_kernels();
+// The best loops this CPU runs; the portable ones when the environment variable
+// ANIMCURVE_SAMPLER_PORTABLE is set to anything but "" or "0".
+const Kernels& select_kernels();
+
+}  // namespace animcurve::detail

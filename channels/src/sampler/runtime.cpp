@@ -1,0 +1,516 @@
+// Sampling a compiled Sampler (data.hpp) with a caller-owned cursor: the entry points sample (all
+// channels, a subset), sample_frames, and what they share with sample_parallel (parallel.cpp): the
+// time map of each group, the cursor check, refill and prefetch, Horner, the normalisation of
+// quaternion tracks.
+//
+// Per block of channels: the vectorised check of every cursor piece against the time and the next
+// frame's predicted time (kernels.hpp), a scalar fix-up of the few that left their piece (refill:
+// the cursor's piece and the next two, then a binary search of the channel's start times; many at
+// once in three passes so their cache misses overlap) or will leave it next frame (prefetch, so the
+// refill then hits the cache), then the vectorised Horner loop. The direct group's time is t, the
+// wrapped group's t mod period (once per call; per channel, its own time map, where |t| is so
+// large that t − start rounds by more than a negligible part of the period); the mapped group first tests which channels' t lies
+// outside their keyed range, and only those compute their time map (time_map.hpp, the one
+// Channel::map_time uses) one by one.
+#include "runtime.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "../time_map.hpp"
+#include "data.hpp"
+#include "kernels.hpp"
+
+namespace animcurve {
+namespace detail {
+namespace {
+
+constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+float saturate(double v) {
+  return static_cast<float>(std::clamp(v, -static_cast<double>(kMaxf), static_cast<double>(kMaxf)));
+}
+
+// out[index[j]] = values[j]: the block back into the caller's channel order.
+void scatter(const float* __restrict values, const std::uint32_t* __restrict index, std::uint32_t n,
+             float* __restrict out) {
+  for (std::uint32_t j = 0; j < n; ++j) out[index[j]] = values[j];
+}
+
+// Calls fn(j) for every j < n whose flags[j] has `bit` set, eight flags at a time; flags is padded
+// to whole words with zeros.
+template <class Fn>
+void for_each_flagged(const std::uint8_t* flags, std::uint32_t n, unsigned bit, Fn fn) {
+  const std::uint64_t ones = 0x0101010101010101ull * bit;
+  for (std::uint32_t base = 0; base < n; base += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, flags + base, 8);
+    w &= ones;
+    while (w != 0) {
+      fn(base + static_cast<std::uint32_t>(__builtin_ctzll(w)) / 8);
+      w &= w - 1;
+    }
+  }
+}
+
+// The group of internal channel i (subset sampling; full sampling walks the groups).
+const SamplerGroup& group_of(const SamplerData& d, std::uint32_t i) {
+  // The first group ending after i (there are a handful).
+  return *std::upper_bound(d.groups.begin(), d.groups.end(), i,
+                           [](std::uint32_t x, const SamplerGroup& g) { return x < g.end; });
+}
+
+// A wrapped channel's place in its layout on [0, period) for t, through its own time map (the
+// shared t mod period is the same for |t| < shared_below).
+double wrapped_local(const SamplerData& d, const SamplerGroup& g, std::uint32_t i, double t) {
+  const MappedTime m = map_time(d.wrapped_spans[i - d.wrapped_begin], t);
+  return wrap_phase(m.local, g.period, g.inv_period);
+}
+
+// The empty sampler's data (default-constructed or moved-from Sampler).
+const SamplerData& empty_data() {
+  static const SamplerData empty;
+  return empty;
+}
+
+}  // namespace
+
+void SamplerRuntime::check_channels(const char* function, std::size_t out, std::size_t channels) {
+  if (out == channels) return;
+  throw std::invalid_argument(std::string("Sampler::") + function + ": out has " +
+                              std::to_string(out) + (out == 1 ? " float" : " floats") +
+                              ", the sampler has " + std::to_string(channels) +
+                              (channels == 1 ? " channel" : " channels"));
+}
+
+void SamplerRuntime::prepare(const SamplerData& d, SamplerCursor& cursor) {
+  const std::size_t n = d.channel_count();
+  if (cursor.owner_ == d.id && cursor.count_ == n) return;
+  cursor.owner_ = d.id;
+  cursor.count_ = n;
+  cursor.last_t_ = 0.0;
+  cursor.step_ = 0.0;
+  // An empty range: the first sample of each channel refills it.
+  cursor.lo_.assign(n, 0.0);
+  cursor.hi_.assign(n, 0.0);
+  cursor.scale_.assign(n, 1.0f);
+  cursor.c_.assign(n * kCoefs, 0.0f);
+  cursor.piece_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) cursor.piece_[i] = d.first[i];
+  cursor.norm_.assign(d.quat_first.empty() ? 0 : n, 0.0f);
+}
+
+namespace {
+
+// A quaternion's four floats scaled to unit length (in double); all zero stays zero.
+void normalise_quaternion(float* q) {
+  const double x = q[0], y = q[1], z = q[2], w = q[3];
+  const double n2 = x * x + y * y + z * z + w * w;  // floats: the squares cannot overflow
+  if (!(n2 > 0.0) || !std::isfinite(n2)) return;
+  const double inv = 1.0 / std::sqrt(n2);
+  for (int c = 0; c < 4; ++c) q[c] = static_cast<float>(static_cast<double>(q[c]) * inv);
+}
+
+}  // namespace
+
+void SamplerRuntime::normalise_all(const SamplerData& d, float* out) {
+  for (const std::uint32_t f : d.quats) normalise_quaternion(out + f);
+}
+
+void SamplerRuntime::normalise_subset(const SamplerData& d, std::span<const std::uint32_t> subset,
+                                      std::span<float> out, SamplerCursor& cursor) {
+  const std::size_t n = std::min(subset.size(), out.size());
+  const std::size_t count = d.channel_count();
+  // First every requested quaternion component's normalised value (per channel, from the raw
+  // samples; a channel requested twice has the same raw sample twice), then the writes.
+  bool any = false;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint32_t ch = subset[j];
+    if (ch >= count || d.quat_first[ch] < 0) continue;
+    const auto first = static_cast<std::uint32_t>(d.quat_first[ch]);
+    const std::size_t c = ch - first;
+    float q[4];
+    bool complete = true;
+    for (std::size_t m = 0; m < 4 && complete; ++m) {
+      // Usually the components are requested together, x y z w: the neighbours first.
+      std::size_t at = j + m - c;  // wraps around (then fails the bound) when j + m < c
+      if (!(at < n && subset[at] == first + m)) {
+        at = static_cast<std::size_t>(
+            std::find(subset.begin(), subset.begin() + static_cast<std::ptrdiff_t>(n), first + m) -
+            subset.begin());
+      }
+      complete = at < n;
+      if (complete) q[m] = out[at];
+    }
+    if (!complete) {
+      cursor.norm_[ch] = kNaNf;
+      continue;
+    }
+    normalise_quaternion(q);
+    cursor.norm_[ch] = q[c];
+    any = true;
+  }
+  if (!any) return;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint32_t ch = subset[j];
+    if (ch >= count || d.quat_first[ch] < 0 || std::isnan(cursor.norm_[ch])) continue;
+    out[j] = cursor.norm_[ch];
+  }
+}
+
+void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i,
+                          SamplerCursor& cursor) {
+  const std::uint32_t last = d.first[i + 1] - 2;  // the entry after it is the channel's end
+  cursor.piece_[i] = p;
+  cursor.lo_[i] = d.start[p];
+  cursor.hi_[i] = p == last ? kInf : d.start[p + 1];
+  cursor.scale_[i] = piece_scale(d.start[p], d.start[p + 1]);
+  const std::uint32_t m = d.coef_count[i];
+  const float* c = &d.coef[d.coef_first[i] + (p - d.first[i]) * m];
+  const std::size_t n = cursor.count_;
+  for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(kCoefs); ++k) {
+    cursor.c_[k * n + i] = k < m ? c[k] : 0.0f;
+  }
+}
+
+void SamplerRuntime::prefetch(const SamplerData& d, std::uint32_t p, std::uint32_t i) {
+  __builtin_prefetch(&d.start[p + 1]);
+  const std::uint32_t m = d.coef_count[i];
+  const float* c = &d.coef[d.coef_first[i] + (p - d.first[i]) * m];
+  __builtin_prefetch(c);
+  __builtin_prefetch(c + m - 1);
+}
+
+void SamplerRuntime::refill(const SamplerData& d, double t, std::uint32_t i,
+                            SamplerCursor& cursor) {
+  load(d, find(d, t, i, cursor), i, cursor);
+}
+
+std::uint32_t SamplerRuntime::find(const SamplerData& d, double t, std::uint32_t i,
+                                   const SamplerCursor& cursor) {
+  // The largest piece of the channel whose start ≤ t (the first one holds everything before the
+  // second one's start), trying the cursor's piece and the next two first.
+  const std::uint32_t first = d.first[i], last = d.first[i + 1] - 2;
+  std::uint32_t p = cursor.piece_[i];
+  if (p - first > last - first) p = first;
+  const double* start = d.start.data();
+  bool found = false;
+  if (t >= start[p] || p == first) {
+    for (int step = 0; step < 3 && !found; ++step) {
+      if (p == last || t < start[p + 1])
+        found = true;
+      else
+        ++p;
+    }
+  }
+  if (!found) {
+    // Branch-free binary search (upper bound) over the channel's start times after the first: a few
+    // contiguous cache lines.
+    const double* base = start + first + 1;
+    std::uint32_t len = last - first;  // ≥ 1: the fast path found single-piece channels
+    while (len > 1) {
+      const std::uint32_t half = len / 2;
+      base = base[half] <= t ? base + half : base;
+      len -= half;
+    }
+    p = static_cast<std::uint32_t>(base - start) + (base[0] <= t ? 1u : 0u) - 1u;
+  }
+  return p;
+}
+
+void SamplerRuntime::refill_block(const SamplerData& d, double t, std::uint32_t begin,
+                                  const std::uint8_t* flags, std::uint32_t n,
+                                  SamplerCursor& cursor) {
+  // Many channels at once (a jump, random access): in three passes, so that the cache misses of
+  // different channels overlap instead of queueing behind each other — ask for every channel's
+  // start times, then search them and ask for the pieces found, then copy those.
+  int count = 0;
+  for (std::uint32_t j = 0; j < n; j += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, flags + j, 8);
+    // The set bytes summed by one multiply (popcount is a library call in portable x86-64).
+    count += static_cast<int>(((w & 0x0101010101010101ull) * 0x0101010101010101ull) >> 56);
+  }
+  if (count < 4) {  // forward playback: a channel or two per block
+    for_each_flagged(flags, n, 1, [&](std::uint32_t j) { refill(d, t, begin + j, cursor); });
+    return;
+  }
+  std::uint32_t found[kBlock];
+  for_each_flagged(flags, n, 1, [&](std::uint32_t j) {
+    const std::uint32_t i = begin + j;
+    __builtin_prefetch(&d.start[d.first[i]]);
+    __builtin_prefetch(&d.start[d.first[i + 1] - 1]);
+  });
+  for_each_flagged(flags, n, 1, [&](std::uint32_t j) {
+    const std::uint32_t i = begin + j;
+    found[j] = find(d, t, i, cursor);
+    const float* c = &d.coef[d.coef_first[i] + (found[j] - d.first[i]) * d.coef_count[i]];
+    __builtin_prefetch(c);
+    __builtin_prefetch(c + d.coef_count[i] - 1);
+  });
+  for_each_flagged(flags, n, 1, [&](std::uint32_t j) { load(d, found[j], begin + j, cursor); });
+}
+
+void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, std::uint32_t begin,
+                                  std::uint32_t end, SamplerCursor& cursor, std::span<float> out) {
+  const Kernels& k = *d.kernels;
+  const std::uint32_t* output = d.output.data();
+  float* o = out.data();
+  Block b{cursor.lo_.data(),
+          cursor.hi_.data(),
+          cursor.scale_.data(),
+          cursor.c_.data(),
+          cursor.count_,
+          0,
+          0};
+  alignas(64) float values[kBlock];
+  alignas(64) double times[kBlock];
+  alignas(64) std::uint8_t flags[kBlock + 8] = {};
+  alignas(64) std::uint8_t outside[kBlock + 8] = {};
+  double offsets[kBlock];
+  const double step = next - t;
+  for (const SamplerGroup& g : d.groups) {
+    const std::uint32_t gb = std::max(begin, g.begin), ge = std::min(end, g.end);
+    for (std::uint32_t bb = gb; bb < ge; bb += kBlock) {
+      b.begin = bb;
+      b.end = std::min(bb + kBlock, ge);
+      const std::uint32_t n = b.end - b.begin;
+      // Zero past the block's end, for the word-wise scans.
+      std::memset(flags + n, 0, 8);
+      if (g.kind == SamplerGroup::Kind::mapped) {
+        // Inside its keyed range a mapped channel's local time is t itself: the hot loop as for a
+        // direct channel. Only the others replay the map (and load their piece).
+        const bool any_outside =
+            k.outside(d.inside_lo.data() + (b.begin - g.begin),
+                      d.inside_hi.data() + (b.begin - g.begin), n, t, times, outside);
+        bool any_offset = false;
+        if (any_outside != 0) {
+          for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
+            const std::uint32_t i = b.begin + j;
+            times[j] = map_one(d, t, i, cursor, offsets[j]);
+            any_offset |= offsets[j] != 0.0;
+            predict(d, times[j], step, i, cursor);
+          });
+        }
+        if (k.check_each(b, times, step, flags) != 0) {
+          if (any_outside != 0) {
+            for (std::uint32_t j = 0; j < n; ++j) flags[j] &= outside[j] ? 0 : 3;
+          }
+          refill_block(d, t, b.begin, flags, n, cursor);
+          for_each_flagged(flags, n, 2,
+                           [&](std::uint32_t j) { predict(d, t, step, b.begin + j, cursor); });
+        }
+        k.evaluate_each(b, times, values);
+        if (any_offset) {
+          for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
+            if (offsets[j] != 0.0) {
+              values[j] = saturate(static_cast<double>(values[j]) + offsets[j]);
+            }
+          });
+        }
+      } else if (g.kind == SamplerGroup::Kind::wrapped && std::abs(t) >= g.shared_below) {
+        // So far out that t − start rounds by more than the time resolution: each channel's
+        // own time map, as Channel computes it, then its place in the layout on [0, period).
+        for (std::uint32_t j = 0; j < n; ++j) {
+          const std::uint32_t i = b.begin + j;
+          times[j] = wrapped_local(d, g, i, t);
+          if (times[j] < cursor.lo_[i] || times[j] >= cursor.hi_[i]) {
+            refill(d, times[j], i, cursor);
+          }
+        }
+        k.evaluate_each(b, times, values);
+      } else {
+        const double u =
+            g.kind == SamplerGroup::Kind::wrapped ? wrap_phase(t, g.period, g.inv_period) : t;
+        if (k.check(b, &u, step, flags) != 0) {
+          refill_block(d, u, b.begin, flags, n, cursor);
+          for_each_flagged(flags, n, 2,
+                           [&](std::uint32_t j) { predict(d, u, step, b.begin + j, cursor); });
+        }
+        k.evaluate(b, &u, values);
+      }
+      scatter(values, output + b.begin, n, o);
+    }
+  }
+}
+
+void SamplerRuntime::predict(const SamplerData& d, double local, double step, std::uint32_t i,
+                             SamplerCursor& cursor) {
+  // The next frame's local time runs forward, or backwards in a mirrored repetition; either way the
+  // piece it enters is prefetched (a repetition boundary is a jump this cannot predict, and costs
+  // one refill).
+  if (!(step > 0.0)) return;
+  const std::uint32_t p = cursor.piece_[i];
+  if (local + step >= cursor.hi_[i]) {
+    if (p + 2 < d.first[i + 1]) prefetch(d, p + 1, i);
+  } else if (local - step < cursor.lo_[i] && p > d.first[i]) {
+    prefetch(d, p - 1, i);
+  }
+}
+
+// Remembers the time; returns the predicted time of the next frame (t itself unless playback runs
+// forward at a steady step, so jumps and random access prefetch nothing).
+double SamplerRuntime::advance(double t, SamplerCursor& cursor) {
+  const double step = t - cursor.last_t_;
+  const bool steady = step > 0.0 && std::abs(step - cursor.step_) <= 1e-3 * step;
+  cursor.step_ = step;
+  cursor.last_t_ = t;
+  return steady ? t + step : t;
+}
+
+// The time map of a channel of the mapped group (time_map.hpp, as Channel::map_time): the local
+// time, its piece loaded into the cursor (with left limits for a mirrored repetition), and the
+// value offset of a cycle-offset repetition.
+double SamplerRuntime::map_one(const SamplerData& d, double t, std::uint32_t i,
+                               SamplerCursor& cursor, double& offset) {
+  const SamplerGroup& g = group_of(d, i);
+  const SamplerCycle& c = d.cycles[i - g.begin];
+  const MappedTime m = map_time(c.span, t);
+  offset = m.offset && c.offset != 0.0 ? m.cycles * c.offset : 0.0;
+  if (m.mirrored) {
+    // Mirrored time runs backwards: at a joint it takes the left limit (the piece ending there),
+    // which differs from the right one only for step curves.
+    const double mirrored = m.local;
+    if (!(mirrored > cursor.lo_[i] && mirrored <= cursor.hi_[i])) {
+      refill(d, mirrored, i, cursor);
+      const std::uint32_t p = cursor.piece_[i];
+      if (p > d.first[i] + 1 && mirrored == d.start[p]) load(d, p - 1, i, cursor);
+    }
+    return mirrored;
+  }
+  if (m.local < cursor.lo_[i] || m.local >= cursor.hi_[i]) refill(d, m.local, i, cursor);
+  return m.local;
+}
+
+void SamplerRuntime::sample_subset(const SamplerData& d, double t, SamplerCursor& cursor,
+                                   std::span<const std::uint32_t> subset, std::span<float> out) {
+  prepare(d, cursor);
+  const Kernels& k = *d.kernels;
+  Block b{cursor.lo_.data(),
+          cursor.hi_.data(),
+          cursor.scale_.data(),
+          cursor.c_.data(),
+          cursor.count_,
+          0,
+          0};
+  for (std::size_t j = 0; j < subset.size(); ++j) {
+    // The same operations as the full sample: the group's time map, then the hot loop's arithmetic
+    // on a block of one.
+    const std::uint32_t i = d.internal[subset[j]];
+    const SamplerGroup& g = group_of(d, i);
+    double u = t, offset = 0.0;
+    if (g.kind == SamplerGroup::Kind::mapped) {
+      u = map_one(d, t, i, cursor, offset);
+    } else {
+      if (g.kind == SamplerGroup::Kind::wrapped) {
+        u = std::abs(t) >= g.shared_below ? wrapped_local(d, g, i, t)
+                                          : wrap_phase(t, g.period, g.inv_period);
+      }
+      if (u < b.lo[i] || u >= b.hi[i]) refill(d, u, i, cursor);
+    }
+    b.begin = i;
+    b.end = i + 1;
+    float v;
+    k.evaluate(b, &u, &v);
+    if (offset != 0.0) v = saturate(static_cast<double>(v) + offset);
+    out[j] = v;
+  }
+  if (!d.quat_first.empty()) normalise_subset(d, subset, out, cursor);
+}
+
+}  // namespace detail
+
+using detail::SamplerRuntime;
+
+const detail::SamplerData& Sampler::data() const { return data_ ? *data_ : detail::empty_data(); }
+
+std::size_t Sampler::channel_count() const { return data().channel_count(); }
+
+std::size_t Sampler::segment_count() const {
+  const detail::SamplerData& d = data();
+  return d.start.size() - d.channel_count();  // less each channel's end
+}
+
+std::size_t Sampler::memory_bytes() const {
+  const detail::SamplerData& d = data();
+  return sizeof(*this) + sizeof(d) + d.start.size() * sizeof(double) +
+         d.coef.size() * sizeof(float) + d.coef_count.size() * sizeof(std::uint8_t) +
+         (d.first.size() + d.coef_first.size() + d.output.size() + d.internal.size()) *
+             sizeof(std::uint32_t) +
+         d.groups.size() * sizeof(detail::SamplerGroup) +
+         d.cycles.size() * sizeof(detail::SamplerCycle) +
+         (d.inside_lo.size() + d.inside_hi.size()) * sizeof(double) +
+         d.wrapped_spans.size() * sizeof(detail::TimeSpan) +
+         d.quats.size() * sizeof(std::uint32_t) + d.quat_first.size() * sizeof(std::int64_t);
+}
+
+std::size_t Sampler::hot_bytes_per_frame() const {
+  // lo, hi, scale, kDegree + 1 coefficients; the output index; the float written.
+  return channel_count() * (2 * sizeof(double) + sizeof(float) + detail::kCoefs * sizeof(float) +
+                            sizeof(std::uint32_t) + sizeof(float));
+}
+
+double Sampler::fit_error() const { return data().fit_error; }
+
+const char* Sampler::kernel() const { return data().kernels->name; }
+
+SamplerCursor Sampler::make_cursor() const {
+  SamplerCursor c;
+  SamplerRuntime::prepare(data(), c);
+  return c;
+}
+
+void Sampler::sample(double t, SamplerCursor& cursor, std::span<float> out) const {
+  const detail::SamplerData& d = data();
+  SamplerRuntime::check_channels("sample", out.size(), d.channel_count());
+  SamplerRuntime::prepare(d, cursor);
+  const double next = SamplerRuntime::advance(t, cursor);
+  SamplerRuntime::sample_range(d, t, next, 0, static_cast<std::uint32_t>(d.channel_count()), cursor,
+                               out);
+  SamplerRuntime::normalise_all(d, out.data());
+}
+
+void Sampler::sample(double t, SamplerCursor& cursor, std::span<const std::uint32_t> subset,
+                     std::span<float> out) const {
+  const detail::SamplerData& d = data();
+  if (out.size() != subset.size()) {
+    throw std::invalid_argument("Sampler::sample: out has " + std::to_string(out.size()) +
+                                (out.size() == 1 ? " float" : " floats") + ", the subset " +
+                                std::to_string(subset.size()) +
+                                (subset.size() == 1 ? " index" : " indices"));
+  }
+  for (std::size_t j = 0; j < subset.size(); ++j) {
+    if (subset[j] >= d.channel_count()) {
+      throw std::invalid_argument("Sampler::sample: subset[" + std::to_string(j) + "] is " +
+                                  std::to_string(subset[j]) + ", the sampler has " +
+                                  std::to_string(d.channel_count()) + " channels");
+    }
+  }
+  SamplerRuntime::sample_subset(d, t, cursor, subset, out);
+}
+
+void Sampler::sample_frames(std::span<const double> times, SamplerCursor& cursor,
+                            std::span<float> out) const {
+  const detail::SamplerData& d = data();
+  const std::size_t n = d.channel_count();
+  if (out.size() != times.size() * n) {
+    throw std::invalid_argument("Sampler::sample_frames: out has " + std::to_string(out.size()) +
+                                (out.size() == 1 ? " float" : " floats") + ", " +
+                                std::to_string(times.size()) + " times × " + std::to_string(n) +
+                                " channels need " + std::to_string(times.size() * n));
+  }
+  SamplerRuntime::prepare(d, cursor);
+  for (std::size_t f = 0; f < times.size(); ++f) {
+    const double next = SamplerRuntime::advance(times[f], cursor);
+    SamplerRuntime::sample_range(d, times[f], next, 0, static_cast<std::uint32_t>(n), cursor,
+                                 out.subspan(f * n, n));
+    SamplerRuntime::normalise_all(d, out.data() + f * n);
+  }
+}
+
+}  // namespace animcurve

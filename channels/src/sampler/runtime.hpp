@@ -1,0 +1,63 @@
+// The sampling code behind Sampler's entry points (a detail header, not installed): the friend of
+// SamplerCursor that reads a sampler's compiled data (data.hpp) and keeps the cursor's copy of
+// every channel's current piece. runtime.cpp defines it; parallel.cpp calls sample_range on each
+// thread's share of the channels.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include <animcurve/channels/sampler.hpp>
+
+#include "data.hpp"
+
+namespace animcurve::detail {
+
+class SamplerRuntime {
+ public:
+  static const SamplerData& data(const Sampler& s) { return s.data(); }
+  // Throws std::invalid_argument unless out has a float per channel, naming both sizes
+  // ("Sampler::sample: out has 3 floats, the sampler has 5 channels").
+  static void check_channels(const char* function, std::size_t out, std::size_t channels);
+  // Makes the cursor one of this sampler's (a fresh one the first time, or after another sampler's
+  // use).
+  static void prepare(const SamplerData& d, SamplerCursor& cursor);
+  // Remembers t in the cursor and returns the predicted time of the next frame.
+  static double advance(double t, SamplerCursor& cursor);
+  // Internal channels [begin, end) at time t (next: the predicted next time) into out (the caller's
+  // channel order).
+  static void sample_range(const SamplerData& d, double t, double next, std::uint32_t begin,
+                           std::uint32_t end, SamplerCursor& cursor, std::span<float> out);
+  // Normalises the quaternion tracks in a full sample (caller's channel order) …
+  static void normalise_all(const SamplerData& d, float* out);
+  // … and in a subset sample, those whose four components are all requested.
+  static void normalise_subset(const SamplerData& d, std::span<const std::uint32_t> subset,
+                               std::span<float> out, SamplerCursor& cursor);
+  // The chosen channels at t (Sampler::sample with a subset; sizes already checked).
+  static void sample_subset(const SamplerData& d, double t, SamplerCursor& cursor,
+                            std::span<const std::uint32_t> subset, std::span<float> out);
+
+ private:
+  // A mapped channel's local time for t (time_map.hpp), with its piece loaded, and its value
+  // offset.
+  static double map_one(const SamplerData& d, double t, std::uint32_t i, SamplerCursor& cursor,
+                        double& offset);
+  // Prefetches the piece channel i enters next frame, if it leaves its piece by then.
+  static void predict(const SamplerData& d, double local, double step, std::uint32_t i,
+                      SamplerCursor& cursor);
+  // Finds channel i's piece holding t (the cursor's piece and the next two first, then a search of
+  // the channel's start times) and copies it into the cursor.
+  static void refill(const SamplerData& d, double t, std::uint32_t i, SamplerCursor& cursor);
+  // The piece of channel i holding t (the search of refill, without the copy).
+  static std::uint32_t find(const SamplerData& d, double t, std::uint32_t i,
+                            const SamplerCursor& cursor);
+  // Refills the channels begin + j whose flags[j] has bit 0 set, j < n.
+  static void refill_block(const SamplerData& d, double t, std::uint32_t begin,
+                           const std::uint8_t* flags, std::uint32_t n, SamplerCursor& cursor);
+  // Copies piece p of channel i into the cursor.
+  static void load(const SamplerData& d, std::uint32_t p, std::uint32_t i, SamplerCursor& cursor);
+  // Asks the memory system for channel i's piece p (its end time and coefficients).
+  static void prefetch(const SamplerData& d, std::uint32_t p, std::uint32_t i);
+};
+
+}  // namespace animcurve::detail
