@@ -23,6 +23,9 @@ include(cmake/warnings.cmake)
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+# TBB: only animcurve_parallel (Sampler::sample_parallel) links it; the tree builds that
+# library, its tests and the benchmark, so it is required here, but not by a consumer of the
+# installed package that does not ask for the "parallel" component.
 find_package(TBB CONFIG REQUIRED)
 
 add_subdirectory(engine)
@@ -90,6 +93,15 @@ install(TARGETS animcurve_engine animcurve_channels animcurve_io animcurve_plot 
 install(DIRECTORY include/ engine/include/ channels/include/ io/include/ plot/include/
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT animcurveTargets NAMESPACE animcurve::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/animcurve)
+# The optional component "parallel" (animcurve::parallel, needs TBB) in an export of its own,
+# loaded by the package config only when a consumer asks for it.
+install(TARGETS animcurve_parallel
+  EXPORT animcurveParallelTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT animcurveParallelTargets NAMESPACE animcurve::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/animcurve)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/animcurveConfig.cmake.in
