@@ -1,5 +1,5 @@
 // One component of a quaternion slerp segment (docs/channels.md, "Tracks"), shared by the exact
-// evaluation (channel.cpp) and the Sampler's fitter (sampler.cpp).
+// evaluation (channel.cpp) and the Sampler's fitter (sampler/compile.cpp).
 #pragma once
 
 #include <algorithm>

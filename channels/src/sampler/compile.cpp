@@ -673,8 +673,8 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
     const Kind kind = kinds[order[i]];
     const double period = kind == Kind::wrapped ? ch.period() : 0.0;
     if (d.groups.empty() || d.groups.back().kind != kind || d.groups.back().period != period) {
-      d.groups.push_back({kind, period, period > 0.0 ? 1.0 / period : 0.0,
-                          std::ldexp(period, 26), i, i});
+      d.groups.push_back(
+          {kind, period, period > 0.0 ? 1.0 / period : 0.0, std::ldexp(period, 26), i, i});
     }
     d.groups.back().end = i + 1;
 
@@ -694,8 +694,8 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
       fit_wrapped(ch, fit);
       end = ch.period();
       if (d.wrapped_spans.empty()) d.wrapped_begin = i;
-      d.wrapped_spans.push_back({ch.start(), ch.end(), ch.period(), 1.0 / ch.period(), ch.pre(),
-                                 ch.post()});
+      d.wrapped_spans.push_back(
+          {ch.start(), ch.end(), ch.period(), 1.0 / ch.period(), ch.pre(), ch.post()});
     } else if (ch.wraps()) {
       for (const Segment& s : ch.segments()) fit.segment(s, 0.0, s.t0(), s.t1());
       end = ch.segments().back().t1();

@@ -33,8 +33,8 @@ struct SamplerGroup {
   double period = 0.0;  // wrapped: the period, and its reciprocal for exact_fmod
   double inv_period = 0.0;
   // wrapped: below this |t| the group shares t mod period; t − start then rounds by less than
-  // period · 2^−27, which no channel can tell from Channel's own map. Beyond it each channel
-  // maps t itself (wrapped_spans).
+  // period · 2^−27, which no channel can tell from Channel's own map. Beyond it each channel maps t
+  // itself (wrapped_spans).
   double shared_below = 0.0;
   std::uint32_t begin = 0, end = 0;  // internal channel range
 };
@@ -72,8 +72,8 @@ struct SamplerData {
   // an open channel, [start, end) for a wrapped one): the common case, tested for a whole block at
   // once before any channel replays its map.
   std::vector<double> inside_lo, inside_hi;
-  // Per wrapped channel (internal index i − wrapped_begin; the wrapped groups are contiguous):
-  // its time map, for the times beyond a group's shared_below.
+  // Per wrapped channel (internal index i − wrapped_begin; the wrapped groups are contiguous): its
+  // time map, for the times beyond a group's shared_below.
   std::vector<TimeSpan> wrapped_spans;
   std::uint32_t wrapped_begin = 0;
   // The first channel (caller's order) of each quaternion track; per caller channel, the first

@@ -8,10 +8,10 @@
 // the cursor's piece and the next two, then a binary search of the channel's start times; many at
 // once in three passes so their cache misses overlap) or will leave it next frame (prefetch, so the
 // refill then hits the cache), then the vectorised Horner loop. The direct group's time is t, the
-// wrapped group's t mod period (once per call; per channel, its own time map, where |t| is so
-// large that t − start rounds by more than a negligible part of the period); the mapped group first tests which channels' t lies
-// outside their keyed range, and only those compute their time map (time_map.hpp, the one
-// Channel::map_time uses) one by one.
+// wrapped group's t mod period (once per call; per channel, its own time map, where |t| is so large
+// that t − start rounds by more than a negligible part of the period); the mapped group first tests
+// which channels' t lies outside their keyed range, and only those compute their time map
+// (time_map.hpp, the one Channel::map_time uses) one by one.
 #include "runtime.hpp"
 
 #include <algorithm>
@@ -314,8 +314,8 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
           });
         }
       } else if (g.kind == SamplerGroup::Kind::wrapped && std::abs(t) >= g.shared_below) {
-        // So far out that t − start rounds by more than the time resolution: each channel's
-        // own time map, as Channel computes it, then its place in the layout on [0, period).
+        // So far out that t − start rounds by more than the time resolution: each channel's own
+        // time map, as Channel computes it, then its place in the layout on [0, period).
         for (std::uint32_t j = 0; j < n; ++j) {
           const std::uint32_t i = b.begin + j;
           times[j] = wrapped_local(d, g, i, t);
