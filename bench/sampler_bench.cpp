@@ -8,10 +8,11 @@
 // scripts/bench.
 //
 //   animcurve_bench [--channels N] [--points P] [--channels-large N] [--repetitions R] [--json]
-//                   [Google Benchmark flags]
+//                   [--kernel auto|avx512|avx2|portable] [Google Benchmark flags]
 //
 // --channels 10000, --points 16, --channels-large 100000 (0: no large run; its keys are then
-// null), --repetitions 5 (the median of R runs of each case). Prints Markdown, or with --json
+// null), --repetitions 5 (the median of R runs of each case), --kernel auto (the Sampler's hot
+// loop: SamplerSettings::kernel). Prints Markdown, or with --json
 // one JSON object and nothing else on stdout (diagnostics and the load average: stderr).
 #include <algorithm>
 #include <chrono>
@@ -112,6 +113,9 @@ struct Setup {
 
 // Builds the workload's channels, compiles the sampler and GSL's splines; nullptr (the error
 // on stderr) when a channel does not build.
+// The Sampler's settings (--kernel).
+SamplerSettings g_settings;
+
 std::unique_ptr<Setup> make_setup(std::size_t channels, int points) {
   using ms = std::chrono::duration<double, std::milli>;
   auto g = std::make_unique<Setup>();
@@ -128,7 +132,7 @@ std::unique_ptr<Setup> make_setup(std::size_t channels, int points) {
     g->channels.push_back(std::move(*b.channel));
   }
   const auto t_compile = std::chrono::steady_clock::now();
-  g->sampler = Sampler(g->channels);
+  g->sampler = Sampler(g->channels, {}, g_settings);
   const auto t_done = std::chrono::steady_clock::now();
   g->build_ms = ms(t_compile - t_build).count();
   g->compile_ms = ms(t_done - t_compile).count();
@@ -498,7 +502,17 @@ int main(int argc, char** argv) {
     } else if (a == "--points" && i + 1 < argc) points = std::atoi(argv[++i]);
     else if (a == "--repetitions" && i + 1 < argc) repetitions = std::atoi(argv[++i]);
     else if (a == "--json") json = true;
-    else {
+    else if (a == "--kernel" && i + 1 < argc) {
+      const std::string_view k = argv[++i];
+      if (k == "auto") g_settings.kernel = SamplerKernel::automatic;
+      else if (k == "avx512") g_settings.kernel = SamplerKernel::avx512;
+      else if (k == "avx2") g_settings.kernel = SamplerKernel::avx2;
+      else if (k == "portable") g_settings.kernel = SamplerKernel::portable;
+      else {
+        std::fprintf(stderr, "animcurve_bench: --kernel is auto, avx512, avx2 or portable\n");
+        return 2;
+      }
+    } else {
       if (a.starts_with("--benchmark_filter=")) filter = a.substr(19);
       rest.push_back(argv[i]);
     }

@@ -1,6 +1,9 @@
 // The Sampler at key times: every piece that starts at a key (or, for a B-spline, at a segment
-// joint) starts at the exact value rounded once to float, so `sample` returns float(θ(t_i)).
+// joint) starts at the exact value rounded once to float, so `sample` returns float(θ(t_i)); and
+// every piece ends at its end value rounded once, so a time that rounds to just before a key (a
+// wrapped channel's seam start + period, a key time plus a multiple of the period) returns it too.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -79,6 +82,96 @@ TEST(SamplerKeysExact, KeyFormChannels) {
     channels.push_back(std::move(*b.channel));
   }
   expect_keys_exact(channels, "key form");
+}
+
+// The kernels this CPU runs (the others are refused: sampler_kernel_test.cpp).
+std::vector<SamplerKernel> kernels_here(const std::vector<Channel>& channels) {
+  std::vector<SamplerKernel> out;
+  for (SamplerKernel k : {SamplerKernel::avx512, SamplerKernel::avx2, SamplerKernel::portable}) {
+    try {
+      const Sampler s(channels, {}, {.kernel = k});
+      out.push_back(k);
+    } catch (const std::invalid_argument&) {
+    }
+  }
+  return out;
+}
+
+// At t_i + k·period for every segment start t_i and k in [−3, 3] (k = 1 at the first key: the
+// seam start + period), in double as a caller computes them, so that most round: the full sample
+// and the subset both return float(Channel::value(t)) exactly, in every kernel.
+void expect_repetitions_exact(const std::vector<Channel>& channels, const std::string& what) {
+  const std::vector<SamplerKernel> kernels = kernels_here(channels);
+  ASSERT_FALSE(kernels.empty());
+  for (SamplerKernel kernel : kernels) {
+    const Sampler sampler(channels, {}, {.kernel = kernel});
+    SamplerCursor cursor = sampler.make_cursor(), single = sampler.make_cursor();
+    std::vector<float> out(channels.size());
+    int failures = 0;
+    for (std::uint32_t i = 0; i < channels.size() && failures < 20; ++i) {
+      const Channel& c = channels[i];
+      ASSERT_TRUE(c.wraps());
+      for (double key : joints(c)) {
+        for (int k = -3; k <= 3; ++k) {
+          const double t = key + k * c.period();
+          const float exact = static_cast<float>(c.value(t));
+          sampler.sample(t, cursor, out);
+          float one;
+          sampler.sample(t, single, std::span<const std::uint32_t>(&i, 1),
+                         std::span<float>(&one, 1));
+          if (out[i] != exact || one != exact) {
+            ++failures;
+            ADD_FAILURE() << what << " " << to_string(kernel) << " channel " << i << " (start "
+                          << c.start() << ", period " << c.period() << ") at key " << key
+                          << " + " << k << " periods = " << t << ": " << out[i] << " and "
+                          << one << ", exact " << exact;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(SamplerKeysExact, WrappedSeamsAndRepetitionsOfEveryCurveType) {
+  reference::SpecGenerator gen(4049);
+  for (CurveType curve : kCurveTypes) {
+    std::vector<Channel> channels;
+    for (std::size_t count = 2; count <= 9; ++count) {
+      for (int rep = 0; rep < 6; ++rep) {
+        ChannelBuild b = Channel::build(gen.make(curve, count, true));
+        if (b.ok()) channels.push_back(std::move(*b.channel));
+      }
+    }
+    ASSERT_GT(channels.size(), 20u) << to_string(curve);
+    expect_repetitions_exact(channels, std::string(to_string(curve)));
+  }
+}
+
+TEST(SamplerKeysExact, WrappedKeyFormSeams) {
+  reference::SpecGenerator gen(11);
+  const Interp interps[] = {Interp::held,  Interp::held_next, Interp::linear, Interp::bezier,
+                            Interp::hermite, Interp::sine,    Interp::back,   Interp::bounce};
+  std::vector<Channel> channels;
+  for (int c = 0; c < 40; ++c) {
+    ChannelSpec spec;
+    spec.name = "k";
+    spec.wrap = true;
+    double t = gen.uniform(-3.0, 3.0);
+    const double first = t;
+    for (int k = 0; k < 5; ++k) {
+      Key key;
+      key.t = t;
+      key.v = gen.uniform(-3.0, 3.0);
+      key.interp = interps[gen.pick(std::size(interps))];
+      spec.keys.push_back(key);
+      t += gen.uniform(0.2, 2.0);
+    }
+    spec.period = t - first;  // jittered: start + period rounds
+    ChannelBuild b = Channel::build(spec);
+    ASSERT_TRUE(b.ok());
+    channels.push_back(std::move(*b.channel));
+  }
+  expect_repetitions_exact(channels, "key form");
 }
 
 }  // namespace

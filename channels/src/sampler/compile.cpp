@@ -8,11 +8,13 @@
 // then the next value. A parametric Bézier segment (its t(u) inverted offline), an easing segment
 // (t linear; pieces cut at the easing's kinks) and a slerp segment are interpolated by a polynomial
 // of degree kDegree (7) at the kDegree + 1 Chebyshev extrema, which include the piece's ends, so a
-// piece that starts at a key starts at float(θ); each is checked against the exact graph (t(u),
-// θ(u)) on a dense grid of u, with the float arithmetic of the runtime (kernels.hpp's local_x and
-// horner); where one polynomial is over the tolerance the piece is cut at the longest length that
-// fits (bisection on its end, in u: that concentrates pieces where t′(u) is small, near-vertical
-// tangents). Every piece, exact ones included, is verified.
+// piece that starts at a key starts at float(θ) (and every piece keeps its value at its end, θ
+// there rounded once, for the times that round to its end: kernels.hpp, pin_end); each is checked
+// against the exact graph (t(u), θ(u)) on a dense grid of u, with the float arithmetic of the
+// runtime (kernels.hpp's local_x, horner and pin_end); where one polynomial is over the tolerance
+// the piece is cut at the longest length that fits (bisection on its end, in u: that concentrates
+// pieces where t′(u) is small, near-vertical tangents). Every piece, exact ones included, is
+// verified.
 //
 // Open channels with hold or linear ends are the direct group: their ends are two extra pieces
 // (before the first key, after the last). Wrapped channels of one period are laid out on [0,
@@ -47,17 +49,22 @@ using detail::local_x;
 using detail::piece_scale;
 using Kind = detail::SamplerGroup::Kind;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr float kNoEnd = std::numeric_limits<float>::quiet_NaN();
 
 // One channel's pieces as the fitter makes them; finish() appends them to the Sampler's arrays with
 // as many coefficients per piece as the channel's largest piece needs.
 struct PieceArrays {
   std::vector<double> starts;
   std::vector<std::array<float, Sampler::kDegree + 1>> coefs;
+  std::vector<float> ends;
   int count = 1;
 
-  void push(double t0, const float* c, int n) {
+  // `end`: the piece's value at its end, θ there rounded once (NaN for the pieces before and after
+  // an open channel's keys, which have no end).
+  void push(double t0, const float* c, int n, float end) {
     while (n > 1 && c[n - 1] == 0.0f) --n;  // trailing zeros (a hold piece keeps one)
     starts.push_back(t0);
+    ends.push_back(end);
     auto& a = coefs.emplace_back();
     a.fill(0.0f);
     std::copy(c, c + n, a.begin());
@@ -68,10 +75,14 @@ struct PieceArrays {
               std::vector<std::uint8_t>& coef_count) {
     start.insert(start.end(), starts.begin(), starts.end());
     start.push_back(end);
-    for (const auto& a : coefs) coef.insert(coef.end(), a.begin(), a.begin() + count);
+    for (std::size_t p = 0; p < coefs.size(); ++p) {
+      coef.insert(coef.end(), coefs[p].begin(), coefs[p].begin() + count);
+      coef.push_back(ends[p]);
+    }
     coef_count.push_back(static_cast<std::uint8_t>(count));
     starts.clear();
     coefs.clear();
+    ends.clear();
     count = 1;
   }
 };
@@ -140,12 +151,12 @@ class PieceFitter {
   // the key (scale −1, x = key − t ≥ 0).
   void before(double value, double slope) {
     const float c[2] = {coefficient(value), coefficient(-slope)};
-    out_.push(-kInf, c, 2);
+    out_.push(-kInf, c, 2, kNoEnd);
   }
   // A piece from t0 on, θ = value + slope·(t − t0) (after the keys; a constant channel).
   void after(double t0, double value, double slope) {
     const float c[2] = {coefficient(value), coefficient(slope)};
-    out_.push(t0, c, 2);
+    out_.push(t0, c, 2, kNoEnd);
   }
 
   // The part of segment `s` whose frame time t(u) − shift lies in [ta, tb], as few pieces as the
@@ -158,7 +169,7 @@ class PieceFitter {
     kind_ = s.kind;
     if (s.kind == SegmentKind::constant) {
       const float c[1] = {coefficient(s.bezier.v[0].y)};
-      out_.push(ta, c, 1);
+      out_.push(ta, c, 1, c[0]);
       return;
     }
     if (s.kind == SegmentKind::constant_next) {
@@ -256,24 +267,24 @@ class PieceFitter {
     const double v0 = b_->v[0].y, v3 = b_->v[3].y;
     const float after[1] = {coefficient(v3)};
     if (ta > b_->v[0].x - shift_) {
-      out_.push(ta, after, 1);
+      out_.push(ta, after, 1, after[0]);
       return;
     }
     const double next = std::nextafter(ta, kInf);
     if (!(next < tb)) {
       const float at[1] = {coefficient(v0)};
-      out_.push(ta, at, 1);
+      out_.push(ta, at, 1, at[0]);
       return;
     }
     chord(ta, next, v0, v3);
-    out_.push(next, after, 1);
+    out_.push(next, after, 1, after[0]);
   }
 
   // The straight piece from va at ta to vb at tb (exactly va at ta).
   void chord(double ta, double tb, double va, double vb) {
     const double x_end = static_cast<double>(local_x(tb, ta, piece_scale(ta, tb)));
     const float c[2] = {coefficient(va), x_end > 0.0 ? coefficient((vb - va) / x_end) : 0.0f};
-    out_.push(ta, c, 2);
+    out_.push(ta, c, 2, coefficient(vb));
   }
 
   // Pieces over [ua, u_end] (frame times [t_from, tb]) of the current segment.
@@ -320,7 +331,7 @@ class PieceFitter {
           best = fit(ua, u_to, t_from, t_to);
         }
       }
-      out_.push(t_from, best.c, kCoefs);
+      out_.push(t_from, best.c, kCoefs, best.end);
       worst_ = std::max(worst_, best.error);
       ua = u_to;
       t_from = t_to;
@@ -365,6 +376,7 @@ class PieceFitter {
   struct Fit {
     float c[kCoefs];
     float scale;
+    float end;  // the value at the piece's end (kernels.hpp, pin_end)
     double error;
   };
 
@@ -375,7 +387,8 @@ class PieceFitter {
     for (int j = 0; j <= grid; ++j) {
       const double u = ua + (ub - ua) * j / grid;
       const float x = local_x(t_of(u) - shift_, ta, f.scale);
-      const double d = std::abs(static_cast<double>(horner(f.c, kCoefs, x)) - theta_of(u));
+      const float v = detail::pin_end(horner(f.c, kCoefs, x), x, f.end);
+      const double d = std::abs(static_cast<double>(v) - theta_of(u));
       if (!(d <= e)) e = std::isnan(d) ? kInf : d;
     }
     return e;
@@ -392,6 +405,7 @@ class PieceFitter {
     const double h = tb - ta;
     Fit f{};
     f.scale = piece_scale(ta, tb);
+    f.end = coefficient(theta_of(ub));
     // The x the runtime computes at tb: the piece spans [0, x_end].
     const double x_end = static_cast<double>(local_x(tb, ta, f.scale));
     std::array<double, kCoefs> a{};
@@ -607,7 +621,18 @@ std::vector<SamplerRefusal> Sampler::refusals(std::span<const Channel> channels)
   return out;
 }
 
-Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> tracks) {
+Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> tracks,
+                 const SamplerSettings& settings) {
+  const double tolerance = settings.tolerance;
+  if (!(tolerance >= SamplerSettings::kMinTolerance &&
+        tolerance <= SamplerSettings::kMaxTolerance)) {
+    throw std::invalid_argument("the Sampler's tolerance " + format_number(tolerance) +
+                                " is outside [" + format_number(SamplerSettings::kMinTolerance) +
+                                ", " + format_number(SamplerSettings::kMaxTolerance) +
+                                "] (a relative accuracy bound)");
+  }
+  // Before anything is compiled: a kernel the CPU lacks is refused at once.
+  const detail::Kernels& kernels = detail::select_kernels(settings.kernel);
   if (std::vector<SamplerRefusal> refused = refusals(channels); !refused.empty()) {
     throw SamplerRangeError(std::move(refused));
   }
@@ -634,7 +659,8 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
   }
   static std::atomic<std::uint64_t> serial{0};
   d.id = ++serial;
-  d.kernels = &detail::select_kernels();
+  d.kernels = &kernels;
+  d.tolerance = tolerance;
   const std::size_t n = channels.size();
   // Per channel (caller's order): its fit tolerance, and its group.
   std::vector<double> tolerances(n);
@@ -644,7 +670,7 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
     const ValueScale vs = value_scale(ch);
     // The tolerance, but never below what a float can hold of the channel's values (a flat channel
     // at 851728.17 is 0.03 off in any float): beyond that splitting gains nothing.
-    tolerances[i] = std::max(kFitTolerance * (1.0 + vs.range), 0x1p-22 * vs.magnitude);
+    tolerances[i] = std::max(kFitShare * tolerance * (1.0 + vs.range), 0x1p-22 * vs.magnitude);
     if (ch.segments().empty()) {
       kinds[i] = Kind::direct;
     } else if (ch.wraps()) {

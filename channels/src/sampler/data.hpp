@@ -54,9 +54,11 @@ struct SamplerData {
   std::vector<double> start;
   // Per internal channel i: its pieces (and end) are start[first[i] … first[i + 1] − 1].
   std::vector<std::uint32_t> first;
-  // The coefficients: channel i's piece p has coef_count[i] of them (1 for a step channel, 2 for a
-  // straight one, 4 for hermite, 8 for parametric ones: the most any of its pieces needs) at
-  // coef[coef_first[i] + (p − first[i]) · coef_count[i]].
+  // The coefficients: channel i's piece p has m = coef_count[i] of them (1 for a step channel, 2
+  // for a straight one, 4 for hermite, 8 for parametric ones: the most any of its pieces needs) at
+  // coef[coef_first[i] + (p − first[i]) · (m + 1)] (piece_coefs), followed by its end value: θ at
+  // the piece's end rounded once to float (NaN for the pieces before and after an open channel's
+  // keys; kernels.hpp, pin_end), in the same cache line as the coefficients a refill reads.
   std::vector<float> coef;
   std::vector<std::uint32_t> coef_first;
   std::vector<std::uint8_t> coef_count;
@@ -81,6 +83,8 @@ struct SamplerData {
   std::vector<std::uint32_t> quats;
   std::vector<std::int64_t> quat_first;
   double fit_error = 0.0;
+  // SamplerSettings::tolerance: the relative bound the pieces were fitted to.
+  double tolerance = Sampler::kAccuracyBound;
   // The hot loops this sampler runs (kernels.cpp picks them for the CPU).
   const Kernels* kernels = &portable_kernels();
   // The serial number cursors are checked against (0: the empty sampler).
@@ -88,6 +92,11 @@ struct SamplerData {
 
   std::size_t channel_count() const { return output.size(); }
 };
+
+// Channel i's piece p: its coef_count[i] coefficients, then its end value.
+inline const float* piece_coefs(const SamplerData& d, std::uint32_t p, std::uint32_t i) {
+  return &d.coef[d.coef_first[i] + (p - d.first[i]) * (d.coef_count[i] + 1u)];
+}
 
 // The x scale of a piece from its start and end, at compile and load time alike: ≈ 1/length; −1 for
 // the piece before the keys (it runs backwards from its end), 1 for the one after them.

@@ -3,8 +3,8 @@
 // — after runtime.cpp's scalar fix-up of the few that left their piece or will leave it next frame
 // — the vectorised Horner loop; for the mapped group, first a vectorised test of which channels'
 // times lie outside their keyed range. kernels.cpp compiles these loops once per instruction set (a
-// Kernels table each: portable x86-64, AVX2 + FMA) and picks one for the CPU when a sampler is
-// built.
+// Kernels table each: portable x86-64, AVX2 + FMA, AVX-512 + FMA) and picks one when a sampler is
+// built (SamplerSettings::kernel).
 #pragma once
 
 #include <cstddef>
@@ -26,8 +26,9 @@ constexpr float kClampf = 1e38f;
 // extrapolation or cycle-offset far away) is the largest float of its sign, never infinity.
 constexpr float kMaxf = std::numeric_limits<float>::max();
 
-// The portable runtime arithmetic, for the compiler's verification of every piece (the AVX2 loop
-// fuses the multiply-adds; the fit tolerance leaves room for that difference of an ulp or two).
+// The portable runtime arithmetic, for the compiler's verification of every piece (the AVX2 and
+// AVX-512 loops fuse the multiply-adds; the fit tolerance leaves room for that difference of an
+// ulp or two).
 inline float local_x(double t, double origin, float scale) {
   const float x = static_cast<float>(t - origin) * scale;
   return x < kClampf ? x : kClampf;
@@ -38,12 +39,27 @@ inline float horner(const float* c, int n, float x) {
   return v;
 }
 
+// At its end (x within two float ulps of 1, where x lands for every time that rounds to just before
+// the next piece's start: t mod period, a repetition's local time) a piece gives its end value, θ
+// there rounded once to float as Channel gives it, instead of a Horner sum of terms anchored at
+// the piece's start, which is a rounding or two off (or many, where the start value is much larger
+// than the end's). NaN end: the pieces before and after an open channel's keys, which have none.
+// The difference from the polynomial there is the slope over 2^−23 of the piece: a negligible part
+// of the bound, and the fitter verifies every piece with it.
+constexpr float kPinX = 1.0f - 0x1p-23f;
+constexpr float kNoPin = 2e38f;  // above every x (kClampf)
+inline float pin_end(float v, float x, float end) {
+  const float from = end == end ? kPinX : kNoPin;
+  return x >= from ? end : v;
+}
+
 // What the hot loops read: the cursor's arrays and the block.
 struct Block {
   const double* lo;
   const double* hi;
   const float* scale;
-  const float* c;  // coefficient k of channel i at c[k * stride + i]
+  const float* pin;  // the value at the piece's end (pin_end)
+  const float* c;    // coefficient k of channel i at c[k * stride + i]
   std::size_t stride;
   std::uint32_t begin, end;
 };
@@ -69,8 +85,8 @@ struct Kernels {
 
 // The x86-64 baseline loops (any CPU).
 const Kernels& portable_kernels();
-// The best loops this CPU runs; the portable ones when the environment variable
-// ANIMCURVE_SAMPLER_PORTABLE is set to anything but "" or "0".
-const Kernels& select_kernels();
+// The loops a SamplerSettings::kernel names: automatic is the best this CPU runs (AVX-512, AVX2,
+// portable); a named one the CPU lacks throws std::invalid_argument naming what it lacks.
+const Kernels& select_kernels(SamplerKernel kernel);
 
 }  // namespace animcurve::detail

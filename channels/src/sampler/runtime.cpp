@@ -99,6 +99,7 @@ void SamplerRuntime::prepare(const SamplerData& d, SamplerCursor& cursor) {
   cursor.lo_.assign(n, 0.0);
   cursor.hi_.assign(n, 0.0);
   cursor.scale_.assign(n, 1.0f);
+  cursor.end_.assign(n, std::numeric_limits<float>::quiet_NaN());
   cursor.c_.assign(n * kCoefs, 0.0f);
   cursor.piece_.resize(n);
   for (std::size_t i = 0; i < n; ++i) cursor.piece_[i] = d.first[i];
@@ -171,7 +172,8 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
   cursor.hi_[i] = p == last ? kInf : d.start[p + 1];
   cursor.scale_[i] = piece_scale(d.start[p], d.start[p + 1]);
   const std::uint32_t m = d.coef_count[i];
-  const float* c = &d.coef[d.coef_first[i] + (p - d.first[i]) * m];
+  const float* c = piece_coefs(d, p, i);
+  cursor.end_[i] = c[m];
   const std::size_t n = cursor.count_;
   for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(kCoefs); ++k) {
     cursor.c_[k * n + i] = k < m ? c[k] : 0.0f;
@@ -180,10 +182,9 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
 
 void SamplerRuntime::prefetch(const SamplerData& d, std::uint32_t p, std::uint32_t i) {
   __builtin_prefetch(&d.start[p + 1]);
-  const std::uint32_t m = d.coef_count[i];
-  const float* c = &d.coef[d.coef_first[i] + (p - d.first[i]) * m];
+  const float* c = piece_coefs(d, p, i);
   __builtin_prefetch(c);
-  __builtin_prefetch(c + m - 1);
+  __builtin_prefetch(c + d.coef_count[i]);  // the end value
 }
 
 void SamplerRuntime::refill(const SamplerData& d, double t, std::uint32_t i,
@@ -249,9 +250,9 @@ void SamplerRuntime::refill_block(const SamplerData& d, double t, std::uint32_t 
   for_each_flagged(flags, n, 1, [&](std::uint32_t j) {
     const std::uint32_t i = begin + j;
     found[j] = find(d, t, i, cursor);
-    const float* c = &d.coef[d.coef_first[i] + (found[j] - d.first[i]) * d.coef_count[i]];
+    const float* c = piece_coefs(d, found[j], i);
     __builtin_prefetch(c);
-    __builtin_prefetch(c + d.coef_count[i] - 1);
+    __builtin_prefetch(c + d.coef_count[i]);
   });
   for_each_flagged(flags, n, 1, [&](std::uint32_t j) { load(d, found[j], begin + j, cursor); });
 }
@@ -264,6 +265,7 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
   Block b{cursor.lo_.data(),
           cursor.hi_.data(),
           cursor.scale_.data(),
+          cursor.end_.data(),
           cursor.c_.data(),
           cursor.count_,
           0,
@@ -394,6 +396,7 @@ void SamplerRuntime::sample_subset(const SamplerData& d, double t, SamplerCursor
   Block b{cursor.lo_.data(),
           cursor.hi_.data(),
           cursor.scale_.data(),
+          cursor.end_.data(),
           cursor.c_.data(),
           cursor.count_,
           0,
@@ -450,14 +453,17 @@ std::size_t Sampler::memory_bytes() const {
 }
 
 std::size_t Sampler::hot_bytes_per_frame() const {
-  // lo, hi, scale, kDegree + 1 coefficients; the output index; the float written.
-  return channel_count() * (2 * sizeof(double) + sizeof(float) + detail::kCoefs * sizeof(float) +
-                            sizeof(std::uint32_t) + sizeof(float));
+  // lo, hi, scale, end value, kDegree + 1 coefficients; the output index; the float written.
+  return channel_count() * (2 * sizeof(double) + 2 * sizeof(float) +
+                            detail::kCoefs * sizeof(float) + sizeof(std::uint32_t) +
+                            sizeof(float));
 }
 
 double Sampler::fit_error() const { return data().fit_error; }
 
 const char* Sampler::kernel() const { return data().kernels->name; }
+
+double Sampler::tolerance() const { return data().tolerance; }
 
 SamplerCursor Sampler::make_cursor() const {
   SamplerCursor c;

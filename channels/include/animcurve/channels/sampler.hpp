@@ -8,7 +8,8 @@
 // polynomials interpolated at Chebyshev nodes and verified on a dense grid against the exact
 // θ(t), split only where one does not fit.
 // A sample is then: the time map (once per group of channels), the cursor check, Horner — the
-// last two in a loop compiled for AVX2/FMA and for portable x86-64, chosen at start-up.
+// last two in a loop compiled for AVX-512, AVX2/FMA and portable x86-64, chosen when a sampler is
+// built (SamplerSettings::kernel).
 //
 // This header is the API; the compiled data and the code behind it live in channels/src/sampler/
 // (compile.cpp, kernels.cpp, runtime.cpp, parallel.cpp).
@@ -80,13 +81,34 @@ class SamplerCursor {
   // (the piece before the keys runs backwards from the first key, so x stays ≥ 0) …
   std::vector<float> scale_;
   // … and θ = c0 + c1·x + … + c7·x⁷ (kDegree = 7; unused ones zero): coefficient k of
-  // channel i at c_[k · count_ + i].
+  // channel i at c_[k · count_ + i]; at the piece's end (x within two float ulps of 1) its
+  // value there, end_ (NaN: the piece has no end).
   std::vector<float> c_;
+  std::vector<float> end_;
   // Per channel: the index of that piece in the sampler's pieces (read on a miss only).
   std::vector<std::uint32_t> piece_;
   // Per channel (caller's order), scratch for normalising quaternion tracks in a subset.
   std::vector<float> norm_;
 };
+
+// The instruction set of a Sampler's hot loop: the best the CPU has (AVX-512, else AVX2 with FMA,
+// else the x86-64 baseline), or one of them by name. A kernel the CPU lacks is refused.
+enum class SamplerKernel : std::uint8_t { automatic, avx512, avx2, portable };
+
+// How a Sampler is compiled.
+struct SamplerSettings {
+  // The relative accuracy bound the pieces are fitted to (Sampler::Bound): a sample is within
+  // tolerance × (1 + the channel's key value range), plus float's own resolution, of the exact
+  // value. From kMinTolerance to kMaxTolerance; a smaller one makes more pieces (memory, cache
+  // misses), a larger one fewer.
+  double tolerance = 1e-5;
+  SamplerKernel kernel = SamplerKernel::automatic;
+  static constexpr double kMinTolerance = 1e-7;
+  static constexpr double kMaxTolerance = 1e-2;
+};
+
+// "automatic", "avx512", "avx2" or "portable".
+const char* to_string(SamplerKernel kernel);
 
 class Sampler {
  public:
@@ -100,8 +122,10 @@ class Sampler {
   // = 1 within a few float epsilon; a sample whose four components are all 0 stays 0, never
   // NaN). Vector tracks need nothing beyond their component channels. Slerp segments are
   // fitted within the accuracy bound like easing segments. Throws std::invalid_argument for a
-  // track beyond the channels or a channel in two quaternion tracks.
-  explicit Sampler(std::span<const Channel> channels, std::span<const Track> tracks = {});
+  // track beyond the channels or a channel in two quaternion tracks, for a tolerance outside
+  // [kMinTolerance, kMaxTolerance] (or NaN), and for a kernel the CPU does not have.
+  explicit Sampler(std::span<const Channel> channels, std::span<const Track> tracks = {},
+                   const SamplerSettings& settings = {});
 
   // The float runtime's domain, per channel: every segment between kMinSpacing and
   // kMaxSpacing seconds long (a wrapped channel's period at most kMaxSpacing), every control
@@ -122,7 +146,9 @@ class Sampler {
   SamplerCursor make_cursor() const;
 
   // All channels at time t into out (out[c] is channel c). Throws std::invalid_argument when
-  // out.size() != channel_count(), before anything is written.
+  // out.size() != channel_count(), before anything is written. At a key time, and at a time a
+  // rounding away from one (a wrapped channel's seam start() + period(), a key time plus whole
+  // periods), every entry point returns exactly float(Channel::value(t)), in every kernel.
   void sample(double t, SamplerCursor& cursor, std::span<float> out) const;
   // The chosen channels (indices) at time t: out[k] is channel subset[k]. A quaternion
   // track is normalised here only when all four of its components are in the subset (in any
@@ -155,30 +181,36 @@ class Sampler {
   // The largest error of a piece against the exact θ(t) found while compiling (dense grid,
   // float evaluation included), relative to 1 + the channel's key value range.
   double fit_error() const;
-  // The instruction set of the hot loop this sampler runs: "avx2" (AVX2 and FMA, when the CPU
-  // has them) or "portable" (x86-64 baseline). Setting the environment variable
-  // ANIMCURVE_SAMPLER_PORTABLE=1 before compiling a sampler forces the portable loop (tests).
+  // The instruction set of the hot loop this sampler runs (SamplerSettings::kernel): "avx512"
+  // (AVX-512 F, VL, BW, DQ and FMA), "avx2" (AVX2 and FMA) or "portable" (x86-64 baseline).
+  // The two FMA kernels give the same floats bit for bit; the portable one rounds each
+  // multiply-add twice and may differ from them by an ulp or two, within the bound.
   const char* kernel() const;
+  // The accuracy bound this sampler was fitted to (SamplerSettings::tolerance).
+  double tolerance() const;
   // The documented accuracy bound (docs/performance.md, "Accuracy"): a sample of a channel
-  // whose exact value is θ is within accuracy_bound(channel).at(θ) of it, that is
-  // kAccuracyBound × (1 + R) + 4 float roundings of |θ| + 2M, R the range and M the largest
-  // magnitude of the channel's control values and keys. The second term is float's own
-  // resolution: a value near 0 reached from keys far from 0 (linear extrapolation,
-  // cycle-offset) is a sum of float terms as large as the keys. fit_error() above
-  // kAccuracyBound means some piece could not meet it (times so large that double no longer
-  // resolves the key spacing).
+  // whose exact value is θ, from a sampler of tolerance τ, is within accuracy_bound(channel,
+  // τ).at(θ) of it, that is τ × (1 + R) + 4 float roundings of |θ| + 2M, R the range and M
+  // the largest magnitude of the channel's control values and keys. The second term is
+  // float's own resolution: a value near 0 reached from keys far from 0 (linear
+  // extrapolation, cycle-offset) is a sum of float terms as large as the keys. fit_error()
+  // above the tolerance means some piece could not meet it (times so large that double no
+  // longer resolves the key spacing). kAccuracyBound is the default tolerance.
   static constexpr double kAccuracyBound = 1e-5;
   struct Bound {
-    double range = 0.0;      // R
-    double magnitude = 0.0;  // M
+    double range = 0.0;                 // R
+    double magnitude = 0.0;             // M
+    double tolerance = kAccuracyBound;  // τ
     double at(double exact) const;
   };
-  // R and M of one channel: a pass over its segments, not meant for a sampling loop.
-  static Bound accuracy_bound(const Channel& channel);
-  // A piece whose relative error exceeds this is split (six tenths of the 1e-5 bound,
+  // R and M of one channel (and τ = tolerance): a pass over its segments, not meant for a
+  // sampling loop. For a sampler built with other settings: accuracy_bound(ch, s.tolerance()).
+  static Bound accuracy_bound(const Channel& channel, double tolerance = kAccuracyBound);
+  // A piece whose relative error exceeds kFitShare × the tolerance is split (six tenths,
   // leaving room for the float rounding of time and value and for the error between the
-  // points of the verification grid).
-  static constexpr double kFitTolerance = 6e-6;
+  // points of the verification grid); kFitTolerance is that of the default tolerance.
+  static constexpr double kFitShare = 0.6;
+  static constexpr double kFitTolerance = kFitShare * kAccuracyBound;
   // The highest polynomial degree of a piece. Degree 7 against 5: 20 % fewer pieces and less
   // memory for two more multiply-adds per sample (docs/performance.md).
   static constexpr int kDegree = 7;
