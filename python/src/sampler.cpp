@@ -117,7 +117,19 @@ double finite_time(py::handle t) {
   return v;
 }
 
-std::unique_ptr<PySampler> make_sampler(py::handle source) {
+// kernel= of Sampler(): "auto", "avx512", "avx2" or "portable".
+SamplerKernel kernel_named(const std::string& name) {
+  if (name == "auto") return SamplerKernel::automatic;
+  if (name == "avx512") return SamplerKernel::avx512;
+  if (name == "avx2") return SamplerKernel::avx2;
+  if (name == "portable") return SamplerKernel::portable;
+  throw py::value_error("kernel must be 'auto', 'avx512', 'avx2' or 'portable', got '" + name +
+                        "'");
+}
+
+std::unique_ptr<PySampler> make_sampler(py::handle source, double tolerance,
+                                        const std::string& kernel) {
+  const SamplerSettings settings{tolerance, kernel_named(kernel)};
   auto out = std::make_unique<PySampler>();
   std::vector<Channel> copies;
   const std::vector<Channel>* channels = &copies;
@@ -146,12 +158,15 @@ std::unique_ptr<PySampler> make_sampler(py::handle source) {
   {
     py::gil_scoped_release release;
     try {
-      out->sampler = std::make_shared<const Sampler>(*channels, tracks);
+      out->sampler = std::make_shared<const Sampler>(*channels, tracks, settings);
     } catch (const SamplerRangeError& e) {
       refused = e.what();  // raised once the GIL is held again
+    } catch (const std::invalid_argument& e) {
+      refused = e.what();  // a tolerance out of range, a kernel the CPU lacks
     }
   }
-  // A channel beyond the float runtime's range: ValueError naming it (Channel still evaluates it).
+  // A channel beyond the float runtime's range, a bad setting: ValueError naming it (Channel still
+  // evaluates the channel).
   if (!refused.empty()) throw py::value_error(refused);
   return out;
 }
@@ -203,13 +218,24 @@ void bind_sampler(py::module_& m) {
       "The float runtime, compiled once from a Scene or a list of Channels. sample() writes "
       "float32 values into a caller-owned array without copying and releases the GIL, so "
       "threads with their own cursors sample in parallel.")
-      .def(py::init(&make_sampler), py::arg("source"))
+      .def(py::init(&make_sampler), py::arg("source"), py::kw_only(),
+           py::arg("tolerance") = SamplerSettings{}.tolerance, py::arg("kernel") = "auto",
+           "Compiles the channels. tolerance: the relative accuracy bound the pieces are fitted "
+           "to (1e-7 to 1e-2); kernel: the hot loop's instruction set, 'auto' (the best the CPU "
+           "has), 'avx512', 'avx2' or 'portable' (ValueError for one the CPU lacks).")
       .def_property_readonly("channel_count",
                              [](const PySampler& s) { return s.sampler->channel_count(); })
       .def_property_readonly("channel_names", [](const PySampler& s) { return s.names; },
                              "The channels' names, in the order sample() writes them.")
       .def_property_readonly("kernel", [](const PySampler& s) { return s.sampler->kernel(); },
-                             "'avx2' or 'portable': the instruction set of the hot loop.")
+                             "'avx512', 'avx2' or 'portable': the instruction set of the hot "
+                             "loop.")
+      .def_property_readonly("tolerance",
+                             [](const PySampler& s) { return s.sampler->tolerance(); },
+                             "The relative accuracy bound the pieces were fitted to.")
+      .def_property_readonly("segment_count",
+                             [](const PySampler& s) { return s.sampler->segment_count(); },
+                             "The number of compiled pieces.")
       .def_property_readonly("memory_bytes",
                              [](const PySampler& s) { return s.sampler->memory_bytes(); })
       .def_property_readonly("fit_error",

@@ -19,7 +19,7 @@ def test_sample_into_out_without_copy(scene):
     sampler = animcurve.Sampler(scene)
     assert sampler.channel_count == len(scene.channels)
     assert sampler.channel_names == list(scene.channels)
-    assert sampler.kernel in ("avx2", "portable")
+    assert sampler.kernel in ("avx512", "avx2", "portable")
     assert sampler.memory_bytes > 0 and 0 <= sampler.fit_error < 1e-5
     cursor = sampler.cursor()
     out = np.full(sampler.channel_count, np.nan, dtype=np.float32)
@@ -64,6 +64,49 @@ def test_sampler_from_channels():
     empty = animcurve.Sampler([])
     assert empty.channel_count == 0
     assert empty.sample(0.0, empty.cursor()).shape == (0,)
+
+
+def test_tolerance_and_kernel(scene):
+    default = animcurve.Sampler(scene)
+    assert default.tolerance == 1e-5
+    coarse = animcurve.Sampler(scene, tolerance=1e-3)
+    fine = animcurve.Sampler(scene, tolerance=1e-7)
+    assert coarse.tolerance == 1e-3 and fine.tolerance == 1e-7
+    assert coarse.segment_count <= default.segment_count <= fine.segment_count
+    assert coarse.segment_count < fine.segment_count
+    # Each within its own bound: tolerance × (1 + R), plus four float roundings of |θ| + 2M (R
+    # the range and M the largest magnitude of the keys).
+    times = np.arange(61) / 60
+    exact = scene.eval(times)
+    keys = [c.keys[:, 1] for c in scene.channels.values()]
+    scale = 1 + np.array([np.ptp(k) for k in keys])
+    magnitude = np.array([np.max(np.abs(k)) for k in keys])
+    rounding = 4 * np.finfo(np.float32).eps * (np.abs(exact) + 2 * magnitude)
+    for s in (coarse, fine):
+        got = s.sample_frames(times, s.cursor()).astype(np.float64)
+        assert np.all(np.abs(got - exact) <= s.tolerance * scale + rounding)
+    # The portable kernel runs on any x86-64 CPU; the FMA ones give the same floats bit for bit.
+    portable = animcurve.Sampler(scene, kernel="portable")
+    assert portable.kernel == "portable"
+    values = {}
+    for name in ("avx512", "avx2"):
+        try:
+            s = animcurve.Sampler(scene, kernel=name)
+        except ValueError as e:
+            assert name in str(e) and "automatic" in str(e)
+            continue
+        assert s.kernel == name
+        values[name] = s.sample_frames(times, s.cursor())
+    if len(values) == 2:
+        np.testing.assert_array_equal(values["avx512"], values["avx2"])
+    assert animcurve.Sampler(scene, kernel="auto").kernel == default.kernel
+
+
+@pytest.mark.parametrize("settings", [{"tolerance": 0.0}, {"tolerance": 0.5},
+                                      {"tolerance": float("nan")}, {"kernel": "sse9"}])
+def test_bad_settings_are_value_errors(scene, settings):
+    with pytest.raises(ValueError):
+        animcurve.Sampler(scene, **settings)
 
 
 @pytest.mark.parametrize("source", [3, "walk", [1, 2], None])
