@@ -164,9 +164,18 @@ int run(int argc, char** argv) {
   eval_cmd->add_option("--format", eval.format, "Output format")
       ->check(CLI::IsMember({"csv", "json"}))
       ->capture_default_str();
-  eval_cmd->add_flag("--runtime", eval.runtime,
-                     "Print what the float runtime Sampler returns (each value the shortest "
-                     "text of its float) instead of the exact double values");
+  CLI::Option* runtime_flag =
+      eval_cmd->add_flag("--runtime", eval.runtime,
+                         "Print what the float runtime Sampler returns (each value the shortest "
+                         "text of its float) instead of the exact double values");
+  eval_cmd
+      ->add_option("--kernel", eval.kernel,
+                   "The instruction set of --runtime's hot loop: the best the CPU has (auto), "
+                   "or one by name (an error when the CPU lacks it); avx512 and avx2 give the "
+                   "same floats, portable may differ from them by an ulp or two")
+      ->check(CLI::IsMember({"auto", "avx512", "avx2", "portable"}))
+      ->needs(runtime_flag)
+      ->capture_default_str();
   eval_cmd->add_option("-o,--output", eval.output,
                        "Write to FILE (complete or not at all) [default: standard output]");
   add_force(eval_cmd, eval.force);

@@ -35,6 +35,7 @@ struct EvalOptions {
   std::string output;  // empty or "-": standard output
   bool force = false;  // -o may replace a file without write permission (output.hpp)
   bool runtime = false;  // the float runtime Sampler's values instead of the exact doubles
+  std::string kernel = "auto";  // --runtime's hot loop: auto, avx512, avx2, portable
 };
 
 struct CheckOptions {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <iostream>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 
@@ -170,14 +171,24 @@ int run_eval(const EvalOptions& o) {
     }
     stride = chosen.size();
     Sampler sampler;
+    SamplerSettings settings;
+    settings.kernel = o.kernel == "avx512"     ? SamplerKernel::avx512
+                      : o.kernel == "avx2"     ? SamplerKernel::avx2
+                      : o.kernel == "portable" ? SamplerKernel::portable
+                                               : SamplerKernel::automatic;
     try {
-      sampler = Sampler(chosen, chosen_tracks);
+      sampler = Sampler(chosen, chosen_tracks, settings);
     } catch (const SamplerRangeError& e) {
       for (const SamplerRefusal& r : e.refused()) {
         print_error("--runtime: the float runtime cannot represent channel '" + r.name +
                     "' (/channels/" + std::to_string(chosen_index[r.index]) + "): " + r.reason +
                     "; its exact values are printed without --runtime");
       }
+      return kExitInvalid;
+    } catch (const std::invalid_argument& e) {
+      // A kernel this CPU lacks.
+      print_error(std::string("--kernel ") + o.kernel + ": " + e.what() +
+                  " (on the command line: --kernel auto)");
       return kExitInvalid;
     }
     // Outside the domain where the bound holds the values are still printed, never silently.

@@ -1,0 +1,84 @@
+// `animcurve eval --runtime --kernel NAME`: the float runtime's hot loop by name. The two FMA
+// kernels print the same floats, the portable one values within the runtime's accuracy of the
+// exact ones; a kernel the CPU lacks, a --kernel without --runtime and an unknown name are usage
+// errors (exit 2).
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cli_run.hpp"
+
+namespace animcurve::cli_test {
+namespace {
+
+bool cpu_has(const std::string& kernel) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  __builtin_cpu_init();
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (kernel == "avx2") return avx2;
+  if (kernel == "avx512") {
+    return avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+           __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq");
+  }
+  return true;
+#else
+  return kernel == "portable" || kernel == "auto";
+#endif
+}
+
+const std::string kWalk = kSamples + "walk_cycle.json";
+
+TEST(CliEvalKernel, EveryKernelTheCpuHasPrintsTheRuntimesValues) {
+  const CliRun exact = run_cli({"eval", kWalk, "--fps", "30"});
+  ASSERT_EQ(exact.exit, 0) << exact.err;
+  const auto reference = parse_csv(exact.out);
+  std::string fma_output;
+  for (const std::string kernel : {"auto", "avx512", "avx2", "portable"}) {
+    SCOPED_TRACE(kernel);
+    const CliRun r = run_cli({"eval", kWalk, "--fps", "30", "--runtime", "--kernel", kernel});
+    if (!cpu_has(kernel)) {
+      EXPECT_EQ(r.exit, 2);
+      EXPECT_NE(r.err.find("--kernel " + kernel), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find("--kernel auto"), std::string::npos) << r.err;
+      EXPECT_TRUE(r.out.empty());
+      continue;
+    }
+    ASSERT_EQ(r.exit, 0) << r.err;
+    const auto rows = parse_csv(r.out);
+    ASSERT_EQ(rows.size(), reference.size());
+    ASSERT_EQ(rows[0], reference[0]);  // the header
+    for (std::size_t f = 1; f < rows.size(); ++f) {
+      ASSERT_EQ(rows[f].size(), reference[f].size());
+      EXPECT_EQ(rows[f][0], reference[f][0]);  // the time
+      for (std::size_t k = 1; k < rows[f].size(); ++k) {
+        const double got = std::strtod(rows[f][k].c_str(), nullptr);
+        const double want = std::strtod(reference[f][k].c_str(), nullptr);
+        // The walk cycle's channels span less than 100: 1e-5 × (1 + 100), and float rounding.
+        EXPECT_LE(std::abs(got - want), 1e-5 * 101 + 1e-6 * std::abs(want))
+            << reference[0][k] << " at " << rows[f][0];
+      }
+    }
+    if (kernel == "avx512" || kernel == "avx2") {
+      if (fma_output.empty()) {
+        fma_output = r.out;
+      } else {
+        EXPECT_EQ(r.out, fma_output) << "avx512 and avx2 differ";
+      }
+    }
+  }
+}
+
+TEST(CliEvalKernel, KernelNeedsRuntimeAndAKnownName) {
+  const CliRun alone = run_cli({"eval", kWalk, "--kernel", "portable"});
+  EXPECT_EQ(alone.exit, 2);
+  EXPECT_NE(alone.err.find("--runtime"), std::string::npos) << alone.err;
+  const CliRun unknown = run_cli({"eval", kWalk, "--runtime", "--kernel", "sse9"});
+  EXPECT_EQ(unknown.exit, 2);
+  EXPECT_NE(unknown.err.find("sse9"), std::string::npos) << unknown.err;
+}
+
+}  // namespace
+}  // namespace animcurve::cli_test
