@@ -3,6 +3,7 @@
 // every piece ends at its end value rounded once, so a time that rounds to just before a key (a
 // wrapped channel's seam start + period, a key time plus a multiple of the period) returns it too.
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -172,6 +173,56 @@ TEST(SamplerKeysExact, WrappedKeyFormSeams) {
     channels.push_back(std::move(*b.channel));
   }
   expect_repetitions_exact(channels, "key form");
+}
+
+// A dual-valued key after a sloped segment: the segment ends at v_in, the next starts at v. The
+// times just before the key (one double below it, where the piece's local time rounds to 1) give
+// the left value float(v_in) exactly and the key time the right value float(v), open and
+// wrapped, repeated, in every kernel: a piece's end value is not always the next piece's start.
+TEST(SamplerKeysExact, DualValuedKeysEndTheirSegmentOnTheLeftValue) {
+  std::vector<Channel> channels;
+  for (const bool wrap : {false, true}) {
+    for (const Interp interp : {Interp::linear, Interp::hermite, Interp::bezier, Interp::sine}) {
+      ChannelSpec spec;
+      spec.name = "dual";
+      spec.wrap = wrap;
+      spec.period = 3.3;
+      Key a, b, c;
+      a.t = 0.1;
+      a.v = 0.0;
+      a.interp = interp;
+      b.t = 1.3;
+      b.v = 5.0;
+      b.v_in = 2.0;
+      b.interp = interp;
+      c.t = 2.45;
+      c.v = -1.0;
+      c.interp = interp;
+      spec.keys = {a, b, c};
+      ChannelBuild built = Channel::build(spec);
+      ASSERT_TRUE(built.ok()) << to_string(interp);
+      channels.push_back(std::move(*built.channel));
+    }
+  }
+  for (SamplerKernel kernel : kernels_here(channels)) {
+    const Sampler sampler(channels, {}, {.kernel = kernel});
+    SamplerCursor cursor = sampler.make_cursor();
+    std::vector<float> out(channels.size());
+    for (std::size_t i = 0; i < channels.size(); ++i) {
+      const Channel& ch = channels[i];
+      for (int k = 0; k <= (ch.wraps() ? 2 : 0); ++k) {
+        const double key = 1.3 + k * ch.period();
+        const double before = std::nextafter(key, -1.0);
+        for (const auto& [t, want] : {std::pair{before, 2.0f}, std::pair{key, 5.0f}}) {
+          SCOPED_TRACE(std::string(to_string(kernel)) + " channel " + std::to_string(i) +
+                       " t = " + std::to_string(t));
+          ASSERT_EQ(static_cast<float>(ch.value(t)), want);  // the exact path agrees
+          sampler.sample(t, cursor, out);
+          EXPECT_EQ(out[i], want);
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -70,16 +71,37 @@ struct PieceArrays {
     std::copy(c, c + n, a.begin());
     count = std::max(count, n);
   }
-  // `end`: where the last piece's normalisation ends (+∞: it has none, scale 1).
-  void finish(double end, std::vector<double>& start, std::vector<float>& coef,
-              std::vector<std::uint8_t>& coef_count) {
+  // `end`: where the last piece's normalisation ends (+∞: it has none, scale 1); `cyclic`: a
+  // wrapped channel, whose last piece ends where its first starts. The end values are stored only
+  // when some piece's differs from the one piece_end (data.hpp) derives from the next piece.
+  void finish(double end, bool cyclic, std::vector<double>& start, std::vector<float>& coef,
+              std::vector<std::uint8_t>& coef_shape) {
+    const std::size_t n = coefs.size();
+    auto derived = [&](std::size_t p) {
+      if (starts[p] == -std::numeric_limits<double>::infinity() || (p + 1 == n && !cyclic)) {
+        return std::numeric_limits<float>::quiet_NaN();
+      }
+      if (std::all_of(coefs[p].begin() + 1, coefs[p].begin() + count,
+                      [](float c) { return c == 0.0f; })) {
+        return coefs[p][0];  // a constant piece: its own value, up to a jump at its end
+      }
+      return coefs[p + 1 == n ? 0 : p + 1][0];
+    };
+    bool store = false;
+    for (std::size_t p = 0; p < n && !store; ++p) {
+      const float e = derived(p);
+      store = std::bit_cast<std::uint32_t>(e) != std::bit_cast<std::uint32_t>(ends[p]) &&
+              !(std::isnan(e) && std::isnan(ends[p]));
+    }
     start.insert(start.end(), starts.begin(), starts.end());
     start.push_back(end);
-    for (std::size_t p = 0; p < coefs.size(); ++p) {
+    for (std::size_t p = 0; p < n; ++p) {
       coef.insert(coef.end(), coefs[p].begin(), coefs[p].begin() + count);
-      coef.push_back(ends[p]);
+      if (store) coef.push_back(ends[p]);
     }
-    coef_count.push_back(static_cast<std::uint8_t>(count));
+    coef_shape.push_back(static_cast<std::uint8_t>(
+        count | (store ? detail::SamplerData::kEndsStored : 0) |
+        (cyclic ? detail::SamplerData::kCyclic : 0)));
     starts.clear();
     coefs.clear();
     ends.clear();
@@ -728,7 +750,7 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
     } else {
       fit_open(ch, fit);
     }
-    arrays.finish(end, d.start, d.coef, d.coef_count);
+    arrays.finish(end, ch.wraps(), d.start, d.coef, d.coef_shape);
     d.fit_error = std::max(d.fit_error,
                            std::max(0.0, fit.worst() - 0x1p-22 * vs.magnitude) / (1.0 + vs.range));
     if (kind == Kind::mapped) {
@@ -749,7 +771,7 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
   for (auto* v : {&d.first, &d.coef_first, &d.output, &d.internal}) v->shrink_to_fit();
   d.start.shrink_to_fit();
   d.coef.shrink_to_fit();
-  d.coef_count.shrink_to_fit();
+  d.coef_shape.shrink_to_fit();
   data_ = std::move(data);
 }
 

@@ -54,14 +54,21 @@ struct SamplerData {
   std::vector<double> start;
   // Per internal channel i: its pieces (and end) are start[first[i] … first[i + 1] − 1].
   std::vector<std::uint32_t> first;
-  // The coefficients: channel i's piece p has m = coef_count[i] of them (1 for a step channel, 2
-  // for a straight one, 4 for hermite, 8 for parametric ones: the most any of its pieces needs) at
-  // coef[coef_first[i] + (p − first[i]) · (m + 1)] (piece_coefs), followed by its end value: θ at
-  // the piece's end rounded once to float (NaN for the pieces before and after an open channel's
-  // keys; kernels.hpp, pin_end), in the same cache line as the coefficients a refill reads.
+  // The coefficients: channel i's piece p has m = coef_count(d, i) of them (1 for a step channel,
+  // 2 for a straight one, 4 for hermite, 8 for parametric ones: the most any of its pieces needs)
+  // at piece_coefs(d, p, i). Each piece's end value — θ at the piece's end rounded once to float,
+  // for the times that round to its end (kernels.hpp, pin_end; NaN for the pieces before and after
+  // an open channel's keys) — is, for most channels, the next piece's first coefficient (the
+  // first piece's for a wrapped channel's last), or a constant piece's own value: the refill
+  // derives it (piece_end). Only a channel where some piece ends elsewhere (a jump: a dual-valued
+  // key after a sloped segment, a wrapped channel's seam with a jump) stores every piece's end
+  // value after its coefficients.
+  // coef_shape[i]: m in the low bits, kEndsStored and kCyclic (a wrapped channel: its last piece
+  // ends where its first starts).
   std::vector<float> coef;
   std::vector<std::uint32_t> coef_first;
-  std::vector<std::uint8_t> coef_count;
+  std::vector<std::uint8_t> coef_shape;
+  static constexpr std::uint8_t kEndsStored = 0x80, kCyclic = 0x40, kCountMask = 0x0f;
   // Per internal channel: the caller's channel index it writes (the permutation back).
   std::vector<std::uint32_t> output;
   // Per caller channel index: its internal index (subset sampling only).
@@ -93,9 +100,38 @@ struct SamplerData {
   std::size_t channel_count() const { return output.size(); }
 };
 
-// Channel i's piece p: its coef_count[i] coefficients, then its end value.
+// Channel i's number of coefficients per piece, whether its pieces store their end values, and
+// the floats per piece.
+inline std::uint32_t coef_count(const SamplerData& d, std::uint32_t i) {
+  return d.coef_shape[i] & SamplerData::kCountMask;
+}
+inline bool ends_stored(const SamplerData& d, std::uint32_t i) {
+  return (d.coef_shape[i] & SamplerData::kEndsStored) != 0;
+}
+inline std::uint32_t piece_stride(const SamplerData& d, std::uint32_t i) {
+  return coef_count(d, i) + (ends_stored(d, i) ? 1u : 0u);
+}
+// Channel i's piece p: its coefficients (then its end value, when stored).
 inline const float* piece_coefs(const SamplerData& d, std::uint32_t p, std::uint32_t i) {
-  return &d.coef[d.coef_first[i] + (p - d.first[i]) * (d.coef_count[i] + 1u)];
+  return &d.coef[d.coef_first[i] + (p - d.first[i]) * piece_stride(d, i)];
+}
+// Piece p's end value (see coef): stored after its coefficients, else its own value for a
+// constant piece and the first coefficient of the piece that follows it for the others; NaN
+// before and after an open channel's keys.
+inline float piece_end(const SamplerData& d, std::uint32_t p, std::uint32_t i) {
+  const float* c = piece_coefs(d, p, i);
+  const std::uint32_t m = coef_count(d, i);
+  if (ends_stored(d, i)) return c[m];
+  const std::uint32_t last = d.first[i + 1] - 2;  // the entry after it is the channel's end
+  if (d.start[p] == -std::numeric_limits<double>::infinity()) {
+    return std::numeric_limits<float>::quiet_NaN();
+  }
+  bool constant = true;
+  for (std::uint32_t k = 1; k < m; ++k) constant = constant && c[k] == 0.0f;
+  if (constant) return c[0];  // its own value, up to a jump at its end
+  if (p < last) return piece_coefs(d, p + 1, i)[0];
+  if ((d.coef_shape[i] & SamplerData::kCyclic) != 0) return piece_coefs(d, d.first[i], i)[0];
+  return std::numeric_limits<float>::quiet_NaN();
 }
 
 // The x scale of a piece from its start and end, at compile and load time alike: ≈ 1/length; −1 for

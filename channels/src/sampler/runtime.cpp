@@ -164,6 +164,11 @@ void SamplerRuntime::normalise_subset(const SamplerData& d, std::span<const std:
   }
 }
 
+Block SamplerRuntime::block(const SamplerCursor& cursor) {
+  return Block{cursor.lo_.data(), cursor.hi_.data(), cursor.scale_.data(), cursor.end_.data(),
+               cursor.c_.data(),  cursor.count_,     0,                     0};
+}
+
 void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i,
                           SamplerCursor& cursor) {
   const std::uint32_t last = d.first[i + 1] - 2;  // the entry after it is the channel's end
@@ -171,9 +176,9 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
   cursor.lo_[i] = d.start[p];
   cursor.hi_[i] = p == last ? kInf : d.start[p + 1];
   cursor.scale_[i] = piece_scale(d.start[p], d.start[p + 1]);
-  const std::uint32_t m = d.coef_count[i];
+  const std::uint32_t m = coef_count(d, i);
   const float* c = piece_coefs(d, p, i);
-  cursor.end_[i] = c[m];
+  cursor.end_[i] = piece_end(d, p, i);
   const std::size_t n = cursor.count_;
   for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(kCoefs); ++k) {
     cursor.c_[k * n + i] = k < m ? c[k] : 0.0f;
@@ -184,7 +189,7 @@ void SamplerRuntime::prefetch(const SamplerData& d, std::uint32_t p, std::uint32
   __builtin_prefetch(&d.start[p + 1]);
   const float* c = piece_coefs(d, p, i);
   __builtin_prefetch(c);
-  __builtin_prefetch(c + d.coef_count[i]);  // the end value
+  __builtin_prefetch(c + piece_stride(d, i));  // the end value (or the next piece's first)
 }
 
 void SamplerRuntime::refill(const SamplerData& d, double t, std::uint32_t i,
@@ -252,7 +257,7 @@ void SamplerRuntime::refill_block(const SamplerData& d, double t, std::uint32_t 
     found[j] = find(d, t, i, cursor);
     const float* c = piece_coefs(d, found[j], i);
     __builtin_prefetch(c);
-    __builtin_prefetch(c + d.coef_count[i]);
+    __builtin_prefetch(c + piece_stride(d, i));
   });
   for_each_flagged(flags, n, 1, [&](std::uint32_t j) { load(d, found[j], begin + j, cursor); });
 }
@@ -262,14 +267,7 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
   const Kernels& k = *d.kernels;
   const std::uint32_t* output = d.output.data();
   float* o = out.data();
-  Block b{cursor.lo_.data(),
-          cursor.hi_.data(),
-          cursor.scale_.data(),
-          cursor.end_.data(),
-          cursor.c_.data(),
-          cursor.count_,
-          0,
-          0};
+  Block b = block(cursor);
   alignas(64) float values[kBlock];
   alignas(64) double times[kBlock];
   alignas(64) std::uint8_t flags[kBlock + 8] = {};
@@ -393,14 +391,7 @@ void SamplerRuntime::sample_subset(const SamplerData& d, double t, SamplerCursor
                                    std::span<const std::uint32_t> subset, std::span<float> out) {
   prepare(d, cursor);
   const Kernels& k = *d.kernels;
-  Block b{cursor.lo_.data(),
-          cursor.hi_.data(),
-          cursor.scale_.data(),
-          cursor.end_.data(),
-          cursor.c_.data(),
-          cursor.count_,
-          0,
-          0};
+  Block b = block(cursor);
   for (std::size_t j = 0; j < subset.size(); ++j) {
     // The same operations as the full sample: the group's time map, then the hot loop's arithmetic
     // on a block of one.
@@ -442,7 +433,7 @@ std::size_t Sampler::segment_count() const {
 std::size_t Sampler::memory_bytes() const {
   const detail::SamplerData& d = data();
   return sizeof(*this) + sizeof(d) + d.start.size() * sizeof(double) +
-         d.coef.size() * sizeof(float) + d.coef_count.size() * sizeof(std::uint8_t) +
+         d.coef.size() * sizeof(float) + d.coef_shape.size() * sizeof(std::uint8_t) +
          (d.first.size() + d.coef_first.size() + d.output.size() + d.internal.size()) *
              sizeof(std::uint32_t) +
          d.groups.size() * sizeof(detail::SamplerGroup) +

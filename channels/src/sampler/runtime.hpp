@@ -56,6 +56,8 @@ class SamplerRuntime {
                            const std::uint8_t* flags, std::uint32_t n, SamplerCursor& cursor);
   // Copies piece p of channel i into the cursor.
   static void load(const SamplerData& d, std::uint32_t p, std::uint32_t i, SamplerCursor& cursor);
+  // The hot loops' view of the cursor's pieces (begin = end = 0: set per block).
+  static Block block(const SamplerCursor& cursor);
   // Asks the memory system for channel i's piece p (its end time and coefficients).
   static void prefetch(const SamplerData& d, std::uint32_t p, std::uint32_t i);
 };
