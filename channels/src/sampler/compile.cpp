@@ -78,17 +78,15 @@ struct PieceArrays {
               std::vector<std::uint8_t>& coef_shape) {
     const std::size_t n = coefs.size();
     auto derived = [&](std::size_t p) {
+      if (count == 1) return coefs[p][0];  // a step channel: its own value, up to a jump
       if (starts[p] == -std::numeric_limits<double>::infinity() || (p + 1 == n && !cyclic)) {
         return std::numeric_limits<float>::quiet_NaN();
       }
-      if (std::all_of(coefs[p].begin() + 1, coefs[p].begin() + count,
-                      [](float c) { return c == 0.0f; })) {
-        return coefs[p][0];  // a constant piece: its own value, up to a jump at its end
-      }
       return coefs[p + 1 == n ? 0 : p + 1][0];
     };
+    // A step channel's pieces are constants: the pin gives what Horner gives, whatever the ends.
     bool store = false;
-    for (std::size_t p = 0; p < n && !store; ++p) {
+    for (std::size_t p = 0; p < n && !store && count > 1; ++p) {
       const float e = derived(p);
       store = std::bit_cast<std::uint32_t>(e) != std::bit_cast<std::uint32_t>(ends[p]) &&
               !(std::isnan(e) && std::isnan(ends[p]));

@@ -59,10 +59,10 @@ struct SamplerData {
   // at piece_coefs(d, p, i). Each piece's end value — θ at the piece's end rounded once to float,
   // for the times that round to its end (kernels.hpp, pin_end; NaN for the pieces before and after
   // an open channel's keys) — is, for most channels, the next piece's first coefficient (the
-  // first piece's for a wrapped channel's last), or a constant piece's own value: the refill
+  // first piece's for a wrapped channel's last), or a step channel's own value: the refill
   // derives it (piece_end). Only a channel where some piece ends elsewhere (a jump: a dual-valued
-  // key after a sloped segment, a wrapped channel's seam with a jump) stores every piece's end
-  // value after its coefficients.
+  // key after a sloped segment, a held segment among others, a wrapped channel's seam with a
+  // jump) stores every piece's end value after its coefficients.
   // coef_shape[i]: m in the low bits, kEndsStored and kCyclic (a wrapped channel: its last piece
   // ends where its first starts).
   std::vector<float> coef;
@@ -115,22 +115,18 @@ inline std::uint32_t piece_stride(const SamplerData& d, std::uint32_t i) {
 inline const float* piece_coefs(const SamplerData& d, std::uint32_t p, std::uint32_t i) {
   return &d.coef[d.coef_first[i] + (p - d.first[i]) * piece_stride(d, i)];
 }
-// Piece p's end value (see coef): stored after its coefficients, else its own value for a
-// constant piece and the first coefficient of the piece that follows it for the others; NaN
-// before and after an open channel's keys.
-inline float piece_end(const SamplerData& d, std::uint32_t p, std::uint32_t i) {
-  const float* c = piece_coefs(d, p, i);
+// Piece p's end value (see coef), given its coefficients c: stored after them, else a step
+// channel's own value, the first coefficient of the piece that follows (at c + m), the first
+// piece's for a wrapped channel's last; NaN before and after an open channel's keys.
+inline float piece_end(const SamplerData& d, std::uint32_t p, std::uint32_t i, const float* c) {
   const std::uint32_t m = coef_count(d, i);
   if (ends_stored(d, i)) return c[m];
-  const std::uint32_t last = d.first[i + 1] - 2;  // the entry after it is the channel's end
+  if (m == 1) return c[0];
   if (d.start[p] == -std::numeric_limits<double>::infinity()) {
     return std::numeric_limits<float>::quiet_NaN();
   }
-  bool constant = true;
-  for (std::uint32_t k = 1; k < m; ++k) constant = constant && c[k] == 0.0f;
-  if (constant) return c[0];  // its own value, up to a jump at its end
-  if (p < last) return piece_coefs(d, p + 1, i)[0];
-  if ((d.coef_shape[i] & SamplerData::kCyclic) != 0) return piece_coefs(d, d.first[i], i)[0];
+  if (p + 2 < d.first[i + 1]) return c[m];  // not the last piece (the entry after it is the end)
+  if ((d.coef_shape[i] & SamplerData::kCyclic) != 0) return d.coef[d.coef_first[i]];
   return std::numeric_limits<float>::quiet_NaN();
 }
 

@@ -178,7 +178,7 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
   cursor.scale_[i] = piece_scale(d.start[p], d.start[p + 1]);
   const std::uint32_t m = coef_count(d, i);
   const float* c = piece_coefs(d, p, i);
-  cursor.end_[i] = piece_end(d, p, i);
+  cursor.end_[i] = piece_end(d, p, i, c);
   const std::size_t n = cursor.count_;
   for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(kCoefs); ++k) {
     cursor.c_[k * n + i] = k < m ? c[k] : 0.0f;
