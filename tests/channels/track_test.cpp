@@ -126,6 +126,20 @@ void expect_near(const Quat& got, const Quat& want, double tol, const std::strin
 // Slerp over pairs of random unit quaternions against the specification, in five families:
 // random pairs, nearly opposite ones (q · q' ≈ −1 + 1e-12: the shorter arc is the other way
 // round), nearly equal ones (q · q' ≈ 1 − 1e-15, Ω ≈ 4.5e-8), Ω = 1e-8, and equal keys.
+// The specification's cubic Hermite spline (glTF Appendix C) between p0 and p1 with slopes m0
+// (out of p0) and m1 (into p1) per second, over an interval of h seconds, at s in [0, 1]:
+// component by component, not normalised.
+Quat cubic_hermite(const Quat& p0, const Quat& m0, const Quat& p1, const Quat& m1, double h,
+                   double s) {
+  const double h00 = 2 * s * s * s - 3 * s * s + 1, h10 = s * s * s - 2 * s * s + s;
+  const double h01 = -2 * s * s * s + 3 * s * s, h11 = s * s * s - s * s;
+  Quat q{};
+  for (int c = 0; c < 4; ++c) {
+    q[c] = h00 * p0[c] + h10 * h * m0[c] + h01 * p1[c] + h11 * h * m1[c];
+  }
+  return q;
+}
+
 TEST(Track, SlerpMatchesTheGltfFormula) {
   std::mt19937 rng(11);
   for (int family = 0; family < 5; ++family) {
@@ -247,13 +261,8 @@ TEST(Track, HermiteAndHeldQuaternions) {
   const double h = 2.0;
   for (int j = 0; j <= 20; ++j) {
     const double s = j / 20.0;
-    const double h00 = 2 * s * s * s - 3 * s * s + 1, h10 = s * s * s - 2 * s * s + s;
-    const double h01 = -2 * s * s * s + 3 * s * s, h11 = s * s * s - s * s;
-    Quat want{};
-    for (int c = 0; c < 4; ++c) {
-      want[c] = h00 * q0[c] + h10 * h * m0[c] + h01 * q1[c] + h11 * h * m1[c];
-    }
-    expect_near(value(b, 1.0 + h * s), normalised(want), 1e-13, "s = " + std::to_string(s));
+    expect_near(value(b, 1.0 + h * s), normalised(cubic_hermite(q0, m0, q1, m1, h, s)), 1e-13,
+                "s = " + std::to_string(s));
   }
 
   const Quat k0 = {0.0, 0.0, 2.0, 0.0}, k1 = {0.3, 0.4, 0.5, 0.6};
@@ -284,15 +293,10 @@ TEST(Track, CubicQuaternionsInterpolateTheStoredValues) {
   }
   const Built b = prepare_and_build(specs, ValueType::quat);
   const double h = 2.0;
-  for (int j = 0; j <= 20; ++j) {
+  for (int j = 0; j < 20; ++j) {
     const double s = j / 20.0;
-    const double h00 = 2 * s * s * s - 3 * s * s + 1, h10 = s * s * s - 2 * s * s + s;
-    const double h01 = -2 * s * s * s + 3 * s * s, h11 = s * s * s - s * s;
-    Quat want{};
-    for (int c = 0; c < 4; ++c) {
-      want[c] = h00 * q0[c] + h10 * h * m0[c] + h01 * q1[c] + h11 * h * m1[c];
-    }
-    if (j < 20) expect_near(value(b, h * s), normalised(want), 1e-13, "s = " + std::to_string(s));
+    expect_near(value(b, h * s), normalised(cubic_hermite(q0, m0, q1, m1, h, s)), 1e-13,
+                "s = " + std::to_string(s));
   }
   // The cubic reaches the stored q1 (its components, before normalisation), the slerp leaves
   // from q1 normalised: the same rotation on both sides.
