@@ -119,4 +119,17 @@ ChannelFindings channel_findings(std::span<const Channel> channels,
   return out;
 }
 
+SceneFindings scene_findings(std::span<const Channel> channels, std::span<const Track> tracks,
+                             std::optional<double> loop_length) {
+  SceneFindings out;
+  out.channels.reserve(channels.size());
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    out.channels.push_back(channel_findings(channels, tracks, i, loop_length));
+    out.pops = out.pops || out.channels.back().pops();
+    out.kinks = out.kinks || out.channels.back().kinks();
+    out.repairs = out.repairs || !channels[i].repairs().empty();
+  }
+  return out;
+}
+
 }  // namespace animcurve

@@ -46,12 +46,10 @@ std::string curve_text(const Channel& c) {
   return used.empty() ? "keys" : "keys (" + used + ")";
 }
 
-struct ChannelVerdict {
+// A channel's findings (report.hpp: its jumps less a quaternion track's sign flips, its seam)
+// and its time resolution warning.
+struct ChannelVerdict : ChannelFindings {
   std::string warning;  // time_resolution_warning
-  std::vector<ValueJump> jumps;  // value_jumps, less a quaternion track's sign flips
-  std::optional<SeamReport> seam;
-  bool pops = false;   // discontinuous seam
-  bool kinks = false;  // C0 seam
 };
 
 
@@ -83,8 +81,8 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
       std::cout << "    seam: " << to_string(seam->continuity) << " (jumps: value "
                 << format_readable(seam->value_jump) << ", slope " << format_readable(seam->slope_jump)
                 << ", curvature " << format_readable(seam->curvature_jump) << ")";
-      if (verdicts[i].pops) std::cout << "  <- pops";
-      if (verdicts[i].kinks) std::cout << "  <- kinks";
+      if (verdicts[i].pops()) std::cout << "  <- pops";
+      if (verdicts[i].kinks()) std::cout << "  <- kinks";
       std::cout << '\n';
     }
     for (const Segment& seg : c.segments()) {
@@ -106,8 +104,8 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
       std::cout << "    dropped closing key " << point_text(*key)
                 << " (it repeats the first key one period later)\n";
     }
-    pops += verdicts[i].pops;
-    kinks += verdicts[i].kinks;
+    pops += verdicts[i].pops();
+    kinks += verdicts[i].kinks();
     repairs += c.repairs().size();
   }
   if (status == kExitOk) {
@@ -225,28 +223,18 @@ Checked check_scene(LoadedScene scene, const CheckOptions& o) {
   out.scene = std::move(scene);
   const LoadedScene* loaded = &out.scene;
   const bool looping = o.loop || loaded->scene.loop;
-  std::vector<ChannelVerdict> verdicts(loaded->channels.size());
-  bool pops = false, kinks = false, repairs = false;
   const std::span<const Channel> channels(loaded->channels);
+  // A quaternion track's components all changing sign is the same rotation: no jump, and at the
+  // seam the rotation is compared (report.hpp, channel_findings).
+  SceneFindings findings =
+      scene_findings(channels, loaded->scene.tracks,
+                     looping ? std::optional<double>(loaded->scene.duration) : std::nullopt);
+  std::vector<ChannelVerdict> verdicts(channels.size());
   for (std::size_t i = 0; i < channels.size(); ++i) {
-    const Channel& c = channels[i];
-    repairs = repairs || !c.repairs().empty();
-    verdicts[i].warning = time_resolution_warning(c);
-    // A quaternion track's components all changing sign is the same rotation: no jump, and
-    // at the seam the rotation is compared (report.hpp, channel_findings).
-    ChannelFindings findings =
-        channel_findings(channels, loaded->scene.tracks, i,
-                         looping ? std::optional<double>(loaded->scene.duration) : std::nullopt);
-    verdicts[i].jumps = std::move(findings.jumps);
-    if (!findings.seam) continue;
-    const SeamReport seam = *findings.seam;
-    verdicts[i].seam = seam;
-    verdicts[i].pops = seam.continuity == Continuity::discontinuous;
-    verdicts[i].kinks = seam.continuity == Continuity::C0;
-    pops = pops || verdicts[i].pops;
-    kinks = kinks || verdicts[i].kinks;
+    static_cast<ChannelFindings&>(verdicts[i]) = std::move(findings.channels[i]);
+    verdicts[i].warning = time_resolution_warning(channels[i]);
   }
-  const bool bad = pops || (o.strict && (kinks || repairs));
+  const bool bad = !findings.ok(o.strict);
   out.verdicts = std::move(verdicts);
   out.looping = looping;
   out.status = bad ? kExitPop : kExitOk;

@@ -82,24 +82,16 @@ py::dict channel_report(const Channel& c, const ChannelFindings& findings) {
 py::dict check(const PyScene& s, std::optional<bool> loop, bool strict) {
   const bool looping = loop.value_or(s.scene.loop);
   const std::vector<Channel>& channels = *s.channels;
-  std::vector<ChannelFindings> findings(channels.size());
-  bool pops = false, kinks = false, repairs = false;
-  for (std::size_t i = 0; i < channels.size(); ++i) {
-    repairs = repairs || !channels[i].repairs().empty();
-    findings[i] = channel_findings(channels, s.scene.tracks, i,
-                                   looping ? std::optional<double>(s.scene.duration) : std::nullopt);
-    if (!findings[i].seam) continue;
-    pops = pops || findings[i].seam->continuity == Continuity::discontinuous;
-    kinks = kinks || findings[i].seam->continuity == Continuity::C0;
-  }
+  const SceneFindings findings = scene_findings(
+      channels, s.scene.tracks, looping ? std::optional<double>(s.scene.duration) : std::nullopt);
   py::dict out;
-  out["ok"] = !(pops || (strict && (kinks || repairs)));
+  out["ok"] = findings.ok(strict);
   out["name"] = s.scene.name;
   out["duration"] = s.scene.duration;
   out["fps"] = s.scene.fps;
   out["loop"] = looping;
   py::list list;
-  for (std::size_t i = 0; i < channels.size(); ++i) list.append(channel_report(channels[i], findings[i]));
+  for (std::size_t i = 0; i < channels.size(); ++i) list.append(channel_report(channels[i], findings.channels[i]));
   out["channels"] = list;
   py::list warnings;
   for (std::size_t i = 0; i < channels.size(); ++i) {

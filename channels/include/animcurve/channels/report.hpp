@@ -44,10 +44,24 @@ std::array<SeamReport, 4> analyze_rotation_seam(std::span<const Channel> rotatio
 struct ChannelFindings {
   std::vector<ValueJump> jumps;
   std::optional<SeamReport> seam;
+  // A loop pops at a discontinuous seam and kinks at a C0 one.
+  bool pops() const { return seam && seam->continuity == Continuity::discontinuous; }
+  bool kinks() const { return seam && seam->continuity == Continuity::C0; }
 };
 ChannelFindings channel_findings(std::span<const Channel> channels,
                                  std::span<const Track> tracks, std::size_t index,
                                  std::optional<double> loop_length);
+
+// The findings of every channel of a scene and the check's verdict (README, "Using the
+// command"): a loop fails where a channel pops; a strict check also where one kinks or was
+// repaired.
+struct SceneFindings {
+  std::vector<ChannelFindings> channels;
+  bool pops = false, kinks = false, repairs = false;
+  bool ok(bool strict) const { return !(pops || (strict && (kinks || repairs))); }
+};
+SceneFindings scene_findings(std::span<const Channel> channels, std::span<const Track> tracks,
+                             std::optional<double> loop_length);
 
 // How many points define a channel, as reports name them: a b-spline's de Boor points are
 // "control points" (its keys, the joints of its segments, are more: the ends are tripled);
