@@ -2,6 +2,7 @@
 // Sampler that includes TBB, in its own library (animcurve_parallel, CMake target
 // animcurve::parallel; the installed package's optional component "parallel"), so that a program
 // that never samples in parallel needs no TBB to build or link.
+#include <algorithm>
 #include <cstdint>
 
 #include <tbb/blocked_range.h>
@@ -23,13 +24,16 @@ void Sampler::sample_parallel(double t, SamplerCursor& cursor, std::span<float> 
   SamplerRuntime::prepare(d, cursor);
   const double next = SamplerRuntime::advance(t, cursor);
   const auto n = static_cast<std::uint32_t>(d.channel_count());
-  // Below a few thousand channels a frame is shorter than waking a second thread. A multiple of the
-  // block, so every thread's blocks are whole.
-  constexpr std::uint32_t kGrain = 32 * detail::kBlock;
+  // Each thread takes a share of the caller's channels, in units of 64 (so that shares meet at
+  // cache-line edges of out and no line is written by two threads); below a few thousand
+  // channels a frame is shorter than waking a second thread.
+  constexpr std::uint32_t kUnit = 64, kGrain = 32;
+  const std::uint32_t units = (n + kUnit - 1) / kUnit;
   tbb::parallel_for(
-      tbb::blocked_range<std::uint32_t>(0, n, kGrain),
+      tbb::blocked_range<std::uint32_t>(0, units, kGrain),
       [&](const tbb::blocked_range<std::uint32_t>& r) {
-        SamplerRuntime::sample_range(d, t, next, r.begin(), r.end(), cursor, out);
+        SamplerRuntime::sample_outputs(d, t, next, r.begin() * kUnit,
+                                       std::min(n, r.end() * kUnit), cursor, out);
       },
       tbb::static_partitioner());
   SamplerRuntime::normalise_all(d, out.data());

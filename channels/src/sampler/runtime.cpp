@@ -262,8 +262,32 @@ void SamplerRuntime::refill_block(const SamplerData& d, double t, std::uint32_t 
   for_each_flagged(flags, n, 1, [&](std::uint32_t j) { load(d, found[j], begin + j, cursor); });
 }
 
+void SamplerRuntime::sample_outputs(const SamplerData& d, double t, double next,
+                                    std::uint32_t begin, std::uint32_t end, SamplerCursor& cursor,
+                                    std::span<float> out) {
+  // Within a group internal order is the caller's order (compile.cpp sorts stably), so the
+  // group's channels that write out[begin … end) are one run of it.
+  const std::uint32_t* output = d.output.data();
+  for (const SamplerGroup& g : d.groups) {
+    const std::uint32_t lo = static_cast<std::uint32_t>(
+        std::lower_bound(output + g.begin, output + g.end, begin) - output);
+    const std::uint32_t hi = static_cast<std::uint32_t>(
+        std::lower_bound(output + lo, output + g.end, end) - output);
+    if (lo < hi) sample_group(d, g, t, next, lo, hi, cursor, out);
+  }
+}
+
 void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, std::uint32_t begin,
                                   std::uint32_t end, SamplerCursor& cursor, std::span<float> out) {
+  for (const SamplerGroup& g : d.groups) {
+    const std::uint32_t gb = std::max(begin, g.begin), ge = std::min(end, g.end);
+    if (gb < ge) sample_group(d, g, t, next, gb, ge, cursor, out);
+  }
+}
+
+void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, double t,
+                                  double next, std::uint32_t gb, std::uint32_t ge,
+                                  SamplerCursor& cursor, std::span<float> out) {
   const Kernels& k = *d.kernels;
   const std::uint32_t* output = d.output.data();
   float* o = out.data();
@@ -274,68 +298,65 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
   alignas(64) std::uint8_t outside[kBlock + 8] = {};
   double offsets[kBlock];
   const double step = next - t;
-  for (const SamplerGroup& g : d.groups) {
-    const std::uint32_t gb = std::max(begin, g.begin), ge = std::min(end, g.end);
-    for (std::uint32_t bb = gb; bb < ge; bb += kBlock) {
-      b.begin = bb;
-      b.end = std::min(bb + kBlock, ge);
-      const std::uint32_t n = b.end - b.begin;
-      // Zero past the block's end, for the word-wise scans.
-      std::memset(flags + n, 0, 8);
-      if (g.kind == SamplerGroup::Kind::mapped) {
-        // Inside its keyed range a mapped channel's local time is t itself: the hot loop as for a
-        // direct channel. Only the others replay the map (and load their piece).
-        const bool any_outside =
-            k.outside(d.inside_lo.data() + (b.begin - g.begin),
-                      d.inside_hi.data() + (b.begin - g.begin), n, t, times, outside);
-        bool any_offset = false;
-        if (any_outside != 0) {
-          for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
-            const std::uint32_t i = b.begin + j;
-            times[j] = map_one(d, t, i, cursor, offsets[j]);
-            any_offset |= offsets[j] != 0.0;
-            predict(d, times[j], step, i, cursor);
-          });
-        }
-        if (k.check_each(b, times, step, flags) != 0) {
-          if (any_outside != 0) {
-            for (std::uint32_t j = 0; j < n; ++j) flags[j] &= outside[j] ? 0 : 3;
-          }
-          refill_block(d, t, b.begin, flags, n, cursor);
-          for_each_flagged(flags, n, 2,
-                           [&](std::uint32_t j) { predict(d, t, step, b.begin + j, cursor); });
-        }
-        k.evaluate_each(b, times, values);
-        if (any_offset) {
-          for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
-            if (offsets[j] != 0.0) {
-              values[j] = saturate(static_cast<double>(values[j]) + offsets[j]);
-            }
-          });
-        }
-      } else if (g.kind == SamplerGroup::Kind::wrapped && std::abs(t) >= g.shared_below) {
-        // So far out that t − start rounds by more than the time resolution: each channel's own
-        // time map, as Channel computes it, then its place in the layout on [0, period).
-        for (std::uint32_t j = 0; j < n; ++j) {
+  for (std::uint32_t bb = gb; bb < ge; bb += kBlock) {
+    b.begin = bb;
+    b.end = std::min(bb + kBlock, ge);
+    const std::uint32_t n = b.end - b.begin;
+    // Zero past the block's end, for the word-wise scans.
+    std::memset(flags + n, 0, 8);
+    if (g.kind == SamplerGroup::Kind::mapped) {
+      // Inside its keyed range a mapped channel's local time is t itself: the hot loop as for a
+      // direct channel. Only the others replay the map (and load their piece).
+      const bool any_outside =
+          k.outside(d.inside_lo.data() + (b.begin - g.begin),
+                    d.inside_hi.data() + (b.begin - g.begin), n, t, times, outside);
+      bool any_offset = false;
+      if (any_outside != 0) {
+        for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
           const std::uint32_t i = b.begin + j;
-          times[j] = wrapped_local(d, g, i, t);
-          if (times[j] < cursor.lo_[i] || times[j] >= cursor.hi_[i]) {
-            refill(d, times[j], i, cursor);
-          }
-        }
-        k.evaluate_each(b, times, values);
-      } else {
-        const double u =
-            g.kind == SamplerGroup::Kind::wrapped ? wrap_phase(t, g.period, g.inv_period) : t;
-        if (k.check(b, &u, step, flags) != 0) {
-          refill_block(d, u, b.begin, flags, n, cursor);
-          for_each_flagged(flags, n, 2,
-                           [&](std::uint32_t j) { predict(d, u, step, b.begin + j, cursor); });
-        }
-        k.evaluate(b, &u, values);
+          times[j] = map_one(d, t, i, cursor, offsets[j]);
+          any_offset |= offsets[j] != 0.0;
+          predict(d, times[j], step, i, cursor);
+        });
       }
-      scatter(values, output + b.begin, n, o);
+      if (k.check_each(b, times, step, flags) != 0) {
+        if (any_outside != 0) {
+          for (std::uint32_t j = 0; j < n; ++j) flags[j] &= outside[j] ? 0 : 3;
+        }
+        refill_block(d, t, b.begin, flags, n, cursor);
+        for_each_flagged(flags, n, 2,
+                         [&](std::uint32_t j) { predict(d, t, step, b.begin + j, cursor); });
+      }
+      k.evaluate_each(b, times, values);
+      if (any_offset) {
+        for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
+          if (offsets[j] != 0.0) {
+            values[j] = saturate(static_cast<double>(values[j]) + offsets[j]);
+          }
+        });
+      }
+    } else if (g.kind == SamplerGroup::Kind::wrapped && std::abs(t) >= g.shared_below) {
+      // So far out that t − start rounds by more than the time resolution: each channel's own
+      // time map, as Channel computes it, then its place in the layout on [0, period).
+      for (std::uint32_t j = 0; j < n; ++j) {
+        const std::uint32_t i = b.begin + j;
+        times[j] = wrapped_local(d, g, i, t);
+        if (times[j] < cursor.lo_[i] || times[j] >= cursor.hi_[i]) {
+          refill(d, times[j], i, cursor);
+        }
+      }
+      k.evaluate_each(b, times, values);
+    } else {
+      const double u =
+          g.kind == SamplerGroup::Kind::wrapped ? wrap_phase(t, g.period, g.inv_period) : t;
+      if (k.check(b, &u, step, flags) != 0) {
+        refill_block(d, u, b.begin, flags, n, cursor);
+        for_each_flagged(flags, n, 2,
+                         [&](std::uint32_t j) { predict(d, u, step, b.begin + j, cursor); });
+      }
+      k.evaluate(b, &u, values);
     }
+    scatter(values, output + b.begin, n, o);
   }
 }
 

@@ -28,6 +28,11 @@ class SamplerRuntime {
   // channel order).
   static void sample_range(const SamplerData& d, double t, double next, std::uint32_t begin,
                            std::uint32_t end, SamplerCursor& cursor, std::span<float> out);
+  // The channels that write out[begin … end) (the caller's order: sample_parallel's share of a
+  // thread, so that two threads never write one cache line of out but at the edges of their
+  // shares).
+  static void sample_outputs(const SamplerData& d, double t, double next, std::uint32_t begin,
+                             std::uint32_t end, SamplerCursor& cursor, std::span<float> out);
   // Normalises the quaternion tracks in a full sample (caller's channel order) …
   static void normalise_all(const SamplerData& d, float* out);
   // … and in a subset sample, those whose four components are all requested.
@@ -38,6 +43,10 @@ class SamplerRuntime {
                             std::span<const std::uint32_t> subset, std::span<float> out);
 
  private:
+  // Internal channels [begin, end) of group g.
+  static void sample_group(const SamplerData& d, const SamplerGroup& g, double t, double next,
+                           std::uint32_t begin, std::uint32_t end, SamplerCursor& cursor,
+                           std::span<float> out);
   // A mapped channel's local time for t (time_map.hpp), with its piece loaded, and its value
   // offset.
   static double map_one(const SamplerData& d, double t, std::uint32_t i, SamplerCursor& cursor,
