@@ -39,6 +39,8 @@ float saturate(double v) {
 // out[index[j]] = values[j]: the block back into the caller's channel order.
 void scatter(const float* __restrict values, const std::uint32_t* __restrict index, std::uint32_t n,
              float* __restrict out) {
+  // Unrolled: a load, a load and a store per channel, without a loop test each.
+#pragma GCC unroll 8
   for (std::uint32_t j = 0; j < n; ++j) out[index[j]] = values[j];
 }
 
@@ -230,9 +232,9 @@ std::uint32_t SamplerRuntime::find(const SamplerData& d, double t, std::uint32_t
   return p;
 }
 
-void SamplerRuntime::refill_block(const SamplerData& d, double t, std::uint32_t begin,
-                                  const std::uint8_t* flags, std::uint32_t n,
-                                  SamplerCursor& cursor) {
+void SamplerRuntime::fix_block(const SamplerData& d, double t, double step, std::uint32_t begin,
+                               const std::uint8_t* flags, std::uint32_t n,
+                               SamplerCursor& cursor) {
   // Many channels at once (a jump, random access): in three passes, so that the cache misses of
   // different channels overlap instead of queueing behind each other — ask for every channel's
   // start times, then search them and ask for the pieces found, then copy those.
@@ -243,8 +245,22 @@ void SamplerRuntime::refill_block(const SamplerData& d, double t, std::uint32_t 
     // The set bytes summed by one multiply (popcount is a library call in portable x86-64).
     count += static_cast<int>(((w & 0x0101010101010101ull) * 0x0101010101010101ull) >> 56);
   }
-  if (count < 4) {  // forward playback: a channel or two per block
-    for_each_flagged(flags, n, 1, [&](std::uint32_t j) { refill(d, t, begin + j, cursor); });
+  if (count < 4) {
+    // Forward playback: a channel or two per block leaves its piece, as many will next frame; one
+    // pass over both flags.
+    for (std::uint32_t base = 0; base < n; base += 8) {
+      std::uint64_t w;
+      std::memcpy(&w, flags + base, 8);
+      w &= 0x0303030303030303ull;
+      while (w != 0) {
+        const unsigned at = static_cast<unsigned>(__builtin_ctzll(w)) & ~7u;  // the byte's bit
+        const unsigned f = static_cast<unsigned>(w >> at) & 3u;
+        w &= ~(0xffull << at);
+        const std::uint32_t i = begin + base + at / 8;
+        if (f & 1u) refill(d, t, i, cursor);
+        if (f & 2u) predict(d, t, step, i, cursor);
+      }
+    }
     return;
   }
   std::uint32_t found[kBlock];
@@ -261,6 +277,7 @@ void SamplerRuntime::refill_block(const SamplerData& d, double t, std::uint32_t 
     __builtin_prefetch(c + piece_stride(d, i));
   });
   for_each_flagged(flags, n, 1, [&](std::uint32_t j) { load(d, found[j], begin + j, cursor); });
+  for_each_flagged(flags, n, 2, [&](std::uint32_t j) { predict(d, t, step, begin + j, cursor); });
 }
 
 void SamplerRuntime::sample_outputs(const SamplerData& d, double t, double next,
@@ -325,9 +342,7 @@ void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, d
         if (any_outside != 0) {
           for (std::uint32_t j = 0; j < n; ++j) flags[j] &= outside[j] ? 0 : 3;
         }
-        refill_block(d, t, b.begin, flags, n, cursor);
-        for_each_flagged(flags, n, 2,
-                         [&](std::uint32_t j) { predict(d, t, step, b.begin + j, cursor); });
+        fix_block(d, t, step, b.begin, flags, n, cursor);
       }
       evaluate_each(k, b, times, values);
       if (any_offset) {
@@ -352,9 +367,7 @@ void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, d
       const double u =
           g.kind == SamplerGroup::Kind::wrapped ? wrap_phase(t, g.period, g.inv_period) : t;
       if (k.check(b, &u, step, flags) != 0) {
-        refill_block(d, u, b.begin, flags, n, cursor);
-        for_each_flagged(flags, n, 2,
-                         [&](std::uint32_t j) { predict(d, u, step, b.begin + j, cursor); });
+        fix_block(d, u, step, b.begin, flags, n, cursor);
       }
       evaluate(k, b, &u, values);
     }
