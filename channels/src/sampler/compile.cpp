@@ -700,19 +700,34 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
           detail::repeats(ch.pre()) || detail::repeats(ch.post()) ? Kind::mapped : Kind::direct;
     }
   }
-  // Every channel's pieces, in the caller's order: their start times (and end), coefficients and
-  // shape (PieceArrays::finish).
-  struct Fitted {
-    std::vector<double> start;
-    std::vector<float> coef;
-    std::uint8_t shape = 0;
-  };
-  std::vector<Fitted> fitted(n);
+  // Group keys: 0 direct, 1 wrapped (then by period), 2 mapped; stable within a group.
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const Kind ka = kinds[a], kb = kinds[b];
+    if (ka != kb) return ka < kb;
+    return ka == Kind::wrapped && channels[a].period() < channels[b].period();
+  });
+
+  d.output = order;
+  d.internal.assign(n, 0);
+  d.first.reserve(n + 1);
   PieceArrays arrays;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Channel& ch = channels[i];
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Channel& ch = channels[order[i]];
+    d.internal[order[i]] = i;
+    const Kind kind = kinds[order[i]];
+    const double period = kind == Kind::wrapped ? ch.period() : 0.0;
+    if (d.groups.empty() || d.groups.back().kind != kind || d.groups.back().period != period) {
+      d.groups.push_back(
+          {kind, period, period > 0.0 ? 1.0 / period : 0.0, std::ldexp(period, 26), i, i});
+    }
+    d.groups.back().end = i + 1;
+
+    d.first.push_back(static_cast<std::uint32_t>(d.start.size()));
+    d.coef_first.push_back(static_cast<std::uint32_t>(d.coef.size()));
     const ValueScale vs = value_scale(ch);
-    PieceFitter fit(arrays, tolerances[i]);
+    PieceFitter fit(arrays, tolerances[order[i]]);
     double end = kInf;
     if (ch.segments().empty()) {
       // One key: held, or a line on either side (a key-form key's tangents).
@@ -721,68 +736,22 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
       const double post = extrapolation_slope(ch, false);
       fit.before(value, pre);
       if (pre != 0.0 || post != 0.0) fit.after(key, value, post);
-    } else if (kinds[i] == Kind::wrapped) {
+    } else if (kind == Kind::wrapped) {
       fit_wrapped(ch, fit);
       end = ch.period();
+      if (d.wrapped_spans.empty()) d.wrapped_begin = i;
+      d.wrapped_spans.push_back(
+          {ch.start(), ch.end(), ch.period(), 1.0 / ch.period(), ch.pre(), ch.post()});
     } else if (ch.wraps()) {
       for (const Segment& s : ch.segments()) fit.segment(s, 0.0, s.t0(), s.t1());
       end = ch.segments().back().t1();
     } else {
       fit_open(ch, fit);
     }
-    std::vector<std::uint8_t> shape;
-    arrays.finish(end, ch.wraps(), fitted[i].start, fitted[i].coef, shape);
-    fitted[i].shape = shape.front();
+    arrays.finish(end, ch.wraps(), d.start, d.coef, d.coef_shape);
     d.fit_error = std::max(d.fit_error,
                            std::max(0.0, fit.worst() - 0x1p-22 * vs.magnitude) / (1.0 + vs.range));
-  }
-  // Group keys: 0 direct, 1 wrapped (then by period), 2 mapped, then the Horner length the
-  // channel's coefficients need (horner_length: 1, 2, 4 or 8); stable within a group, so that a
-  // group's internal order is the caller's.
-  auto length = [&](std::uint32_t i) {
-    return detail::horner_length(fitted[i].shape & detail::SamplerData::kCountMask);
-  };
-  std::vector<std::uint32_t> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    const Kind ka = kinds[a], kb = kinds[b];
-    if (ka != kb) return ka < kb;
-    if (ka == Kind::wrapped && channels[a].period() != channels[b].period()) {
-      return channels[a].period() < channels[b].period();
-    }
-    return length(a) < length(b);
-  });
-
-  d.output = order;
-  d.internal.assign(n, 0);
-  d.first.reserve(n + 1);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const Channel& ch = channels[order[i]];
-    d.internal[order[i]] = i;
-    const Kind kind = kinds[order[i]];
-    const double period = kind == Kind::wrapped ? ch.period() : 0.0;
-    const std::uint8_t m = length(order[i]);
-    if (d.groups.empty() || d.groups.back().kind != kind || d.groups.back().period != period ||
-        d.groups.back().coefs != m) {
-      d.groups.push_back({kind, period, period > 0.0 ? 1.0 / period : 0.0, std::ldexp(period, 26),
-                          i, i, m});
-    }
-    d.groups.back().end = i + 1;
-
-    Fitted& f = fitted[order[i]];
-    d.first.push_back(static_cast<std::uint32_t>(d.start.size()));
-    d.coef_first.push_back(static_cast<std::uint32_t>(d.coef.size()));
-    d.start.insert(d.start.end(), f.start.begin(), f.start.end());
-    d.coef.insert(d.coef.end(), f.coef.begin(), f.coef.end());
-    d.coef_shape.push_back(f.shape);
-    f = Fitted{};
-    if (kind == Kind::wrapped) {
-      if (d.wrapped_spans.empty()) d.wrapped_begin = i;
-      d.wrapped_spans.push_back(
-          {ch.start(), ch.end(), ch.period(), 1.0 / ch.period(), ch.pre(), ch.post()});
-    }
     if (kind == Kind::mapped) {
-      if (d.cycles.empty()) d.mapped_begin = i;
       // Wrapped: t < end.
       d.inside_lo.push_back(ch.start());
       d.inside_hi.push_back(ch.wraps() ? std::nextafter(ch.end(), -kInf) : ch.end());

@@ -2,8 +2,7 @@
 // channels and runtime.cpp reads, immutable once built and shared by every copy of a Sampler (so
 // copies are cheap and any number of threads may sample one at once).
 //
-// Layout. Internal order groups the channels by time map, so that a group shares one map, and
-// within it by the Horner length their coefficients need (1, 2, 4 or 8):
+// Layout. Internal order groups the channels by time map, so that a group shares one map:
 //   direct   open channels with hold/linear ends, constants: t itself (their ends are two
 //            extra pieces, before the first key and after the last);
 //   wrapped  wrapped channels of one period: t mod period, computed once per call; their
@@ -38,17 +37,7 @@ struct SamplerGroup {
   // itself (wrapped_spans).
   double shared_below = 0.0;
   std::uint32_t begin = 0, end = 0;  // internal channel range
-  // The Horner length of every channel in the group (horner_length of its coefficient count): the
-  // hot loop evaluates that many coefficients.
-  std::uint8_t coefs = kCoefs;
 };
-
-// The Horner length for m coefficients: the smallest of 1, 2, 4 and 8 that holds them. The cursor
-// keeps the coefficients beyond m zero, so Horner of that length gives exactly what Horner of 8
-// gives (0 · x + c is c).
-constexpr std::uint8_t horner_length(std::uint32_t m) {
-  return static_cast<std::uint8_t>(m <= 1 ? 1 : m <= 2 ? 2 : m <= 4 ? 4 : kCoefs);
-}
 
 // What a channel of the mapped group needs for its time map.
 struct SamplerCycle {
@@ -86,13 +75,12 @@ struct SamplerData {
   std::vector<std::uint32_t> internal;
   // The runs of internal channels sharing a time map, in internal order.
   std::vector<SamplerGroup> groups;
-  // Per channel of the mapped groups (index i − mapped_begin; they are contiguous): its time map …
+  // Per channel of the mapped group (index i − group.begin): its time map …
   std::vector<SamplerCycle> cycles;
   // … and the times that map to themselves, inside_lo ≤ t ≤ inside_hi (the keyed range: closed for
   // an open channel, [start, end) for a wrapped one): the common case, tested for a whole block at
   // once before any channel replays its map.
   std::vector<double> inside_lo, inside_hi;
-  std::uint32_t mapped_begin = 0;
   // Per wrapped channel (internal index i − wrapped_begin; the wrapped groups are contiguous): its
   // time map, for the times beyond a group's shared_below.
   std::vector<TimeSpan> wrapped_spans;

@@ -1,8 +1,6 @@
 // The Sampler's hot loops (kernels.hpp), written once as always-inline bodies and compiled once per
-// instruction set by ANIMCURVE_SAMPLER_KERNELS: each instantiation is a namespace of the functions
-// (Horner once per length: one loop per function, which GCC vectorises where a switch between
-// several in one function defeats it) with that instruction set's target attribute and its
-// Kernels table. The loops are branch-free so
+// instruction set by ANIMCURVE_SAMPLER_KERNELS: each instantiation is a namespace of five functions
+// with that instruction set's target attribute and its Kernels table. The loops are branch-free so
 // that the compiler vectorises them across channels. Adding an instruction set is one instantiation
 // line and the list of the CPU features it needs for select_kernels.
 #include "kernels.hpp"
@@ -62,9 +60,9 @@ template <bool kPerChannel>
   return any != 0;
 }
 
-template <bool kFma, bool kPerChannel, int kLength>
-[[gnu::always_inline]] inline void horner_body(const Block& b, const double* u,
-                                               float* __restrict out) {
+template <bool kFma, bool kPerChannel>
+[[gnu::always_inline]] inline void evaluate_body(const Block& b, const double* u,
+                                                 float* __restrict out) {
   const std::size_t s = b.stride;
   const float* c = b.c;
   // The output is the caller's block, never the cursor's arrays: without the promise, the alias
@@ -80,8 +78,8 @@ template <bool kFma, bool kPerChannel, int kLength>
     // defeats GCC's if-conversion, and the loop would not vectorise.
     float x = static_cast<float>(t - origin) * scale;
     x = x < kClampf ? x : kClampf;
-    float v = c[(kLength - 1) * s + i];
-    for (int k = kLength - 2; k >= 0; --k) {
+    float v = c[(kCoefs - 1) * s + i];
+    for (int k = kCoefs - 2; k >= 0; --k) {
       if constexpr (kFma)
         v = __builtin_fmaf(v, x, c[k * s + i]);
       else
@@ -113,25 +111,17 @@ template <bool kFma, bool kPerChannel, int kLength>
   TARGET unsigned check_each(const Block& b, const double* u, double step, std::uint8_t* f) { \
     return check_body<true>(b, u, step, f);                                                   \
   }                                                                                           \
-  template <int L>                                                                            \
   TARGET void evaluate(const Block& b, const double* u, float* out) {                         \
-    horner_body<FMA, false, L>(b, u, out);                                                    \
+    evaluate_body<FMA, false>(b, u, out);                                                     \
   }                                                                                           \
-  template <int L>                                                                            \
   TARGET void evaluate_each(const Block& b, const double* u, float* out) {                    \
-    horner_body<FMA, true, L>(b, u, out);                                                     \
+    evaluate_body<FMA, true>(b, u, out);                                                      \
   }                                                                                           \
   TARGET bool outside(const double* lo, const double* hi, std::uint32_t n, double t,          \
                       double* times, std::uint8_t* flags) {                                   \
     return outside_body(lo, hi, n, t, times, flags);                                          \
   }                                                                                           \
-  const Kernels table{check,                                                                   \
-                      check_each,                                                              \
-                      {evaluate<1>, evaluate<2>, evaluate<4>, evaluate<kCoefs>},               \
-                      {evaluate_each<1>, evaluate_each<2>, evaluate_each<4>,                   \
-                       evaluate_each<kCoefs>},                                                 \
-                      outside,                                                                 \
-                      #NAME};                                                                  \
+  const Kernels table{check, check_each, evaluate, evaluate_each, outside, #NAME};            \
   }
 
 namespace {

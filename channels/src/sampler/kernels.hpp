@@ -62,7 +62,6 @@ struct Block {
   const float* c;    // coefficient k of channel i at c[k * stride + i]
   std::size_t stride;
   std::uint32_t begin, end;
-  int coefs;  // the Horner length (1, 2, 4 or 8): coefficients k ≥ coefs are not read
 };
 
 // One instruction set's loops.
@@ -74,25 +73,15 @@ struct Kernels {
   unsigned (*check)(const Block&, const double* u, double step, std::uint8_t* flags);
   unsigned (*check_each)(const Block&, const double* u, double step, std::uint8_t* flags);
   // Horner in every channel of the block at u[0] (evaluate) or u[i − begin] (evaluate_each), into
-  // out[i − begin], saturated to float's finite range: one function per Horner length 1, 2, 4, 8
-  // (call through evaluate and evaluate_each below, which pick the block's).
-  void (*evaluate_length[4])(const Block&, const double* u, float* out);
-  void (*evaluate_each_length[4])(const Block&, const double* u, float* out);
+  // out[i − begin], saturated to float's finite range.
+  void (*evaluate)(const Block&, const double* u, float* out);
+  void (*evaluate_each)(const Block&, const double* u, float* out);
   // For n mapped channels: times[j] = t, outside[j] set where t is not in [lo[j], hi[j]]; whether
   // any is. outside needs n + 8 bytes.
   bool (*outside)(const double* lo, const double* hi, std::uint32_t n, double t, double* times,
                   std::uint8_t* outside);
   const char* name;  // Sampler::kernel()
 };
-
-// The index of a Horner length 1, 2, 4 or 8 in Kernels' tables.
-constexpr int length_index(int coefs) { return coefs <= 1 ? 0 : coefs <= 2 ? 1 : coefs <= 4 ? 2 : 3; }
-inline void evaluate(const Kernels& k, const Block& b, const double* u, float* out) {
-  k.evaluate_length[length_index(b.coefs)](b, u, out);
-}
-inline void evaluate_each(const Kernels& k, const Block& b, const double* u, float* out) {
-  k.evaluate_each_length[length_index(b.coefs)](b, u, out);
-}
 
 // The x86-64 baseline loops (any CPU).
 const Kernels& portable_kernels();

@@ -168,8 +168,7 @@ void SamplerRuntime::normalise_subset(const SamplerData& d, std::span<const std:
 
 Block SamplerRuntime::block(const SamplerCursor& cursor) {
   return Block{cursor.lo_.data(), cursor.hi_.data(), cursor.scale_.data(), cursor.end_.data(),
-               cursor.c_.data(),  cursor.count_,     0,                     0,
-               kCoefs};
+               cursor.c_.data(),  cursor.count_,     0,                     0};
 }
 
 void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i,
@@ -182,10 +181,10 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
   const std::uint32_t m = coef_count(d, i);
   const float* c = piece_coefs(d, p, i);
   cursor.end_[i] = piece_end(d, p, i, c);
-  // The hot loop reads the group's Horner length (zero beyond m), never more.
   const std::size_t n = cursor.count_;
-  const std::uint32_t length = horner_length(m);
-  for (std::uint32_t k = 0; k < length; ++k) cursor.c_[k * n + i] = k < m ? c[k] : 0.0f;
+  for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(kCoefs); ++k) {
+    cursor.c_[k * n + i] = k < m ? c[k] : 0.0f;
+  }
 }
 
 void SamplerRuntime::prefetch(const SamplerData& d, std::uint32_t p, std::uint32_t i) {
@@ -316,7 +315,6 @@ void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, d
   alignas(64) std::uint8_t outside[kBlock + 8] = {};
   double offsets[kBlock];
   const double step = next - t;
-  b.coefs = g.coefs;
   for (std::uint32_t bb = gb; bb < ge; bb += kBlock) {
     b.begin = bb;
     b.end = std::min(bb + kBlock, ge);
@@ -327,8 +325,8 @@ void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, d
       // Inside its keyed range a mapped channel's local time is t itself: the hot loop as for a
       // direct channel. Only the others replay the map (and load their piece).
       const bool any_outside =
-          k.outside(d.inside_lo.data() + (b.begin - d.mapped_begin),
-                    d.inside_hi.data() + (b.begin - d.mapped_begin), n, t, times, outside);
+          k.outside(d.inside_lo.data() + (b.begin - g.begin),
+                    d.inside_hi.data() + (b.begin - g.begin), n, t, times, outside);
       bool any_offset = false;
       if (any_outside != 0) {
         for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
@@ -344,7 +342,7 @@ void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, d
         }
         fix_block(d, t, step, b.begin, flags, n, cursor);
       }
-      evaluate_each(k, b, times, values);
+      k.evaluate_each(b, times, values);
       if (any_offset) {
         for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
           if (offsets[j] != 0.0) {
@@ -362,14 +360,14 @@ void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, d
           refill(d, times[j], i, cursor);
         }
       }
-      evaluate_each(k, b, times, values);
+      k.evaluate_each(b, times, values);
     } else {
       const double u =
           g.kind == SamplerGroup::Kind::wrapped ? wrap_phase(t, g.period, g.inv_period) : t;
       if (k.check(b, &u, step, flags) != 0) {
         fix_block(d, u, step, b.begin, flags, n, cursor);
       }
-      evaluate(k, b, &u, values);
+      k.evaluate(b, &u, values);
     }
     scatter(values, output + b.begin, n, o);
   }
@@ -404,7 +402,8 @@ double SamplerRuntime::advance(double t, SamplerCursor& cursor) {
 // value offset of a cycle-offset repetition.
 double SamplerRuntime::map_one(const SamplerData& d, double t, std::uint32_t i,
                                SamplerCursor& cursor, double& offset) {
-  const SamplerCycle& c = d.cycles[i - d.mapped_begin];
+  const SamplerGroup& g = group_of(d, i);
+  const SamplerCycle& c = d.cycles[i - g.begin];
   const MappedTime m = map_time(c.span, t);
   offset = m.offset && c.offset != 0.0 ? m.cycles * c.offset : 0.0;
   if (m.mirrored) {
@@ -444,9 +443,8 @@ void SamplerRuntime::sample_subset(const SamplerData& d, double t, SamplerCursor
     }
     b.begin = i;
     b.end = i + 1;
-    b.coefs = g.coefs;
     float v;
-    evaluate(k, b, &u, &v);
+    k.evaluate(b, &u, &v);
     if (offset != 0.0) v = saturate(static_cast<double>(v) + offset);
     out[j] = v;
   }
@@ -480,14 +478,10 @@ std::size_t Sampler::memory_bytes() const {
 }
 
 std::size_t Sampler::hot_bytes_per_frame() const {
-  // Per channel: lo, hi, scale, end value, its group's Horner length of coefficients; the output
-  // index; the float written.
-  std::size_t bytes = 0;
-  for (const detail::SamplerGroup& g : data().groups) {
-    bytes += (g.end - g.begin) * (2 * sizeof(double) + 2 * sizeof(float) + g.coefs * sizeof(float) +
-                                  sizeof(std::uint32_t) + sizeof(float));
-  }
-  return bytes;
+  // lo, hi, scale, end value, kDegree + 1 coefficients; the output index; the float written.
+  return channel_count() * (2 * sizeof(double) + 2 * sizeof(float) +
+                            detail::kCoefs * sizeof(float) + sizeof(std::uint32_t) +
+                            sizeof(float));
 }
 
 double Sampler::fit_error() const { return data().fit_error; }
