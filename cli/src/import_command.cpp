@@ -21,6 +21,13 @@ int run_import(const ImportCommandOptions& o) {
     if (load.errors.empty()) print_error(file + ": cannot load the file");
     return kExitInvalid;
   }
+  if (load.animations.empty()) {
+    // A scene file: there is nothing to import (every command reads it as it is).
+    print_error(file +
+                ": is an animcurve scene, not a glTF file: import reads .gltf and .glb files "
+                "(eval, check, plot and export read a scene file as it is)");
+    return kExitInvalid;
+  }
   set_stage("building channels");
   SceneChannels built = build_channels(*load.scene, file);
   rethrow_out_of_memory(built.errors);

@@ -72,6 +72,25 @@ TEST(CliGltf, AnAnimationAskedOfASceneFileIsRefused) {
   EXPECT_TRUE(dir.entries().empty());
 }
 
+TEST(CliGltf, ImportRefusesASceneFileAndWritesNothing) {
+  TempDir dir;
+  const std::string out = dir / "w.json";
+  const CliRun r = run_cli({"import", kSamples + "walk_cycle.json", "-o", out});
+  EXPECT_EQ(r.exit, 2);
+  EXPECT_NE(r.err.find("walk_cycle.json: is an animcurve scene, not a glTF file: import reads "
+                       ".gltf and .glb files"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_TRUE(dir.entries().empty());
+  // Standard input too: a scene piped in is refused the same way.
+  const CliRun piped = run_cli_input({"import", "-"}, read_text(kSamples + "walk_cycle.json"));
+  EXPECT_EQ(piped.exit, 2);
+  EXPECT_NE(piped.err.find("<stdin>: is an animcurve scene, not a glTF file"), std::string::npos)
+      << piped.err;
+  EXPECT_EQ(piped.out, "");
+}
+
 TEST(CliGltf, ABinaryGltfIsRecognisedByItsContentWhateverItsName) {
   const CliRun json_named = run_cli({"eval", kGltfData + "robot_arm_glb.json", "--times", "0.5"});
   const CliRun glb = run_cli({"eval", kSamples + "robot_arm.glb", "--times", "0.5"});
