@@ -5,8 +5,11 @@
 // line and the list of the CPU features it needs for select_kernels.
 #include "kernels.hpp"
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include <bit>
-#include <cstring>
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
@@ -15,49 +18,54 @@
 namespace animcurve::detail {
 namespace {
 
+// Bit j of the result: bit `bit` of bytes[j], for the kBlock bytes (SSE2: a movemask per 16).
+[[gnu::always_inline]] inline std::uint64_t bits_of(const std::uint8_t* bytes, int bit) {
+  std::uint64_t out = 0;
+#ifdef __SSE2__
+  for (std::uint32_t j = 0; j < kBlock; j += 16) {
+    const __m128i v = _mm_load_si128(reinterpret_cast<const __m128i*>(bytes + j));
+    // The chosen bit of each byte to its top (a 16-bit shift: what crosses into the next byte's low
+    // bits is not looked at).
+    const __m128i top = _mm_slli_epi16(v, 7 - bit);
+    out |= static_cast<std::uint64_t>(static_cast<std::uint16_t>(_mm_movemask_epi8(top))) << j;
+  }
+#else
+  for (std::uint32_t j = 0; j < kBlock; ++j) {
+    out |= static_cast<std::uint64_t>((bytes[j] >> bit) & 1u) << j;
+  }
+#endif
+  return out;
+}
+
 template <bool kPerChannel>
-[[gnu::always_inline]] inline unsigned check_body(const Block& b, const double* u, double step,
-                                                  std::uint8_t* __restrict flags) {
+[[gnu::always_inline]] inline Flags check_body(const Block& b, const double* u, double step) {
   const double* __restrict lo = b.lo + b.begin;
   const double* __restrict hi = b.hi + b.begin;
   const std::uint32_t n = b.end - b.begin;
+  // A byte per channel from the vectorised loop (past n: zero), then two bit masks of them.
+  alignas(16) std::uint8_t flags[kBlock] = {};
+  std::uint8_t* __restrict f = flags;
   for (std::uint32_t j = 0; j < n; ++j) {
     const double t = kPerChannel ? u[j] : u[0];
     const double h = hi[j];
     const bool miss = (t < lo[j]) | (t >= h);
     const bool leave = t + step >= h;
-    flags[j] = static_cast<std::uint8_t>(miss | (leave << 1));
+    f[j] = static_cast<std::uint8_t>(miss | (leave << 1));
   }
-  // The union, a word at a time (the reduction inside the loop above would stop it from
-  // vectorising); flags is padded to whole words with zeros.
-  std::uint64_t any = 0;
-  for (std::uint32_t j = 0; j < n; j += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, flags + j, 8);
-    any |= w;
-  }
-  any |= any >> 32;
-  any |= any >> 16;
-  any |= any >> 8;
-  return static_cast<unsigned>(any & 3u);
+  return Flags{bits_of(flags, 0), bits_of(flags, 1)};
 }
 
-[[gnu::always_inline]] inline bool outside_body(const double* __restrict in_lo,
-                                                const double* __restrict in_hi, std::uint32_t n,
-                                                double t, double* __restrict times,
-                                                std::uint8_t* __restrict outside) {
+[[gnu::always_inline]] inline std::uint64_t outside_body(const double* __restrict in_lo,
+                                                         const double* __restrict in_hi,
+                                                         std::uint32_t n, double t,
+                                                         double* __restrict times) {
+  alignas(16) std::uint8_t flags[kBlock] = {};
+  std::uint8_t* __restrict f = flags;
   for (std::uint32_t j = 0; j < n; ++j) {
     times[j] = t;
-    outside[j] = static_cast<std::uint8_t>((t < in_lo[j]) | (t > in_hi[j]));
+    f[j] = static_cast<std::uint8_t>((t < in_lo[j]) | (t > in_hi[j]));
   }
-  std::memset(outside + n, 0, 8);
-  std::uint64_t any = 0;
-  for (std::uint32_t j = 0; j < n; j += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, outside + j, 8);
-    any |= w;
-  }
-  return any != 0;
+  return bits_of(flags, 0);
 }
 
 template <bool kFma, bool kPerChannel>
@@ -105,11 +113,11 @@ template <bool kFma, bool kPerChannel>
 // (the functions' attribute, empty for the baseline), FMA (fused multiply-adds in Horner).
 #define ANIMCURVE_SAMPLER_KERNELS(NAME, TARGET, FMA)                                          \
   namespace NAME {                                                                            \
-  TARGET unsigned check(const Block& b, const double* u, double step, std::uint8_t* f) {      \
-    return check_body<false>(b, u, step, f);                                                  \
+  TARGET Flags check(const Block& b, const double* u, double step) {                          \
+    return check_body<false>(b, u, step);                                                     \
   }                                                                                           \
-  TARGET unsigned check_each(const Block& b, const double* u, double step, std::uint8_t* f) { \
-    return check_body<true>(b, u, step, f);                                                   \
+  TARGET Flags check_each(const Block& b, const double* u, double step) {                     \
+    return check_body<true>(b, u, step);                                                      \
   }                                                                                           \
   TARGET void evaluate(const Block& b, const double* u, float* out) {                         \
     evaluate_body<FMA, false>(b, u, out);                                                     \
@@ -117,9 +125,9 @@ template <bool kFma, bool kPerChannel>
   TARGET void evaluate_each(const Block& b, const double* u, float* out) {                    \
     evaluate_body<FMA, true>(b, u, out);                                                      \
   }                                                                                           \
-  TARGET bool outside(const double* lo, const double* hi, std::uint32_t n, double t,          \
-                      double* times, std::uint8_t* flags) {                                   \
-    return outside_body(lo, hi, n, t, times, flags);                                          \
+  TARGET std::uint64_t outside(const double* lo, const double* hi, std::uint32_t n, double t, \
+                               double* times) {                                               \
+    return outside_body(lo, hi, n, t, times);                                                 \
   }                                                                                           \
   const Kernels table{check, check_each, evaluate, evaluate_each, outside, #NAME};            \
   }

@@ -64,22 +64,26 @@ struct Block {
   std::uint32_t begin, end;
 };
 
+// What the check found in a block, a bit per channel (bit j: channel begin + j, j < kBlock).
+struct Flags {
+  std::uint64_t miss;   // the cursor's piece does not hold the time: refill it first
+  std::uint64_t leave;  // it will not hold the predicted time of the next frame: prefetch
+};
+
 // One instruction set's loops.
 struct Kernels {
-  // Per channel of the block, at one shared time u[0] (check) or its own u[i − begin] (check_each):
-  // flags bit 0 when the cursor's piece does not hold u (refill it first), bit 1 when it will not
-  // hold u + step, the predicted time of the next frame (prefetch the piece after it). Returns the
-  // union of the flags (flags is padded to whole words with zeros).
-  unsigned (*check)(const Block&, const double* u, double step, std::uint8_t* flags);
-  unsigned (*check_each)(const Block&, const double* u, double step, std::uint8_t* flags);
+  // Every channel of the block at one shared time u[0] (check) or its own u[i − begin]
+  // (check_each) against its cursor piece, and against u + step, the next frame's predicted time.
+  Flags (*check)(const Block&, const double* u, double step);
+  Flags (*check_each)(const Block&, const double* u, double step);
   // Horner in every channel of the block at u[0] (evaluate) or u[i − begin] (evaluate_each), into
   // out[i − begin], saturated to float's finite range.
   void (*evaluate)(const Block&, const double* u, float* out);
   void (*evaluate_each)(const Block&, const double* u, float* out);
-  // For n mapped channels: times[j] = t, outside[j] set where t is not in [lo[j], hi[j]]; whether
-  // any is. outside needs n + 8 bytes.
-  bool (*outside)(const double* lo, const double* hi, std::uint32_t n, double t, double* times,
-                  std::uint8_t* outside);
+  // For n ≤ kBlock mapped channels: times[j] = t; returns bit j set where t is not in
+  // [lo[j], hi[j]].
+  std::uint64_t (*outside)(const double* lo, const double* hi, std::uint32_t n, double t,
+                           double* times);
   const char* name;  // Sampler::kernel()
 };
 

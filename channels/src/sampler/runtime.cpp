@@ -16,7 +16,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -44,19 +43,12 @@ void scatter(const float* __restrict values, const std::uint32_t* __restrict ind
   for (std::uint32_t j = 0; j < n; ++j) out[index[j]] = values[j];
 }
 
-// Calls fn(j) for every j < n whose flags[j] has `bit` set, eight flags at a time; flags is padded
-// to whole words with zeros.
+// Calls fn(j) for every bit j set in mask, lowest first.
 template <class Fn>
-void for_each_flagged(const std::uint8_t* flags, std::uint32_t n, unsigned bit, Fn fn) {
-  const std::uint64_t ones = 0x0101010101010101ull * bit;
-  for (std::uint32_t base = 0; base < n; base += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, flags + base, 8);
-    w &= ones;
-    while (w != 0) {
-      fn(base + static_cast<std::uint32_t>(__builtin_ctzll(w)) / 8);
-      w &= w - 1;
-    }
+void for_each_bit(std::uint64_t mask, Fn fn) {
+  while (mask != 0) {
+    fn(static_cast<std::uint32_t>(__builtin_ctzll(mask)));
+    mask &= mask - 1;
   }
 }
 
@@ -102,7 +94,7 @@ void SamplerRuntime::prepare(const SamplerData& d, SamplerCursor& cursor) {
   cursor.hi_.assign(n, 0.0);
   cursor.scale_.assign(n, 1.0f);
   cursor.end_.assign(n, std::numeric_limits<float>::quiet_NaN());
-  cursor.c_.assign(n * kCoefs, 0.0f);
+  cursor.c_.assign(n * kCoefs, 0.0f);  // past each channel's coefficient count, zero for good
   cursor.piece_.resize(n);
   for (std::size_t i = 0; i < n; ++i) cursor.piece_[i] = d.first[i];
   cursor.norm_.assign(d.quat_first.empty() ? 0 : n, 0.0f);
@@ -181,9 +173,34 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
   const std::uint32_t m = coef_count(d, i);
   const float* c = piece_coefs(d, p, i);
   cursor.end_[i] = piece_end(d, p, i, c);
+  // Only the channel's own m: its coefficients past m are zero in the cursor from prepare on (the
+  // Horner loop reads all kCoefs).
   const std::size_t n = cursor.count_;
-  for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(kCoefs); ++k) {
-    cursor.c_[k * n + i] = k < m ? c[k] : 0.0f;
+  float* to = cursor.c_.data() + i;
+  switch (m) {  // from the last one down, unrolled
+    case 8:
+      to[7 * n] = c[7];
+      [[fallthrough]];
+    case 7:
+      to[6 * n] = c[6];
+      [[fallthrough]];
+    case 6:
+      to[5 * n] = c[5];
+      [[fallthrough]];
+    case 5:
+      to[4 * n] = c[4];
+      [[fallthrough]];
+    case 4:
+      to[3 * n] = c[3];
+      [[fallthrough]];
+    case 3:
+      to[2 * n] = c[2];
+      [[fallthrough]];
+    case 2:
+      to[n] = c[1];
+      [[fallthrough]];
+    default:
+      to[0] = c[0];
   }
 }
 
@@ -232,51 +249,37 @@ std::uint32_t SamplerRuntime::find(const SamplerData& d, double t, std::uint32_t
 }
 
 void SamplerRuntime::fix_block(const SamplerData& d, double t, double step, std::uint32_t begin,
-                               const std::uint8_t* flags, std::uint32_t n,
-                               SamplerCursor& cursor) {
+                               Flags flags, SamplerCursor& cursor) {
+  // Fewer than four misses (three lowest bits cleared leave none): forward playback, where a channel
+  // or two per block leaves its piece and as many will next frame; one pass over both.
+  std::uint64_t m = flags.miss & (flags.miss - 1);
+  m &= m - 1;
+  if ((m & (m - 1)) == 0) {
+    for_each_bit(flags.miss | flags.leave, [&](std::uint32_t j) {
+      const std::uint32_t i = begin + j;
+      if ((flags.miss >> j) & 1u) refill(d, t, i, cursor);
+      if ((flags.leave >> j) & 1u) predict(d, t, step, i, cursor);
+    });
+    return;
+  }
   // Many channels at once (a jump, random access): in three passes, so that the cache misses of
   // different channels overlap instead of queueing behind each other — ask for every channel's
   // start times, then search them and ask for the pieces found, then copy those.
-  int count = 0;
-  for (std::uint32_t j = 0; j < n; j += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, flags + j, 8);
-    // The set bytes summed by one multiply (popcount is a library call in portable x86-64).
-    count += static_cast<int>(((w & 0x0101010101010101ull) * 0x0101010101010101ull) >> 56);
-  }
-  if (count < 4) {
-    // Forward playback: a channel or two per block leaves its piece, as many will next frame; one
-    // pass over both flags.
-    for (std::uint32_t base = 0; base < n; base += 8) {
-      std::uint64_t w;
-      std::memcpy(&w, flags + base, 8);
-      w &= 0x0303030303030303ull;
-      while (w != 0) {
-        const unsigned at = static_cast<unsigned>(__builtin_ctzll(w)) & ~7u;  // the byte's bit
-        const unsigned f = static_cast<unsigned>(w >> at) & 3u;
-        w &= ~(0xffull << at);
-        const std::uint32_t i = begin + base + at / 8;
-        if (f & 1u) refill(d, t, i, cursor);
-        if (f & 2u) predict(d, t, step, i, cursor);
-      }
-    }
-    return;
-  }
   std::uint32_t found[kBlock];
-  for_each_flagged(flags, n, 1, [&](std::uint32_t j) {
+  for_each_bit(flags.miss, [&](std::uint32_t j) {
     const std::uint32_t i = begin + j;
     __builtin_prefetch(&d.start[d.first[i]]);
     __builtin_prefetch(&d.start[d.first[i + 1] - 1]);
   });
-  for_each_flagged(flags, n, 1, [&](std::uint32_t j) {
+  for_each_bit(flags.miss, [&](std::uint32_t j) {
     const std::uint32_t i = begin + j;
     found[j] = find(d, t, i, cursor);
     const float* c = piece_coefs(d, found[j], i);
     __builtin_prefetch(c);
     __builtin_prefetch(c + piece_stride(d, i));
   });
-  for_each_flagged(flags, n, 1, [&](std::uint32_t j) { load(d, found[j], begin + j, cursor); });
-  for_each_flagged(flags, n, 2, [&](std::uint32_t j) { predict(d, t, step, begin + j, cursor); });
+  for_each_bit(flags.miss, [&](std::uint32_t j) { load(d, found[j], begin + j, cursor); });
+  for_each_bit(flags.leave, [&](std::uint32_t j) { predict(d, t, step, begin + j, cursor); });
 }
 
 void SamplerRuntime::sample_outputs(const SamplerData& d, double t, double next,
@@ -311,40 +314,31 @@ void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, d
   Block b = block(cursor);
   alignas(64) float values[kBlock];
   alignas(64) double times[kBlock];
-  alignas(64) std::uint8_t flags[kBlock + 8] = {};
-  alignas(64) std::uint8_t outside[kBlock + 8] = {};
   double offsets[kBlock];
   const double step = next - t;
   for (std::uint32_t bb = gb; bb < ge; bb += kBlock) {
     b.begin = bb;
     b.end = std::min(bb + kBlock, ge);
     const std::uint32_t n = b.end - b.begin;
-    // Zero past the block's end, for the word-wise scans.
-    std::memset(flags + n, 0, 8);
     if (g.kind == SamplerGroup::Kind::mapped) {
       // Inside its keyed range a mapped channel's local time is t itself: the hot loop as for a
       // direct channel. Only the others replay the map (and load their piece).
-      const bool any_outside =
-          k.outside(d.inside_lo.data() + (b.begin - g.begin),
-                    d.inside_hi.data() + (b.begin - g.begin), n, t, times, outside);
+      const std::uint64_t outside = k.outside(d.inside_lo.data() + (b.begin - g.begin),
+                                              d.inside_hi.data() + (b.begin - g.begin), n, t, times);
       bool any_offset = false;
-      if (any_outside != 0) {
-        for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
-          const std::uint32_t i = b.begin + j;
-          times[j] = map_one(d, t, i, cursor, offsets[j]);
-          any_offset |= offsets[j] != 0.0;
-          predict(d, times[j], step, i, cursor);
-        });
-      }
-      if (k.check_each(b, times, step, flags) != 0) {
-        if (any_outside != 0) {
-          for (std::uint32_t j = 0; j < n; ++j) flags[j] &= outside[j] ? 0 : 3;
-        }
-        fix_block(d, t, step, b.begin, flags, n, cursor);
-      }
+      for_each_bit(outside, [&](std::uint32_t j) {
+        const std::uint32_t i = b.begin + j;
+        times[j] = map_one(d, t, i, cursor, offsets[j]);
+        any_offset |= offsets[j] != 0.0;
+        predict(d, times[j], step, i, cursor);
+      });
+      Flags f = k.check_each(b, times, step);
+      f.miss &= ~outside;
+      f.leave &= ~outside;
+      if ((f.miss | f.leave) != 0) fix_block(d, t, step, b.begin, f, cursor);
       k.evaluate_each(b, times, values);
       if (any_offset) {
-        for_each_flagged(outside, n, 1, [&](std::uint32_t j) {
+        for_each_bit(outside, [&](std::uint32_t j) {
           if (offsets[j] != 0.0) {
             values[j] = saturate(static_cast<double>(values[j]) + offsets[j]);
           }
@@ -364,9 +358,8 @@ void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, d
     } else {
       const double u =
           g.kind == SamplerGroup::Kind::wrapped ? wrap_phase(t, g.period, g.inv_period) : t;
-      if (k.check(b, &u, step, flags) != 0) {
-        fix_block(d, u, step, b.begin, flags, n, cursor);
-      }
+      const Flags f = k.check(b, &u, step);
+      if ((f.miss | f.leave) != 0) fix_block(d, u, step, b.begin, f, cursor);
       k.evaluate(b, &u, values);
     }
     scatter(values, output + b.begin, n, o);

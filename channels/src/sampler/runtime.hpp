@@ -60,10 +60,10 @@ class SamplerRuntime {
   // The piece of channel i holding t (the search of refill, without the copy).
   static std::uint32_t find(const SamplerData& d, double t, std::uint32_t i,
                             const SamplerCursor& cursor);
-  // Refills the channels begin + j whose flags[j] has bit 0 set, then prefetches for those with
-  // bit 1 set the piece they enter next frame (predict, at the step), j < n.
+  // Refills the channels begin + j whose bit j of flags.miss is set, then prefetches for those
+  // with bit j of flags.leave set the piece they enter next frame (predict, at the step).
   static void fix_block(const SamplerData& d, double t, double step, std::uint32_t begin,
-                        const std::uint8_t* flags, std::uint32_t n, SamplerCursor& cursor);
+                        Flags flags, SamplerCursor& cursor);
   // Copies piece p of channel i into the cursor.
   static void load(const SamplerData& d, std::uint32_t p, std::uint32_t i, SamplerCursor& cursor);
   // The hot loops' view of the cursor's pieces (begin = end = 0: set per block).
