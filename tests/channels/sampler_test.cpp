@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -317,6 +318,19 @@ TEST(SamplerCursor, DefaultAndForeignCursorsAreRebuiltOrIgnored) {
   std::vector<float> scratch(others.size());
   other.sample(3.9, foreign, scratch);  // pieces far beyond this sampler's channels
   sampler.sample(1.7, foreign, got);
+  EXPECT_EQ(got, expect);
+  // A moved-from cursor is rebuilt too (its arrays went with the move), and the one moved into
+  // plays on.
+  SamplerCursor moved = std::move(mine);
+  std::fill(got.begin(), got.end(), 0.0f);
+  sampler.sample(1.7, mine, got);  // NOLINT(bugprone-use-after-move): the point of the test
+  EXPECT_EQ(got, expect);
+  std::fill(got.begin(), got.end(), 0.0f);
+  sampler.sample(1.7, moved, got);
+  EXPECT_EQ(got, expect);
+  mine = std::move(moved);
+  std::fill(got.begin(), got.end(), 0.0f);
+  sampler.sample(1.7, moved, got);  // NOLINT(bugprone-use-after-move)
   EXPECT_EQ(got, expect);
 }
 

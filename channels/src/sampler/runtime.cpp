@@ -84,7 +84,8 @@ void SamplerRuntime::check_channels(const char* function, std::size_t out, std::
 
 void SamplerRuntime::prepare(const SamplerData& d, SamplerCursor& cursor) {
   const std::size_t n = d.channel_count();
-  if (cursor.owner_ == d.id && cursor.count_ == n) return;
+  // Its arrays are checked as well: a moved-from cursor keeps its owner but not its arrays.
+  if (cursor.owner_ == d.id && cursor.count_ == n && cursor.lo_.size() == n) return;
   cursor.owner_ = d.id;
   cursor.count_ = n;
   cursor.last_t_ = 0.0;

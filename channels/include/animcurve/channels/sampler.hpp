@@ -58,7 +58,8 @@ class SamplerRangeError : public std::domain_error {
 };
 
 // Caller-owned playback state: one per playback (per thread). Never stale: a cursor whose
-// remembered piece does not contain the requested time falls back to a search.
+// remembered piece does not contain the requested time falls back to a search. A default,
+// moved-from or other sampler's cursor is rebuilt on its first use.
 class SamplerCursor {
  public:
   SamplerCursor() = default;
