@@ -1,11 +1,15 @@
-// The Sampler's hot loops (kernels.hpp), written once as always-inline bodies and compiled once per
-// instruction set by ANIMCURVE_SAMPLER_KERNELS: each instantiation is a namespace of five functions
-// with that instruction set's target attribute and its Kernels table. The loops are branch-free so
-// that the compiler vectorises them across channels. Adding an instruction set is one instantiation
-// line and the list of the CPU features it needs for select_kernels.
+// The Sampler's hot loops (kernels.hpp), compiled once per instruction set by
+// ANIMCURVE_SAMPLER_KERNELS: each instantiation is a namespace of five functions with that
+// instruction set's target attribute and its Kernels table. Horner is written once, branch-free, for
+// the compiler to vectorise across channels; the check and the inside test, which turn comparisons
+// into bit masks, are written with each instruction set's intrinsics (check_portable, check_avx2,
+// check_avx512 and the same for outside). Adding an instruction set is those two functions, one
+// instantiation line and the list of the CPU features it needs for select_kernels.
 #include "kernels.hpp"
 
-#ifdef __SSE2__
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#elif defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
@@ -18,55 +22,155 @@
 namespace animcurve::detail {
 namespace {
 
-// Bit j of the result: bit `bit` of bytes[j], for the kBlock bytes (SSE2: a movemask per 16).
-[[gnu::always_inline]] inline std::uint64_t bits_of(const std::uint8_t* bytes, int bit) {
-  std::uint64_t out = 0;
-#ifdef __SSE2__
-  for (std::uint32_t j = 0; j < kBlock; j += 16) {
-    const __m128i v = _mm_load_si128(reinterpret_cast<const __m128i*>(bytes + j));
-    // The chosen bit of each byte to its top (a 16-bit shift: what crosses into the next byte's low
-    // bits is not looked at).
-    const __m128i top = _mm_slli_epi16(v, 7 - bit);
-    out |= static_cast<std::uint64_t>(static_cast<std::uint16_t>(_mm_movemask_epi8(top))) << j;
+// The check and the inside test compare doubles, a vector at a time, straight into the bit masks
+// (a movemask, or AVX-512's mask registers), written with intrinsics per instruction set: the
+// auto-vectorised byte-per-channel loops cost twice the instructions, packing the comparisons
+// into bytes. Each vector function has its instruction set's target attribute, so that it inlines
+// into that kernel only; the scalar loops finish a block's last channels (fewer than a vector).
+//
+// The comparisons are ordered, as C++'s are: a NaN time misses nothing.
+template <bool kPerChannel>
+[[gnu::always_inline]] inline void check_tail(const Block& b, const double* u, double step,
+                                              std::uint32_t j, Flags& f) {
+  for (; j < b.end - b.begin; ++j) {
+    const double t = kPerChannel ? u[j] : u[0];
+    const double lo = b.lo[b.begin + j], hi = b.hi[b.begin + j];
+    f.miss |= static_cast<std::uint64_t>((t < lo) | (t >= hi)) << j;
+    f.leave |= static_cast<std::uint64_t>(t + step >= hi) << j;
   }
-#else
-  for (std::uint32_t j = 0; j < kBlock; ++j) {
-    out |= static_cast<std::uint64_t>((bytes[j] >> bit) & 1u) << j;
+}
+
+[[gnu::always_inline]] inline void outside_tail(const double* lo, const double* hi,
+                                                std::uint32_t j, std::uint32_t n, double t,
+                                                double* times, std::uint64_t& out) {
+  for (; j < n; ++j) {
+    times[j] = t;
+    out |= static_cast<std::uint64_t>((t < lo[j]) | (t > hi[j])) << j;
   }
-#endif
-  return out;
 }
 
 template <bool kPerChannel>
-[[gnu::always_inline]] inline Flags check_body(const Block& b, const double* u, double step) {
-  const double* __restrict lo = b.lo + b.begin;
-  const double* __restrict hi = b.hi + b.begin;
+[[gnu::always_inline]] inline Flags check_portable(const Block& b, const double* u, double step) {
+  Flags f{0, 0};
+  std::uint32_t j = 0;
+#ifdef __SSE2__
+  const double* lo = b.lo + b.begin;
+  const double* hi = b.hi + b.begin;
   const std::uint32_t n = b.end - b.begin;
-  // A byte per channel from the vectorised loop (past n: zero), then two bit masks of them.
-  alignas(16) std::uint8_t flags[kBlock] = {};
-  std::uint8_t* __restrict f = flags;
-  for (std::uint32_t j = 0; j < n; ++j) {
-    const double t = kPerChannel ? u[j] : u[0];
-    const double h = hi[j];
-    const bool miss = (t < lo[j]) | (t >= h);
-    const bool leave = t + step >= h;
-    f[j] = static_cast<std::uint8_t>(miss | (leave << 1));
+  const __m128d st = _mm_set1_pd(step);
+  __m128d t = _mm_set1_pd(u[0]);
+  for (; j + 2 <= n; j += 2) {
+    if constexpr (kPerChannel) t = _mm_loadu_pd(u + j);
+    const __m128d l = _mm_loadu_pd(lo + j), h = _mm_loadu_pd(hi + j);
+    const int miss = _mm_movemask_pd(_mm_or_pd(_mm_cmplt_pd(t, l), _mm_cmpge_pd(t, h)));
+    const int leave = _mm_movemask_pd(_mm_cmpge_pd(_mm_add_pd(t, st), h));
+    f.miss |= static_cast<std::uint64_t>(miss) << j;
+    f.leave |= static_cast<std::uint64_t>(leave) << j;
   }
-  return Flags{bits_of(flags, 0), bits_of(flags, 1)};
+#endif
+  check_tail<kPerChannel>(b, u, step, j, f);
+  return f;
 }
 
-[[gnu::always_inline]] inline std::uint64_t outside_body(const double* __restrict in_lo,
-                                                         const double* __restrict in_hi,
-                                                         std::uint32_t n, double t,
-                                                         double* __restrict times) {
-  alignas(16) std::uint8_t flags[kBlock] = {};
-  std::uint8_t* __restrict f = flags;
-  for (std::uint32_t j = 0; j < n; ++j) {
-    times[j] = t;
-    f[j] = static_cast<std::uint8_t>((t < in_lo[j]) | (t > in_hi[j]));
+[[gnu::always_inline]] inline std::uint64_t outside_portable(const double* lo, const double* hi,
+                                                             std::uint32_t n, double t,
+                                                             double* times) {
+  std::uint64_t out = 0;
+  std::uint32_t j = 0;
+#ifdef __SSE2__
+  const __m128d tv = _mm_set1_pd(t);
+  for (; j + 2 <= n; j += 2) {
+    _mm_storeu_pd(times + j, tv);
+    const __m128d l = _mm_loadu_pd(lo + j), h = _mm_loadu_pd(hi + j);
+    const int o = _mm_movemask_pd(_mm_or_pd(_mm_cmplt_pd(tv, l), _mm_cmpgt_pd(tv, h)));
+    out |= static_cast<std::uint64_t>(o) << j;
   }
-  return bits_of(flags, 0);
+#endif
+  outside_tail(lo, hi, j, n, t, times, out);
+  return out;
 }
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+template <bool kPerChannel>
+[[gnu::always_inline, gnu::target("avx2,fma")]] inline Flags check_avx2(const Block& b,
+                                                                        const double* u,
+                                                                        double step) {
+  Flags f{0, 0};
+  const double* lo = b.lo + b.begin;
+  const double* hi = b.hi + b.begin;
+  const std::uint32_t n = b.end - b.begin;
+  const __m256d st = _mm256_set1_pd(step);
+  __m256d t = _mm256_set1_pd(u[0]);
+  std::uint32_t j = 0;
+  for (; j + 4 <= n; j += 4) {
+    if constexpr (kPerChannel) t = _mm256_loadu_pd(u + j);
+    const __m256d l = _mm256_loadu_pd(lo + j), h = _mm256_loadu_pd(hi + j);
+    const int miss = _mm256_movemask_pd(
+        _mm256_or_pd(_mm256_cmp_pd(t, l, _CMP_LT_OQ), _mm256_cmp_pd(t, h, _CMP_GE_OQ)));
+    const int leave = _mm256_movemask_pd(_mm256_cmp_pd(_mm256_add_pd(t, st), h, _CMP_GE_OQ));
+    f.miss |= static_cast<std::uint64_t>(miss) << j;
+    f.leave |= static_cast<std::uint64_t>(leave) << j;
+  }
+  check_tail<kPerChannel>(b, u, step, j, f);
+  return f;
+}
+
+[[gnu::always_inline, gnu::target("avx2,fma")]] inline std::uint64_t outside_avx2(
+    const double* lo, const double* hi, std::uint32_t n, double t, double* times) {
+  std::uint64_t out = 0;
+  const __m256d tv = _mm256_set1_pd(t);
+  std::uint32_t j = 0;
+  for (; j + 4 <= n; j += 4) {
+    _mm256_storeu_pd(times + j, tv);
+    const __m256d l = _mm256_loadu_pd(lo + j), h = _mm256_loadu_pd(hi + j);
+    const int o = _mm256_movemask_pd(
+        _mm256_or_pd(_mm256_cmp_pd(tv, l, _CMP_LT_OQ), _mm256_cmp_pd(tv, h, _CMP_GT_OQ)));
+    out |= static_cast<std::uint64_t>(o) << j;
+  }
+  outside_tail(lo, hi, j, n, t, times, out);
+  return out;
+}
+
+#define ANIMCURVE_SAMPLER_AVX512_FEATURES "avx512f,avx512vl,avx512bw,avx512dq,avx2,fma"
+template <bool kPerChannel>
+[[gnu::always_inline, gnu::target(ANIMCURVE_SAMPLER_AVX512_FEATURES)]] inline Flags check_avx512(
+    const Block& b, const double* u, double step) {
+  Flags f{0, 0};
+  const double* lo = b.lo + b.begin;
+  const double* hi = b.hi + b.begin;
+  const std::uint32_t n = b.end - b.begin;
+  const __m512d st = _mm512_set1_pd(step);
+  __m512d t = _mm512_set1_pd(u[0]);
+  std::uint32_t j = 0;
+  for (; j + 8 <= n; j += 8) {
+    if constexpr (kPerChannel) t = _mm512_loadu_pd(u + j);
+    const __m512d l = _mm512_loadu_pd(lo + j), h = _mm512_loadu_pd(hi + j);
+    const unsigned miss = static_cast<unsigned>(_mm512_cmp_pd_mask(t, l, _CMP_LT_OQ)) |
+                          static_cast<unsigned>(_mm512_cmp_pd_mask(t, h, _CMP_GE_OQ));
+    const unsigned leave = _mm512_cmp_pd_mask(_mm512_add_pd(t, st), h, _CMP_GE_OQ);
+    f.miss |= static_cast<std::uint64_t>(miss) << j;
+    f.leave |= static_cast<std::uint64_t>(leave) << j;
+  }
+  check_tail<kPerChannel>(b, u, step, j, f);
+  return f;
+}
+
+[[gnu::always_inline, gnu::target(ANIMCURVE_SAMPLER_AVX512_FEATURES)]] inline std::uint64_t
+outside_avx512(const double* lo, const double* hi, std::uint32_t n, double t, double* times) {
+  std::uint64_t out = 0;
+  const __m512d tv = _mm512_set1_pd(t);
+  std::uint32_t j = 0;
+  for (; j + 8 <= n; j += 8) {
+    _mm512_storeu_pd(times + j, tv);
+    const __m512d l = _mm512_loadu_pd(lo + j), h = _mm512_loadu_pd(hi + j);
+    const unsigned o = static_cast<unsigned>(_mm512_cmp_pd_mask(tv, l, _CMP_LT_OQ)) |
+                       static_cast<unsigned>(_mm512_cmp_pd_mask(tv, h, _CMP_GT_OQ));
+    out |= static_cast<std::uint64_t>(o) << j;
+  }
+  outside_tail(lo, hi, j, n, t, times, out);
+  return out;
+}
+#endif
 
 template <bool kFma, bool kPerChannel>
 [[gnu::always_inline]] inline void evaluate_body(const Block& b, const double* u,
@@ -114,10 +218,10 @@ template <bool kFma, bool kPerChannel>
 #define ANIMCURVE_SAMPLER_KERNELS(NAME, TARGET, FMA)                                          \
   namespace NAME {                                                                            \
   TARGET Flags check(const Block& b, const double* u, double step) {                          \
-    return check_body<false>(b, u, step);                                                     \
+    return check_##NAME<false>(b, u, step);                                                   \
   }                                                                                           \
   TARGET Flags check_each(const Block& b, const double* u, double step) {                     \
-    return check_body<true>(b, u, step);                                                      \
+    return check_##NAME<true>(b, u, step);                                                    \
   }                                                                                           \
   TARGET void evaluate(const Block& b, const double* u, float* out) {                         \
     evaluate_body<FMA, false>(b, u, out);                                                     \
@@ -127,7 +231,7 @@ template <bool kFma, bool kPerChannel>
   }                                                                                           \
   TARGET std::uint64_t outside(const double* lo, const double* hi, std::uint32_t n, double t, \
                                double* times) {                                               \
-    return outside_body(lo, hi, n, t, times);                                                 \
+    return outside_##NAME(lo, hi, n, t, times);                                               \
   }                                                                                           \
   const Kernels table{check, check_each, evaluate, evaluate_each, outside, #NAME};            \
   }
