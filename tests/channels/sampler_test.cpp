@@ -7,8 +7,10 @@
 // bounded extrapolation; linear and cycle-offset extrapolation grow with |t|, and so does the
 // float they must fit in).
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <span>
 #include <stdexcept>
@@ -332,6 +334,44 @@ TEST(SamplerCursor, DefaultAndForeignCursorsAreRebuiltOrIgnored) {
   std::fill(got.begin(), got.end(), 0.0f);
   sampler.sample(1.7, moved, got);  // NOLINT(bugprone-use-after-move)
   EXPECT_EQ(got, expect);
+}
+
+TEST(SamplerApi, RunsOfChannelsSharingATimeMapGiveWhatEachGivesAlone) {
+  // 150 wrapped channels, then 90 open ones with held ends, 70 cycling ones, 40 wrapped again:
+  // runs longer than a block of the hot loop, each in the caller's order within its time map, and
+  // blocks that straddle two runs. Every sample must be the channel's own, as a subset of one gives
+  // it, wherever the full sample writes it from.
+  std::mt19937 rng(41);
+  std::vector<Channel> channels;
+  auto add = [&](int count, bool wrap, Extrapolation ends) {
+    for (int j = 0; j < count; ++j) {
+      ChannelSpec s = random_spec(kCurves[static_cast<std::size_t>(j) % std::size(kCurves)], 8, rng);
+      s.wrap = wrap;
+      s.pre = s.post = ends;
+      s.name += " " + std::to_string(channels.size());
+      channels.push_back(build(s));
+    }
+  };
+  add(150, true, Extrapolation::hold);
+  add(90, false, Extrapolation::hold);
+  add(70, false, Extrapolation::cycle);
+  add(40, true, Extrapolation::hold);
+  const Sampler sampler(channels);
+  SamplerCursor full = sampler.make_cursor(), one = sampler.make_cursor();
+  std::vector<float> got(channels.size());
+  for (double t : forward_times(-kLength, 2 * kLength, 1 / 30.0)) {
+    std::fill(got.begin(), got.end(), std::numeric_limits<float>::quiet_NaN());
+    sampler.sample(t, full, got);
+    for (std::uint32_t c = 0; c < channels.size(); ++c) {
+      float alone = 0.0f;
+      sampler.sample(t, one, std::span<const std::uint32_t>(&c, 1), std::span<float>(&alone, 1));
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(got[c]), std::bit_cast<std::uint32_t>(alone))
+          << channels[c].name() << " at t = " << t << ": " << got[c] << " against " << alone;
+      ASSERT_LE(std::abs(got[c] - channels[c].value(t)),
+                Sampler::accuracy_bound(channels[c], sampler.tolerance()).at(channels[c].value(t)))
+          << channels[c].name() << " at t = " << t;
+    }
+  }
 }
 
 TEST(SamplerApi, SubsetEqualsTheChosenChannelsOfAFullSample) {

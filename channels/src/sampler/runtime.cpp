@@ -313,7 +313,7 @@ void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, d
   const std::uint32_t* output = d.output.data();
   float* o = out.data();
   Block b = block(cursor);
-  alignas(64) float values[kBlock];
+  alignas(64) float scratch[kBlock];
   alignas(64) double times[kBlock];
   double offsets[kBlock];
   const double step = next - t;
@@ -321,6 +321,11 @@ void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, d
     b.begin = bb;
     b.end = std::min(bb + kBlock, ge);
     const std::uint32_t n = b.end - b.begin;
+    // Where the block's channels are consecutive in the caller's order too (a scene whose channels
+    // share one time map, or long runs of them), the samples go straight to out; else through
+    // values and the scatter. Within a group the caller's indices increase, so the ends tell.
+    const bool in_order = output[b.end - 1] - output[b.begin] == n - 1;
+    float* const values = in_order ? o + output[b.begin] : scratch;
     if (g.kind == SamplerGroup::Kind::mapped) {
       // Inside its keyed range a mapped channel's local time is t itself: the hot loop as for a
       // direct channel. Only the others replay the map (and load their piece).
@@ -363,7 +368,7 @@ void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, d
       if ((f.miss | f.leave) != 0) fix_block(d, u, step, b.begin, f, cursor);
       k.evaluate(b, &u, values);
     }
-    scatter(values, output + b.begin, n, o);
+    if (!in_order) scatter(values, output + b.begin, n, o);
   }
 }
 
