@@ -322,8 +322,8 @@ void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, d
     b.end = std::min(bb + kBlock, ge);
     const std::uint32_t n = b.end - b.begin;
     // Where the block's channels are consecutive in the caller's order too (a scene whose channels
-    // share one time map, or long runs of them), the samples go straight to out; else through
-    // values and the scatter. Within a group the caller's indices increase, so the ends tell.
+    // share one time map, or long runs of them), the samples go straight to out; else to scratch,
+    // then through the scatter. Within a group the caller's indices increase, so the ends tell.
     const bool in_order = output[b.end - 1] - output[b.begin] == n - 1;
     float* const values = in_order ? o + output[b.begin] : scratch;
     if (g.kind == SamplerGroup::Kind::mapped) {
