@@ -151,6 +151,55 @@ TEST(SamplerAccuracy, RandomTimes) {
   expect_within_bound(every_kind_of_channel(16, 4), t, "random");
 }
 
+TEST(SamplerAccuracy, JumpsAmongOneKeyAndLongChannels) {
+  // Random times refill most channels of a block at once (the batched search): one-key channels
+  // (a single piece, or two with sloped ends) between channels of 2 to 60 keys, every curve type.
+  // Each value must be the one the channel gives sampled alone, and within the bound.
+  std::mt19937 rng(43);
+  std::vector<Channel> channels;
+  for (int j = 0; j < 210; ++j) {
+    const CurveType curve = kCurves[static_cast<std::size_t>(j) % std::size(kCurves)];
+    const int keys = j % 3 == 0 ? 1 : 2 + (j * 7) % 59;
+    ChannelSpec s = random_spec(curve, keys, rng);
+    s.wrap = keys > 1 && j % 4 == 1;
+    s.pre = kModes[static_cast<std::size_t>(j / 7) % std::size(kModes)];
+    s.post = kModes[static_cast<std::size_t>(j / 3) % std::size(kModes)];
+    if (keys == 1 && j % 2 == 0) {
+      // A key-form key whose tangents slope its linear ends: two pieces.
+      Key k;
+      k.t = s.points[0].x;
+      k.v = s.points[0].y;
+      k.in.rule = k.out.rule = TangentRule::given;
+      k.in.slope = 0.5;
+      k.out.slope = -2.0;
+      s.points.clear();
+      s.keys = {k};
+      s.pre = s.post = Extrapolation::linear;
+    }
+    s.name += " " + std::to_string(j);
+    channels.push_back(build(s));
+  }
+  const Sampler sampler(channels);
+  SamplerCursor full = sampler.make_cursor(), one = sampler.make_cursor();
+  std::uniform_real_distribution<double> when(-2 * kLength, 3 * kLength);
+  std::vector<float> got(channels.size());
+  for (int f = 0; f < 400; ++f) {
+    const double t = when(rng);
+    std::fill(got.begin(), got.end(), std::numeric_limits<float>::quiet_NaN());
+    sampler.sample(t, full, got);
+    for (std::uint32_t c = 0; c < channels.size(); ++c) {
+      float alone = 0.0f;
+      SamplerCursor fresh = sampler.make_cursor();
+      sampler.sample(t, fresh, std::span<const std::uint32_t>(&c, 1), std::span<float>(&alone, 1));
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(got[c]), std::bit_cast<std::uint32_t>(alone))
+          << channels[c].name() << " at t = " << t << ": " << got[c] << " against " << alone;
+      ASSERT_LE(std::abs(got[c] - channels[c].value(t)),
+                Sampler::accuracy_bound(channels[c], sampler.tolerance()).at(channels[c].value(t)))
+          << channels[c].name() << " at t = " << t;
+    }
+  }
+}
+
 TEST(SamplerAccuracy, WrappingPlaybackLoopsThreeTimes) {
   // A game loop: t runs over [0, L) and jumps back to 0, three times, with a frame rate that
   // does not divide L so each loop samples different times.

@@ -225,28 +225,29 @@ std::uint32_t SamplerRuntime::find(const SamplerData& d, double t, std::uint32_t
   std::uint32_t p = cursor.piece_[i];
   if (p - first > last - first) p = first;
   const double* start = d.start.data();
-  bool found = false;
   if (t >= start[p] || p == first) {
-    for (int step = 0; step < 3 && !found; ++step) {
-      if (p == last || t < start[p + 1])
-        found = true;
-      else
-        ++p;
+    for (int step = 0; step < 3; ++step) {
+      if (p == last || t < start[p + 1]) return p;
+      ++p;
     }
   }
-  if (!found) {
-    // Branch-free binary search (upper bound) over the channel's start times after the first: a few
-    // contiguous cache lines.
-    const double* base = start + first + 1;
-    std::uint32_t len = last - first;  // ≥ 1: the fast path found single-piece channels
-    while (len > 1) {
-      const std::uint32_t half = len / 2;
-      base = base[half] <= t ? base + half : base;
-      len -= half;
-    }
-    p = static_cast<std::uint32_t>(base - start) + (base[0] <= t ? 1u : 0u) - 1u;
+  return search(d, t, i);
+}
+
+std::uint32_t SamplerRuntime::search(const SamplerData& d, double t, std::uint32_t i) {
+  // Branch-free binary search (upper bound) over the channel's start times after the first: a few
+  // contiguous cache lines.
+  const std::uint32_t first = d.first[i], last = d.first[i + 1] - 2;
+  if (first == last) return first;
+  const double* start = d.start.data();
+  const double* base = start + first + 1;
+  std::uint32_t len = last - first;
+  while (len > 1) {
+    const std::uint32_t half = len / 2;
+    base = base[half] <= t ? base + half : base;
+    len -= half;
   }
-  return p;
+  return static_cast<std::uint32_t>(base - start) + (base[0] <= t ? 1u : 0u) - 1u;
 }
 
 void SamplerRuntime::fix_block(const SamplerData& d, double t, double step, std::uint32_t begin,
@@ -274,7 +275,7 @@ void SamplerRuntime::fix_block(const SamplerData& d, double t, double step, std:
   });
   for_each_bit(flags.miss, [&](std::uint32_t j) {
     const std::uint32_t i = begin + j;
-    found[j] = find(d, t, i, cursor);
+    found[j] = search(d, t, i);
     const float* c = piece_coefs(d, found[j], i);
     __builtin_prefetch(c);
     __builtin_prefetch(c + piece_stride(d, i));

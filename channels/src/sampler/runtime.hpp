@@ -60,12 +60,16 @@ class SamplerRuntime {
   // The piece of channel i holding t (the search of refill, without the copy).
   static std::uint32_t find(const SamplerData& d, double t, std::uint32_t i,
                             const SamplerCursor& cursor);
+  // The same by a binary search of the channel's start times alone (a jump, where the cursor's
+  // piece is no guide).
+  static std::uint32_t search(const SamplerData& d, double t, std::uint32_t i);
   // Refills the channels begin + j whose bit j of flags.miss is set, then prefetches for those
   // with bit j of flags.leave set the piece they enter next frame (predict, at the step).
   static void fix_block(const SamplerData& d, double t, double step, std::uint32_t begin,
                         Flags flags, SamplerCursor& cursor);
   // Copies piece p of channel i into the cursor.
-  static void load(const SamplerData& d, std::uint32_t p, std::uint32_t i, SamplerCursor& cursor);
+  [[gnu::always_inline]] static inline void load(const SamplerData& d, std::uint32_t p,
+                                                std::uint32_t i, SamplerCursor& cursor);
   // The hot loops' view of the cursor's pieces (begin = end = 0: set per block).
   static Block block(const SamplerCursor& cursor);
   // Asks the memory system for channel i's piece p (its end time and coefficients).
