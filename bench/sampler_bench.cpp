@@ -493,7 +493,12 @@ int main(int argc, char** argv) {
   int points = 16, repetitions = 5;
   bool json = false;
   std::string filter;
-  std::vector<char*> rest{argv[0]};
+  // Repetitions of the cases interleaved in a random order, so that the sampler's and GSL's
+  // medians come from the same stretch of the machine's time (this VM's speed drifts by up to
+  // 1.7× from one minute to the next); a later --benchmark_enable_random_interleaving=false
+  // overrides it.
+  static char interleave[] = "--benchmark_enable_random_interleaving=true";
+  std::vector<char*> rest{argv[0], interleave};
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
     if (a == "--channels" && i + 1 < argc) channels = std::strtoul(argv[++i], nullptr, 10);
