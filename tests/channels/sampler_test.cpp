@@ -131,6 +131,26 @@ std::vector<double> forward_times(double from, double to, double dt) {
   return t;
 }
 
+// Samples every channel at t in one full sample (the output NaN-poisoned first) and expects each
+// value bit-equal to the channel sampled alone — through `one`, or a fresh cursor per channel
+// where `one` is null — and within the bound of Channel::value.
+void expect_each_as_alone(const Sampler& sampler, const std::vector<Channel>& channels, double t,
+                          SamplerCursor& full, SamplerCursor* one) {
+  std::vector<float> got(channels.size(), std::numeric_limits<float>::quiet_NaN());
+  sampler.sample(t, full, got);
+  for (std::uint32_t c = 0; c < channels.size(); ++c) {
+    float alone = 0.0f;
+    SamplerCursor fresh = one ? SamplerCursor() : sampler.make_cursor();
+    sampler.sample(t, one ? *one : fresh, std::span<const std::uint32_t>(&c, 1),
+                   std::span<float>(&alone, 1));
+    ASSERT_EQ(std::bit_cast<std::uint32_t>(got[c]), std::bit_cast<std::uint32_t>(alone))
+        << channels[c].name() << " at t = " << t << ": " << got[c] << " against " << alone;
+    ASSERT_LE(std::abs(got[c] - channels[c].value(t)),
+              Sampler::accuracy_bound(channels[c], sampler.tolerance()).at(channels[c].value(t)))
+        << channels[c].name() << " at t = " << t;
+  }
+}
+
 TEST(SamplerAccuracy, ForwardPlaybackEveryCurveOpenAndWrapped) {
   // From 2 lengths before to 3 after: every extrapolation mode on both sides, ~60 fps.
   expect_within_bound(every_kind_of_channel(11, 1), forward_times(-2 * kLength, 3 * kLength, 1 / 60.0),
@@ -180,23 +200,10 @@ TEST(SamplerAccuracy, JumpsAmongOneKeyAndLongChannels) {
     channels.push_back(build(s));
   }
   const Sampler sampler(channels);
-  SamplerCursor full = sampler.make_cursor(), one = sampler.make_cursor();
+  SamplerCursor full = sampler.make_cursor();
   std::uniform_real_distribution<double> when(-2 * kLength, 3 * kLength);
-  std::vector<float> got(channels.size());
-  for (int f = 0; f < 400; ++f) {
-    const double t = when(rng);
-    std::fill(got.begin(), got.end(), std::numeric_limits<float>::quiet_NaN());
-    sampler.sample(t, full, got);
-    for (std::uint32_t c = 0; c < channels.size(); ++c) {
-      float alone = 0.0f;
-      SamplerCursor fresh = sampler.make_cursor();
-      sampler.sample(t, fresh, std::span<const std::uint32_t>(&c, 1), std::span<float>(&alone, 1));
-      ASSERT_EQ(std::bit_cast<std::uint32_t>(got[c]), std::bit_cast<std::uint32_t>(alone))
-          << channels[c].name() << " at t = " << t << ": " << got[c] << " against " << alone;
-      ASSERT_LE(std::abs(got[c] - channels[c].value(t)),
-                Sampler::accuracy_bound(channels[c], sampler.tolerance()).at(channels[c].value(t)))
-          << channels[c].name() << " at t = " << t;
-    }
+  for (int f = 0; f < 400 && !HasFatalFailure(); ++f) {
+    expect_each_as_alone(sampler, channels, when(rng), full, nullptr);
   }
 }
 
@@ -407,19 +414,9 @@ TEST(SamplerApi, RunsOfChannelsSharingATimeMapGiveWhatEachGivesAlone) {
   add(40, true, Extrapolation::hold);
   const Sampler sampler(channels);
   SamplerCursor full = sampler.make_cursor(), one = sampler.make_cursor();
-  std::vector<float> got(channels.size());
   for (double t : forward_times(-kLength, 2 * kLength, 1 / 30.0)) {
-    std::fill(got.begin(), got.end(), std::numeric_limits<float>::quiet_NaN());
-    sampler.sample(t, full, got);
-    for (std::uint32_t c = 0; c < channels.size(); ++c) {
-      float alone = 0.0f;
-      sampler.sample(t, one, std::span<const std::uint32_t>(&c, 1), std::span<float>(&alone, 1));
-      ASSERT_EQ(std::bit_cast<std::uint32_t>(got[c]), std::bit_cast<std::uint32_t>(alone))
-          << channels[c].name() << " at t = " << t << ": " << got[c] << " against " << alone;
-      ASSERT_LE(std::abs(got[c] - channels[c].value(t)),
-                Sampler::accuracy_bound(channels[c], sampler.tolerance()).at(channels[c].value(t)))
-          << channels[c].name() << " at t = " << t;
-    }
+    expect_each_as_alone(sampler, channels, t, full, &one);
+    if (HasFatalFailure()) return;
   }
 }
 
