@@ -420,6 +420,35 @@ TEST(SamplerApi, RunsOfChannelsSharingATimeMapGiveWhatEachGivesAlone) {
   }
 }
 
+TEST(SamplerApi, ManyPeriodsMixedInEveryBlockGiveWhatEachGivesAlone) {
+  // 300 wrapped channels of 300 periods (more than the sampler shares t mod period for: the last
+  // ones map their own time), every third channel among them open — cycling on one side or held —
+  // so that every block of the hot loop mixes shared periods, own maps and plain t; sampled in
+  // playback and at times so far out that each wrapped channel maps t itself.
+  std::mt19937 rng(43);
+  std::vector<Channel> channels;
+  for (int j = 0; j < 450; ++j) {
+    ChannelSpec s = random_spec(kCurves[static_cast<std::size_t>(j) % std::size(kCurves)], 6, rng);
+    if (j % 3 == 2) {
+      s.pre = j % 2 == 0 ? Extrapolation::oscillate : Extrapolation::hold;
+      s.post = j % 2 == 0 ? Extrapolation::linear : Extrapolation::cycle_offset;
+    } else {
+      s.wrap = true;
+      s.period = kLength * (1.0 + j / 1000.0);
+    }
+    s.name += " " + std::to_string(j);
+    channels.push_back(build(s));
+  }
+  const Sampler sampler(channels);
+  SamplerCursor full = sampler.make_cursor(), one = sampler.make_cursor();
+  std::vector<double> times = forward_times(-kLength, 2 * kLength, 1 / 24.0);
+  for (double far : {4e9, -4e9, 1e12, -3.3e13, 5e15}) times.push_back(far);
+  for (double t : times) {
+    expect_each_as_alone(sampler, channels, t, full, &one);
+    if (HasFatalFailure()) return;
+  }
+}
+
 TEST(SamplerApi, SubsetEqualsTheChosenChannelsOfAFullSample) {
   const std::vector<Channel> channels = every_kind_of_channel(10, 14);
   const Sampler sampler(channels);

@@ -1,5 +1,5 @@
 // Compiling channels into the Sampler's pieces (data.hpp), the refusals of what the float runtime
-// cannot represent, and the grouping of channels by time map.
+// cannot represent, and each channel's time map (its time slot, or mapped).
 //
 // Every segment becomes one or more pieces θ ≈ c0 + c1·x + … with x = float(t − t0) · scale, scale
 // ≈ 1/(piece length), so 0 ≤ x ≤ 1 and the coefficients stay of the order of the values however
@@ -16,11 +16,12 @@
 // pieces where t′(u) is small, near-vertical tangents). Every piece, exact ones included, is
 // verified.
 //
-// Open channels with hold or linear ends are the direct group: their ends are two extra pieces
-// (before the first key, after the last). Wrapped channels of one period are laid out on [0,
-// period) and share t mod period. Open channels repeating on a side (cycle, cycle-offset,
-// oscillate) and wrapped channels with jumps are the mapped group, whose time map runtime.cpp
-// computes per channel with time_map.hpp, as Channel does.
+// Channels stay in the caller's order. Open channels with hold or linear ends take t itself: their
+// ends are two extra pieces (before the first key, after the last). Wrapped channels are laid out
+// on [0, period) and share t mod period with the others of their period (a time slot). Open
+// channels repeating on a side (cycle, cycle-offset, oscillate) and wrapped channels with jumps are
+// mapped: outside their keyed range runtime.cpp computes their time map per channel with
+// time_map.hpp, as Channel does (data.hpp).
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -48,7 +49,8 @@ using detail::horner;
 using detail::kCoefs;
 using detail::local_x;
 using detail::piece_scale;
-using Kind = detail::SamplerGroup::Kind;
+// How a channel finds its local time (data.hpp).
+enum class Kind : std::uint8_t { direct, wrapped, mapped };
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr float kNoEnd = std::numeric_limits<float>::quiet_NaN();
 
@@ -682,7 +684,7 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
   d.kernels = &kernels;
   d.tolerance = tolerance;
   const std::size_t n = channels.size();
-  // Per channel (caller's order): its fit tolerance, and its group.
+  // Per channel (caller's order): its fit tolerance, and its kind (data.hpp).
   std::vector<double> tolerances(n);
   std::vector<Kind> kinds(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -700,34 +702,38 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
           detail::repeats(ch.pre()) || detail::repeats(ch.post()) ? Kind::mapped : Kind::direct;
     }
   }
-  // Group keys: 0 direct, 1 wrapped (then by period), 2 mapped; stable within a group.
-  std::vector<std::uint32_t> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    const Kind ka = kinds[a], kb = kinds[b];
-    if (ka != kb) return ka < kb;
-    return ka == Kind::wrapped && channels[a].period() < channels[b].period();
-  });
+  // The time slots: one per period of the wrapped channels, in the order met (beyond kMaxSlots
+  // periods a wrapped channel maps its own time).
+  d.slot.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kinds[i] != Kind::wrapped) continue;
+    const double period = channels[i].period();
+    std::size_t k = 0;
+    while (k < d.slots.size() && d.slots[k].period != period) ++k;
+    if (k == d.slots.size()) {
+      if (k == detail::SamplerData::kMaxSlots) {
+        kinds[i] = Kind::mapped;
+        continue;
+      }
+      d.slots.push_back({period, 1.0 / period, std::ldexp(period, 26)});
+    }
+    d.slot[i] = static_cast<std::uint8_t>(k + 1);
+  }
+  d.blocks.resize((n + detail::kBlock - 1) / detail::kBlock);
+  d.aux.assign(n, 0);
 
-  d.output = order;
-  d.internal.assign(n, 0);
   d.first.reserve(n + 1);
   PieceArrays arrays;
   for (std::uint32_t i = 0; i < n; ++i) {
-    const Channel& ch = channels[order[i]];
-    d.internal[order[i]] = i;
-    const Kind kind = kinds[order[i]];
-    const double period = kind == Kind::wrapped ? ch.period() : 0.0;
-    if (d.groups.empty() || d.groups.back().kind != kind || d.groups.back().period != period) {
-      d.groups.push_back(
-          {kind, period, period > 0.0 ? 1.0 / period : 0.0, std::ldexp(period, 26), i, i});
-    }
-    d.groups.back().end = i + 1;
+    const Channel& ch = channels[i];
+    const Kind kind = kinds[i];
+    detail::SamplerBlockInfo& block = d.blocks[i / detail::kBlock];
+    const std::uint64_t bit = std::uint64_t{1} << (i % detail::kBlock);
 
     d.first.push_back(static_cast<std::uint32_t>(d.start.size()));
     d.coef_first.push_back(static_cast<std::uint32_t>(d.coef.size()));
     const ValueScale vs = value_scale(ch);
-    PieceFitter fit(arrays, tolerances[order[i]]);
+    PieceFitter fit(arrays, tolerances[i]);
     double end = kInf;
     if (ch.segments().empty()) {
       // One key: held, or a line on either side (a key-form key's tangents).
@@ -739,7 +745,8 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
     } else if (kind == Kind::wrapped) {
       fit_wrapped(ch, fit);
       end = ch.period();
-      if (d.wrapped_spans.empty()) d.wrapped_begin = i;
+      block.wrapped |= bit;
+      d.aux[i] = static_cast<std::uint32_t>(d.wrapped_spans.size());
       d.wrapped_spans.push_back(
           {ch.start(), ch.end(), ch.period(), 1.0 / ch.period(), ch.pre(), ch.post()});
     } else if (ch.wraps()) {
@@ -752,21 +759,27 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
     d.fit_error = std::max(d.fit_error,
                            std::max(0.0, fit.worst() - 0x1p-22 * vs.magnitude) / (1.0 + vs.range));
     if (kind == Kind::mapped) {
-      // Wrapped: t < end.
-      d.inside_lo.push_back(ch.start());
-      d.inside_hi.push_back(ch.wraps() ? std::nextafter(ch.end(), -kInf) : ch.end());
+      block.mapped |= bit;
+      d.coef_shape.back() |= detail::SamplerData::kMapped;
       const detail::TimeSpan span{ch.start(),
                                   ch.end(),
                                   ch.wraps() ? ch.period() : 0.0,
                                   ch.wraps() ? 1.0 / ch.period() : 0.0,
                                   ch.pre(),
                                   ch.post()};
-      d.cycles.push_back({span, ch.value(ch.end()) - ch.value(ch.start())});
+      // Wrapped: [start, end); open: [start, end] on the sides that repeat.
+      const bool wraps = ch.wraps();
+      const double lo = wraps || detail::repeats(ch.pre()) ? ch.start() : -kInf;
+      const double hi = wraps                          ? ch.end()
+                        : detail::repeats(ch.post()) ? std::nextafter(ch.end(), kInf)
+                                                     : kInf;
+      d.aux[i] = static_cast<std::uint32_t>(d.cycles.size());
+      d.cycles.push_back({span, ch.value(ch.end()) - ch.value(ch.start()), lo, hi});
     }
   }
   d.first.push_back(static_cast<std::uint32_t>(d.start.size()));
   d.coef_first.push_back(static_cast<std::uint32_t>(d.coef.size()));
-  for (auto* v : {&d.first, &d.coef_first, &d.output, &d.internal}) v->shrink_to_fit();
+  for (auto* v : {&d.first, &d.coef_first, &d.aux}) v->shrink_to_fit();
   d.start.shrink_to_fit();
   d.coef.shrink_to_fit();
   d.coef_shape.shrink_to_fit();

@@ -2,15 +2,20 @@
 // channels and runtime.cpp reads, immutable once built and shared by every copy of a Sampler (so
 // copies are cheap and any number of threads may sample one at once).
 //
-// Layout. Internal order groups the channels by time map, so that a group shares one map:
-//   direct   open channels with hold/linear ends, constants: t itself (their ends are two
-//            extra pieces, before the first key and after the last);
-//   wrapped  wrapped channels of one period: t mod period, computed once per call; their
-//            pieces are laid out on [0, period) rather than on [start, start + period);
+// Layout. Channels stay in the caller's order, in blocks of kBlock (64); each channel takes its
+// local time in one of three ways:
+//   direct   open channels with hold/linear ends, constants: t itself (their ends are two extra
+//            pieces, before the first key and after the last): time slot 0;
+//   wrapped  wrapped channels: t mod period, computed once per call for each period (time slot
+//            k ≥ 1: slots[k − 1]); their pieces are laid out on [0, period) rather than on
+//            [start, start + period);
 //   mapped   per channel, the time map of time_map.hpp (the one Channel::map_time uses): open
-//            channels repeating on a side (cycle, cycle-offset, oscillate), and wrapped
-//            channels with jumps (step), where a time one rounding off Channel's would land on
-//            the other side of the jump.
+//            channels repeating on a side (cycle, cycle-offset, oscillate), and wrapped channels
+//            with jumps (step), where a time one rounding off Channel's would land on the other
+//            side of the jump. Inside their keyed range the local time is t (slot 0): the cursor
+//            holds their pieces clipped to that range on each side that repeats, so that a time
+//            outside it misses the cursor's piece in the block's check and only then replays the
+//            map.
 // Every channel's pieces are polynomials in x = float(t − origin) · scale (kernels.hpp).
 #pragma once
 
@@ -27,32 +32,38 @@
 
 namespace animcurve::detail {
 
-// A run of internal channels sharing one time map, computed once per sample call.
-struct SamplerGroup {
-  enum class Kind : std::uint8_t { direct, wrapped, mapped } kind = Kind::direct;
-  double period = 0.0;  // wrapped: the period, and its reciprocal for exact_fmod
-  double inv_period = 0.0;
-  // wrapped: below this |t| the group shares t mod period; t − start then rounds by less than
+// A period that wrapped channels share: t mod period is computed once per call for all of them.
+struct SamplerSlot {
+  double period = 0.0, inv_period = 0.0;  // the period, and its reciprocal for exact_fmod
+  // Below this |t| the slot's channels share t mod period; t − start then rounds by less than
   // period · 2^−27, which no channel can tell from Channel's own map. Beyond it each channel maps t
   // itself (wrapped_spans).
   double shared_below = 0.0;
-  std::uint32_t begin = 0, end = 0;  // internal channel range
 };
 
-// What a channel of the mapped group needs for its time map.
+// Per block of kBlock channels (channel 64 b + j is bit j): which are wrapped and which mapped.
+struct SamplerBlockInfo {
+  std::uint64_t wrapped = 0, mapped = 0;
+};
+
+// What a mapped channel needs for its time map.
 struct SamplerCycle {
   TimeSpan span;
   double offset = 0.0;  // θ_last − θ_first, added once per repetition (cycle-offset)
+  // The times that map to themselves, lo ≤ t < hi: the keyed range on each side that repeats
+  // ([start, end) wrapped, [start, end] open), unbounded on a side that holds or extends. The
+  // cursor clips the channel's pieces to it.
+  double lo = 0.0, hi = 0.0;
 };
 
 struct SamplerData {
-  // Per piece, every channel's pieces one after another in internal order, each channel's followed
+  // Per piece, every channel's pieces one after another, each channel's followed
   // by its end (where its last piece's normalisation ends; +∞ after an open channel's keys): the
   // start time t0 (−∞ for the piece before an open channel's keys). Read alone by the search, so a
   // channel's start times are a few contiguous cache lines; a piece's x scale follows from its
   // start and the next (piece_scale), so it is not stored.
   std::vector<double> start;
-  // Per internal channel i: its pieces (and end) are start[first[i] … first[i + 1] − 1].
+  // Per channel i: its pieces (and end) are start[first[i] … first[i + 1] − 1].
   std::vector<std::uint32_t> first;
   // The coefficients: channel i's piece p has m = coef_count(d, i) of them (1 for a step channel,
   // 2 for a straight one, 4 for hermite, 8 for parametric ones: the most any of its pieces needs)
@@ -63,28 +74,25 @@ struct SamplerData {
   // derives it (piece_end). Only a channel where some piece ends elsewhere (a jump: a dual-valued
   // key after a sloped segment, a held segment among others, a wrapped channel's seam with a
   // jump) stores every piece's end value after its coefficients.
-  // coef_shape[i]: m in the low bits, kEndsStored and kCyclic (a wrapped channel: its last piece
-  // ends where its first starts).
+  // coef_shape[i]: m in the low bits, kEndsStored, kCyclic (a wrapped channel: its last piece
+  // ends where its first starts) and kMapped (a mapped channel: the cursor clips its pieces).
   std::vector<float> coef;
   std::vector<std::uint32_t> coef_first;
   std::vector<std::uint8_t> coef_shape;
-  static constexpr std::uint8_t kEndsStored = 0x80, kCyclic = 0x40, kCountMask = 0x0f;
-  // Per internal channel: the caller's channel index it writes (the permutation back).
-  std::vector<std::uint32_t> output;
-  // Per caller channel index: its internal index (subset sampling only).
-  std::vector<std::uint32_t> internal;
-  // The runs of internal channels sharing a time map, in internal order.
-  std::vector<SamplerGroup> groups;
-  // Per channel of the mapped group (index i − group.begin): its time map …
+  static constexpr std::uint8_t kEndsStored = 0x80, kCyclic = 0x40, kMapped = 0x20;
+  static constexpr std::uint8_t kCountMask = 0x0f;
+  // Per channel: its time slot (0: t; k ≥ 1: t mod slots[k − 1].period), and per block of kBlock
+  // channels its kinds (SamplerBlockInfo).
+  std::vector<std::uint8_t> slot;
+  std::vector<SamplerSlot> slots;
+  static constexpr std::size_t kMaxSlots = 255;  // wrapped channels of further periods are mapped
+  std::vector<SamplerBlockInfo> blocks;
+  // Per mapped channel (the caller's order): its time map …
   std::vector<SamplerCycle> cycles;
-  // … and the times that map to themselves, inside_lo ≤ t ≤ inside_hi (the keyed range: closed for
-  // an open channel, [start, end) for a wrapped one): the common case, tested for a whole block at
-  // once before any channel replays its map.
-  std::vector<double> inside_lo, inside_hi;
-  // Per wrapped channel (internal index i − wrapped_begin; the wrapped groups are contiguous): its
-  // time map, for the times beyond a group's shared_below.
+  // … and per wrapped channel, for the times beyond its slot's shared_below; per channel, its
+  // index in the one of the two its kind has (0 for a direct one).
   std::vector<TimeSpan> wrapped_spans;
-  std::uint32_t wrapped_begin = 0;
+  std::vector<std::uint32_t> aux;
   // The first channel (caller's order) of each quaternion track; per caller channel, the first
   // channel of the quaternion track it belongs to, or −1 (empty without quaternions).
   std::vector<std::uint32_t> quats;
@@ -97,8 +105,19 @@ struct SamplerData {
   // The serial number cursors are checked against (0: the empty sampler).
   std::uint64_t id = 0;
 
-  std::size_t channel_count() const { return output.size(); }
+  std::size_t channel_count() const { return slot.size(); }
 };
+
+// Mapped channel i's time map, and wrapped channel i's.
+inline const SamplerCycle& cycle_of(const SamplerData& d, std::uint32_t i) {
+  return d.cycles[d.aux[i]];
+}
+inline const TimeSpan& wrapped_span_of(const SamplerData& d, std::uint32_t i) {
+  return d.wrapped_spans[d.aux[i]];
+}
+inline bool is_mapped(const SamplerData& d, std::uint32_t i) {
+  return ((d.blocks[i / kBlock].mapped >> (i % kBlock)) & 1u) != 0;
+}
 
 // Channel i's number of coefficients per piece, whether its pieces store their end values, and
 // the floats per piece.

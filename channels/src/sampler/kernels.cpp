@@ -1,10 +1,11 @@
 // The Sampler's hot loops (kernels.hpp), compiled once per instruction set by
 // ANIMCURVE_SAMPLER_KERNELS: each instantiation is a namespace of five functions with that
 // instruction set's target attribute and its Kernels table. Horner is written once, branch-free, for
-// the compiler to vectorise across channels; the check and the inside test, which turn comparisons
-// into bit masks, are written with each instruction set's intrinsics (check_portable, check_avx2,
-// check_avx512 and the same for outside). Adding an instruction set is those two functions, one
-// instantiation line and the list of the CPU features it needs for select_kernels.
+// the compiler to vectorise across channels; the check, which turns comparisons into bit masks, and
+// the gather of each channel's time are written with each instruction set's intrinsics
+// (check_portable, check_avx2, check_avx512 and the same for gather). Adding an instruction set is
+// those two functions, one instantiation line and the list of the CPU features it needs for
+// select_kernels.
 #include "kernels.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -14,6 +15,7 @@
 #endif
 
 #include <bit>
+#include <cstring>
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
@@ -22,7 +24,7 @@
 namespace animcurve::detail {
 namespace {
 
-// The check and the inside test compare doubles, a vector at a time, straight into the bit masks
+// The check compares doubles, a vector at a time, straight into the bit masks
 // (a movemask, or AVX-512's mask registers), written with intrinsics per instruction set: the
 // auto-vectorised byte-per-channel loops cost twice the instructions, packing the comparisons
 // into bytes. Each vector function has its instruction set's target attribute, so that it inlines
@@ -37,15 +39,6 @@ template <bool kPerChannel>
     const double lo = b.lo[b.begin + j], hi = b.hi[b.begin + j];
     f.miss |= static_cast<std::uint64_t>((t < lo) | (t >= hi)) << j;
     f.leave |= static_cast<std::uint64_t>(t + step >= hi) << j;
-  }
-}
-
-[[gnu::always_inline]] inline void outside_tail(const double* lo, const double* hi,
-                                                std::uint32_t j, std::uint32_t n, double t,
-                                                double* times, std::uint64_t& out) {
-  for (; j < n; ++j) {
-    times[j] = t;
-    out |= static_cast<std::uint64_t>((t < lo[j]) | (t > hi[j])) << j;
   }
 }
 
@@ -70,24 +63,6 @@ template <bool kPerChannel>
 #endif
   check_tail<kPerChannel>(b, u, step, j, f);
   return f;
-}
-
-[[gnu::always_inline]] inline std::uint64_t outside_portable(const double* lo, const double* hi,
-                                                             std::uint32_t n, double t,
-                                                             double* times) {
-  std::uint64_t out = 0;
-  std::uint32_t j = 0;
-#ifdef __SSE2__
-  const __m128d tv = _mm_set1_pd(t);
-  for (; j + 2 <= n; j += 2) {
-    _mm_storeu_pd(times + j, tv);
-    const __m128d l = _mm_loadu_pd(lo + j), h = _mm_loadu_pd(hi + j);
-    const int o = _mm_movemask_pd(_mm_or_pd(_mm_cmplt_pd(tv, l), _mm_cmpgt_pd(tv, h)));
-    out |= static_cast<std::uint64_t>(o) << j;
-  }
-#endif
-  outside_tail(lo, hi, j, n, t, times, out);
-  return out;
 }
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -115,22 +90,6 @@ template <bool kPerChannel>
   return f;
 }
 
-[[gnu::always_inline, gnu::target("avx2,fma")]] inline std::uint64_t outside_avx2(
-    const double* lo, const double* hi, std::uint32_t n, double t, double* times) {
-  std::uint64_t out = 0;
-  const __m256d tv = _mm256_set1_pd(t);
-  std::uint32_t j = 0;
-  for (; j + 4 <= n; j += 4) {
-    _mm256_storeu_pd(times + j, tv);
-    const __m256d l = _mm256_loadu_pd(lo + j), h = _mm256_loadu_pd(hi + j);
-    const int o = _mm256_movemask_pd(
-        _mm256_or_pd(_mm256_cmp_pd(tv, l, _CMP_LT_OQ), _mm256_cmp_pd(tv, h, _CMP_GT_OQ)));
-    out |= static_cast<std::uint64_t>(o) << j;
-  }
-  outside_tail(lo, hi, j, n, t, times, out);
-  return out;
-}
-
 #define ANIMCURVE_SAMPLER_AVX512_FEATURES "avx512f,avx512vl,avx512bw,avx512dq,avx2,fma"
 template <bool kPerChannel>
 [[gnu::always_inline, gnu::target(ANIMCURVE_SAMPLER_AVX512_FEATURES)]] inline Flags check_avx512(
@@ -155,20 +114,60 @@ template <bool kPerChannel>
   return f;
 }
 
-[[gnu::always_inline, gnu::target(ANIMCURVE_SAMPLER_AVX512_FEATURES)]] inline std::uint64_t
-outside_avx512(const double* lo, const double* hi, std::uint32_t n, double t, double* times) {
-  std::uint64_t out = 0;
-  const __m512d tv = _mm512_set1_pd(t);
+#endif
+
+// Each channel's time from the call's table of slot times: a gather, or for a table that fits one
+// register (AVX-512: eight slots) a permutation; the scalar loop finishes the block.
+[[gnu::always_inline]] inline void gather_tail(const std::uint8_t* slot, std::uint32_t j,
+                                               std::uint32_t n, const double* table,
+                                               double* times) {
+  for (; j < n; ++j) times[j] = table[slot[j]];
+}
+
+[[gnu::always_inline]] inline void gather_portable(const std::uint8_t* slot, std::uint32_t n,
+                                                   const double* table, std::uint32_t,
+                                                   double* times) {
+  gather_tail(slot, 0, n, table, times);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+[[gnu::always_inline, gnu::target("avx2,fma")]] inline void gather_avx2(const std::uint8_t* slot,
+                                                                        std::uint32_t n,
+                                                                        const double* table,
+                                                                        std::uint32_t,
+                                                                        double* times) {
   std::uint32_t j = 0;
-  for (; j + 8 <= n; j += 8) {
-    _mm512_storeu_pd(times + j, tv);
-    const __m512d l = _mm512_loadu_pd(lo + j), h = _mm512_loadu_pd(hi + j);
-    const unsigned o = static_cast<unsigned>(_mm512_cmp_pd_mask(tv, l, _CMP_LT_OQ)) |
-                       static_cast<unsigned>(_mm512_cmp_pd_mask(tv, h, _CMP_GT_OQ));
-    out |= static_cast<std::uint64_t>(o) << j;
+  for (; j + 4 <= n; j += 4) {
+    std::int32_t four;
+    std::memcpy(&four, slot + j, sizeof four);
+    const __m256i idx = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(four));
+    _mm256_storeu_pd(times + j, _mm256_i64gather_pd(table, idx, 8));
   }
-  outside_tail(lo, hi, j, n, t, times, out);
-  return out;
+  gather_tail(slot, j, n, table, times);
+}
+
+[[gnu::always_inline, gnu::target(ANIMCURVE_SAMPLER_AVX512_FEATURES)]] inline void gather_avx512(
+    const std::uint8_t* slot, std::uint32_t n, const double* table, std::uint32_t size,
+    double* times) {
+  // The zero-masked forms: GCC 12 warns of the unmasked ones' undefined pass-through operand.
+  constexpr __mmask8 kAll = 0xff;
+  std::uint32_t j = 0;
+  if (size <= 8) {
+    const __m512d tab = _mm512_maskz_loadu_pd(static_cast<__mmask8>((1u << size) - 1u), table);
+    for (; j + 8 <= n; j += 8) {
+      const __m512i idx = _mm512_maskz_cvtepu8_epi64(
+          kAll, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(slot + j)));
+      _mm512_storeu_pd(times + j, _mm512_maskz_permutexvar_pd(kAll, idx, tab));
+    }
+  } else {
+    for (; j + 8 <= n; j += 8) {
+      const __m512i idx = _mm512_maskz_cvtepu8_epi64(
+          kAll, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(slot + j)));
+      _mm512_storeu_pd(times + j,
+                       _mm512_mask_i64gather_pd(_mm512_setzero_pd(), kAll, idx, table, 8));
+    }
+  }
+  gather_tail(slot, j, n, table, times);
 }
 #endif
 
@@ -229,11 +228,11 @@ template <bool kFma, bool kPerChannel>
   TARGET void evaluate_each(const Block& b, const double* u, float* out) {                    \
     evaluate_body<FMA, true>(b, u, out);                                                      \
   }                                                                                           \
-  TARGET std::uint64_t outside(const double* lo, const double* hi, std::uint32_t n, double t, \
-                               double* times) {                                               \
-    return outside_##NAME(lo, hi, n, t, times);                                               \
+  TARGET void gather(const std::uint8_t* slot, std::uint32_t n, const double* table,          \
+                     std::uint32_t size, double* times) {                                     \
+    gather_##NAME(slot, n, table, size, times);                                               \
   }                                                                                           \
-  const Kernels table{check, check_each, evaluate, evaluate_each, outside, #NAME};            \
+  const Kernels table{check, check_each, evaluate, evaluate_each, gather, #NAME};             \
   }
 
 namespace {

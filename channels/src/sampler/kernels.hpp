@@ -1,10 +1,10 @@
 // The Sampler's hot loops (a detail header, not installed). Per block of channels: a vectorised
 // check of every cursor piece against the time (and against the next frame's predicted time), then
 // — after runtime.cpp's scalar fix-up of the few that left their piece or will leave it next frame
-// — the vectorised Horner loop; for the mapped group, first a vectorised test of which channels'
-// times lie outside their keyed range. kernels.cpp compiles these loops once per instruction set (a
-// Kernels table each: portable x86-64, AVX2 + FMA, AVX-512 + FMA) and picks one when a sampler is
-// built (SamplerSettings::kernel).
+// — the vectorised Horner loop; before them, where a block's channels have different times (t, or t
+// mod a period), each channel's time from the call's table of them. kernels.cpp compiles these
+// loops once per instruction set (a Kernels table each: portable x86-64, AVX2 + FMA, AVX-512 + FMA)
+// and picks one when a sampler is built (SamplerSettings::kernel).
 #pragma once
 
 #include <cstddef>
@@ -80,10 +80,10 @@ struct Kernels {
   // out[i − begin], saturated to float's finite range.
   void (*evaluate)(const Block&, const double* u, float* out);
   void (*evaluate_each)(const Block&, const double* u, float* out);
-  // For n ≤ kBlock mapped channels: times[j] = t; returns bit j set where t is not in
-  // [lo[j], hi[j]].
-  std::uint64_t (*outside)(const double* lo, const double* hi, std::uint32_t n, double t,
-                           double* times);
+  // For n ≤ kBlock channels: times[j] = table[slot[j]] (each channel's time from its time slot;
+  // every slot[j] < size).
+  void (*gather)(const std::uint8_t* slot, std::uint32_t n, const double* table,
+                 std::uint32_t size, double* times);
   const char* name;  // Sampler::kernel()
 };
 

@@ -27,13 +27,13 @@ void Sampler::sample_parallel(double t, SamplerCursor& cursor, std::span<float> 
   // Each thread takes a share of the caller's channels, in units of 64 (so that shares meet at
   // cache-line edges of out and no line is written by two threads); below a few thousand
   // channels a frame is shorter than waking a second thread.
-  constexpr std::uint32_t kUnit = 64, kGrain = 32;
+  constexpr std::uint32_t kUnit = detail::kBlock, kGrain = 32;
   const std::uint32_t units = (n + kUnit - 1) / kUnit;
   tbb::parallel_for(
       tbb::blocked_range<std::uint32_t>(0, units, kGrain),
       [&](const tbb::blocked_range<std::uint32_t>& r) {
-        SamplerRuntime::sample_outputs(d, t, next, r.begin() * kUnit,
-                                       std::min(n, r.end() * kUnit), cursor, out);
+        SamplerRuntime::sample_range(d, t, next, r.begin() * kUnit, std::min(n, r.end() * kUnit),
+                                     cursor, out);
       },
       tbb::static_partitioner());
   SamplerRuntime::normalise_all(d, out.data());

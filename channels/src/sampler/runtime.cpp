@@ -1,17 +1,18 @@
 // Sampling a compiled Sampler (data.hpp) with a caller-owned cursor: the entry points sample (all
 // channels, a subset), sample_frames, and what they share with sample_parallel (parallel.cpp): the
-// time map of each group, the cursor check, refill and prefetch, Horner, the normalisation of
-// quaternion tracks.
+// time slots and the mapped channels' time maps, the cursor check, refill and prefetch, Horner,
+// the normalisation of quaternion tracks.
 //
-// Per block of channels: the vectorised check of every cursor piece against the time and the next
-// frame's predicted time (kernels.hpp), a scalar fix-up of the few that left their piece (refill:
-// the cursor's piece and the next two, then a binary search of the channel's start times; many at
-// once in three passes so their cache misses overlap) or will leave it next frame (prefetch, so the
-// refill then hits the cache), then the vectorised Horner loop. The direct group's time is t, the
-// wrapped group's t mod period (once per call; per channel, its own time map, where |t| is so large
-// that t − start rounds by more than a negligible part of the period); the mapped group first tests
-// which channels' t lies outside their keyed range, and only those compute their time map
-// (time_map.hpp, the one Channel::map_time uses) one by one.
+// Per block of 64 channels, in the caller's order: each channel's time from its slot (t, or t mod
+// its period, computed once per call; per channel its own time map where |t| is so large that
+// t − start rounds by more than a negligible part of the period), the vectorised check of every
+// cursor piece against that time and the next frame's predicted time (kernels.hpp), a scalar fix-up
+// of the few that left their piece (refill: the cursor's piece and the next two, then a binary
+// search of the channel's start times; many at once in three passes so their cache misses overlap)
+// or will leave it next frame (prefetch, so the refill then hits the cache), then the vectorised
+// Horner loop straight into the caller's output. A mapped channel takes t inside its keyed range;
+// the cursor holds its piece clipped to that range, so a time outside it is a miss, and only then
+// does the channel compute its time map (time_map.hpp, the one Channel::map_time uses).
 #include "runtime.hpp"
 
 #include <algorithm>
@@ -35,14 +36,6 @@ float saturate(double v) {
   return static_cast<float>(std::clamp(v, -static_cast<double>(kMaxf), static_cast<double>(kMaxf)));
 }
 
-// out[index[j]] = values[j]: the block back into the caller's channel order.
-void scatter(const float* __restrict values, const std::uint32_t* __restrict index, std::uint32_t n,
-             float* __restrict out) {
-  // Unrolled: a load, a load and a store per channel, without a loop test each.
-#pragma GCC unroll 8
-  for (std::uint32_t j = 0; j < n; ++j) out[index[j]] = values[j];
-}
-
 // Calls fn(j) for every bit j set in mask, lowest first.
 template <class Fn>
 void for_each_bit(std::uint64_t mask, Fn fn) {
@@ -52,19 +45,24 @@ void for_each_bit(std::uint64_t mask, Fn fn) {
   }
 }
 
-// The group of internal channel i (subset sampling; full sampling walks the groups).
-const SamplerGroup& group_of(const SamplerData& d, std::uint32_t i) {
-  // The first group ending after i (there are a handful).
-  return *std::upper_bound(d.groups.begin(), d.groups.end(), i,
-                           [](std::uint32_t x, const SamplerGroup& g) { return x < g.end; });
-}
-
 // A wrapped channel's place in its layout on [0, period) for t, through its own time map (the
 // shared t mod period is the same for |t| < shared_below).
-double wrapped_local(const SamplerData& d, const SamplerGroup& g, std::uint32_t i, double t) {
-  const MappedTime m = map_time(d.wrapped_spans[i - d.wrapped_begin], t);
-  return wrap_phase(m.local, g.period, g.inv_period);
+double wrapped_local(const SamplerData& d, std::uint32_t i, double t) {
+  const SamplerSlot& s = d.slots[d.slot[i] - 1u];
+  const MappedTime m = map_time(wrapped_span_of(d, i), t);
+  return wrap_phase(m.local, s.period, s.inv_period);
 }
+
+// The local time of a wrapped channel's slot s at t, NaN where |t| is beyond the slot's
+// shared_below (the channel then maps t itself: wrapped_local).
+double slot_phase(const SamplerSlot& s, double t) {
+  return std::abs(t) >= s.shared_below ? std::numeric_limits<double>::quiet_NaN()
+                                       : wrap_phase(t, s.period, s.inv_period);
+}
+
+// Whether t is its own local time in a mapped channel's time map (inside the keyed range, or on a
+// side that holds or extends linearly): map_time(c.span, t).local == t, without the map.
+bool maps_to_itself(const SamplerCycle& c, double t) { return t >= c.lo && t < c.hi; }
 
 // The empty sampler's data (default-constructed or moved-from Sampler).
 const SamplerData& empty_data() {
@@ -168,8 +166,16 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
                           SamplerCursor& cursor) {
   const std::uint32_t last = d.first[i + 1] - 2;  // the entry after it is the channel's end
   cursor.piece_[i] = p;
-  cursor.lo_[i] = d.start[p];
-  cursor.hi_[i] = p == last ? kInf : d.start[p + 1];
+  double lo = d.start[p], hi = p == last ? kInf : d.start[p + 1];
+  if ((d.coef_shape[i] & SamplerData::kMapped) != 0) [[unlikely]] {
+    // Clipped to the times that map to themselves: a time outside them then misses the piece in
+    // the block's check.
+    const SamplerCycle& c = cycle_of(d, i);
+    lo = std::max(lo, c.lo);
+    hi = std::min(hi, c.hi);
+  }
+  cursor.lo_[i] = lo;
+  cursor.hi_[i] = hi;
   cursor.scale_[i] = piece_scale(d.start[p], d.start[p + 1]);
   const std::uint32_t m = coef_count(d, i);
   const float* c = piece_coefs(d, p, i);
@@ -250,8 +256,9 @@ std::uint32_t SamplerRuntime::search(const SamplerData& d, double t, std::uint32
   return static_cast<std::uint32_t>(base - start) + (base[0] <= t ? 1u : 0u) - 1u;
 }
 
-void SamplerRuntime::fix_block(const SamplerData& d, double t, double step, std::uint32_t begin,
-                               Flags flags, SamplerCursor& cursor) {
+void SamplerRuntime::fix_block(const SamplerData& d, const double* u, std::uint32_t per,
+                               double step, std::uint32_t begin, Flags flags,
+                               SamplerCursor& cursor) {
   // Fewer than four misses (three lowest bits cleared leave none): forward playback, where a channel
   // or two per block leaves its piece and as many will next frame; one pass over both.
   std::uint64_t m = flags.miss & (flags.miss - 1);
@@ -259,8 +266,8 @@ void SamplerRuntime::fix_block(const SamplerData& d, double t, double step, std:
   if ((m & (m - 1)) == 0) {
     for_each_bit(flags.miss | flags.leave, [&](std::uint32_t j) {
       const std::uint32_t i = begin + j;
-      if ((flags.miss >> j) & 1u) refill(d, t, i, cursor);
-      if ((flags.leave >> j) & 1u) predict(d, t, step, i, cursor);
+      if ((flags.miss >> j) & 1u) refill(d, u[j * per], i, cursor);
+      if ((flags.leave >> j) & 1u) predict(d, u[j * per], step, i, cursor);
     });
     return;
   }
@@ -275,101 +282,85 @@ void SamplerRuntime::fix_block(const SamplerData& d, double t, double step, std:
   });
   for_each_bit(flags.miss, [&](std::uint32_t j) {
     const std::uint32_t i = begin + j;
-    found[j] = search(d, t, i);
+    found[j] = search(d, u[j * per], i);
     const float* c = piece_coefs(d, found[j], i);
     __builtin_prefetch(c);
     __builtin_prefetch(c + piece_stride(d, i));
   });
   for_each_bit(flags.miss, [&](std::uint32_t j) { load(d, found[j], begin + j, cursor); });
-  for_each_bit(flags.leave, [&](std::uint32_t j) { predict(d, t, step, begin + j, cursor); });
-}
-
-void SamplerRuntime::sample_outputs(const SamplerData& d, double t, double next,
-                                    std::uint32_t begin, std::uint32_t end, SamplerCursor& cursor,
-                                    std::span<float> out) {
-  // Within a group internal order is the caller's order (compile.cpp sorts stably), so the
-  // group's channels that write out[begin … end) are one run of it.
-  const std::uint32_t* output = d.output.data();
-  for (const SamplerGroup& g : d.groups) {
-    const std::uint32_t lo = static_cast<std::uint32_t>(
-        std::lower_bound(output + g.begin, output + g.end, begin) - output);
-    const std::uint32_t hi = static_cast<std::uint32_t>(
-        std::lower_bound(output + lo, output + g.end, end) - output);
-    if (lo < hi) sample_group(d, g, t, next, lo, hi, cursor, out);
-  }
+  for_each_bit(flags.leave,
+               [&](std::uint32_t j) { predict(d, u[j * per], step, begin + j, cursor); });
 }
 
 void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, std::uint32_t begin,
                                   std::uint32_t end, SamplerCursor& cursor, std::span<float> out) {
-  for (const SamplerGroup& g : d.groups) {
-    const std::uint32_t gb = std::max(begin, g.begin), ge = std::min(end, g.end);
-    if (gb < ge) sample_group(d, g, t, next, gb, ge, cursor, out);
-  }
-}
-
-void SamplerRuntime::sample_group(const SamplerData& d, const SamplerGroup& g, double t,
-                                  double next, std::uint32_t gb, std::uint32_t ge,
-                                  SamplerCursor& cursor, std::span<float> out) {
   const Kernels& k = *d.kernels;
-  const std::uint32_t* output = d.output.data();
-  float* o = out.data();
+  // The call's time per slot: t, then t mod each period (NaN beyond the slot's shared_below).
+  alignas(64) double slot_time[SamplerData::kMaxSlots + 1];
+  slot_time[0] = t;
+  bool own = false;
+  for (std::size_t s = 0; s < d.slots.size(); ++s) {
+    slot_time[s + 1] = slot_phase(d.slots[s], t);
+    own |= std::isnan(slot_time[s + 1]);
+  }
+  const auto table = static_cast<std::uint32_t>(d.slots.size() + 1);
+  const std::uint8_t* slot = d.slot.data();
   Block b = block(cursor);
-  alignas(64) float scratch[kBlock];
   alignas(64) double times[kBlock];
   double offsets[kBlock];
   const double step = next - t;
-  for (std::uint32_t bb = gb; bb < ge; bb += kBlock) {
+  for (std::uint32_t bb = begin; bb < end; bb += kBlock) {
+    const SamplerBlockInfo& info = d.blocks[bb / kBlock];
     b.begin = bb;
-    b.end = std::min(bb + kBlock, ge);
+    b.end = std::min(bb + kBlock, end);
     const std::uint32_t n = b.end - b.begin;
-    // Where the block's channels are consecutive in the caller's order too (a scene whose channels
-    // share one time map, or long runs of them), the samples go straight to out; else to scratch,
-    // then through the scatter. Within a group the caller's indices increase, so the ends tell.
-    const bool in_order = output[b.end - 1] - output[b.begin] == n - 1;
-    float* const values = in_order ? o + output[b.begin] : scratch;
-    if (g.kind == SamplerGroup::Kind::mapped) {
-      // Inside its keyed range a mapped channel's local time is t itself: the hot loop as for a
-      // direct channel. Only the others replay the map (and load their piece).
-      const std::uint64_t outside = k.outside(d.inside_lo.data() + (b.begin - g.begin),
-                                              d.inside_hi.data() + (b.begin - g.begin), n, t, times);
-      bool any_offset = false;
-      for_each_bit(outside, [&](std::uint32_t j) {
-        const std::uint32_t i = b.begin + j;
+    float* const values = out.data() + bb;
+    // Without wrapped channels every channel of the block is at t (a mapped one until it misses).
+    const bool shared = info.wrapped == 0;
+    if (!shared) {
+      k.gather(slot + bb, n, slot_time, table, times);
+      if (own) [[unlikely]] {
+        // So far out that t − start rounds by more than the time resolution: each channel's own
+        // time map, as Channel computes it, then its place in the layout on [0, period).
+        for_each_bit(info.wrapped, [&](std::uint32_t j) {
+          const std::uint32_t i = bb + j;
+          if (j >= n || !std::isnan(times[j])) return;
+          times[j] = wrapped_local(d, i, t);
+          if (times[j] < cursor.lo_[i] || times[j] >= cursor.hi_[i]) refill(d, times[j], i, cursor);
+        });
+      }
+    }
+    Flags f = shared ? k.check(b, &t, step) : k.check_each(b, times, step);
+    // A mapped channel that missed: outside its keyed range it replays its time map; inside (it
+    // entered another piece) it is refilled with the others, so that a jump's misses overlap.
+    std::uint64_t remapped = 0;
+    for_each_bit(f.miss & info.mapped, [&](std::uint32_t j) {
+      if (!maps_to_itself(cycle_of(d, bb + j), t)) remapped |= std::uint64_t{1} << j;
+    });
+    bool any_offset = false;
+    if (remapped != 0) {
+      if (shared) std::fill_n(times, n, t);
+      for_each_bit(remapped, [&](std::uint32_t j) {
+        const std::uint32_t i = bb + j;
         times[j] = map_one(d, t, i, cursor, offsets[j]);
         any_offset |= offsets[j] != 0.0;
         predict(d, times[j], step, i, cursor);
       });
-      Flags f = k.check_each(b, times, step);
-      f.miss &= ~outside;
-      f.leave &= ~outside;
-      if ((f.miss | f.leave) != 0) fix_block(d, t, step, b.begin, f, cursor);
-      k.evaluate_each(b, times, values);
-      if (any_offset) {
-        for_each_bit(outside, [&](std::uint32_t j) {
-          if (offsets[j] != 0.0) {
-            values[j] = saturate(static_cast<double>(values[j]) + offsets[j]);
-          }
-        });
-      }
-    } else if (g.kind == SamplerGroup::Kind::wrapped && std::abs(t) >= g.shared_below) {
-      // So far out that t − start rounds by more than the time resolution: each channel's own
-      // time map, as Channel computes it, then its place in the layout on [0, period).
-      for (std::uint32_t j = 0; j < n; ++j) {
-        const std::uint32_t i = b.begin + j;
-        times[j] = wrapped_local(d, g, i, t);
-        if (times[j] < cursor.lo_[i] || times[j] >= cursor.hi_[i]) {
-          refill(d, times[j], i, cursor);
-        }
-      }
+      f.miss &= ~remapped;
+      f.leave &= ~remapped;
+    }
+    const bool each = !shared || remapped != 0;
+    if ((f.miss | f.leave) != 0) fix_block(d, each ? times : &t, each ? 1 : 0, step, bb, f, cursor);
+    if (each) {
       k.evaluate_each(b, times, values);
     } else {
-      const double u =
-          g.kind == SamplerGroup::Kind::wrapped ? wrap_phase(t, g.period, g.inv_period) : t;
-      const Flags f = k.check(b, &u, step);
-      if ((f.miss | f.leave) != 0) fix_block(d, u, step, b.begin, f, cursor);
-      k.evaluate(b, &u, values);
+      k.evaluate(b, &t, values);
     }
-    if (!in_order) scatter(values, output + b.begin, n, o);
+    if (any_offset) {
+      for_each_bit(remapped, [&](std::uint32_t j) {
+        if (offsets[j] != 0.0) values[j] = saturate(static_cast<double>(values[j]) + offsets[j]);
+      });
+    }
   }
 }
 
@@ -397,13 +388,12 @@ double SamplerRuntime::advance(double t, SamplerCursor& cursor) {
   return steady ? t + step : t;
 }
 
-// The time map of a channel of the mapped group (time_map.hpp, as Channel::map_time): the local
-// time, its piece loaded into the cursor (with left limits for a mirrored repetition), and the
-// value offset of a cycle-offset repetition.
+// The time map of a mapped channel (time_map.hpp, as Channel::map_time): the local time, its piece
+// loaded into the cursor (with left limits for a mirrored repetition), and the value offset of a
+// cycle-offset repetition.
 double SamplerRuntime::map_one(const SamplerData& d, double t, std::uint32_t i,
                                SamplerCursor& cursor, double& offset) {
-  const SamplerGroup& g = group_of(d, i);
-  const SamplerCycle& c = d.cycles[i - g.begin];
+  const SamplerCycle& c = cycle_of(d, i);
   const MappedTime m = map_time(c.span, t);
   offset = m.offset && c.offset != 0.0 ? m.cycles * c.offset : 0.0;
   if (m.mirrored) {
@@ -427,17 +417,16 @@ void SamplerRuntime::sample_subset(const SamplerData& d, double t, SamplerCursor
   const Kernels& k = *d.kernels;
   Block b = block(cursor);
   for (std::size_t j = 0; j < subset.size(); ++j) {
-    // The same operations as the full sample: the group's time map, then the hot loop's arithmetic
-    // on a block of one.
-    const std::uint32_t i = d.internal[subset[j]];
-    const SamplerGroup& g = group_of(d, i);
+    // The same operations as the full sample: the channel's time slot or map, then the hot loop's
+    // arithmetic on a block of one.
+    const std::uint32_t i = subset[j];
     double u = t, offset = 0.0;
-    if (g.kind == SamplerGroup::Kind::mapped) {
+    if (is_mapped(d, i)) {
       u = map_one(d, t, i, cursor, offset);
     } else {
-      if (g.kind == SamplerGroup::Kind::wrapped) {
-        u = std::abs(t) >= g.shared_below ? wrapped_local(d, g, i, t)
-                                          : wrap_phase(t, g.period, g.inv_period);
+      if (d.slot[i] != 0) {
+        u = slot_phase(d.slots[d.slot[i] - 1u], t);
+        if (std::isnan(u)) u = wrapped_local(d, i, t);
       }
       if (u < b.lo[i] || u >= b.hi[i]) refill(d, u, i, cursor);
     }
@@ -468,19 +457,18 @@ std::size_t Sampler::memory_bytes() const {
   const detail::SamplerData& d = data();
   return sizeof(*this) + sizeof(d) + d.start.size() * sizeof(double) +
          d.coef.size() * sizeof(float) + d.coef_shape.size() * sizeof(std::uint8_t) +
-         (d.first.size() + d.coef_first.size() + d.output.size() + d.internal.size()) *
-             sizeof(std::uint32_t) +
-         d.groups.size() * sizeof(detail::SamplerGroup) +
+         (d.first.size() + d.coef_first.size()) * sizeof(std::uint32_t) +
+         d.slot.size() * sizeof(std::uint8_t) + d.slots.size() * sizeof(detail::SamplerSlot) +
+         d.blocks.size() * sizeof(detail::SamplerBlockInfo) + d.aux.size() * sizeof(std::uint32_t) +
          d.cycles.size() * sizeof(detail::SamplerCycle) +
-         (d.inside_lo.size() + d.inside_hi.size()) * sizeof(double) +
          d.wrapped_spans.size() * sizeof(detail::TimeSpan) +
          d.quats.size() * sizeof(std::uint32_t) + d.quat_first.size() * sizeof(std::int64_t);
 }
 
 std::size_t Sampler::hot_bytes_per_frame() const {
-  // lo, hi, scale, end value, kDegree + 1 coefficients; the output index; the float written.
+  // lo, hi, scale, end value, kDegree + 1 coefficients; the time slot; the float written.
   return channel_count() * (2 * sizeof(double) + 2 * sizeof(float) +
-                            detail::kCoefs * sizeof(float) + sizeof(std::uint32_t) +
+                            detail::kCoefs * sizeof(float) + sizeof(std::uint8_t) +
                             sizeof(float));
 }
 

@@ -24,15 +24,11 @@ class SamplerRuntime {
   static void prepare(const SamplerData& d, SamplerCursor& cursor);
   // Remembers t in the cursor and returns the predicted time of the next frame.
   static double advance(double t, SamplerCursor& cursor);
-  // Internal channels [begin, end) at time t (next: the predicted next time) into out (the caller's
-  // channel order).
+  // Channels [begin, end) at time t (next: the predicted next time) into out; begin is a multiple
+  // of kBlock (sample_parallel's shares are whole blocks, so that two threads never write one
+  // cache line of out but at the edges of their shares).
   static void sample_range(const SamplerData& d, double t, double next, std::uint32_t begin,
                            std::uint32_t end, SamplerCursor& cursor, std::span<float> out);
-  // The channels that write out[begin … end) (the caller's order: sample_parallel's share of a
-  // thread, so that two threads never write one cache line of out but at the edges of their
-  // shares).
-  static void sample_outputs(const SamplerData& d, double t, double next, std::uint32_t begin,
-                             std::uint32_t end, SamplerCursor& cursor, std::span<float> out);
   // Normalises the quaternion tracks in a full sample (caller's channel order) …
   static void normalise_all(const SamplerData& d, float* out);
   // … and in a subset sample, those whose four components are all requested.
@@ -43,10 +39,6 @@ class SamplerRuntime {
                             std::span<const std::uint32_t> subset, std::span<float> out);
 
  private:
-  // Internal channels [begin, end) of group g.
-  static void sample_group(const SamplerData& d, const SamplerGroup& g, double t, double next,
-                           std::uint32_t begin, std::uint32_t end, SamplerCursor& cursor,
-                           std::span<float> out);
   // A mapped channel's local time for t (time_map.hpp), with its piece loaded, and its value
   // offset.
   static double map_one(const SamplerData& d, double t, std::uint32_t i, SamplerCursor& cursor,
@@ -64,9 +56,10 @@ class SamplerRuntime {
   // piece is no guide).
   static std::uint32_t search(const SamplerData& d, double t, std::uint32_t i);
   // Refills the channels begin + j whose bit j of flags.miss is set, then prefetches for those
-  // with bit j of flags.leave set the piece they enter next frame (predict, at the step).
-  static void fix_block(const SamplerData& d, double t, double step, std::uint32_t begin,
-                        Flags flags, SamplerCursor& cursor);
+  // with bit j of flags.leave set the piece they enter next frame (predict, at the step); channel
+  // begin + j's time is u[j · per] (per 0: one time for the block).
+  static void fix_block(const SamplerData& d, const double* u, std::uint32_t per, double step,
+                        std::uint32_t begin, Flags flags, SamplerCursor& cursor);
   // Copies piece p of channel i into the cursor.
   [[gnu::always_inline]] static inline void load(const SamplerData& d, std::uint32_t p,
                                                 std::uint32_t i, SamplerCursor& cursor);

@@ -7,9 +7,9 @@
 // segments exactly (degree 0, 1, 3), parametric Bézier, easing and slerp segments as degree-7
 // polynomials interpolated at Chebyshev nodes and verified on a dense grid against the exact
 // θ(t), split only where one does not fit.
-// A sample is then: the time map (once per group of channels), the cursor check, Horner — the
-// last two in a loop compiled for AVX-512, AVX2/FMA and portable x86-64, chosen when a sampler is
-// built (SamplerSettings::kernel).
+// A sample is then: the time map (once per period of wrapped channels), the cursor check,
+// Horner — the last two in a loop compiled for AVX-512, AVX2/FMA and portable x86-64, chosen when
+// a sampler is built (SamplerSettings::kernel).
 //
 // This header is the API; the compiled data and the code behind it live in channels/src/sampler/
 // (compile.cpp, kernels.cpp, runtime.cpp, parallel.cpp).
