@@ -774,7 +774,8 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
                         : detail::repeats(ch.post()) ? std::nextafter(ch.end(), kInf)
                                                      : kInf;
       d.aux[i] = static_cast<std::uint32_t>(d.cycles.size());
-      d.cycles.push_back({span, ch.value(ch.end()) - ch.value(ch.start()), lo, hi});
+      d.cycles.push_back({span, ch.value(ch.end()) - ch.value(ch.start())});
+      d.ranges.push_back({lo, hi});
     }
   }
   d.first.push_back(static_cast<std::uint32_t>(d.start.size()));

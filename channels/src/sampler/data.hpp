@@ -50,9 +50,12 @@ struct SamplerBlockInfo {
 struct SamplerCycle {
   TimeSpan span;
   double offset = 0.0;  // θ_last − θ_first, added once per repetition (cycle-offset)
-  // The times that map to themselves, lo ≤ t < hi: the keyed range on each side that repeats
-  // ([start, end) wrapped, [start, end] open), unbounded on a side that holds or extends. The
-  // cursor clips the channel's pieces to it.
+};
+
+// The times that map to themselves in a mapped channel's time map, lo ≤ t < hi: the keyed range on
+// each side that repeats ([start, end) wrapped, [start, end] open), unbounded on a side that holds
+// or extends. The cursor clips the channel's pieces to it.
+struct SamplerRange {
   double lo = 0.0, hi = 0.0;
 };
 
@@ -87,8 +90,10 @@ struct SamplerData {
   std::vector<SamplerSlot> slots;
   static constexpr std::size_t kMaxSlots = 255;  // wrapped channels of further periods are mapped
   std::vector<SamplerBlockInfo> blocks;
-  // Per mapped channel (the caller's order): its time map …
+  // Per mapped channel (the caller's order): its time map and the times that map to themselves
+  // (apart: a jump reads the ranges of many channels, four to a cache line) …
   std::vector<SamplerCycle> cycles;
+  std::vector<SamplerRange> ranges;
   // … and per wrapped channel, for the times beyond its slot's shared_below; per channel, its
   // index in the one of the two its kind has (0 for a direct one).
   std::vector<TimeSpan> wrapped_spans;
@@ -111,6 +116,9 @@ struct SamplerData {
 // Mapped channel i's time map, and wrapped channel i's.
 inline const SamplerCycle& cycle_of(const SamplerData& d, std::uint32_t i) {
   return d.cycles[d.aux[i]];
+}
+inline const SamplerRange& range_of(const SamplerData& d, std::uint32_t i) {
+  return d.ranges[d.aux[i]];
 }
 inline const TimeSpan& wrapped_span_of(const SamplerData& d, std::uint32_t i) {
   return d.wrapped_spans[d.aux[i]];

@@ -62,7 +62,7 @@ double slot_phase(const SamplerSlot& s, double t) {
 
 // Whether t is its own local time in a mapped channel's time map (inside the keyed range, or on a
 // side that holds or extends linearly): map_time(c.span, t).local == t, without the map.
-bool maps_to_itself(const SamplerCycle& c, double t) { return t >= c.lo && t < c.hi; }
+bool maps_to_itself(const SamplerRange& r, double t) { return t >= r.lo && t < r.hi; }
 
 // The empty sampler's data (default-constructed or moved-from Sampler).
 const SamplerData& empty_data() {
@@ -170,9 +170,9 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
   if ((d.coef_shape[i] & SamplerData::kMapped) != 0) [[unlikely]] {
     // Clipped to the times that map to themselves: a time outside them then misses the piece in
     // the block's check.
-    const SamplerCycle& c = cycle_of(d, i);
-    lo = std::max(lo, c.lo);
-    hi = std::min(hi, c.hi);
+    const SamplerRange& r = range_of(d, i);
+    lo = std::max(lo, r.lo);
+    hi = std::min(hi, r.hi);
   }
   cursor.lo_[i] = lo;
   cursor.hi_[i] = hi;
@@ -335,7 +335,7 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
     // entered another piece) it is refilled with the others, so that a jump's misses overlap.
     std::uint64_t remapped = 0;
     for_each_bit(f.miss & info.mapped, [&](std::uint32_t j) {
-      if (!maps_to_itself(cycle_of(d, bb + j), t)) remapped |= std::uint64_t{1} << j;
+      if (!maps_to_itself(range_of(d, bb + j), t)) remapped |= std::uint64_t{1} << j;
     });
     bool any_offset = false;
     if (remapped != 0) {
@@ -461,6 +461,7 @@ std::size_t Sampler::memory_bytes() const {
          d.slot.size() * sizeof(std::uint8_t) + d.slots.size() * sizeof(detail::SamplerSlot) +
          d.blocks.size() * sizeof(detail::SamplerBlockInfo) + d.aux.size() * sizeof(std::uint32_t) +
          d.cycles.size() * sizeof(detail::SamplerCycle) +
+         d.ranges.size() * sizeof(detail::SamplerRange) +
          d.wrapped_spans.size() * sizeof(detail::TimeSpan) +
          d.quats.size() * sizeof(std::uint32_t) + d.quat_first.size() * sizeof(std::int64_t);
 }
