@@ -24,10 +24,9 @@
 namespace animcurve::detail {
 namespace {
 
-// The check compares doubles, a vector at a time, straight into the bit masks
-// (a movemask, or AVX-512's mask registers), written with intrinsics per instruction set: the
-// auto-vectorised byte-per-channel loops cost twice the instructions, packing the comparisons
-// into bytes. Each vector function has its instruction set's target attribute, so that it inlines
+// The check compares doubles, a vector at a time, straight into the bit masks (a movemask, or
+// AVX-512's mask registers), written with intrinsics per instruction set: the auto-vectorised
+// byte-per-channel loops cost twice the instructions, packing the comparisons into bytes. Each vector function has its instruction set's target attribute, so that it inlines
 // into that kernel only; the scalar loops finish a block's last channels (fewer than a vector).
 //
 // The comparisons are ordered, as C++'s are: a NaN time misses nothing.
