@@ -760,7 +760,6 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
                            std::max(0.0, fit.worst() - 0x1p-22 * vs.magnitude) / (1.0 + vs.range));
     if (kind == Kind::mapped) {
       block.mapped |= bit;
-      d.coef_shape.back() |= detail::SamplerData::kMapped;
       const detail::TimeSpan span{ch.start(),
                                   ch.end(),
                                   ch.wraps() ? ch.period() : 0.0,

@@ -77,12 +77,12 @@ struct SamplerData {
   // derives it (piece_end). Only a channel where some piece ends elsewhere (a jump: a dual-valued
   // key after a sloped segment, a held segment among others, a wrapped channel's seam with a
   // jump) stores every piece's end value after its coefficients.
-  // coef_shape[i]: m in the low bits, kEndsStored, kCyclic (a wrapped channel: its last piece
-  // ends where its first starts) and kMapped (a mapped channel: the cursor clips its pieces).
+  // coef_shape[i]: m in the low bits, kEndsStored and kCyclic (a wrapped channel: its last piece
+  // ends where its first starts).
   std::vector<float> coef;
   std::vector<std::uint32_t> coef_first;
   std::vector<std::uint8_t> coef_shape;
-  static constexpr std::uint8_t kEndsStored = 0x80, kCyclic = 0x40, kMapped = 0x20;
+  static constexpr std::uint8_t kEndsStored = 0x80, kCyclic = 0x40;
   static constexpr std::uint8_t kCountMask = 0x0f;
   // Per channel: its time slot (0: t; k ≥ 1: t mod slots[k − 1].period), and per block of kBlock
   // channels its kinds (SamplerBlockInfo).

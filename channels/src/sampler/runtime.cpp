@@ -167,7 +167,7 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
   const std::uint32_t last = d.first[i + 1] - 2;  // the entry after it is the channel's end
   cursor.piece_[i] = p;
   double lo = d.start[p], hi = p == last ? kInf : d.start[p + 1];
-  if ((d.coef_shape[i] & SamplerData::kMapped) != 0) [[unlikely]] {
+  if (is_mapped(d, i)) [[unlikely]] {
     // Clipped to the times that map to themselves: a time outside them then misses the piece in
     // the block's check.
     const SamplerRange& r = range_of(d, i);
