@@ -259,16 +259,17 @@ std::uint32_t SamplerRuntime::search(const SamplerData& d, double t, std::uint32
 void SamplerRuntime::fix_block(const SamplerData& d, const double* u, std::uint32_t per,
                                double step, std::uint32_t begin, Flags flags,
                                SamplerCursor& cursor) {
-  // Fewer than four misses (three lowest bits cleared leave none): forward playback, where a channel
-  // or two per block leaves its piece and as many will next frame; one pass over both.
+  // A channel that left its piece this frame is refilled and not predicted as well: its new piece
+  // rarely ends within a step (one shorter than that misses once more, without the prefetch).
+  const std::uint64_t leave = flags.leave & ~flags.miss;
+  // Steady playback (step > 0), or fewer than four misses (three lowest bits cleared leave none):
+  // a few channels per block leave their piece, mostly for the next one, whose start times and
+  // coefficients the frame before prefetched; one at a time, the cursor's piece first.
   std::uint64_t m = flags.miss & (flags.miss - 1);
   m &= m - 1;
-  if ((m & (m - 1)) == 0) {
-    for_each_bit(flags.miss | flags.leave, [&](std::uint32_t j) {
-      const std::uint32_t i = begin + j;
-      if ((flags.miss >> j) & 1u) refill(d, u[j * per], i, cursor);
-      if ((flags.leave >> j) & 1u) predict(d, u[j * per], step, i, cursor);
-    });
+  if (step > 0.0 || (m & (m - 1)) == 0) {
+    for_each_bit(flags.miss, [&](std::uint32_t j) { refill(d, u[j * per], begin + j, cursor); });
+    for_each_bit(leave, [&](std::uint32_t j) { predict(d, u[j * per], step, begin + j, cursor); });
     return;
   }
   // Many channels at once (a jump, random access): in three passes, so that the cache misses of
@@ -288,8 +289,7 @@ void SamplerRuntime::fix_block(const SamplerData& d, const double* u, std::uint3
     __builtin_prefetch(c + piece_stride(d, i));
   });
   for_each_bit(flags.miss, [&](std::uint32_t j) { load(d, found[j], begin + j, cursor); });
-  for_each_bit(flags.leave,
-               [&](std::uint32_t j) { predict(d, u[j * per], step, begin + j, cursor); });
+  for_each_bit(leave, [&](std::uint32_t j) { predict(d, u[j * per], step, begin + j, cursor); });
 }
 
 void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, std::uint32_t begin,
