@@ -95,7 +95,8 @@ struct MappedTime {
     after,   // hold or linear after end: local is t
   };
   double local = 0.0;
-  // The repetition k of a cycle-offset repetition (the rise is added k times), else 0.
+  // The repetition k of a time on a side that repeats (t − start = k·T + r), else 0; a
+  // cycle-offset repetition adds the rise k times.
   double cycles = 0.0;
   bool offset = false;    // a cycle-offset repetition: add cycles × rise
   bool mirrored = false;  // an odd oscillate repetition: local runs backwards
@@ -145,9 +146,9 @@ inline MappedTime map_time(const TimeSpan& s, double t, bool left = false) {
     }
   }
   m.local = std::min(s.start + r, s.end);
+  m.cycles = k;
   if (mode == Extrapolation::cycle_offset) {
     m.offset = true;
-    m.cycles = k;
   } else if (mode == Extrapolation::oscillate && is_odd(k)) {
     m.local = std::max(s.end - r, s.start);
     m.mirrored = true;

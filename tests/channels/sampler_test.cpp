@@ -362,6 +362,56 @@ TEST(SamplerCursor, NeverStaleAfterJumpsBackwardAndLoops) {
   }
 }
 
+TEST(SamplerCursor, PlayingThroughRepetitionsEqualsAFreshCursorAtTheirEdges) {
+  // A cursor playing a channel's repetitions holds each piece on its window of t; a sample there
+  // must be the one a fresh cursor gives (which maps t itself), at every repetition's start and
+  // end, every key of it and one ulp either side, reached by playback at 60 fps forward and
+  // backward. Every curve type with every pre/post pair (steps and dual-valued keys jump at the
+  // keys).
+  const std::vector<Channel> channels = every_kind_of_channel(8, 17);
+  const Sampler sampler(channels);
+  const std::size_t n = channels.size();
+  std::vector<double> edges;
+  for (const Channel& c : channels) {
+    if (c.wraps()) continue;
+    const double period = c.end() - c.start();
+    for (int k = -2; k <= 2; ++k) {
+      if (k == 0) continue;
+      for (const glm::dvec2& key : c.keys()) edges.push_back(key.x + k * period);
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  ASSERT_GT(edges.size(), 500u);
+  SamplerCursor playing = sampler.make_cursor();
+  std::vector<float> a(n), b(n);
+  int compared = 0;
+  for (std::size_t e = 0; e < 2 * edges.size(); e += 3) {
+    // Every third edge forward, then every third backward (the others).
+    const bool forward = e < edges.size();
+    const double edge = forward ? edges[e] : edges[2 * edges.size() - 1 - e];
+    const double down = std::nextafter(edge, -INFINITY), up = std::nextafter(edge, INFINITY);
+    const double dir = forward ? 1.0 : -1.0;
+    for (const double t : {edge - dir * 3 / 60.0, edge - dir * 2 / 60.0, edge - dir / 60.0,
+                           forward ? down : up, edge, forward ? up : down, edge + dir / 60.0}) {
+      sampler.sample(t, playing, a);
+      SamplerCursor fresh = sampler.make_cursor();
+      sampler.sample(t, fresh, b);
+      for (std::size_t c = 0; c < n; ++c) {
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(a[c]), std::bit_cast<std::uint32_t>(b[c]))
+            << channels[c].name() << " at t = " << t << " (edge " << edge << "): playing " << a[c]
+            << ", fresh " << b[c];
+        const double exact = channels[c].value(t);
+        ASSERT_LE(std::abs(a[c] - exact),
+                  Sampler::accuracy_bound(channels[c], sampler.tolerance()).at(exact))
+            << channels[c].name() << " at t = " << t;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 100000);
+}
+
 TEST(SamplerCursor, DefaultAndForeignCursorsAreRebuiltOrIgnored) {
   const std::vector<Channel> channels = every_kind_of_channel(6, 12);
   const std::vector<Channel> others = every_kind_of_channel(30, 13);  // same count, more pieces

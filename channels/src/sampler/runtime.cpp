@@ -96,6 +96,10 @@ void SamplerRuntime::prepare(const SamplerData& d, SamplerCursor& cursor) {
   cursor.c_.assign(n * kCoefs, 0.0f);  // past each channel's coefficient count, zero for good
   cursor.piece_.resize(n);
   for (std::size_t i = 0; i < n; ++i) cursor.piece_[i] = d.first[i];
+  const std::size_t blocks = d.cycles.empty() ? 0 : (n + kBlock - 1) / kBlock;
+  cursor.windowed_.assign(blocks, 0);
+  cursor.offset_on_.assign(blocks, 0);
+  cursor.offset_.assign(d.cycles.size(), 0.0);
   cursor.norm_.assign(d.quat_first.empty() ? 0 : n, 0.0f);
 }
 
@@ -173,6 +177,9 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
     const SamplerRange& r = range_of(d, i);
     lo = std::max(lo, r.lo);
     hi = std::min(hi, r.hi);
+    const std::uint64_t keep = ~(std::uint64_t{1} << (i % kBlock));
+    cursor.windowed_[i / kBlock] &= keep;
+    cursor.offset_on_[i / kBlock] &= keep;
   }
   cursor.lo_[i] = lo;
   cursor.hi_[i] = hi;
@@ -220,15 +227,15 @@ void SamplerRuntime::prefetch(const SamplerData& d, std::uint32_t p, std::uint32
 
 void SamplerRuntime::refill(const SamplerData& d, double t, std::uint32_t i,
                             SamplerCursor& cursor) {
-  load(d, find(d, t, i, cursor), i, cursor);
+  load(d, find(d, t, i, cursor.piece_[i]), i, cursor);
 }
 
 std::uint32_t SamplerRuntime::find(const SamplerData& d, double t, std::uint32_t i,
-                                   const SamplerCursor& cursor) {
+                                   std::uint32_t hint) {
   // The largest piece of the channel whose start ≤ t (the first one holds everything before the
-  // second one's start), trying the cursor's piece and the next two first.
+  // second one's start), trying the hint and the next two first.
   const std::uint32_t first = d.first[i], last = d.first[i + 1] - 2;
-  std::uint32_t p = cursor.piece_[i];
+  std::uint32_t p = hint;
   if (p - first > last - first) p = first;
   const double* start = d.start.data();
   if (t >= start[p] || p == first) {
@@ -307,7 +314,6 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
   const std::uint8_t* slot = d.slot.data();
   Block b = block(cursor);
   alignas(64) double times[kBlock];
-  double offsets[kBlock];
   const double step = next - t;
   for (std::uint32_t bb = begin; bb < end; bb += kBlock) {
     const SamplerBlockInfo& info = d.blocks[bb / kBlock];
@@ -337,13 +343,11 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
     for_each_bit(f.miss & info.mapped, [&](std::uint32_t j) {
       if (!maps_to_itself(range_of(d, bb + j), t)) remapped |= std::uint64_t{1} << j;
     });
-    bool any_offset = false;
     if (remapped != 0) {
       if (shared) std::fill_n(times, n, t);
       for_each_bit(remapped, [&](std::uint32_t j) {
         const std::uint32_t i = bb + j;
-        times[j] = map_one(d, t, i, cursor, offsets[j]);
-        any_offset |= offsets[j] != 0.0;
+        times[j] = map_one(d, t, i, cursor);
         predict(d, times[j], step, i, cursor);
       });
       f.miss &= ~remapped;
@@ -356,9 +360,13 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
     } else {
       k.evaluate(b, &t, values);
     }
-    if (any_offset) {
-      for_each_bit(remapped, [&](std::uint32_t j) {
-        if (offsets[j] != 0.0) values[j] = saturate(static_cast<double>(values[j]) + offsets[j]);
+    // The repetitions of cycle-offset channels add their offsets: those held on a window, and those
+    // mapped this frame (a channel's offset outside a window holds for the frame that mapped it).
+    if (!cursor.offset_on_.empty()) {
+      const std::uint64_t on = cursor.offset_on_[bb / kBlock] & (cursor.windowed_[bb / kBlock] | remapped);
+      for_each_bit(on, [&](std::uint32_t j) {
+        const double offset = cursor.offset_[d.aux[bb + j]];
+        values[j] = saturate(static_cast<double>(values[j]) + offset);
       });
     }
   }
@@ -372,7 +380,14 @@ void SamplerRuntime::predict(const SamplerData& d, double local, double step, st
   if (!(step > 0.0)) return;
   const std::uint32_t p = cursor.piece_[i];
   if (local + step >= cursor.hi_[i]) {
-    if (p + 2 < d.first[i + 1]) prefetch(d, p + 1, i);
+    // A mirrored repetition's window (x counts from its end) runs backwards through the pieces.
+    const bool backwards = cursor.scale_[i] < 0.0f && !cursor.windowed_.empty() &&
+                           ((cursor.windowed_[i / kBlock] >> (i % kBlock)) & 1u) != 0;
+    if (backwards) {
+      if (p > d.first[i] + 1) prefetch(d, p - 1, i);
+    } else if (p + 2 < d.first[i + 1]) {
+      prefetch(d, p + 1, i);
+    }
   } else if (local - step < cursor.lo_[i] && p > d.first[i]) {
     prefetch(d, p - 1, i);
   }
@@ -388,27 +403,90 @@ double SamplerRuntime::advance(double t, SamplerCursor& cursor) {
   return steady ? t + step : t;
 }
 
-// The time map of a mapped channel (time_map.hpp, as Channel::map_time): the local time, its piece
-// loaded into the cursor (with left limits for a mirrored repetition), and the value offset of a
-// cycle-offset repetition.
+// The time map of a mapped channel (time_map.hpp, as Channel::map_time): the piece it takes its value
+// from (with left limits in a mirrored repetition), loaded into the cursor, and the value offset
+// of a cycle-offset repetition; in a repetition, the piece on its window of t where that is fine
+// enough (enter_window). Which of the two the cursor holds follows from t alone, never from the
+// cursor's past, so that every sample at t is the same.
 double SamplerRuntime::map_one(const SamplerData& d, double t, std::uint32_t i,
-                               SamplerCursor& cursor, double& offset) {
+                               SamplerCursor& cursor) {
   const SamplerCycle& c = cycle_of(d, i);
   const MappedTime m = map_time(c.span, t);
-  offset = m.offset && c.offset != 0.0 ? m.cycles * c.offset : 0.0;
+  const std::uint32_t p = mapped_piece(d, i, m, cursor.piece_[i]);
+  const std::uint64_t bit = std::uint64_t{1} << (i % kBlock);
+  // Loaded already: the cursor's piece, on its own times (an empty range in a fresh cursor).
+  const double lo = cursor.lo_[i], hi = cursor.hi_[i];
+  const bool loaded = cursor.piece_[i] == p && (cursor.windowed_[i / kBlock] & bit) == 0 &&
+                      lo < hi && lo <= m.local && m.local <= hi;
+  if (!loaded) load(d, p, i, cursor);
+  const double offset = m.offset && c.offset != 0.0 ? m.cycles * c.offset : 0.0;
+  cursor.offset_[d.aux[i]] = offset;
+  if (offset != 0.0) cursor.offset_on_[i / kBlock] |= bit;
+  else cursor.offset_on_[i / kBlock] &= ~bit;
+  return enter_window(d, c.span, m, t, i, p, cursor) ? t : m.local;
+}
+
+std::uint32_t SamplerRuntime::mapped_piece(const SamplerData& d, std::uint32_t i,
+                                           const MappedTime& m, std::uint32_t hint) {
+  std::uint32_t p = find(d, m.local, i, hint);
+  // Mirrored time runs backwards: at a joint it takes the left limit (the piece ending there),
+  // which differs from the right one only for step curves.
+  if (m.mirrored && p > d.first[i] + 1 && m.local == d.start[p]) --p;
+  return p;
+}
+
+bool SamplerRuntime::enter_window(const SamplerData& d, const TimeSpan& span, const MappedTime& m,
+                                  double t, std::uint32_t i, std::uint32_t p,
+                                  SamplerCursor& cursor) {
+  // Open channels' repetitions of a piece between two keys: t − start = k·T + r, the local time
+  // start + r (end − r mirrored) in [t0, t1) of the piece ((t0, t1] mirrored).
+  if (span.period > 0.0 || m.cycles == 0.0) return false;
+  const std::uint32_t first = d.first[i], last = d.first[i + 1] - 2;
+  if (p <= first || p >= last) return false;
+  const double t0 = d.start[p], t1 = d.start[p + 1];
+  const double k = m.cycles, period = span.end - span.start;
+  const double base = span.start + k * period;  // where repetition k starts
+  // The window's ends: where the local time is t0 and t1, and at the repetition's ends where the
+  // next repetition starts.
+  const double next = span.start + (k + 1.0) * period;
+  double a, b;
   if (m.mirrored) {
-    // Mirrored time runs backwards: at a joint it takes the left limit (the piece ending there),
-    // which differs from the right one only for step curves.
-    const double mirrored = m.local;
-    if (!(mirrored > cursor.lo_[i] && mirrored <= cursor.hi_[i])) {
-      refill(d, mirrored, i, cursor);
-      const std::uint32_t p = cursor.piece_[i];
-      if (p > d.first[i] + 1 && mirrored == d.start[p]) load(d, p - 1, i, cursor);
-    }
-    return mirrored;
+    a = t1 == span.end ? base : base + (span.end - t1);
+    b = t0 == span.start ? next : base + (span.end - t0);
+  } else {
+    a = t0 == span.start ? base : base + (t0 - span.start);
+    b = t1 == span.end ? next : base + (t1 - span.start);
   }
-  if (m.local < cursor.lo_[i] || m.local >= cursor.hi_[i]) refill(d, m.local, i, cursor);
-  return m.local;
+  // The times map_time takes into piece p of repetition k form an interval (the map is monotonic
+  // in t): both ends of [a, b) inside it put every time between inside. Each operation of the map
+  // rounds by half a unit in the last place of numbers up to these magnitudes, so the interval's
+  // ends are a few such units from the estimate's: they move in by multiples of that until both
+  // are inside. Where that is more than a negligible part of the piece (2^−26, with x counting
+  // from the end so moved), the channel keeps its time map.
+  const double unit =
+      (std::abs(t) + std::abs(base) + std::abs(span.start) + std::abs(span.end)) * 0x1p-52;
+  if (!(unit * 0x1p4 <= (t1 - t0) * 0x1p-26)) return false;
+  const auto inside = [&](double u) {
+    const MappedTime w = map_time(span, u);
+    return w.cycles == k && w.mirrored == m.mirrored && mapped_piece(d, i, w, p) == p;
+  };
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // In by 0, 1, 2, 4 and 8 units: 15 at most.
+  for (double in = unit; !inside(a); in *= 2.0) {
+    if (in > unit * 8.0) return false;
+    a += in;
+  }
+  for (double in = unit; !inside(std::nextafter(b, -kInf)); in *= 2.0) {
+    if (in > unit * 8.0) return false;
+    b -= in;
+  }
+  if (!(a <= t && t < b)) return false;
+  // x counts from the window's side where the local time is the piece's start: a, or b mirrored.
+  cursor.lo_[i] = a;
+  cursor.hi_[i] = b;
+  if (m.mirrored) cursor.scale_[i] = -cursor.scale_[i];
+  cursor.windowed_[i / kBlock] |= std::uint64_t{1} << (i % kBlock);
+  return true;
 }
 
 void SamplerRuntime::sample_subset(const SamplerData& d, double t, SamplerCursor& cursor,
@@ -422,7 +500,8 @@ void SamplerRuntime::sample_subset(const SamplerData& d, double t, SamplerCursor
     const std::uint32_t i = subset[j];
     double u = t, offset = 0.0;
     if (is_mapped(d, i)) {
-      u = map_one(d, t, i, cursor, offset);
+      u = map_one(d, t, i, cursor);
+      offset = cursor.offset_[d.aux[i]];
     } else {
       if (d.slot[i] != 0) {
         u = slot_phase(d.slots[d.slot[i] - 1u], t);

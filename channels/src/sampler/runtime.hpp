@@ -39,19 +39,28 @@ class SamplerRuntime {
                             std::span<const std::uint32_t> subset, std::span<float> out);
 
  private:
-  // A mapped channel's local time for t (time_map.hpp), with its piece loaded, and its value
-  // offset.
-  static double map_one(const SamplerData& d, double t, std::uint32_t i, SamplerCursor& cursor,
-                        double& offset);
+  // A mapped channel at t (time_map.hpp): its piece loaded, its value offset in the cursor, and
+  // the time to evaluate it at — t itself when t lies in the piece's window of the repetition
+  // (enter_window), else the local time.
+  static double map_one(const SamplerData& d, double t, std::uint32_t i, SamplerCursor& cursor);
+  // The piece a mapped channel takes its value from at m.local (the one ending there at a joint,
+  // in a mirrored repetition); hint: a piece to try first.
+  static std::uint32_t mapped_piece(const SamplerData& d, std::uint32_t i, const MappedTime& m,
+                                    std::uint32_t hint);
+  // For a mapped channel at t in a repetition (m = map_time at t) with piece p loaded: when the
+  // times that map_time takes into p in this repetition, a window [a, b) of t around t, are
+  // resolved finely enough, holds the piece on that window and returns true.
+  static bool enter_window(const SamplerData& d, const TimeSpan& span, const MappedTime& m,
+                           double t, std::uint32_t i, std::uint32_t p, SamplerCursor& cursor);
   // Prefetches the piece channel i enters next frame, if it leaves its piece by then.
   static void predict(const SamplerData& d, double local, double step, std::uint32_t i,
                       SamplerCursor& cursor);
   // Finds channel i's piece holding t (the cursor's piece and the next two first, then a search of
   // the channel's start times) and copies it into the cursor.
   static void refill(const SamplerData& d, double t, std::uint32_t i, SamplerCursor& cursor);
-  // The piece of channel i holding t (the search of refill, without the copy).
-  static std::uint32_t find(const SamplerData& d, double t, std::uint32_t i,
-                            const SamplerCursor& cursor);
+  // The piece of channel i holding t (the search of refill, without the copy), trying the piece
+  // hint and the next two first.
+  static std::uint32_t find(const SamplerData& d, double t, std::uint32_t i, std::uint32_t hint);
   // The same by a binary search of the channel's start times alone (a jump, where the cursor's
   // piece is no guide).
   static std::uint32_t search(const SamplerData& d, double t, std::uint32_t i);
@@ -60,7 +69,8 @@ class SamplerRuntime {
   // begin + j's time is u[j · per] (per 0: one time for the block).
   static void fix_block(const SamplerData& d, const double* u, std::uint32_t per, double step,
                         std::uint32_t begin, Flags flags, SamplerCursor& cursor);
-  // Copies piece p of channel i into the cursor.
+  // Copies piece p of channel i into the cursor (a mapped channel's on the times that map to
+  // themselves, out of any window).
   [[gnu::always_inline]] static inline void load(const SamplerData& d, std::uint32_t p,
                                                 std::uint32_t i, SamplerCursor& cursor);
   // The hot loops' view of the cursor's pieces (begin = end = 0: set per block).

@@ -88,6 +88,13 @@ class SamplerCursor {
   std::vector<float> end_;
   // Per channel: the index of that piece in the sampler's pieces (read on a miss only).
   std::vector<std::uint32_t> piece_;
+  // A channel repeating on a side holds, in a repetition, its piece on the window of times t that
+  // map into it (lo_, hi_ in t, the origin on the side x counts from), so that playback through a
+  // repetition does not replay the time map every frame: per block of 64 channels, a bit per
+  // channel in such a window, and a bit per channel whose repetition adds an offset to its
+  // samples; per repeating channel, that offset.
+  std::vector<std::uint64_t> windowed_, offset_on_;
+  std::vector<double> offset_;
   // Per channel (caller's order), scratch for normalising quaternion tracks in a subset.
   std::vector<float> norm_;
 };
