@@ -177,9 +177,6 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
     const SamplerRange& r = range_of(d, i);
     lo = std::max(lo, r.lo);
     hi = std::min(hi, r.hi);
-    const std::uint64_t keep = ~(std::uint64_t{1} << (i % kBlock));
-    cursor.windowed_[i / kBlock] &= keep;
-    cursor.offset_on_[i / kBlock] &= keep;
   }
   cursor.lo_[i] = lo;
   cursor.hi_[i] = hi;
@@ -266,6 +263,12 @@ std::uint32_t SamplerRuntime::search(const SamplerData& d, double t, std::uint32
 void SamplerRuntime::fix_block(const SamplerData& d, const double* u, std::uint32_t per,
                                double step, std::uint32_t begin, Flags flags,
                                SamplerCursor& cursor) {
+  // The mapped channels refilled here take pieces on their own times, out of any window and its
+  // repetition's offset.
+  if (const std::uint64_t out = flags.miss & d.blocks[begin / kBlock].mapped; out != 0) {
+    cursor.windowed_[begin / kBlock] &= ~out;
+    cursor.offset_on_[begin / kBlock] &= ~out;
+  }
   // A channel that left its piece this frame is refilled and not predicted as well: its new piece
   // rarely ends within a step (one shorter than that misses once more, without the prefetch).
   const std::uint64_t leave = flags.leave & ~flags.miss;
@@ -347,7 +350,7 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
       if (shared) std::fill_n(times, n, t);
       for_each_bit(remapped, [&](std::uint32_t j) {
         const std::uint32_t i = bb + j;
-        times[j] = map_one(d, t, i, cursor);
+        times[j] = map_one(d, t, i, cursor, step > 0.0);
         predict(d, times[j], step, i, cursor);
       });
       f.miss &= ~remapped;
@@ -409,7 +412,7 @@ double SamplerRuntime::advance(double t, SamplerCursor& cursor) {
 // enough (enter_window). Which of the two the cursor holds follows from t alone, never from the
 // cursor's past, so that every sample at t is the same.
 double SamplerRuntime::map_one(const SamplerData& d, double t, std::uint32_t i,
-                               SamplerCursor& cursor) {
+                               SamplerCursor& cursor, bool playing) {
   const SamplerCycle& c = cycle_of(d, i);
   const MappedTime m = map_time(c.span, t);
   const std::uint32_t p = mapped_piece(d, i, m, cursor.piece_[i]);
@@ -418,12 +421,15 @@ double SamplerRuntime::map_one(const SamplerData& d, double t, std::uint32_t i,
   const double lo = cursor.lo_[i], hi = cursor.hi_[i];
   const bool loaded = cursor.piece_[i] == p && (cursor.windowed_[i / kBlock] & bit) == 0 &&
                       lo < hi && lo <= m.local && m.local <= hi;
-  if (!loaded) load(d, p, i, cursor);
+  if (!loaded) {
+    load(d, p, i, cursor);
+    cursor.windowed_[i / kBlock] &= ~bit;
+  }
   const double offset = m.offset && c.offset != 0.0 ? m.cycles * c.offset : 0.0;
   cursor.offset_[d.aux[i]] = offset;
   if (offset != 0.0) cursor.offset_on_[i / kBlock] |= bit;
   else cursor.offset_on_[i / kBlock] &= ~bit;
-  return enter_window(d, c.span, m, t, i, p, cursor) ? t : m.local;
+  return enter_window(d, c.span, m, t, i, p, playing, cursor) ? t : m.local;
 }
 
 std::uint32_t SamplerRuntime::mapped_piece(const SamplerData& d, std::uint32_t i,
@@ -436,7 +442,7 @@ std::uint32_t SamplerRuntime::mapped_piece(const SamplerData& d, std::uint32_t i
 }
 
 bool SamplerRuntime::enter_window(const SamplerData& d, const TimeSpan& span, const MappedTime& m,
-                                  double t, std::uint32_t i, std::uint32_t p,
+                                  double t, std::uint32_t i, std::uint32_t p, bool playing,
                                   SamplerCursor& cursor) {
   // Open channels' repetitions of a piece between two keys: t − start = k·T + r, the local time
   // start + r (end − r mirrored) in [t0, t1) of the piece ((t0, t1] mirrored).
@@ -471,16 +477,31 @@ bool SamplerRuntime::enter_window(const SamplerData& d, const TimeSpan& span, co
     return w.cycles == k && w.mirrored == m.mirrored && mapped_piece(d, i, w, p) == p;
   };
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  // In by 0, 1, 2, 4 and 8 units: 15 at most.
-  for (double in = unit; !inside(a); in *= 2.0) {
-    if (in > unit * 8.0) return false;
-    a += in;
+  // In by 0, 1, 2, 4 and 8 units: 15 at most. Whether the channel takes the window depends on the
+  // end x counts from alone, so that a sample at t is the same whether playing or not; the other
+  // end is t itself (which is inside) when not playing or where it is further off.
+  const auto move_a = [&] {
+    for (double in = unit; !inside(a); in *= 2.0) {
+      if (in > unit * 8.0) return false;
+      a += in;
+    }
+    return true;
+  };
+  const auto move_b = [&] {
+    for (double in = unit; !inside(std::nextafter(b, -kInf)); in *= 2.0) {
+      if (in > unit * 8.0) return false;
+      b -= in;
+    }
+    return true;
+  };
+  if (m.mirrored) {
+    if (!move_b()) return false;
+    if (!playing || !move_a() || a > t) a = t;
+  } else {
+    if (!move_a()) return false;
+    if (!playing || !move_b() || !(b > t)) b = std::nextafter(t, kInf);
   }
-  for (double in = unit; !inside(std::nextafter(b, -kInf)); in *= 2.0) {
-    if (in > unit * 8.0) return false;
-    b -= in;
-  }
-  if (!(a <= t && t < b)) return false;
+  if (!(a <= t && t < b)) return false;  // the end x counts from is beyond t
   // x counts from the window's side where the local time is the piece's start: a, or b mirrored.
   cursor.lo_[i] = a;
   cursor.hi_[i] = b;
@@ -500,7 +521,7 @@ void SamplerRuntime::sample_subset(const SamplerData& d, double t, SamplerCursor
     const std::uint32_t i = subset[j];
     double u = t, offset = 0.0;
     if (is_mapped(d, i)) {
-      u = map_one(d, t, i, cursor);
+      u = map_one(d, t, i, cursor, false);
       offset = cursor.offset_[d.aux[i]];
     } else {
       if (d.slot[i] != 0) {

@@ -41,17 +41,21 @@ class SamplerRuntime {
  private:
   // A mapped channel at t (time_map.hpp): its piece loaded, its value offset in the cursor, and
   // the time to evaluate it at — t itself when t lies in the piece's window of the repetition
-  // (enter_window), else the local time.
-  static double map_one(const SamplerData& d, double t, std::uint32_t i, SamplerCursor& cursor);
+  // (enter_window), else the local time. playing: steady playback, which stays in the window for
+  // a while (else the window ends at t, saving the search for its far end).
+  static double map_one(const SamplerData& d, double t, std::uint32_t i, SamplerCursor& cursor,
+                        bool playing);
   // The piece a mapped channel takes its value from at m.local (the one ending there at a joint,
   // in a mirrored repetition); hint: a piece to try first.
   static std::uint32_t mapped_piece(const SamplerData& d, std::uint32_t i, const MappedTime& m,
                                     std::uint32_t hint);
   // For a mapped channel at t in a repetition (m = map_time at t) with piece p loaded: when the
   // times that map_time takes into p in this repetition, a window [a, b) of t around t, are
-  // resolved finely enough, holds the piece on that window and returns true.
+  // resolved finely enough, holds the piece on that window (or, not playing, on its part up to t
+  // only, on the side away from x's origin) and returns true.
   static bool enter_window(const SamplerData& d, const TimeSpan& span, const MappedTime& m,
-                           double t, std::uint32_t i, std::uint32_t p, SamplerCursor& cursor);
+                           double t, std::uint32_t i, std::uint32_t p, bool playing,
+                           SamplerCursor& cursor);
   // Prefetches the piece channel i enters next frame, if it leaves its piece by then.
   static void predict(const SamplerData& d, double local, double step, std::uint32_t i,
                       SamplerCursor& cursor);
@@ -69,8 +73,8 @@ class SamplerRuntime {
   // begin + j's time is u[j · per] (per 0: one time for the block).
   static void fix_block(const SamplerData& d, const double* u, std::uint32_t per, double step,
                         std::uint32_t begin, Flags flags, SamplerCursor& cursor);
-  // Copies piece p of channel i into the cursor (a mapped channel's on the times that map to
-  // themselves, out of any window).
+  // Copies piece p of channel i into the cursor (a mapped channel's clipped to the times that map
+  // to themselves; the caller clears its window and offset bits).
   [[gnu::always_inline]] static inline void load(const SamplerData& d, std::uint32_t p,
                                                 std::uint32_t i, SamplerCursor& cursor);
   // The hot loops' view of the cursor's pieces (begin = end = 0: set per block).
