@@ -1,7 +1,8 @@
 // The sampler benchmark (docs/performance.md): the runtime Sampler against the
 // double-precision reference path and GSL's natural cubic spline on the same points, in ns per
 // channel-sample, medians of repetitions; plus the sampler's error (against Channel::value at
-// frame and random times, and exactly at every key time), its memory, its hot loop, and a
+// frame and random times, and exactly at every key time), its memory, its hot loop, the same
+// frame sampled over and over (no piece changes or time maps: the vectorised loops alone), and a
 // memcpy of its per-frame hot bytes as a roofline. One run measures the default workload and,
 // built once after it and freed when measured, the same generator at --channels-large
 // channels (playback only: the sampler on one and on two threads, and GSL). Run through
@@ -87,12 +88,12 @@ std::vector<ChannelSpec> workload(std::size_t channels, int points) {
   return out;
 }
 
-// One workload: its channels, their sampler, the times sampled, and GSL's splines of the same
-// points.
+// One workload: its channels, their sampler, the times sampled (playback, random, the middle
+// frame of playback again and again), and GSL's splines of the same points.
 struct Setup {
   std::vector<Channel> channels;
   Sampler sampler;
-  std::vector<double> playback, random;
+  std::vector<double> playback, random, still;
   std::size_t source_segments = 0;
   double build_ms = 0.0, compile_ms = 0.0;
 #ifdef ANIMCURVE_HAVE_GSL
@@ -140,6 +141,7 @@ std::unique_ptr<Setup> make_setup(std::size_t channels, int points) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> when(0.0, kLength);
   for (int f = 0; f < kFrames; ++f) g->random.push_back(when(rng));
+  g->still.assign(kFrames, g->playback[kFrames / 2]);
 #ifdef ANIMCURVE_HAVE_GSL
   gsl_set_error_handler_off();
   for (const Channel& ch : g->channels) {
@@ -567,6 +569,8 @@ int main(int argc, char** argv) {
   add("gsl_random", channels, false,
       [](benchmark::State& s) { gsl_benchmark(s, g_setup->random); });
 #endif
+  add("sampler_still", channels, false,
+      [](benchmark::State& s) { playback_benchmark(s, g_setup->still, false); });
   add("roofline", channels, false, [](benchmark::State& s) { roofline_benchmark(s); });
 
   MedianReporter reporter;
@@ -640,14 +644,15 @@ int main(int argc, char** argv) {
         "{\"channels\": %zu, \"points\": %d, \"frames\": %d, \"sampler_playback_ns\": %s, "
         "\"sampler_random_ns\": %s, \"sampler_playback_2t_ns\": %s, "
         "\"reference_playback_ns\": %s, \"gsl_playback_ns\": %s, \"gsl_random_ns\": %s, "
-        "\"roofline_ns\": %s, \"max_error\": %s, \"key_error\": %s, \"bytes_per_segment\": %s, "
+        "\"sampler_still_ns\": %s, \"roofline_ns\": %s, \"max_error\": %s, \"key_error\": %s, \"bytes_per_segment\": %s, "
         "\"channels_large\": %zu, \"sampler_playback_100k_ns\": %s, "
         "\"sampler_playback_2t_100k_ns\": %s, \"gsl_playback_100k_ns\": %s, "
         "\"kernel\": \"%s\", \"avx512_available\": %s}\n",
         channels, points, kFrames, number(ns("sampler_playback")).c_str(),
         number(ns("sampler_random")).c_str(), number(ns("sampler_playback_2t")).c_str(),
         number(ns("reference_playback")).c_str(), number(ns("gsl_playback")).c_str(),
-        number(ns("gsl_random")).c_str(), number(ns("roofline")).c_str(), number(err_rel).c_str(),
+        number(ns("gsl_random")).c_str(), number(ns("sampler_still")).c_str(),
+        number(ns("roofline")).c_str(), number(err_rel).c_str(),
         number(key_err).c_str(), number(bytes_per_segment).c_str(), large ? channels_large : 0,
         number(ns("sampler_playback_100k")).c_str(),
         number(ns("sampler_playback_2t_100k")).c_str(), number(ns("gsl_playback_100k")).c_str(),
@@ -703,6 +708,7 @@ int main(int argc, char** argv) {
 #else
   std::printf("| GSL peer | not built (libgsl-dev not found) | | |\n");
 #endif
+  row("sampler at one time again and again (the vectorised loops alone)", "sampler_still", sp);
   row("roofline (memcpy of the hot bytes)", "roofline", sp);
   if (large) {
     row("sampler playback " + large_label + ", 1 thread", "sampler_playback_100k", sp_l);

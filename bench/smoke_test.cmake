@@ -33,7 +33,7 @@ endfunction()
 # Times, memory and the relative error are positive numbers (a zero time is no measurement);
 # the GSL peer's are null in a build without GSL (-DHAVE_GSL=OFF).
 set(positive sampler_playback_ns sampler_random_ns sampler_playback_2t_ns reference_playback_ns
-             roofline_ns max_error bytes_per_segment sampler_playback_100k_ns
+             sampler_still_ns roofline_ns max_error bytes_per_segment sampler_playback_100k_ns
              sampler_playback_2t_100k_ns)
 set(gsl gsl_playback_ns gsl_random_ns gsl_playback_100k_ns)
 if(HAVE_GSL)
