@@ -12,7 +12,9 @@
 // or will leave it next frame (prefetch, so the refill then hits the cache), then the vectorised
 // Horner loop straight into the caller's output. A mapped channel takes t inside its keyed range;
 // the cursor holds its piece clipped to that range, so a time outside it is a miss, and only then
-// does the channel compute its time map (time_map.hpp, the one Channel::map_time uses).
+// does the channel compute its time map (time_map.hpp, the one Channel::map_time uses); in a
+// repetition of an open channel the cursor then holds the piece on the window of t that maps into
+// it, so that playback takes t as it is until it leaves the window.
 #include "runtime.hpp"
 
 #include <algorithm>
@@ -366,7 +368,8 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
     // The repetitions of cycle-offset channels add their offsets: those held on a window, and those
     // mapped this frame (a channel's offset outside a window holds for the frame that mapped it).
     if (!cursor.offset_on_.empty()) {
-      const std::uint64_t on = cursor.offset_on_[bb / kBlock] & (cursor.windowed_[bb / kBlock] | remapped);
+      const std::uint64_t on =
+          cursor.offset_on_[bb / kBlock] & (cursor.windowed_[bb / kBlock] | remapped);
       for_each_bit(on, [&](std::uint32_t j) {
         const double offset = cursor.offset_[d.aux[bb + j]];
         values[j] = saturate(static_cast<double>(values[j]) + offset);
@@ -406,11 +409,11 @@ double SamplerRuntime::advance(double t, SamplerCursor& cursor) {
   return steady ? t + step : t;
 }
 
-// The time map of a mapped channel (time_map.hpp, as Channel::map_time): the piece it takes its value
-// from (with left limits in a mirrored repetition), loaded into the cursor, and the value offset
-// of a cycle-offset repetition; in a repetition, the piece on its window of t where that is fine
-// enough (enter_window). Which of the two the cursor holds follows from t alone, never from the
-// cursor's past, so that every sample at t is the same.
+// The time map of a mapped channel (time_map.hpp, as Channel::map_time): the piece it takes its
+// value from (with left limits in a mirrored repetition), loaded into the cursor, and the value
+// offset of a cycle-offset repetition; in a repetition, the piece on its window of t where that is
+// fine enough (enter_window). Which of the two the cursor holds follows from t alone, never from
+// the cursor's past, so that every sample at t is the same.
 double SamplerRuntime::map_one(const SamplerData& d, double t, std::uint32_t i,
                                SamplerCursor& cursor, bool playing) {
   const SamplerCycle& c = cycle_of(d, i);
@@ -465,12 +468,13 @@ bool SamplerRuntime::enter_window(const SamplerData& d, const TimeSpan& span, co
   }
   // The times map_time takes into piece p of repetition k form an interval (the map is monotonic
   // in t): both ends of [a, b) inside it put every time between inside. Each operation of the map
-  // rounds by half a unit in the last place of numbers up to these magnitudes, so the interval's
+  // rounds by half a unit in the last place of numbers up to these magnitudes (those of the
+  // repetition, not of t, so that the window is the same from every t in it), so the interval's
   // ends are a few such units from the estimate's: they move in by multiples of that until both
   // are inside. Where that is more than a negligible part of the piece (2^−26, with x counting
   // from the end so moved), the channel keeps its time map.
-  const double unit =
-      (std::abs(t) + std::abs(base) + std::abs(span.start) + std::abs(span.end)) * 0x1p-52;
+  const double unit = (std::abs(base) + std::abs(next) + std::abs(span.start) +
+                       std::abs(span.end)) * 0x1p-52;
   if (!(unit * 0x1p4 <= (t1 - t0) * 0x1p-26)) return false;
   const auto inside = [&](double u) {
     const MappedTime w = map_time(span, u);
