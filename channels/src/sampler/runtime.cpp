@@ -387,8 +387,7 @@ void SamplerRuntime::predict(const SamplerData& d, double local, double step, st
   const std::uint32_t p = cursor.piece_[i];
   if (local + step >= cursor.hi_[i]) {
     // A mirrored repetition's window (x counts from its end) runs backwards through the pieces.
-    const bool backwards = cursor.scale_[i] < 0.0f && !cursor.windowed_.empty() &&
-                           ((cursor.windowed_[i / kBlock] >> (i % kBlock)) & 1u) != 0;
+    const bool backwards = cursor.scale_[i] < 0.0f && is_mapped(d, i) && windowed(cursor, i);
     if (backwards) {
       if (p > d.first[i] + 1) prefetch(d, p - 1, i);
     } else if (p + 2 < d.first[i + 1]) {
@@ -422,7 +421,7 @@ double SamplerRuntime::map_one(const SamplerData& d, double t, std::uint32_t i,
   const std::uint64_t bit = std::uint64_t{1} << (i % kBlock);
   // Loaded already: the cursor's piece, on its own times (an empty range in a fresh cursor).
   const double lo = cursor.lo_[i], hi = cursor.hi_[i];
-  const bool loaded = cursor.piece_[i] == p && (cursor.windowed_[i / kBlock] & bit) == 0 &&
+  const bool loaded = cursor.piece_[i] == p && !windowed(cursor, i) &&
                       lo < hi && lo <= m.local && m.local <= hi;
   if (!loaded) {
     load(d, p, i, cursor);

@@ -77,6 +77,10 @@ class SamplerRuntime {
   // to themselves; the caller clears its window and offset bits).
   [[gnu::always_inline]] static inline void load(const SamplerData& d, std::uint32_t p,
                                                 std::uint32_t i, SamplerCursor& cursor);
+  // Whether mapped channel i holds its piece on a repetition's window (enter_window).
+  static bool windowed(const SamplerCursor& cursor, std::uint32_t i) {
+    return ((cursor.windowed_[i / kBlock] >> (i % kBlock)) & 1u) != 0;
+  }
   // The hot loops' view of the cursor's pieces (begin = end = 0: set per block).
   static Block block(const SamplerCursor& cursor);
   // Asks the memory system for channel i's piece p (its end time and coefficients).
