@@ -362,6 +362,42 @@ TEST(SamplerCursor, NeverStaleAfterJumpsBackwardAndLoops) {
   }
 }
 
+TEST(SamplerCursor, SteadyPlaybackOfManyChannelsEqualsAFreshCursor) {
+  // Steady playback fixes up the channels that leave their piece per group of blocks; enough
+  // channels for several groups and a last block that is not full (8 × 182 = 1456 = 22 blocks and
+  // 48 channels), played at 60 fps across the keys and the repetitions on both sides: every frame
+  // the same bits as a fresh cursor's, and every channel within its bound of Channel::value.
+  std::vector<Channel> channels;
+  for (std::uint32_t seed = 0; seed < 8; ++seed) {
+    std::vector<Channel> more = every_kind_of_channel(9, 300 + seed);
+    channels.insert(channels.end(), more.begin(), more.end());
+  }
+  const std::size_t n = channels.size();
+  ASSERT_EQ(n % 64, 48u);
+  const Sampler sampler(channels);
+  SamplerCursor playing = sampler.make_cursor();
+  std::vector<float> a(n), b(n);
+  int frames = 0;
+  for (int f = 0; f < 60 * 3 * static_cast<int>(kLength); ++f) {
+    const double t = -kLength + f / 60.0;
+    sampler.sample(t, playing, a);
+    if (f % 5 != 0) continue;
+    SamplerCursor fresh = sampler.make_cursor();
+    sampler.sample(t, fresh, b);
+    for (std::size_t c = 0; c < n; ++c) {
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(a[c]), std::bit_cast<std::uint32_t>(b[c]))
+          << channels[c].name() << " (channel " << c << ") at t = " << t;
+      if (f % 25 != 0) continue;
+      const double exact = channels[c].value(t);
+      ASSERT_LE(std::abs(a[c] - exact),
+                Sampler::accuracy_bound(channels[c], sampler.tolerance()).at(exact))
+          << channels[c].name() << " (channel " << c << ") at t = " << t;
+    }
+    ++frames;
+  }
+  EXPECT_GT(frames, 100);
+}
+
 TEST(SamplerCursor, PlayingThroughRepetitionsEqualsAFreshCursorAtTheirEdges) {
   // A cursor playing a channel's repetitions holds each piece on its window of t; a sample there
   // must be the one a fresh cursor gives (which maps t itself), at every repetition's start and

@@ -170,6 +170,77 @@ template <bool kPerChannel>
 }
 #endif
 
+// The set bits of a run of block masks as channel indices (Kernels::indices): the bit loop, whose
+// exit after a data-dependent count of iterations the branch predictor mostly misses, per mask;
+// with AVX2 a byte at a time from a table of each byte's bit positions, and with AVX-512 sixteen
+// bits at a time by compressing a vector of indices, neither with a branch that depends on the
+// bits.
+[[gnu::always_inline]] inline std::uint32_t indices_portable(const std::uint64_t* masks,
+                                                             std::uint32_t count,
+                                                             std::uint32_t base,
+                                                             std::uint32_t* out) {
+  std::uint32_t n = 0;
+  for (std::uint32_t k = 0; k < count; ++k) {
+    for (std::uint64_t m = masks[k]; m != 0; m &= m - 1) {
+      out[n++] = base + k * kBlock + static_cast<std::uint32_t>(__builtin_ctzll(m));
+    }
+  }
+  return n;
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// Per byte value, the positions of its set bits, lowest first (the rest zero).
+struct BitPositions {
+  alignas(64) std::uint8_t at[256][8];
+  constexpr BitPositions() : at{} {
+    for (unsigned v = 0; v < 256; ++v) {
+      unsigned n = 0;
+      for (unsigned j = 0; j < 8; ++j) {
+        if ((v >> j) & 1u) at[v][n++] = static_cast<std::uint8_t>(j);
+      }
+    }
+  }
+};
+constexpr BitPositions kBitPositions;
+
+[[gnu::always_inline, gnu::target("avx2,fma")]] inline std::uint32_t indices_avx2(
+    const std::uint64_t* masks, std::uint32_t count, std::uint32_t base, std::uint32_t* out) {
+  std::uint32_t n = 0;
+  for (std::uint32_t k = 0; k < count; ++k) {
+    const std::uint64_t m = masks[k];
+    for (std::uint32_t q = 0; q < 8; ++q) {
+      const unsigned byte = static_cast<unsigned>(m >> (8 * q)) & 0xffu;
+      const __m256i at = _mm256_cvtepu8_epi32(
+          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(kBitPositions.at[byte])));
+      const __m256i first = _mm256_set1_epi32(static_cast<int>(base + k * kBlock + 8 * q));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + n), _mm256_add_epi32(at, first));
+      n += static_cast<std::uint32_t>(std::popcount(byte));
+    }
+  }
+  return n;
+}
+
+[[gnu::always_inline, gnu::target(ANIMCURVE_SAMPLER_AVX512_FEATURES)]] inline std::uint32_t
+indices_avx512(const std::uint64_t* masks, std::uint32_t count, std::uint32_t base,
+               std::uint32_t* out) {
+  const __m512i lanes =
+      _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  std::uint32_t n = 0;
+  for (std::uint32_t k = 0; k < count; ++k) {
+    const std::uint64_t m = masks[k];
+    for (std::uint32_t q = 0; q < 4; ++q) {
+      const auto bits = static_cast<__mmask16>(m >> (16 * q));
+      const __m512i first = _mm512_set1_epi32(static_cast<int>(base + k * kBlock + 16 * q));
+      // The register form: compressing straight to memory is microcoded and slow on some CPUs.
+      const __m512i v = _mm512_maskz_compress_epi32(bits, _mm512_add_epi32(lanes, first));
+      _mm512_storeu_si512(out + n, v);
+      n += static_cast<std::uint32_t>(std::popcount(static_cast<unsigned>(bits)));
+    }
+  }
+  return n;
+}
+#endif
+
 template <bool kFma, bool kPerChannel>
 [[gnu::always_inline]] inline void evaluate_body(const Block& b, const double* u,
                                                  float* __restrict out) {
@@ -231,7 +302,11 @@ template <bool kFma, bool kPerChannel>
                      std::uint32_t size, double* times) {                                     \
     gather_##NAME(slot, n, table, size, times);                                               \
   }                                                                                           \
-  const Kernels table{check, check_each, evaluate, evaluate_each, gather, #NAME};             \
+  TARGET std::uint32_t indices(const std::uint64_t* masks, std::uint32_t count,               \
+                               std::uint32_t base, std::uint32_t* out) {                      \
+    return indices_##NAME(masks, count, base, out);                                           \
+  }                                                                                           \
+  const Kernels table{check, check_each, evaluate, evaluate_each, gather, indices, #NAME};    \
   }
 
 namespace {

@@ -70,6 +70,8 @@ struct Flags {
   std::uint64_t leave;  // it will not hold the predicted time of the next frame: prefetch
 };
 
+constexpr std::uint32_t kIndicesSlack = 16;
+
 // One instruction set's loops.
 struct Kernels {
   // Every channel of the block at one shared time u[0] (check) or its own u[i − begin]
@@ -84,6 +86,11 @@ struct Kernels {
   // every slot[j] < size).
   void (*gather)(const std::uint8_t* slot, std::uint32_t n, const double* table,
                  std::uint32_t size, double* times);
+  // The channels of count consecutive blocks whose bits are set, as a list: for every bit j of
+  // masks[k], lowest first, base + k · kBlock + j into out; returns how many. out has room for
+  // count · kBlock + kIndicesSlack (the vector forms store whole registers past the last).
+  std::uint32_t (*indices)(const std::uint64_t* masks, std::uint32_t count, std::uint32_t base,
+                           std::uint32_t* out);
   const char* name;  // Sampler::kernel()
 };
 

@@ -262,46 +262,33 @@ std::uint32_t SamplerRuntime::search(const SamplerData& d, double t, std::uint32
   return static_cast<std::uint32_t>(base - start) + (base[0] <= t ? 1u : 0u) - 1u;
 }
 
-void SamplerRuntime::fix_block(const SamplerData& d, const double* u, std::uint32_t per,
-                               double step, std::uint32_t begin, Flags flags,
-                               SamplerCursor& cursor) {
-  // The mapped channels refilled here take pieces on their own times, out of any window and its
-  // repetition's offset.
-  if (const std::uint64_t out = flags.miss & d.blocks[begin / kBlock].mapped; out != 0) {
-    cursor.windowed_[begin / kBlock] &= ~out;
-    cursor.offset_on_[begin / kBlock] &= ~out;
-  }
-  // A channel that left its piece this frame is refilled and not predicted as well: its new piece
-  // rarely ends within a step (one shorter than that misses once more, without the prefetch).
-  const std::uint64_t leave = flags.leave & ~flags.miss;
-  // Steady playback (step > 0), or fewer than four misses (three lowest bits cleared leave none):
-  // a few channels per block leave their piece, mostly for the next one, whose start times and
-  // coefficients the frame before prefetched; one at a time, the cursor's piece first.
-  std::uint64_t m = flags.miss & (flags.miss - 1);
+void SamplerRuntime::refill_jump(const SamplerData& d, const double* u, std::uint32_t per,
+                                 std::uint32_t begin, std::uint64_t miss, SamplerCursor& cursor) {
+  // Fewer than four (three lowest bits cleared leave none): one at a time, the cursor's piece
+  // first.
+  std::uint64_t m = miss & (miss - 1);
   m &= m - 1;
-  if (step > 0.0 || (m & (m - 1)) == 0) {
-    for_each_bit(flags.miss, [&](std::uint32_t j) { refill(d, u[j * per], begin + j, cursor); });
-    for_each_bit(leave, [&](std::uint32_t j) { predict(d, u[j * per], step, begin + j, cursor); });
+  if ((m & (m - 1)) == 0) {
+    for_each_bit(miss, [&](std::uint32_t j) { refill(d, u[j * per], begin + j, cursor); });
     return;
   }
-  // Many channels at once (a jump, random access): in three passes, so that the cache misses of
-  // different channels overlap instead of queueing behind each other — ask for every channel's
-  // start times, then search them and ask for the pieces found, then copy those.
+  // Many: in three passes, so that the cache misses of different channels overlap instead of
+  // queueing behind each other — ask for every channel's start times, then search them and ask
+  // for the pieces found, then copy those.
   std::uint32_t found[kBlock];
-  for_each_bit(flags.miss, [&](std::uint32_t j) {
+  for_each_bit(miss, [&](std::uint32_t j) {
     const std::uint32_t i = begin + j;
     __builtin_prefetch(&d.start[d.first[i]]);
     __builtin_prefetch(&d.start[d.first[i + 1] - 1]);
   });
-  for_each_bit(flags.miss, [&](std::uint32_t j) {
+  for_each_bit(miss, [&](std::uint32_t j) {
     const std::uint32_t i = begin + j;
     found[j] = search(d, u[j * per], i);
     const float* c = piece_coefs(d, found[j], i);
     __builtin_prefetch(c);
     __builtin_prefetch(c + piece_stride(d, i));
   });
-  for_each_bit(flags.miss, [&](std::uint32_t j) { load(d, found[j], begin + j, cursor); });
-  for_each_bit(leave, [&](std::uint32_t j) { predict(d, u[j * per], step, begin + j, cursor); });
+  for_each_bit(miss, [&](std::uint32_t j) { load(d, found[j], begin + j, cursor); });
 }
 
 void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, std::uint32_t begin,
@@ -317,63 +304,126 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
   }
   const auto table = static_cast<std::uint32_t>(d.slots.size() + 1);
   const std::uint8_t* slot = d.slot.data();
-  Block b = block(cursor);
-  alignas(64) double times[kBlock];
   const double step = next - t;
-  for (std::uint32_t bb = begin; bb < end; bb += kBlock) {
+  const bool steady = step > 0.0;
+  const bool repeats = !cursor.windowed_.empty();
+  Block b = block(cursor);
+  alignas(64) double times[kGroup * kBlock];
+
+  // Block bb's times (into u: t itself in a block without wrapped channels, else each channel's
+  // from its slot) and the check of its cursor pieces against them.
+  auto check = [&](std::uint32_t bb, double* u) {
     const SamplerBlockInfo& info = d.blocks[bb / kBlock];
     b.begin = bb;
     b.end = std::min(bb + kBlock, end);
-    const std::uint32_t n = b.end - b.begin;
-    float* const values = out.data() + bb;
-    // Without wrapped channels every channel of the block is at t (a mapped one until it misses).
-    const bool shared = info.wrapped == 0;
-    if (!shared) {
-      k.gather(slot + bb, n, slot_time, table, times);
-      if (own) [[unlikely]] {
-        // So far out that t − start rounds by more than the time resolution: each channel's own
-        // time map, as Channel computes it, then its place in the layout on [0, period).
-        for_each_bit(info.wrapped, [&](std::uint32_t j) {
-          const std::uint32_t i = bb + j;
-          if (j >= n || !std::isnan(times[j])) return;
-          times[j] = wrapped_local(d, i, t);
-          if (times[j] < cursor.lo_[i] || times[j] >= cursor.hi_[i]) refill(d, times[j], i, cursor);
-        });
-      }
+    if (info.wrapped == 0) {
+      std::fill_n(u, b.end - bb, t);
+      return k.check(b, &t, step);
     }
-    Flags f = shared ? k.check(b, &t, step) : k.check_each(b, times, step);
-    // A mapped channel that missed: outside its keyed range it replays its time map; inside (it
-    // entered another piece) it is refilled with the others, so that a jump's misses overlap.
-    std::uint64_t remapped = 0;
-    for_each_bit(f.miss & info.mapped, [&](std::uint32_t j) {
-      if (!maps_to_itself(range_of(d, bb + j), t)) remapped |= std::uint64_t{1} << j;
-    });
-    if (remapped != 0) {
-      if (shared) std::fill_n(times, n, t);
-      for_each_bit(remapped, [&](std::uint32_t j) {
+    k.gather(slot + bb, b.end - bb, slot_time, table, u);
+    if (own) [[unlikely]] {
+      // So far out that t − start rounds by more than the time resolution: each channel's own
+      // time map, as Channel computes it, then its place in the layout on [0, period).
+      for_each_bit(info.wrapped, [&](std::uint32_t j) {
         const std::uint32_t i = bb + j;
-        times[j] = map_one(d, t, i, cursor, step > 0.0);
-        predict(d, times[j], step, i, cursor);
+        if (i >= b.end || !std::isnan(u[j])) return;
+        u[j] = wrapped_local(d, i, t);
+        if (u[j] < cursor.lo_[i] || u[j] >= cursor.hi_[i]) refill(d, u[j], i, cursor);
       });
-      f.miss &= ~remapped;
-      f.leave &= ~remapped;
     }
-    const bool each = !shared || remapped != 0;
-    if ((f.miss | f.leave) != 0) fix_block(d, each ? times : &t, each ? 1 : 0, step, bb, f, cursor);
-    if (each) {
-      k.evaluate_each(b, times, values);
+    return k.check_each(b, u, step);
+  };
+  // A mapped channel i that missed at t outside its keyed range replays its time map (its time
+  // into u); returns whether it did. Inside the range (it entered another piece) it is refilled
+  // with the others, so that a jump's misses overlap.
+  auto remap = [&](std::uint32_t i, double& u) {
+    if (maps_to_itself(range_of(d, i), t)) return false;
+    u = map_one(d, t, i, cursor, steady);
+    predict(d, u, step, i, cursor);
+    return true;
+  };
+  // The mapped channels of block bb refilled (own) take pieces on their own times, out of any
+  // window and its repetition's offset.
+  auto unwindow = [&](std::uint32_t bb, std::uint64_t own) {
+    if (!repeats) return;
+    const std::uint64_t mapped = own & d.blocks[bb / kBlock].mapped;
+    cursor.windowed_[bb / kBlock] &= ~mapped;
+    cursor.offset_on_[bb / kBlock] &= ~mapped;
+  };
+  // Horner into the caller's output, then the repetitions of cycle-offset channels add their
+  // offsets: those held on a window, and those mapped this frame (a channel's offset outside a
+  // window holds for the frame that mapped it).
+  auto evaluate = [&](std::uint32_t bb, const double* u, bool each, std::uint64_t remapped) {
+    b.begin = bb;
+    b.end = std::min(bb + kBlock, end);
+    float* const values = out.data() + bb;
+    if (each || d.blocks[bb / kBlock].wrapped != 0) {
+      k.evaluate_each(b, u, values);
     } else {
       k.evaluate(b, &t, values);
     }
-    // The repetitions of cycle-offset channels add their offsets: those held on a window, and those
-    // mapped this frame (a channel's offset outside a window holds for the frame that mapped it).
-    if (!cursor.offset_on_.empty()) {
-      const std::uint64_t on =
-          cursor.offset_on_[bb / kBlock] & (cursor.windowed_[bb / kBlock] | remapped);
-      for_each_bit(on, [&](std::uint32_t j) {
-        const double offset = cursor.offset_[d.aux[bb + j]];
-        values[j] = saturate(static_cast<double>(values[j]) + offset);
+    if (!repeats) return;
+    const std::uint64_t on =
+        cursor.offset_on_[bb / kBlock] & (cursor.windowed_[bb / kBlock] | remapped);
+    for_each_bit(on, [&](std::uint32_t j) {
+      const double offset = cursor.offset_[d.aux[bb + j]];
+      values[j] = saturate(static_cast<double>(values[j]) + offset);
+    });
+  };
+
+  if (!steady) {
+    // A jump (random access, scrubbing, the same time again): block by block, most channels of a
+    // block refilled together.
+    for (std::uint32_t bb = begin; bb < end; bb += kBlock) {
+      Flags f = check(bb, times);
+      std::uint64_t remapped = 0;
+      for_each_bit(f.miss & d.blocks[bb / kBlock].mapped, [&](std::uint32_t j) {
+        if (remap(bb + j, times[j])) remapped |= std::uint64_t{1} << j;
       });
+      f.miss &= ~remapped;
+      unwindow(bb, f.miss);
+      if (f.miss != 0) refill_jump(d, times, 1, bb, f.miss, cursor);
+      evaluate(bb, times, remapped != 0, remapped);
+    }
+    return;
+  }
+  // Steady playback: a few channels per block leave their piece, mostly for the next one, whose
+  // start times and coefficients the frame before prefetched. Per group of kGroup blocks: every
+  // block's times and check; then the channels that left their piece (refilled one at a time,
+  // the cursor's piece first) and those that will leave it by the next frame (their next piece
+  // prefetched), as lists over the whole group, so that the loops over them end once per group
+  // rather than once per block, where the branch predictor mostly misses the end; then Horner,
+  // block by block, while the group's cursor ranges are still in L1.
+  std::uint64_t miss[kGroup], leave[kGroup], mapped[kGroup], remapped[kGroup];
+  std::uint32_t list[kGroup * kBlock + kIndicesSlack];
+  for (std::uint32_t gb = begin; gb < end; gb += kGroup * kBlock) {
+    const std::uint32_t blocks = std::min((end - gb + kBlock - 1) / kBlock, kGroup);
+    for (std::uint32_t g = 0; g < blocks; ++g) {
+      const std::uint32_t bb = gb + g * kBlock;
+      const Flags f = check(bb, times + g * kBlock);
+      miss[g] = f.miss;
+      // A channel that left its piece this frame is refilled (or remapped) and not predicted as
+      // well: its new piece rarely ends within a step (one shorter than that misses once more,
+      // without the prefetch).
+      leave[g] = f.leave & ~f.miss;
+      mapped[g] = f.miss & d.blocks[bb / kBlock].mapped;
+      remapped[g] = 0;
+    }
+    std::uint32_t count = k.indices(mapped, blocks, gb, list);
+    for (std::uint32_t e = 0; e < count; ++e) {
+      const std::uint32_t i = list[e];
+      if (remap(i, times[i - gb])) remapped[(i - gb) / kBlock] |= std::uint64_t{1} << (i % kBlock);
+    }
+    for (std::uint32_t g = 0; g < blocks; ++g) {
+      miss[g] &= ~remapped[g];
+      unwindow(gb + g * kBlock, miss[g]);
+    }
+    count = k.indices(miss, blocks, gb, list);
+    for (std::uint32_t e = 0; e < count; ++e) refill(d, times[list[e] - gb], list[e], cursor);
+    count = k.indices(leave, blocks, gb, list);
+    for (std::uint32_t e = 0; e < count; ++e) predict(d, times[list[e] - gb], step, list[e], cursor);
+    for (std::uint32_t g = 0; g < blocks; ++g) {
+      evaluate(gb + g * kBlock, times + g * kBlock, remapped[g] != 0, remapped[g]);
     }
   }
 }

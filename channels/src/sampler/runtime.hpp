@@ -15,6 +15,10 @@ namespace animcurve::detail {
 
 class SamplerRuntime {
  public:
+  // Blocks per group in steady playback (sample_range): its passes over a group's blocks (times and
+  // check; the fix-up of the channels that left their piece; Horner) find the group's cursor
+  // ranges still in L1.
+  static constexpr std::uint32_t kGroup = 8;
   static const SamplerData& data(const Sampler& s) { return s.data(); }
   // Throws std::invalid_argument unless out has a float per channel, naming both sizes
   // ("Sampler::sample: out has 3 floats, the sampler has 5 channels").
@@ -68,11 +72,11 @@ class SamplerRuntime {
   // The same by a binary search of the channel's start times alone (a jump, where the cursor's
   // piece is no guide).
   static std::uint32_t search(const SamplerData& d, double t, std::uint32_t i);
-  // Refills the channels begin + j whose bit j of flags.miss is set, then prefetches for those
-  // with bit j of flags.leave set the piece they enter next frame (predict, at the step); channel
-  // begin + j's time is u[j · per] (per 0: one time for the block).
-  static void fix_block(const SamplerData& d, const double* u, std::uint32_t per, double step,
-                        std::uint32_t begin, Flags flags, SamplerCursor& cursor);
+  // After a jump, refills the channels begin + j whose bit j of miss is set, at their times
+  // u[j · per] (per 0: one time for the block): a few one at a time, many in three passes whose
+  // cache misses overlap.
+  static void refill_jump(const SamplerData& d, const double* u, std::uint32_t per,
+                          std::uint32_t begin, std::uint64_t miss, SamplerCursor& cursor);
   // Copies piece p of channel i into the cursor (a mapped channel's clipped to the times that map
   // to themselves; the caller clears its window and offset bits).
   [[gnu::always_inline]] static inline void load(const SamplerData& d, std::uint32_t p,
