@@ -264,14 +264,14 @@ std::uint32_t SamplerRuntime::search(const SamplerData& d, double t, std::uint32
   return static_cast<std::uint32_t>(base - start) + (base[0] <= t ? 1u : 0u) - 1u;
 }
 
-void SamplerRuntime::refill_jump(const SamplerData& d, const double* u, std::uint32_t per,
-                                 std::uint32_t begin, std::uint64_t miss, SamplerCursor& cursor) {
+void SamplerRuntime::refill_jump(const SamplerData& d, const double* u, std::uint32_t begin,
+                                 std::uint64_t miss, SamplerCursor& cursor) {
   // Fewer than four (three lowest bits cleared leave none): one at a time, the cursor's piece
   // first.
   std::uint64_t m = miss & (miss - 1);
   m &= m - 1;
   if ((m & (m - 1)) == 0) {
-    for_each_bit(miss, [&](std::uint32_t j) { refill(d, u[j * per], begin + j, cursor); });
+    for_each_bit(miss, [&](std::uint32_t j) { refill(d, u[j], begin + j, cursor); });
     return;
   }
   // Many: in three passes, so that the cache misses of different channels overlap instead of
@@ -285,7 +285,7 @@ void SamplerRuntime::refill_jump(const SamplerData& d, const double* u, std::uin
   });
   for_each_bit(miss, [&](std::uint32_t j) {
     const std::uint32_t i = begin + j;
-    found[j] = search(d, u[j * per], i);
+    found[j] = search(d, u[j], i);
     const float* c = piece_coefs(d, found[j], i);
     __builtin_prefetch(c);
     __builtin_prefetch(c + piece_stride(d, i));
@@ -384,7 +384,7 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
       });
       f.miss &= ~remapped;
       unwindow(bb, f.miss);
-      if (f.miss != 0) refill_jump(d, times, 1, bb, f.miss, cursor);
+      if (f.miss != 0) refill_jump(d, times, bb, f.miss, cursor);
       evaluate(bb, times, remapped != 0, remapped);
     }
     return;

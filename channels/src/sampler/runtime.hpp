@@ -72,11 +72,10 @@ class SamplerRuntime {
   // The same by a binary search of the channel's start times alone (a jump, where the cursor's
   // piece is no guide).
   static std::uint32_t search(const SamplerData& d, double t, std::uint32_t i);
-  // After a jump, refills the channels begin + j whose bit j of miss is set, at their times
-  // u[j · per] (per 0: one time for the block): a few one at a time, many in three passes whose
-  // cache misses overlap.
-  static void refill_jump(const SamplerData& d, const double* u, std::uint32_t per,
-                          std::uint32_t begin, std::uint64_t miss, SamplerCursor& cursor);
+  // After a jump, refills the channels begin + j whose bit j of miss is set, at their times u[j]:
+  // a few one at a time, many in three passes whose cache misses overlap.
+  static void refill_jump(const SamplerData& d, const double* u, std::uint32_t begin,
+                          std::uint64_t miss, SamplerCursor& cursor);
   // Copies piece p of channel i into the cursor (a mapped channel's clipped to the times that map
   // to themselves; the caller clears its window and offset bits).
   [[gnu::always_inline]] static inline void load(const SamplerData& d, std::uint32_t p,
