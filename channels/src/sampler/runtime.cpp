@@ -352,14 +352,15 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
     cursor.windowed_[bb / kBlock] &= ~mapped;
     cursor.offset_on_[bb / kBlock] &= ~mapped;
   };
-  // Horner into the caller's output, then the repetitions of cycle-offset channels add their
-  // offsets: those held on a window, and those mapped this frame (a channel's offset outside a
-  // window holds for the frame that mapped it).
-  auto evaluate = [&](std::uint32_t bb, const double* u, bool each, std::uint64_t remapped) {
+  // Horner into the caller's output (at each channel's own time where the block has wrapped or
+  // remapped channels), then the repetitions of cycle-offset channels add their offsets: those
+  // held on a window, and those mapped this frame (a channel's offset outside a window holds for
+  // the frame that mapped it).
+  auto evaluate = [&](std::uint32_t bb, const double* u, std::uint64_t remapped) {
     b.begin = bb;
     b.end = std::min(bb + kBlock, end);
     float* const values = out.data() + bb;
-    if (each || d.blocks[bb / kBlock].wrapped != 0) {
+    if ((remapped | d.blocks[bb / kBlock].wrapped) != 0) {
       k.evaluate_each(b, u, values);
     } else {
       k.evaluate(b, &t, values);
@@ -385,7 +386,7 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
       f.miss &= ~remapped;
       unwindow(bb, f.miss);
       if (f.miss != 0) refill_jump(d, times, bb, f.miss, cursor);
-      evaluate(bb, times, remapped != 0, remapped);
+      evaluate(bb, times, remapped);
     }
     return;
   }
@@ -425,7 +426,7 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
     count = k.indices(leave, blocks, gb, list);
     for (std::uint32_t e = 0; e < count; ++e) predict(d, times[list[e] - gb], step, list[e], cursor);
     for (std::uint32_t g = 0; g < blocks; ++g) {
-      evaluate(gb + g * kBlock, times + g * kBlock, remapped[g] != 0, remapped[g]);
+      evaluate(gb + g * kBlock, times + g * kBlock, remapped[g]);
     }
   }
 }
