@@ -26,14 +26,20 @@ target_include_directories(animcurve_fuzz_runtime PUBLIC
   ${PROJECT_SOURCE_DIR}/engine/include
   ${PROJECT_SOURCE_DIR}/channels/include
   ${PROJECT_SOURCE_DIR}/io/include)
-# io/ reads glTF with Debian's tinygltf library (not instrumented; its input reaches it only
-# after io/'s own checks of the container, the JSON depth and the buffers).
-find_package(TinyGLTF CONFIG REQUIRED)
+# io/ reads glTF with tinygltf: here its implementation (Debian's header) is compiled into the
+# library with the same flags instead of linking Debian's shared library, so that the glTF
+# target's coverage and sanitizers reach the parser too. Without the image codecs (io/ never
+# decodes images), for every source that includes the header alike.
+target_sources(animcurve_fuzz_runtime PRIVATE tinygltf_implementation.cpp)
+target_compile_definitions(animcurve_fuzz_runtime PUBLIC TINYGLTF_NO_STB_IMAGE
+                           TINYGLTF_NO_STB_IMAGE_WRITE)
 target_link_libraries(animcurve_fuzz_runtime
-  PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb TinyGLTF::TinyGLTF
+  PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
   PRIVATE animcurve_warnings)
 target_compile_options(animcurve_fuzz_runtime PRIVATE -fsanitize=fuzzer-no-link
                        ${animcurve_fuzz_sanitizers})
+# Not the project's code: built without its warnings as errors.
+set_source_files_properties(tinygltf_implementation.cpp PROPERTIES COMPILE_OPTIONS -w)
 target_link_options(animcurve_fuzz_runtime INTERFACE ${animcurve_fuzz_sanitizers})
 
 function(animcurve_fuzz_target name)
