@@ -95,8 +95,8 @@ struct MappedTime {
     after,   // hold or linear after end: local is t
   };
   double local = 0.0;
-  // The repetition k of a time on a side that repeats (t − start = k·T + r), else 0; a
-  // cycle-offset repetition adds the rise k times.
+  // The repetition k of a time outside the keyed range of a wrapped channel or on a side that
+  // repeats (t − start = k·T + r), else 0; a cycle-offset repetition adds the rise k times.
   double cycles = 0.0;
   bool offset = false;    // a cycle-offset repetition: add cycles × rise
   bool mirrored = false;  // an odd oscillate repetition: local runs backwards
@@ -110,8 +110,11 @@ inline MappedTime map_time(const TimeSpan& s, double t, bool left = false) {
   m.local = t;
   if (s.period > 0.0) {
     if (t >= s.start && t < s.end && (!left || t > s.start)) return m;  // keys stay exact
-    const double r = wrap_phase(t - s.start, s.period, s.inv_period, left);
+    const double d = t - s.start;
+    const double r = wrap_phase(d, s.period, s.inv_period, left);
     m.local = std::clamp(s.start + r, s.start, s.end);
+    const double k = std::nearbyint((d - r) * s.inv_period);
+    m.cycles = std::isfinite(k) ? k : std::copysign(std::numeric_limits<double>::max(), d);
     return m;
   }
   const bool before = left ? t <= s.start : t < s.start;

@@ -402,17 +402,16 @@ TEST(SamplerCursor, PlayingThroughRepetitionsEqualsAFreshCursorAtTheirEdges) {
   // A cursor playing a channel's repetitions holds each piece on its window of t; a sample there
   // must be the one a fresh cursor gives (which maps t itself), at every repetition's start and
   // end, every key of it and one ulp either side, reached by playback at 60 fps forward and
-  // backward. Every curve type with every pre/post pair (steps and dual-valued keys jump at the
-  // keys).
+  // backward. Every curve type with every pre/post pair, and wrapped (steps and dual-valued keys
+  // jump at the keys; wrapped ones map their own time outside the keyed range), in repetitions
+  // near and far.
   const std::vector<Channel> channels = every_kind_of_channel(8, 17);
   const Sampler sampler(channels);
   const std::size_t n = channels.size();
   std::vector<double> edges;
   for (const Channel& c : channels) {
-    if (c.wraps()) continue;
-    const double period = c.end() - c.start();
-    for (int k = -2; k <= 2; ++k) {
-      if (k == 0) continue;
+    const double period = c.wraps() ? c.period() : c.end() - c.start();
+    for (const int k : {-2, -1, 1, 2, 41}) {
       for (const glm::dvec2& key : c.keys()) edges.push_back(key.x + k * period);
     }
   }

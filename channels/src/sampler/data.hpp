@@ -15,7 +15,7 @@
 //            side of the jump. Inside their keyed range the local time is t (slot 0): the cursor
 //            holds their pieces clipped to that range on each side that repeats, so that a time
 //            outside it misses the cursor's piece in the block's check and only then replays the
-//            map (and, in a repetition of an open channel, holds the piece on the window of t
+//            map (and, in a repetition of its keyed range, holds the piece on the window of t
 //            that maps into it: runtime.cpp, enter_window).
 // Every channel's pieces are polynomials in x = float(t − origin) · scale (kernels.hpp).
 #pragma once

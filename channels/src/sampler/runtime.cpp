@@ -15,7 +15,7 @@
 // hot loop"). A mapped channel takes t inside its keyed range;
 // the cursor holds its piece clipped to that range, so a time outside it is a miss, and only then
 // does the channel compute its time map (time_map.hpp, the one Channel::map_time uses); in a
-// repetition of an open channel the cursor then holds the piece on the window of t that maps into
+// repetition of its keyed range the cursor then holds the piece on the window of t that maps into
 // it, so that playback takes t as it is until it leaves the window.
 #include "runtime.hpp"
 
@@ -499,13 +499,15 @@ std::uint32_t SamplerRuntime::mapped_piece(const SamplerData& d, std::uint32_t i
 bool SamplerRuntime::enter_window(const SamplerData& d, const TimeSpan& span, const MappedTime& m,
                                   double t, std::uint32_t i, std::uint32_t p, bool playing,
                                   SamplerCursor& cursor) {
-  // Open channels' repetitions of a piece between two keys: t − start = k·T + r, the local time
-  // start + r (end − r mirrored) in [t0, t1) of the piece ((t0, t1] mirrored).
-  if (span.period > 0.0 || m.cycles == 0.0) return false;
+  // A repetition of a piece between two keys (of an open channel; of any piece of a wrapped one):
+  // t − start = k·T + r, the local time start + r (end − r mirrored) in [t0, t1) of the piece
+  // ((t0, t1] mirrored).
+  if (m.cycles == 0.0) return false;
+  const bool wrapped = span.period > 0.0;
   const std::uint32_t first = d.first[i], last = d.first[i + 1] - 2;
-  if (p <= first || p >= last) return false;
+  if (!wrapped && (p <= first || p >= last)) return false;
   const double t0 = d.start[p], t1 = d.start[p + 1];
-  const double k = m.cycles, period = span.end - span.start;
+  const double k = m.cycles, period = wrapped ? span.period : span.end - span.start;
   const double base = span.start + k * period;  // where repetition k starts
   // The window's ends: where the local time is t0 and t1, and at the repetition's ends where the
   // next repetition starts.
