@@ -56,8 +56,8 @@ constexpr const auto& kModes = kExtrapolations;
 // every 350 channels: channel i % 350 has the combination of channel i.
 constexpr std::size_t kCombinations = 350;
 
-// The default workload (docs/performance.md): the seven curve types in equal shares, jittered key spacing
-// (gaps 0.5–1.5 × the mean), half of them wrapped with period L, the open half with every
+// The default workload (docs/performance.md): the seven curve types in equal shares, jittered key
+// spacing (gaps 0.5–1.5 × the mean), half of them wrapped with period L, the open half with every
 // pre/post pair in turn. Points are strictly increasing in t (bezier handles jitter by at
 // most 0.15 gaps) so the same points also make a 1-D function for GSL.
 std::vector<ChannelSpec> workload(std::size_t channels, int points) {
@@ -170,8 +170,10 @@ void playback_benchmark(benchmark::State& state, const std::vector<double>& time
   std::vector<float> out(s.channel_count());
   for (auto _ : state) {
     for (double t : times) {
-      if (parallel) s.sample_parallel(t, cursor, out);
-      else s.sample(t, cursor, out);
+      if (parallel)
+        s.sample_parallel(t, cursor, out);
+      else
+        s.sample(t, cursor, out);
       benchmark::DoNotOptimize(out.data());
       benchmark::ClobberMemory();
     }
@@ -343,8 +345,8 @@ double key_error(const Setup& g) {
     if (runs[r].in_combinations) full.push_back(r);
   }
   const double budget = 5e7 / static_cast<double>(g.channels.size());
-  const std::size_t stride =
-      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(static_cast<double>(full.size()) / budget)));
+  const std::size_t stride = std::max<std::size_t>(
+      1, static_cast<std::size_t>(std::ceil(static_cast<double>(full.size()) / budget)));
   if (stride > 1) {
     std::size_t kept = 0;
     for (std::size_t i = 0; i < full.size(); i += stride) full[kept++] = full[i];
@@ -503,18 +505,26 @@ int main(int argc, char** argv) {
   std::vector<char*> rest{argv[0], interleave};
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
-    if (a == "--channels" && i + 1 < argc) channels = std::strtoul(argv[++i], nullptr, 10);
+    if (a == "--channels" && i + 1 < argc)
+      channels = std::strtoul(argv[++i], nullptr, 10);
     else if (a == "--channels-large" && i + 1 < argc) {
       channels_large = std::strtoul(argv[++i], nullptr, 10);
-    } else if (a == "--points" && i + 1 < argc) points = std::atoi(argv[++i]);
-    else if (a == "--repetitions" && i + 1 < argc) repetitions = std::atoi(argv[++i]);
-    else if (a == "--json") json = true;
+    } else if (a == "--points" && i + 1 < argc)
+      points = std::atoi(argv[++i]);
+    else if (a == "--repetitions" && i + 1 < argc)
+      repetitions = std::atoi(argv[++i]);
+    else if (a == "--json")
+      json = true;
     else if (a == "--kernel" && i + 1 < argc) {
       const std::string_view k = argv[++i];
-      if (k == "auto") g_settings.kernel = SamplerKernel::automatic;
-      else if (k == "avx512") g_settings.kernel = SamplerKernel::avx512;
-      else if (k == "avx2") g_settings.kernel = SamplerKernel::avx2;
-      else if (k == "portable") g_settings.kernel = SamplerKernel::portable;
+      if (k == "auto")
+        g_settings.kernel = SamplerKernel::automatic;
+      else if (k == "avx512")
+        g_settings.kernel = SamplerKernel::avx512;
+      else if (k == "avx2")
+        g_settings.kernel = SamplerKernel::avx2;
+      else if (k == "portable")
+        g_settings.kernel = SamplerKernel::portable;
       else {
         std::fprintf(stderr, "animcurve_bench: --kernel is auto, avx512, avx2 or portable\n");
         return 2;
@@ -606,7 +616,8 @@ int main(int argc, char** argv) {
     g_setup = &g;
   }
   benchmark::Shutdown();
-  for (const std::string& e : reporter.errors) std::fprintf(stderr, "animcurve_bench: %s\n", e.c_str());
+  for (const std::string& e : reporter.errors)
+    std::fprintf(stderr, "animcurve_bench: %s\n", e.c_str());
 
   // One thread: CPU time, which other processes on the (shared) machine do not inflate. Two
   // threads: wall clock, the only measure of what the second thread buys.
@@ -625,8 +636,8 @@ int main(int argc, char** argv) {
   };
   // Bytes per segment: the compiled memory per channel segment
   // (Channel::segments() summed over the channels), whatever the pieces they became.
-  const double bytes_per_segment = static_cast<double>(g.sampler.memory_bytes()) /
-                                   static_cast<double>(g.source_segments);
+  const double bytes_per_segment =
+      static_cast<double>(g.sampler.memory_bytes()) / static_cast<double>(g.source_segments);
   auto number = [](double x) {
     if (!std::isfinite(x)) return std::string("null");
     char buf[32];
@@ -644,7 +655,8 @@ int main(int argc, char** argv) {
         "{\"channels\": %zu, \"points\": %d, \"frames\": %d, \"sampler_playback_ns\": %s, "
         "\"sampler_random_ns\": %s, \"sampler_playback_2t_ns\": %s, "
         "\"reference_playback_ns\": %s, \"gsl_playback_ns\": %s, \"gsl_random_ns\": %s, "
-        "\"sampler_still_ns\": %s, \"roofline_ns\": %s, \"max_error\": %s, \"key_error\": %s, \"bytes_per_segment\": %s, "
+        "\"sampler_still_ns\": %s, \"roofline_ns\": %s, \"max_error\": %s, \"key_error\": %s, "
+        "\"bytes_per_segment\": %s, "
         "\"channels_large\": %zu, \"sampler_playback_100k_ns\": %s, "
         "\"sampler_playback_2t_100k_ns\": %s, \"gsl_playback_100k_ns\": %s, "
         "\"kernel\": \"%s\", \"avx512_available\": %s}\n",
@@ -652,39 +664,43 @@ int main(int argc, char** argv) {
         number(ns("sampler_random")).c_str(), number(ns("sampler_playback_2t")).c_str(),
         number(ns("reference_playback")).c_str(), number(ns("gsl_playback")).c_str(),
         number(ns("gsl_random")).c_str(), number(ns("sampler_still")).c_str(),
-        number(ns("roofline")).c_str(), number(err_rel).c_str(),
-        number(key_err).c_str(), number(bytes_per_segment).c_str(), large ? channels_large : 0,
-        number(ns("sampler_playback_100k")).c_str(),
-        number(ns("sampler_playback_2t_100k")).c_str(), number(ns("gsl_playback_100k")).c_str(),
-        kernel.c_str(), avx512 ? "true" : "false");
+        number(ns("roofline")).c_str(), number(err_rel).c_str(), number(key_err).c_str(),
+        number(bytes_per_segment).c_str(), large ? channels_large : 0,
+        number(ns("sampler_playback_100k")).c_str(), number(ns("sampler_playback_2t_100k")).c_str(),
+        number(ns("gsl_playback_100k")).c_str(), kernel.c_str(), avx512 ? "true" : "false");
     return 0;
   }
   // Markdown, so that docs/performance.md takes it as it is.
-  std::printf("- machine: %s, %u hardware threads, AVX-512 available: %s; load average %s before "
-              "the run, %s after\n",
-              cpu_model().c_str(), std::thread::hardware_concurrency(), avx512 ? "yes" : "no",
-              load_before.c_str(), load_average().c_str());
-  std::printf("- workload: %zu channels × %d points (7 curve types, half wrapped), %d frames at "
-              "60 fps and %d random times; medians of %d repetitions\n",
-              channels, points, kFrames, kFrames, repetitions);
-  std::printf("- build %.0f ms, compile %.0f ms: %zu channel segments → %zu pieces, %zu bytes "
-              "(%.1f per channel segment, %.1f per piece); hot loop: %s\n",
-              g.build_ms, g.compile_ms, g.source_segments, g.sampler.segment_count(),
-              g.sampler.memory_bytes(), bytes_per_segment,
-              static_cast<double>(g.sampler.memory_bytes()) /
-                  static_cast<double>(g.sampler.segment_count()),
-              kernel.c_str());
+  std::printf(
+      "- machine: %s, %u hardware threads, AVX-512 available: %s; load average %s before "
+      "the run, %s after\n",
+      cpu_model().c_str(), std::thread::hardware_concurrency(), avx512 ? "yes" : "no",
+      load_before.c_str(), load_average().c_str());
+  std::printf(
+      "- workload: %zu channels × %d points (7 curve types, half wrapped), %d frames at "
+      "60 fps and %d random times; medians of %d repetitions\n",
+      channels, points, kFrames, kFrames, repetitions);
+  std::printf(
+      "- build %.0f ms, compile %.0f ms: %zu channel segments → %zu pieces, %zu bytes "
+      "(%.1f per channel segment, %.1f per piece); hot loop: %s\n",
+      g.build_ms, g.compile_ms, g.source_segments, g.sampler.segment_count(),
+      g.sampler.memory_bytes(), bytes_per_segment,
+      static_cast<double>(g.sampler.memory_bytes()) /
+          static_cast<double>(g.sampler.segment_count()),
+      kernel.c_str());
   if (large) {
-    std::printf("- large workload, playback only: %zu channels × %d points, build %.0f ms, "
-                "compile %.0f ms: %zu channel segments → %zu pieces, %zu bytes\n",
-                channels_large, points, large_stats.build_ms, large_stats.compile_ms,
-                large_stats.source_segments, large_stats.pieces, large_stats.bytes);
+    std::printf(
+        "- large workload, playback only: %zu channels × %d points, build %.0f ms, "
+        "compile %.0f ms: %zu channel segments → %zu pieces, %zu bytes\n",
+        channels_large, points, large_stats.build_ms, large_stats.compile_ms,
+        large_stats.source_segments, large_stats.pieces, large_stats.bytes);
   } else {
     std::printf("- large workload: not run (--channels-large 0 or a filter excluding it)\n");
   }
   std::printf("\n");
   const double gsl_p = ns("gsl_playback"), gsl_r = ns("gsl_random");
-  const double sp = ns("sampler_playback"), sr = ns("sampler_random"), s2 = ns("sampler_playback_2t");
+  const double sp = ns("sampler_playback"), sr = ns("sampler_random"),
+               s2 = ns("sampler_playback_2t");
   const double sp_l = ns("sampler_playback_100k"), s2_l = ns("sampler_playback_2t_100k");
   const double gsl_l = ns("gsl_playback_100k");
   // 100000 → "100k"; a count that is no whole thousand as it is.
@@ -712,14 +728,15 @@ int main(int argc, char** argv) {
   row("roofline (memcpy of the hot bytes)", "roofline", sp);
   if (large) {
     row("sampler playback " + large_label + ", 1 thread", "sampler_playback_100k", sp_l);
-    row("sampler playback " + large_label + ", 2 threads (wall clock)",
-        "sampler_playback_2t_100k", sp_l);
+    row("sampler playback " + large_label + ", 2 threads (wall clock)", "sampler_playback_2t_100k",
+        sp_l);
 #ifdef ANIMCURVE_HAVE_GSL
     row("GSL natural spline, playback " + large_label, "gsl_playback_100k", sp_l);
 #endif
   }
-  std::printf("\nns/sample: CPU time of the sampling thread, except 2 threads (wall clock); "
-              "× sampler: relative to the sampler in the same access pattern and workload.\n\n");
+  std::printf(
+      "\nns/sample: CPU time of the sampling thread, except 2 threads (wall clock); "
+      "× sampler: relative to the sampler in the same access pattern and workload.\n\n");
   auto yes = [](bool b) { return b ? "yes" : "**no**"; };
   std::printf("| target | measured | reached |\n|---|---:|---|\n");
   std::printf("| playback ≥ 8× GSL (same run) | %s× (GSL %s ns, sampler %s ns) | %s |\n",
@@ -729,8 +746,8 @@ int main(int argc, char** argv) {
               number(gsl_r / sr).c_str(), number(gsl_r).c_str(), number(sr).c_str(),
               yes(gsl_r / sr >= 4));
   std::printf("| 2 threads ≥ 1.7× one thread, %s | %s× (%s ns) | %s |\n",
-              count_label(channels).c_str(),
-              number(sp / s2).c_str(), number(s2).c_str(), yes(sp / s2 >= 1.7));
+              count_label(channels).c_str(), number(sp / s2).c_str(), number(s2).c_str(),
+              yes(sp / s2 >= 1.7));
   if (large) {
     std::printf("| 2 threads ≥ 1.7× one thread, %s | %s× (%s ns) | %s |\n", large_label.c_str(),
                 number(sp_l / s2_l).c_str(), number(s2_l).c_str(), yes(sp_l / s2_l >= 1.7));
@@ -749,7 +766,6 @@ int main(int argc, char** argv) {
   std::printf("| bytes per channel segment ≤ 48 | %s | %s |\n", number(bytes_per_segment).c_str(),
               yes(bytes_per_segment <= 48));
   std::printf("| kernel = avx512 on a CPU with AVX-512 | %s (avx512 available: %s) | %s |\n",
-              kernel.c_str(), avx512 ? "yes" : "no",
-              avx512 ? yes(kernel == "avx512") : "n/a");
+              kernel.c_str(), avx512 ? "yes" : "no", avx512 ? yes(kernel == "avx512") : "n/a");
   return 0;
 }

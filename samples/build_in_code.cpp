@@ -35,8 +35,8 @@ int main() {
 
   // A Bézier whose first handle reaches past the next key: t(u) would run backwards, so the
   // build scales the handles back (keep-ratio) and reports it.
-  animcurve::ChannelSpec ease = spec("ease", animcurve::CurveType::bezier,
-                                     {{0, 0}, {1.4, 0}, {0.6, 1}, {1, 1}});
+  animcurve::ChannelSpec ease =
+      spec("ease", animcurve::CurveType::bezier, {{0, 0}, {1.4, 0}, {0.6, 1}, {1, 1}});
   ease.post = animcurve::Extrapolation::hold;
   specs.push_back(ease);
 
@@ -58,9 +58,9 @@ int main() {
       return 2;
     }
     for (const animcurve::Repair& r : b.channel->repairs()) {
-      std::printf("%s: segment %zu repaired (%s): widths (%g, %g) -> (%g, %g)\n",
-                  s.name.c_str(), r.segment, std::string(animcurve::to_string(r.mode)).c_str(),
-                  r.old_l1, r.old_l2, r.new_l1, r.new_l2);
+      std::printf("%s: segment %zu repaired (%s): widths (%g, %g) -> (%g, %g)\n", s.name.c_str(),
+                  r.segment, std::string(animcurve::to_string(r.mode)).c_str(), r.old_l1, r.old_l2,
+                  r.new_l1, r.new_l2);
     }
     channels.push_back(std::move(*b.channel));
   }
@@ -68,8 +68,8 @@ int main() {
   for (const animcurve::Channel& c : channels) {
     // Only a wrapped channel loops; the others are clips with extrapolation.
     const std::string kind =
-        c.wraps() ? "loop, seam " +
-                        std::string(animcurve::to_string(animcurve::analyze_loop_seam(c, kLength).continuity))
+        c.wraps() ? "loop, seam " + std::string(animcurve::to_string(
+                                        animcurve::analyze_loop_seam(c, kLength).continuity))
                   : "clip";
     std::printf("%-7s %-14s", c.name().c_str(), kind.c_str());
     for (double t = 0; t <= kLength + 1e-9; t += 0.25) std::printf(" %7.3f", c.value(t));

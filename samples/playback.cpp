@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
   // Authoring side: JSON → specs → channels (validated, repaired, reported), in one call.
   const animcurve::LoadedChannels scene = animcurve::load_channels(path);
   if (!scene.ok()) {
-    for (const animcurve::SceneError& e : scene.errors) std::fprintf(stderr, "%s\n", e.format().c_str());
+    for (const animcurve::SceneError& e : scene.errors)
+      std::fprintf(stderr, "%s\n", e.format().c_str());
     return 2;
   }
 

@@ -44,8 +44,10 @@ constexpr double kMaxArc = 3.141592652589793;
 // "the keys cannot be told apart": keys closer than the resolution of double at their time.
 std::string resolution_note(double t) {
   const double ulp = std::nextafter(std::abs(t), INFINITY) - std::abs(t);
-  return " (keys closer than " + format_number(ulp) + ", the resolution of double precision at "
-         "t = " + format_number(t) + ", cannot be resolved)";
+  return " (keys closer than " + format_number(ulp) +
+         ", the resolution of double precision at "
+         "t = " +
+         format_number(t) + ", cannot be resolved)";
 }
 
 // A wrapped channel closes with a segment from its last key to its first key one period later:
@@ -55,10 +57,16 @@ std::string closing_problem(double first, double last, double period) {
   const double phantom = first + period;
   if (phantom > last) return {};
   const double ulp = std::nextafter(std::abs(first), INFINITY) - std::abs(first);
-  return "the period " + format_number(period) + " cannot be resolved in double precision at "
-         "t = " + format_number(first) + " (resolution " + format_number(ulp) + "): the first "
-         "key one period later, t = " + format_number(phantom) + ", is not after the last key "
-         "at t = " + format_number(last);
+  return "the period " + format_number(period) +
+         " cannot be resolved in double precision at "
+         "t = " +
+         format_number(first) + " (resolution " + format_number(ulp) +
+         "): the first "
+         "key one period later, t = " +
+         format_number(phantom) +
+         ", is not after the last key "
+         "at t = " +
+         format_number(last);
 }
 
 // Straight segment from a to b: handles on the chord at thirds, so t(u) is linear.
@@ -205,8 +213,8 @@ class ChannelBuilder {
   }
   void period_in_domain() {
     if (spec_.wrap && std::isfinite(spec_.period) && spec_.period > kMaxInput) {
-      error("/wrap", "the period (the animation length) " + number(spec_.period) +
-                         " is beyond " + number(kMaxInput) +
+      error("/wrap", "the period (the animation length) " + number(spec_.period) + " is beyond " +
+                         number(kMaxInput) +
                          ", the range evaluated in double precision without overflow (docs/"
                          "channels.md, \"Numeric domain\")");
     }
@@ -219,7 +227,8 @@ class ChannelBuilder {
       const Segment& seg = c_.segments_[s];
       for (const dvec2& v : seg.bezier.v) {
         if (std::abs(v.x) <= kMaxBuilt && std::abs(v.y) <= kMaxBuilt) continue;
-        const std::size_t at = source_[s] + (spec_.curve == CurveType::bezier && !spec_.key_form() ? 1 : 0);
+        const std::size_t at =
+            source_[s] + (spec_.curve == CurveType::bezier && !spec_.key_form() ? 1 : 0);
         error(spec_.key_form() ? pointer("keys", source_[s]) : pointer("points", at),
               "segment " + std::to_string(s) + " (t = " + number(seg.t0()) + " to " +
                   number(seg.t1()) + ") has a control point at (" + number(v.x) + ", " +
@@ -248,8 +257,8 @@ class ChannelBuilder {
       const std::string at = pointer("keys", i);
       auto finite = [&](const char* member, double x) {
         if (!std::isfinite(x)) {
-          error(at + "/" + member, std::string(member) + " = " + number(x) +
-                                       " is not a finite number");
+          error(at + "/" + member,
+                std::string(member) + " = " + number(x) + " is not a finite number");
           return false;
         }
         return true;
@@ -259,9 +268,10 @@ class ChannelBuilder {
       if (k.v_in) {
         if (finite("v_in", *k.v_in)) in_domain(at + "/v_in", "v_in", *k.v_in);
         if (i == 0 && !spec_.wrap) {
-          error(at + "/v_in", "the first key of a channel that does not wrap has no segment "
-                              "arriving at it; v_in is allowed on its other keys, or on the "
-                              "first key when the channel wraps");
+          error(at + "/v_in",
+                "the first key of a channel that does not wrap has no segment "
+                "arriving at it; v_in is allowed on its other keys, or on the "
+                "first key when the channel wraps");
         }
       }
       const std::pair<const char*, const Tangent*> sides[] = {{"in", &k.in}, {"out", &k.out}};
@@ -278,7 +288,8 @@ class ChannelBuilder {
       }
       if (k.interp == Interp::slerp && !(k.arc >= 0.0 && k.arc <= kMaxArc)) {
         error(at + "/arc", "arc = " + number(k.arc) + " must be an angle from 0 to " +
-                               number(kMaxArc) + " radians (within 1e-9 of π the two ends of "
+                               number(kMaxArc) +
+                               " radians (within 1e-9 of π the two ends of "
                                "a slerp are opposite and the arc between them has no "
                                "direction)");
       }
@@ -355,12 +366,18 @@ class ChannelBuilder {
     auto chord = [&](std::size_t a, std::size_t b) {
       return (keys_[b].v - keys_[a].v) / (keys_[b].t - keys_[a].t);
     };
-    if (first.interp == Interp::held || first.interp == Interp::held_next) c_.pre_slope_ = 0.0;
-    else if (first.interp == Interp::linear && n > 1) c_.pre_slope_ = chord(0, 1);
-    else c_.pre_slope_ = tangents_.front().in.slope;
-    if (last.interp == Interp::held || last.interp == Interp::held_next) c_.post_slope_ = 0.0;
-    else if (last.interp == Interp::linear && n > 1) c_.post_slope_ = chord(n - 2, n - 1);
-    else c_.post_slope_ = tangents_.back().out.slope;
+    if (first.interp == Interp::held || first.interp == Interp::held_next)
+      c_.pre_slope_ = 0.0;
+    else if (first.interp == Interp::linear && n > 1)
+      c_.pre_slope_ = chord(0, 1);
+    else
+      c_.pre_slope_ = tangents_.front().in.slope;
+    if (last.interp == Interp::held || last.interp == Interp::held_next)
+      c_.post_slope_ = 0.0;
+    else if (last.interp == Interp::linear && n > 1)
+      c_.post_slope_ = chord(n - 2, n - 1);
+    else
+      c_.post_slope_ = tangents_.back().out.slope;
     // A slerp end: the slope of its sinusoid at the key, (θ1 − θ0 cos Ω)·Ω/sin Ω per interval.
     if (n > 1 && first.interp == Interp::slerp) {
       const Key& next = keys_[1];
@@ -400,11 +417,15 @@ class ChannelBuilder {
         add(SegmentKind::slerp, straight(a, b), i);
         c_.segments_.back().arc = k.arc;
         break;
-      case Interp::hermite: add(SegmentKind::hermite, hermite_in_t(a, out.slope, b, in.slope), i); break;
+      case Interp::hermite:
+        add(SegmentKind::hermite, hermite_in_t(a, out.slope, b, in.slope), i);
+        break;
       case Interp::bezier:
         add(SegmentKind::bezier,
-            {{a, {a.x + out.width, a.y + out.slope * out.width},
-              {b.x - in.width, b.y - in.slope * in.width}, b}},
+            {{a,
+              {a.x + out.width, a.y + out.slope * out.width},
+              {b.x - in.width, b.y - in.slope * in.width},
+              b}},
             i);
         break;
       default: {
@@ -440,8 +461,7 @@ class ChannelBuilder {
         const double x = spec_.points[i][k];
         if (!std::isfinite(x)) {
           error(pointer("points", i) + "/" + std::to_string(k),
-                std::string(k == 0 ? "t" : "θ") + " = " + number(x) +
-                    " is not a finite number");
+                std::string(k == 0 ? "t" : "θ") + " = " + number(x) + " is not a finite number");
         }
       }
     }
@@ -456,8 +476,7 @@ class ChannelBuilder {
       }
     }
     period_in_domain();
-    if (spec_.curve == CurveType::catmull_rom &&
-        !(spec_.tension >= 0.0 && spec_.tension <= 1.0)) {
+    if (spec_.curve == CurveType::catmull_rom && !(spec_.tension >= 0.0 && spec_.tension <= 1.0)) {
       error("/tension", "tension = " + number(spec_.tension) + " is outside 0..1");
     }
     if (spec_.curve == CurveType::hermite && spec_.slope_rule == SlopeRule::given) {
@@ -526,8 +545,7 @@ class ChannelBuilder {
       if (!(t > prev)) {
         error(pointer("points", keys[k]),
               "t = " + number(t) + " is not after the previous key's t = " + number(prev) +
-                  "; keys must have strictly increasing t" +
-                  (t == prev ? resolution_note(t) : ""));
+                  "; keys must have strictly increasing t" + (t == prev ? resolution_note(t) : ""));
       }
     }
     if (spec_.wrap && errors_.empty() && pts_.size() > 1) {
@@ -579,7 +597,8 @@ class ChannelBuilder {
     }
     std::size_t last = 3 * groups;
     if (!closing_handles) {
-      for (; last + 1 < count; ++last) add(SegmentKind::linear, straight(pts_[last], pts_[last + 1]), last);
+      for (; last + 1 < count; ++last)
+        add(SegmentKind::linear, straight(pts_[last], pts_[last + 1]), last);
     }
     if (spec_.wrap) {
       const dvec2 phantom = pts_.front() + shift();
@@ -749,14 +768,14 @@ class ChannelBuilder {
         const HandleWidths w = handle_widths(seg.bezier);
         const bool backward = w.l1 < 0.0 || w.l2 < 0.0;
         const std::size_t at = source_[s] + (spec_.curve == CurveType::bezier ? 1 : 0);
-        error(spec_.key_form() ? pointer("keys", source_[s]) + "/out" : pointer("points", at),
-              "segment " + std::to_string(s) + " (t = " + number(seg.t0()) + " to " +
-                  number(seg.t1()) + ") " +
-                  (backward ? "has a handle pointing backwards in time"
-                            : "makes θ(t) multi-valued") +
-                  " (handle widths L1 = " + number(w.l1) + ", L2 = " + number(w.l2) +
-                  "); regression mode \"error\" refuses it — use keep-ratio, contain or "
-                  "keep-start to repair");
+        error(
+            spec_.key_form() ? pointer("keys", source_[s]) + "/out" : pointer("points", at),
+            "segment " + std::to_string(s) + " (t = " + number(seg.t0()) + " to " +
+                number(seg.t1()) + ") " +
+                (backward ? "has a handle pointing backwards in time" : "makes θ(t) multi-valued") +
+                " (handle widths L1 = " + number(w.l1) + ", L2 = " + number(w.l2) +
+                "); regression mode \"error\" refuses it — use keep-ratio, contain or "
+                "keep-start to repair");
         continue;
       }
       for (std::size_t r = before; r < c_.repairs_.size(); ++r) c_.repairs_[r].segment = s;
@@ -778,8 +797,10 @@ class ChannelBuilder {
   void seal() {
     auto& segs = c_.segments_;
     for (std::size_t s = 1; s < segs.size(); ++s) {
-      if (segs[s - 1].kind != SegmentKind::constant) segs[s].bezier.v[0] = segs[s - 1].bezier.v[3];
-      else segs[s].bezier.v[0].x = segs[s - 1].bezier.v[3].x;
+      if (segs[s - 1].kind != SegmentKind::constant)
+        segs[s].bezier.v[0] = segs[s - 1].bezier.v[3];
+      else
+        segs[s].bezier.v[0].x = segs[s - 1].bezier.v[3].x;
     }
     c_.start_ = segs.front().t0();
     if (spec_.wrap) {
@@ -800,9 +821,9 @@ class ChannelBuilder {
 
   const ChannelSpec& spec_;
   std::vector<dvec2> pts_;
-  std::vector<KeySlope> slopes_;      // given slopes less a dropped closing key's
-  std::vector<std::size_t> source_;   // per segment: index of its first point in pts_ (or key)
-  std::vector<Key> keys_;             // key form: the keys less a dropped closing key
+  std::vector<KeySlope> slopes_;     // given slopes less a dropped closing key's
+  std::vector<std::size_t> source_;  // per segment: index of its first point in pts_ (or key)
+  std::vector<Key> keys_;            // key form: the keys less a dropped closing key
   std::vector<detail::ResolvedKey> tangents_;  // key form: every key's resolved tangents
   std::vector<SpecError> errors_;
   Channel c_;

@@ -103,9 +103,12 @@ Evaluation evaluate_segment(const Segment& s, double t) {
     if (t <= b.v[0].x) u = 0.0;
     if (t >= b.v[3].x) u = 1.0;
   }
-  if (u == 0.0) e.value = b.v[0].y;
-  else if (u == 1.0) e.value = b.v[3].y;
-  else e.value = bezier_coordinate(b.v[0].y, b.v[1].y, b.v[2].y, b.v[3].y, u);
+  if (u == 0.0)
+    e.value = b.v[0].y;
+  else if (u == 1.0)
+    e.value = b.v[3].y;
+  else
+    e.value = bezier_coordinate(b.v[0].y, b.v[1].y, b.v[2].y, b.v[3].y, u);
   time_derivatives(b.d1(u), b.d2(u), b.d3(), e);
   return e;
 }
@@ -170,8 +173,8 @@ Evaluation Channel::evaluate_sided(double t, bool left) const {
         e.value = saturate(e.value + slope * (t - (before ? start_ : end_)));
       }
     } else if (mode == Extrapolation::linear && curve_ != CurveType::step) {
-      const Evaluation edge = before ? evaluate_segment(0, start_)
-                                     : evaluate_segment(segments_.size() - 1, end_);
+      const Evaluation edge =
+          before ? evaluate_segment(0, start_) : evaluate_segment(segments_.size() - 1, end_);
       if (std::isfinite(edge.slope) && edge.slope != 0.0) {
         e.slope = edge.slope;
         e.value = saturate(e.value + edge.slope * (t - (before ? start_ : end_)));
@@ -193,10 +196,9 @@ Evaluation Channel::evaluate_sided(double t, bool left) const {
                                          [lt](const Segment& s) { return s.t0() < lt; })
                   : std::partition_point(segments_.begin(), segments_.end(),
                                          [lt](const Segment& s) { return s.t0() <= lt; });
-    const std::size_t index =
-        first_after == segments_.begin()
-            ? 0
-            : static_cast<std::size_t>(first_after - segments_.begin()) - 1;
+    const std::size_t index = first_after == segments_.begin()
+                                  ? 0
+                                  : static_cast<std::size_t>(first_after - segments_.begin()) - 1;
     e = evaluate_segment(index, lt);
   }
   e.value = saturate(e.value + m.value_offset);
@@ -233,10 +235,14 @@ SeamReport classify_seam(const Evaluation& l, const Evaluation& r, double tol) {
   s.value_jump = jump(l.value, r.value);
   s.slope_jump = jump(l.slope, r.slope);
   s.curvature_jump = jump(l.curvature, r.curvature);
-  if (!agree(l.value, r.value, tol)) s.continuity = Continuity::discontinuous;
-  else if (!agree(l.slope, r.slope, tol)) s.continuity = Continuity::C0;
-  else if (!agree(l.curvature, r.curvature, tol)) s.continuity = Continuity::C1;
-  else s.continuity = Continuity::C2;
+  if (!agree(l.value, r.value, tol))
+    s.continuity = Continuity::discontinuous;
+  else if (!agree(l.slope, r.slope, tol))
+    s.continuity = Continuity::C0;
+  else if (!agree(l.curvature, r.curvature, tol))
+    s.continuity = Continuity::C1;
+  else
+    s.continuity = Continuity::C2;
   return s;
 }
 

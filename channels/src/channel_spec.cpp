@@ -26,8 +26,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
     row[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
       const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1,
-                         diagonal + (lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1)});
+      row[j] = std::min(
+          {row[j] + 1, row[j - 1] + 1, diagonal + (lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1)});
       diagonal = above;
     }
   }
@@ -51,7 +51,6 @@ std::string_view closest_name(std::string_view name, std::span<const std::string
   return best;
 }
 
-
 std::string_view to_string(CurveType c) { return kCurveNames[static_cast<std::size_t>(c)]; }
 std::string_view to_string(Extrapolation e) {
   return kExtrapolationNames[static_cast<std::size_t>(e)];
@@ -73,9 +72,7 @@ std::string_view to_string(Interp i) {
   return kInterpNames[static_cast<std::size_t>(i)];
 }
 std::string_view to_string(Ease e) { return kEaseNames[static_cast<std::size_t>(e)]; }
-std::string_view to_string(TangentRule r) {
-  return kTangentRuleNames[static_cast<std::size_t>(r)];
-}
+std::string_view to_string(TangentRule r) { return kTangentRuleNames[static_cast<std::size_t>(r)]; }
 std::string_view to_string(Smoothing s) { return kSmoothingNames[static_cast<std::size_t>(s)]; }
 
 std::optional<Interp> parse_interp(std::string_view name) {

@@ -55,8 +55,8 @@ bool is_sign_flip(std::span<const Channel> rotation, const ValueJump& j) {
   return std::abs(normalised_dot(from, to)) >= 1.0 - 1e-9;
 }
 
-std::array<SeamReport, 4> analyze_rotation_seam(std::span<const Channel> rotation,
-                                                double length, double tol) {
+std::array<SeamReport, 4> analyze_rotation_seam(std::span<const Channel> rotation, double length,
+                                                double tol) {
   std::array<SeamReport, 4> out{};
   if (rotation.size() != 4) return out;
   std::array<Evaluation, 4> l{}, r{};
@@ -96,9 +96,8 @@ std::string time_resolution_warning(const Channel& c) {
          "more precisely";
 }
 
-ChannelFindings channel_findings(std::span<const Channel> channels,
-                                 std::span<const Track> tracks, std::size_t index,
-                                 std::optional<double> loop_length) {
+ChannelFindings channel_findings(std::span<const Channel> channels, std::span<const Track> tracks,
+                                 std::size_t index, std::optional<double> loop_length) {
   ChannelFindings out;
   std::span<const Channel> rotation;
   std::size_t component = 0;

@@ -31,9 +31,12 @@ struct SlerpValue {
 // θ1 at s = 1.
 inline SlerpValue slerp_component(double theta0, double theta1, double arc, double s) {
   SlerpValue r;
-  if (s <= 0.0) r.value = theta0;
-  else if (s >= 1.0) r.value = theta1;
-  else r.value = theta0 * slerp_weight(1.0 - s, arc) + theta1 * slerp_weight(s, arc);
+  if (s <= 0.0)
+    r.value = theta0;
+  else if (s >= 1.0)
+    r.value = theta1;
+  else
+    r.value = theta0 * slerp_weight(1.0 - s, arc) + theta1 * slerp_weight(s, arc);
   // dθ/ds = Ω (θ1 cos(sΩ) − θ0 cos((1 − s)Ω)) / sin Ω = (…) / sinc(Ω); d²θ/ds² = −Ω² θ.
   const double c = std::clamp(s, 0.0, 1.0);
   r.d1 = (theta1 * std::cos(c * arc) - theta0 * std::cos((1.0 - c) * arc)) / sinc(arc);

@@ -263,21 +263,15 @@ ResolvedTangent resolve_side(const Neighbourhood& nb, const Tangent& tan, std::s
   const double third = saturate(nb.default_width(i, in_side));
   switch (tan.rule) {
     case TangentRule::given: {
-      const double w = tan.width && std::isfinite(*tan.width) && *tan.width >= 0.0
-                           ? *tan.width
-                           : third;
+      const double w =
+          tan.width && std::isfinite(*tan.width) && *tan.width >= 0.0 ? *tan.width : third;
       return {saturate(tan.slope), w};
     }
-    case TangentRule::flat:
-      return {0.0, third};
-    case TangentRule::linear:
-      return {linear_slope(nb, i, in_side), third};
-    case TangentRule::spline:
-      return {spline_slope(nb, i, in_side), third};
-    case TangentRule::auto_ease:
-      return {auto_ease_slope(nb, i), third};
-    case TangentRule::monotone:
-      return {in_side ? mono->in[i] : mono->out[i], third};
+    case TangentRule::flat: return {0.0, third};
+    case TangentRule::linear: return {linear_slope(nb, i, in_side), third};
+    case TangentRule::spline: return {spline_slope(nb, i, in_side), third};
+    case TangentRule::auto_ease: return {auto_ease_slope(nb, i), third};
+    case TangentRule::monotone: return {in_side ? mono->in[i] : mono->out[i], third};
     case TangentRule::automatic:
     case TangentRule::auto_clamped:
       // Resolved by blender_auto_handles; flat until then.

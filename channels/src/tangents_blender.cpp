@@ -66,8 +66,8 @@ Handle handle_type(TangentRule r) {
 struct Bez {
   glm::dvec2 key{0.0}, left{0.0}, right{0.0};
   Handle h1 = Handle::fixed, h2 = Handle::fixed;
-  bool locked = false;        // auto_handle_type != HD_AUTOTYPE_NORMAL
-  bool left_set = false;      // written by the handle calculation
+  bool locked = false;    // auto_handle_type != HD_AUTOTYPE_NORMAL
+  bool left_set = false;  // written by the handle calculation
   bool right_set = false;
 };
 

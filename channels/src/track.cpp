@@ -74,11 +74,11 @@ class TrackPreparer {
     const std::size_t n = component_count(track.type);
     if (track.type == ValueType::scalar) return;
     if (track.first >= specs_.size() || n > specs_.size() - track.first) {
-      error(pointer(track.first, ""),
-            "the " + std::string(to_string(track.type)) + " track '" + track.name +
-                "' needs " + std::to_string(n) + " component channels from channel " +
-                std::to_string(track.first) + ", but there are " +
-                std::to_string(specs_.size()) + " channels");
+      error(pointer(track.first, ""), "the " + std::string(to_string(track.type)) + " track '" +
+                                          track.name + "' needs " + std::to_string(n) +
+                                          " component channels from channel " +
+                                          std::to_string(track.first) + ", but there are " +
+                                          std::to_string(specs_.size()) + " channels");
       return;
     }
     const std::size_t before = errors_.size();
@@ -97,9 +97,9 @@ class TrackPreparer {
     for (std::size_t c = 0; c < n; ++c) {
       const ChannelSpec& s = specs_[track.first + c];
       if (!s.key_form() || !s.points.empty()) {
-        error(pointer(track.first + c, ""),
-              "component '" + s.name + "' of the track '" + track.name +
-                  "' must be a key-form channel (keys, not points)");
+        error(pointer(track.first + c, ""), "component '" + s.name + "' of the track '" +
+                                                track.name +
+                                                "' must be a key-form channel (keys, not points)");
         return;
       }
     }
@@ -108,9 +108,10 @@ class TrackPreparer {
       const std::size_t at = track.first + c;
       const std::string what = "component '" + s.name + "' of the track '" + track.name + "'";
       if (std::string d = spec_difference(first, s); !d.empty()) {
-        error(pointer(at, "/" + d), what + " differs from component '" + first.name +
-                                         "' in \"" + d + "\"; every component of a track has "
-                                         "the same options");
+        error(pointer(at, "/" + d), what + " differs from component '" + first.name + "' in \"" +
+                                        d +
+                                        "\"; every component of a track has "
+                                        "the same options");
         return;
       }
       if (s.keys.size() != first.keys.size()) {
@@ -123,8 +124,9 @@ class TrackPreparer {
       for (std::size_t k = 0; k < s.keys.size(); ++k) {
         if (std::string d = key_difference(first.keys[k], s.keys[k]); !d.empty()) {
           error(key_pointer(at, k, d),
-                what + " differs from component '" + first.name + "' in key " +
-                    std::to_string(k) + "'s \"" + d + "\"; the components of a track share "
+                what + " differs from component '" + first.name + "' in key " + std::to_string(k) +
+                    "'s \"" + d +
+                    "\"; the components of a track share "
                     "their key times, interpolations, tangent rules and options");
           return;
         }
@@ -143,8 +145,10 @@ class TrackPreparer {
   void store(const Track& track, std::size_t k, const std::array<double, 4>& q, bool in) {
     for (std::size_t c = 0; c < 4; ++c) {
       Key& key = specs_[track.first + c].keys[k];
-      if (in) key.v_in = q[c];
-      else key.v = q[c];
+      if (in)
+        key.v_in = q[c];
+      else
+        key.v = q[c];
     }
   }
 
@@ -259,8 +263,7 @@ std::string component_name(std::string_view track, std::size_t component) {
   return s;
 }
 
-std::vector<SpecError> prepare_tracks(std::span<ChannelSpec> specs,
-                                      std::span<const Track> tracks) {
+std::vector<SpecError> prepare_tracks(std::span<ChannelSpec> specs, std::span<const Track> tracks) {
   std::vector<SpecError> errors;
   TrackPreparer preparer(specs, errors);
   for (const Track& track : tracks) preparer.run(track);

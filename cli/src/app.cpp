@@ -157,8 +157,9 @@ int run(int argc, char** argv) {
              "Last frame time in seconds [default: the scene's \"duration\"]");
   std::vector<std::string> times_text;
   CLI::Option* times_opt =
-      eval_cmd->add_option("--times", times_text,
-                           "Evaluate at these times instead of frames, comma-separated (T1,T2,...)")
+      eval_cmd
+          ->add_option("--times", times_text,
+                       "Evaluate at these times instead of frames, comma-separated (T1,T2,...)")
           ->allow_extra_args(false);
   add_channels(eval_cmd, eval.channels);
   eval_cmd->add_option("--format", eval.format, "Output format")
@@ -181,7 +182,8 @@ int run(int argc, char** argv) {
   add_force(eval_cmd, eval.force);
   eval_cmd->footer(
       "Examples:\n"
-      "  animcurve eval samples/walk_cycle.json --fps 10 --channels hips.rotate_z,hips.translate_y\n"
+      "  animcurve eval samples/walk_cycle.json --fps 10 --channels "
+      "hips.rotate_z,hips.translate_y\n"
       "  animcurve eval samples/pendulum.json --times 0,0.25,0.5 --format json\n"
       "  animcurve eval samples/walk_cycle.json --fps 60 --runtime   # the game's float values\n"
       "  cat samples/pendulum.json | animcurve eval - -o values.csv");

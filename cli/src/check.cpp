@@ -29,11 +29,13 @@ std::string_view repair_kind(Repair::Kind k) {
 // interpolations its segments use (a key-form channel).
 std::string curve_text(const Channel& c) {
   if (!c.key_form()) return std::string(to_string(c.curve()));
-  const std::pair<SegmentKind, const char*> kinds[] = {
-      {SegmentKind::bezier, "bezier"},        {SegmentKind::hermite, "hermite"},
-      {SegmentKind::linear, "linear"},        {SegmentKind::constant, "held"},
-      {SegmentKind::constant_next, "held-next"}, {SegmentKind::easing, "easing"},
-      {SegmentKind::slerp, "slerp"}};
+  const std::pair<SegmentKind, const char*> kinds[] = {{SegmentKind::bezier, "bezier"},
+                                                       {SegmentKind::hermite, "hermite"},
+                                                       {SegmentKind::linear, "linear"},
+                                                       {SegmentKind::constant, "held"},
+                                                       {SegmentKind::constant_next, "held-next"},
+                                                       {SegmentKind::easing, "easing"},
+                                                       {SegmentKind::slerp, "slerp"}};
   std::string used;
   for (const auto& [kind, name] : kinds) {
     for (const Segment& seg : c.segments()) {
@@ -52,15 +54,17 @@ struct ChannelVerdict : ChannelFindings {
   std::string warning;  // time_resolution_warning
 };
 
-
-std::string point_text(glm::dvec2 p) { return "(" + format_readable(p.x) + ", " + format_readable(p.y) + ")"; }
+std::string point_text(glm::dvec2 p) {
+  return "(" + format_readable(p.x) + ", " + format_readable(p.y) + ")";
+}
 
 void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdicts, bool looping,
                 int status, bool strict) {
   std::cout << (s.scene.name.empty() ? std::string("scene") : '"' + s.scene.name + '"') << ": "
             << s.channels.size() << " channel" << (s.channels.size() == 1 ? "" : "s")
-            << ", duration " << format_readable(s.scene.duration) << " s, " << format_readable(s.scene.fps)
-            << " fps" << (looping ? ", played as a loop" : "") << '\n';
+            << ", duration " << format_readable(s.scene.duration) << " s, "
+            << format_readable(s.scene.fps) << " fps" << (looping ? ", played as a loop" : "")
+            << '\n';
   std::size_t pops = 0, kinks = 0, repairs = 0;
   for (std::size_t i = 0; i < s.channels.size(); ++i) {
     const Channel& c = s.channels[i];
@@ -68,8 +72,8 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
     std::cout << "  " << c.name() << ": " << curve_text(c) << ", " << n.count
               << (n.control_points ? (n.count == 1 ? " control point" : " control points")
                                    : (n.count == 1 ? " key" : " keys"))
-              << ", t in [" << format_readable(c.start())
-              << ", " << format_readable(c.end()) << "]";
+              << ", t in [" << format_readable(c.start()) << ", " << format_readable(c.end())
+              << "]";
     if (c.wraps()) {
       std::cout << ", wraps with period " << format_readable(c.period());
     } else {
@@ -79,20 +83,23 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
     if (!verdicts[i].warning.empty()) std::cout << "    warning: " << verdicts[i].warning << '\n';
     if (const SeamReport* seam = verdicts[i].seam ? &*verdicts[i].seam : nullptr) {
       std::cout << "    seam: " << to_string(seam->continuity) << " (jumps: value "
-                << format_readable(seam->value_jump) << ", slope " << format_readable(seam->slope_jump)
-                << ", curvature " << format_readable(seam->curvature_jump) << ")";
+                << format_readable(seam->value_jump) << ", slope "
+                << format_readable(seam->slope_jump) << ", curvature "
+                << format_readable(seam->curvature_jump) << ")";
       if (verdicts[i].pops()) std::cout << "  <- pops";
       if (verdicts[i].kinks()) std::cout << "  <- kinks";
       std::cout << '\n';
     }
     for (const Segment& seg : c.segments()) {
       if (seg.kind != SegmentKind::constant || !c.key_form()) continue;
-      std::cout << "    held: t in [" << format_readable(seg.t0()) << ", " << format_readable(seg.t1())
-                << "] at " << format_readable(seg.bezier.v[0].y) << '\n';
+      std::cout << "    held: t in [" << format_readable(seg.t0()) << ", "
+                << format_readable(seg.t1()) << "] at " << format_readable(seg.bezier.v[0].y)
+                << '\n';
     }
     for (const ValueJump& j : verdicts[i].jumps) {
-      std::cout << "    jump " << (j.after ? "right after" : "at") << " t = " << format_readable(j.t)
-                << ": value " << format_readable(j.from) << " → " << format_readable(j.to) << '\n';
+      std::cout << "    jump " << (j.after ? "right after" : "at")
+                << " t = " << format_readable(j.t) << ": value " << format_readable(j.from) << " → "
+                << format_readable(j.to) << '\n';
     }
     for (const Repair& r : c.repairs()) {
       std::cout << "    repair: segment " << r.segment << ", " << repair_kind(r.kind) << ", "
@@ -117,10 +124,11 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
   } else {
     std::cout << "not ok:";
     if (pops) std::cout << ' ' << pops << " channel(s) pop at the loop seam";
-    if (strict && kinks) std::cout << (pops ? ";" : "") << ' ' << kinks
-                                   << " channel(s) kink at the loop seam (--strict)";
-    if (strict && repairs) std::cout << ((pops || kinks) ? ";" : "") << ' ' << repairs
-                                     << " repair(s) made (--strict)";
+    if (strict && kinks)
+      std::cout << (pops ? ";" : "") << ' ' << kinks
+                << " channel(s) kink at the loop seam (--strict)";
+    if (strict && repairs)
+      std::cout << ((pops || kinks) ? ";" : "") << ' ' << repairs << " repair(s) made (--strict)";
     std::cout << '\n';
   }
 }
@@ -132,16 +140,16 @@ std::string json_report(const LoadedScene& s, const std::vector<ChannelVerdict>&
   text += status == kExitOk ? "true" : "false";
   text += ", \"name\": " + json_string(s.scene.name) +
           ", \"duration\": " + format_number(s.scene.duration) +
-          ", \"fps\": " + format_number(s.scene.fps) + ", \"loop\": " + (looping ? "true" : "false") +
-          ",\n \"channels\": [";
+          ", \"fps\": " + format_number(s.scene.fps) +
+          ", \"loop\": " + (looping ? "true" : "false") + ",\n \"channels\": [";
   for (std::size_t i = 0; i < s.channels.size(); ++i) {
     const Channel& c = s.channels[i];
     text += i ? ",\n  " : "\n  ";
-    text += "{\"name\": " + json_string(c.name()) + ", \"curve\": " +
-            json_string(c.key_form() ? "keys" : to_string(c.curve())) +
+    text += "{\"name\": " + json_string(c.name()) +
+            ", \"curve\": " + json_string(c.key_form() ? "keys" : to_string(c.curve())) +
             (point_count(c).control_points ? ", \"control_points\": " : ", \"keys\": ") +
-            std::to_string(point_count(c).count) +
-            ", \"start\": " + format_number(c.start()) + ", \"end\": " + format_number(c.end()) +
+            std::to_string(point_count(c).count) + ", \"start\": " + format_number(c.start()) +
+            ", \"end\": " + format_number(c.end()) +
             ", \"wraps\": " + (c.wraps() ? "true" : "false");
     if (!c.wraps()) {
       text += ", \"pre\": " + json_string(to_string(c.pre())) +
@@ -152,9 +160,10 @@ std::string json_report(const LoadedScene& s, const std::vector<ChannelVerdict>&
     for (const Repair& r : c.repairs()) {
       text += first ? "" : ", ";
       first = false;
-      text += "{\"segment\": " + std::to_string(r.segment) + ", \"kind\": " +
-              json_string(repair_kind(r.kind)) + ", \"mode\": " + json_string(to_string(r.mode)) +
-              ", \"old\": [" + format_number(r.old_l1) + ", " + format_number(r.old_l2) + "], \"new\": [" +
+      text += "{\"segment\": " + std::to_string(r.segment) +
+              ", \"kind\": " + json_string(repair_kind(r.kind)) +
+              ", \"mode\": " + json_string(to_string(r.mode)) + ", \"old\": [" +
+              format_number(r.old_l1) + ", " + format_number(r.old_l2) + "], \"new\": [" +
               format_number(r.new_l1) + ", " + format_number(r.new_l2) + "]}";
     }
     text += "], \"jumps\": [";
@@ -162,8 +171,9 @@ std::string json_report(const LoadedScene& s, const std::vector<ChannelVerdict>&
     for (const ValueJump& j : verdicts[i].jumps) {
       text += first ? "" : ", ";
       first = false;
-      text += "{\"t\": " + format_number(j.t) + ", \"from\": " + format_number(j.from) + ", \"to\": " +
-              format_number(j.to) + ", \"after\": " + (j.after ? "true" : "false") + "}";
+      text += "{\"t\": " + format_number(j.t) + ", \"from\": " + format_number(j.from) +
+              ", \"to\": " + format_number(j.to) + ", \"after\": " + (j.after ? "true" : "false") +
+              "}";
     }
     text += "], \"dropped_closing_key\": ";
     if (const auto& key = c.dropped_closing_key()) {
@@ -185,9 +195,9 @@ std::string json_report(const LoadedScene& s, const std::vector<ChannelVerdict>&
     if (verdicts[i].warning.empty()) continue;
     text += first_warning ? "\n  " : ",\n  ";
     first_warning = false;
-    text += "{\"channel\": " + json_string(s.channels[i].name()) + ", \"pointer\": " +
-            json_string("/channels/" + std::to_string(i)) + ", \"message\": " +
-            json_string(verdicts[i].warning) + "}";
+    text += "{\"channel\": " + json_string(s.channels[i].name()) +
+            ", \"pointer\": " + json_string("/channels/" + std::to_string(i)) +
+            ", \"message\": " + json_string(verdicts[i].warning) + "}";
   }
   text += "]}";
   return text;
@@ -200,11 +210,11 @@ void print_json_errors(const std::vector<SceneError>& errors) {
   for (std::size_t i = 0; i < errors.size(); ++i) {
     const SceneError& e = errors[i];
     text += i ? ",\n  " : "\n  ";
-    text += "{\"file\": " + json_string(e.file) + ", \"line\": " +
-            (e.line > 0 ? std::to_string(e.line) : std::string("null")) + ", \"column\": " +
-            (e.line > 0 ? std::to_string(e.column) : std::string("null")) +
-            ", \"pointer\": " + json_string(e.pointer) + ", \"message\": " +
-            json_string(e.message) + "}";
+    text += "{\"file\": " + json_string(e.file) +
+            ", \"line\": " + (e.line > 0 ? std::to_string(e.line) : std::string("null")) +
+            ", \"column\": " + (e.line > 0 ? std::to_string(e.column) : std::string("null")) +
+            ", \"pointer\": " + json_string(e.pointer) +
+            ", \"message\": " + json_string(e.message) + "}";
   }
   text += "]}\n";
   std::cout << text;
@@ -281,8 +291,8 @@ int run_check(const CheckOptions& o) {
                                checked[0].status)
                 << '\n';
     } else {
-      std::string text = std::string("{\"ok\": ") + (status == kExitOk ? "true" : "false") +
-                         ", \"animations\": [";
+      std::string text =
+          std::string("{\"ok\": ") + (status == kExitOk ? "true" : "false") + ", \"animations\": [";
       for (std::size_t k = 0; k < checked.size(); ++k) {
         text += (k ? ",\n" : "\n") + json_report(checked[k].scene, checked[k].verdicts,
                                                  checked[k].looping, checked[k].status);

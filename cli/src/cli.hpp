@@ -32,9 +32,9 @@ struct EvalOptions {
   bool times_given = false;
   std::vector<std::string> channels;
   std::string format = "csv";
-  std::string output;  // empty or "-": standard output
-  bool force = false;  // -o may replace a file without write permission (output.hpp)
-  bool runtime = false;  // the float runtime Sampler's values instead of the exact doubles
+  std::string output;           // empty or "-": standard output
+  bool force = false;           // -o may replace a file without write permission (output.hpp)
+  bool runtime = false;         // the float runtime Sampler's values instead of the exact doubles
   std::string kernel = "auto";  // --runtime's hot loop: auto, avx512, avx2, portable
 };
 
@@ -55,7 +55,7 @@ struct PlotCommandOptions {
   std::optional<double> start, end;
   int width = 900;
   int height = 0;
-  bool overlay = false;  // every chosen channel in one panel
+  bool overlay = false;              // every chosen channel in one panel
   std::optional<std::string> title;  // instead of the scene's name
 };
 

@@ -9,9 +9,7 @@
 
 namespace animcurve::cli {
 
-void print_error(std::string_view message) {
-  std::cerr << "animcurve: error: " << message << '\n';
-}
+void print_error(std::string_view message) { std::cerr << "animcurve: error: " << message << '\n'; }
 
 void print_warning(std::string_view message) {
   std::cerr << "animcurve: warning: " << message << '\n';
@@ -74,8 +72,7 @@ bool check_time_range(const std::optional<double>& start, const std::optional<do
     return false;
   }
   if (start && end && !(*end > *start)) {
-    print_error("--end " + format_number(*end) + " must be after --start " +
-                format_number(*start));
+    print_error("--end " + format_number(*end) + " must be after --start " + format_number(*start));
     return false;
   }
   return true;

@@ -255,8 +255,8 @@ int run_eval(const EvalOptions& o) {
         text += "{\"name\": " + json_string(loaded->channels[(*picked)[group.begin]].name()) +
                 ", \"values\": [";
       } else {
-        text += "{\"name\": " + json_string(group.track->name) + ", \"type\": " +
-                json_string(to_string(group.track->type)) + ", \"values\": [";
+        text += "{\"name\": " + json_string(group.track->name) +
+                ", \"type\": " + json_string(to_string(group.track->type)) + ", \"values\": [";
       }
       for (std::size_t f = 0; f < times.size(); ++f) {
         if (f) text += ", ";

@@ -67,9 +67,11 @@ int run_export(const ExportCommandOptions& o) {
     return kExitInvalid;
   }
   if (!result.unmapped.empty()) {
-    const std::string message = "channels that map to no node property (NODE.translate_x|y|z, "
-                                "rotate_x|y|z, scale_x|y|z or translation, rotation, scale "
-                                "tracks): " + joined(result.unmapped);
+    const std::string message =
+        "channels that map to no node property (NODE.translate_x|y|z, "
+        "rotate_x|y|z, scale_x|y|z or translation, rotation, scale "
+        "tracks): " +
+        joined(result.unmapped);
     if (o.strict) {
       print_error(file + ": --strict: " + message);
       return kExitInvalid;
@@ -78,12 +80,13 @@ int run_export(const ExportCommandOptions& o) {
   }
   if (!result.weights.empty()) {
     if (o.strict) {
-      print_error(file + ": --strict: morph-target weights are not exported: " +
-                  joined(result.weights));
+      print_error(file +
+                  ": --strict: morph-target weights are not exported: " + joined(result.weights));
       return kExitInvalid;
     }
-    std::cerr << "animcurve: warning: " << file << ": skipped morph-target weights (not exported): "
-              << joined(result.weights) << '\n';
+    std::cerr << "animcurve: warning: " << file
+              << ": skipped morph-target weights (not exported): " << joined(result.weights)
+              << '\n';
   }
 
   out.write(result.bytes);
@@ -98,8 +101,8 @@ int run_export(const ExportCommandOptions& o) {
   }
   const std::string shown = o.output.empty() || o.output == "-" ? "standard output" : o.output;
   report << "wrote " << shown << ": glTF 2.0" << (options.binary ? " (binary)" : "") << ", "
-         << result.nodes << (result.nodes == 1 ? " node, " : " nodes, ")
-         << result.properties.size() << " animated properties, " << keys << " keys\n";
+         << result.nodes << (result.nodes == 1 ? " node, " : " nodes, ") << result.properties.size()
+         << " animated properties, " << keys << " keys\n";
   for (const GltfPropertyReport& p : result.properties) {
     report << "  " << p.node << '.' << p.path << " (from " << joined(p.sources)
            << "): " << p.interpolation << ' ' << (p.exact ? "exact" : "baked") << ", " << p.keys

@@ -10,12 +10,12 @@ namespace animcurve::cli {
 
 struct ExportCommandOptions {
   std::string scene;
-  GltfOptions gltf;             // --animation, when the scene is a glTF file
-  std::string output;           // .glb: binary glTF; anything else (or -): .gltf JSON
-  double tolerance = 1e-5;      // relative to 1 + each property's value range
+  GltfOptions gltf;         // --animation, when the scene is a glTF file
+  std::string output;       // .glb: binary glTF; anything else (or -): .gltf JSON
+  double tolerance = 1e-5;  // relative to 1 + each property's value range
   std::string rotation_order = "xyz";
-  bool strict = false;          // refuse channels that map to no node property
-  bool force = false;           // -o may replace a file without write permission (output.hpp)
+  bool strict = false;  // refuse channels that map to no node property
+  bool force = false;   // -o may replace a file without write permission (output.hpp)
 };
 int run_export(const ExportCommandOptions& options);
 

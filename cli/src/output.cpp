@@ -228,8 +228,8 @@ void remove_leftovers(const std::string& dir, const std::string& prefix) {
     }
     if (!digits || pid <= 0) continue;
     // This process has not created its file yet: one with its id is an earlier process's.
-    const bool gone = pid == ::getpid() ||
-                      (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH);
+    const bool gone =
+        pid == ::getpid() || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH);
     if (!gone) continue;
     struct stat st {};
     if (::fstatat(::dirfd(d), entry->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 ||
@@ -237,8 +237,8 @@ void remove_leftovers(const std::string& dir, const std::string& prefix) {
       continue;
     }
     if (::unlinkat(::dirfd(d), entry->d_name, 0) == 0) {
-      std::cerr << "animcurve: removed leftover temporary file " << dir << name
-                << " of process " << pid << '\n';
+      std::cerr << "animcurve: removed leftover temporary file " << dir << name << " of process "
+                << pid << '\n';
     }
   }
   ::closedir(d);
@@ -356,8 +356,9 @@ bool Output::open(const std::string& path, bool force) {
   const std::string dir = dir_of(target_);
   const std::string base = base_of(target_);
   if (base.empty() || base == "." || base == "..") return refuse("not a file name");
-  const std::string shown_dir =
-      dir.empty() ? std::string(".") : dir.size() > 1 ? dir.substr(0, dir.size() - 1) : dir;
+  const std::string shown_dir = dir.empty()      ? std::string(".")
+                                : dir.size() > 1 ? dir.substr(0, dir.size() - 1)
+                                                 : dir;
   struct stat dst {};
   if (::stat(shown_dir.c_str(), &dst) != 0) {
     if (errno == ENOENT || errno == ENOTDIR) {
@@ -465,15 +466,13 @@ void Output::write(std::string_view text) {
 bool Output::commit() {
   set_stage("writing output");
   switch (kind_) {
-    case Kind::none:
-      return false;
+    case Kind::none: return false;
     case Kind::standard_output:
       std::cout.flush();
       return stdout_buffer().flush() || report_stdout_error() == kExitOk;
     case Kind::stream:
     case Kind::in_place:
-    case Kind::replace:
-      break;
+    case Kind::replace: break;
   }
   const auto fail = [&](const char* doing) {
     report_write_error(doing);

@@ -73,7 +73,7 @@ class Output {
 
   Kind kind_ = Kind::none;
   int fd_ = -1;
-  int error_ = 0;  // errno of the failed write, 0 while fine
+  int error_ = 0;          // errno of the failed write, 0 while fine
   std::string path_;       // as given, for messages
   std::string target_;     // the file renamed over (a symlink's target)
   std::string temp_path_;  // the temporary file while it exists

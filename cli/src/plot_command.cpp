@@ -32,14 +32,13 @@ int run_plot(const PlotCommandOptions& o) {
   const LoadedScene* loaded = &selected->scene;
   const std::vector<std::size_t>* picked = &selected->picked;
   if (!o.overlay && picked->size() > kMaxPanels) {
-    print_error("the scene has " + std::to_string(picked->size()) +
-                " channels; plot at most " + std::to_string(kMaxPanels) +
-                " at once (choose them with --channels)");
+    print_error("the scene has " + std::to_string(picked->size()) + " channels; plot at most " +
+                std::to_string(kMaxPanels) + " at once (choose them with --channels)");
     return kExitInvalid;
   }
   if (o.overlay && picked->size() > kMaxOverlay) {
-    print_error("--overlay of " + std::to_string(picked->size()) +
-                " channels: at most " + std::to_string(kMaxOverlay) +
+    print_error("--overlay of " + std::to_string(picked->size()) + " channels: at most " +
+                std::to_string(kMaxOverlay) +
                 " can be told apart in one panel (choose them with --channels)");
     return kExitInvalid;
   }

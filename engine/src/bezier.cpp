@@ -37,8 +37,10 @@ double newton_bracketed(const CubicBezier& b, double t, double lo, double hi, do
   for (int iter = 0; iter < 200; ++iter) {
     const double f = bezier_coordinate(t0, t1, t2, t3, u) - t;
     if (f == 0.0) return u;
-    if (f < 0.0) lo = u;
-    else hi = u;
+    if (f < 0.0)
+      lo = u;
+    else
+      hi = u;
     const double d = bezier_coordinate_d1(t0, t1, t2, t3, u);
     double next = d > 0.0 ? u - f / d : lo - 1.0;
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
@@ -149,8 +151,7 @@ CubicBezier from_bspline(const Geometry& p) {
 }
 
 CubicBezier from_catmull_rom(const Geometry& c, double tension) {
-  return from_hermite(
-      HermiteForm{c[1], c[2], tension * (c[2] - c[0]), tension * (c[3] - c[1])});
+  return from_hermite(HermiteForm{c[1], c[2], tension * (c[2] - c[0]), tension * (c[3] - c[1])});
 }
 
 }  // namespace animcurve

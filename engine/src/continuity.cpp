@@ -9,16 +9,11 @@ namespace animcurve {
 
 std::string_view to_string(Continuity c) {
   switch (c) {
-    case Continuity::discontinuous:
-      return "discontinuous";
-    case Continuity::C0:
-      return "C0";
-    case Continuity::G1:
-      return "G1";
-    case Continuity::C1:
-      return "C1";
-    case Continuity::C2:
-      return "C2";
+    case Continuity::discontinuous: return "discontinuous";
+    case Continuity::C0: return "C0";
+    case Continuity::G1: return "G1";
+    case Continuity::C1: return "C1";
+    case Continuity::C2: return "C2";
   }
   return "unknown";
 }
@@ -58,8 +53,7 @@ JointReport classify_joint(glm::dvec2 p_left, glm::dvec2 d1_left, glm::dvec2 d2_
   if (!nearly_equal(p_left, p_right, tol)) {
     report.continuity = Continuity::discontinuous;
   } else if (nearly_equal(d1_left, d1_right, tol)) {
-    report.continuity =
-        nearly_equal(d2_left, d2_right, tol) ? Continuity::C2 : Continuity::C1;
+    report.continuity = nearly_equal(d2_left, d2_right, tol) ? Continuity::C2 : Continuity::C1;
   } else if (same_direction(d1_left, d1_right, tol)) {
     report.continuity = Continuity::G1;
   } else {

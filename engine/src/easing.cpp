@@ -150,12 +150,8 @@ EasingValue elastic(const Easing& e, double x, double begin, double change, doub
   const double u = x / d;
   double w = 0.0, alpha = 0.0, k = 1.0, offset = begin;
   switch (e.side) {
-    case EasingSide::in:
-      w = u - 1.0, alpha = 1.0 / d, k = -1.0, offset = begin;
-      break;
-    case EasingSide::out:
-      w = -u, alpha = -1.0 / d, k = 1.0, offset = begin + change;
-      break;
+    case EasingSide::in: w = u - 1.0, alpha = 1.0 / d, k = -1.0, offset = begin; break;
+    case EasingSide::out: w = -u, alpha = -1.0 / d, k = 1.0, offset = begin + change; break;
     case EasingSide::in_out:
       w = 2.0 * u - 1.0;
       if (w < 0.0) {
@@ -210,8 +206,7 @@ EasingValue evaluate_easing(const Easing& e, double x, double begin, double chan
   } else {
     const double back = std::isfinite(e.back) ? e.back : 1.70158;
     const Unit v = unit_side(e.function, e.side, xc / duration, back);
-    r = {begin + change * v.g, change * v.g1 / duration,
-         change * v.g2 / (duration * duration)};
+    r = {begin + change * v.g, change * v.g1 / duration, change * v.g2 / (duration * duration)};
   }
   if (!(x > 0.0)) r.value = begin;
   if (x >= duration) r.value = begin + change;

@@ -10,8 +10,7 @@ namespace {
 // (the Sherman–Morrison correction needs a scalar solve with the same matrix).
 template <class Value>
 std::vector<Value> eliminate_and_substitute(std::span<const double> sub, std::vector<double> diag,
-                                            std::span<const double> sup,
-                                            std::vector<Value> rhs) {
+                                            std::span<const double> sup, std::vector<Value> rhs) {
   const std::size_t n = rhs.size();
   for (std::size_t i = 1; i < n; ++i) {
     // Zero out sub[i] with row i − 1 (2 1 / 1 4 1 → 2 1 / 0 7/2 1 in the lecture).
@@ -70,14 +69,14 @@ std::vector<glm::dvec2> solve_cyclic_tridiagonal(std::span<const double> sub,
   // its corners removed and the first and last diagonal entries adjusted. γ = −diag[0] keeps T
   // diagonally dominant when A is.
   const double gamma = -diag[0];
-  const double corner_top = sub[0];       // A[0][n−1]
+  const double corner_top = sub[0];         // A[0][n−1]
   const double corner_bottom = sup[n - 1];  // A[n−1][0]
   std::vector<double> t_diag(diag.begin(), diag.end());
   t_diag[0] -= gamma;
   t_diag[n - 1] -= corner_bottom * corner_top / gamma;
 
-  const std::vector<glm::dvec2> y = eliminate_and_substitute(
-      sub, t_diag, sup, std::vector<glm::dvec2>(rhs.begin(), rhs.end()));
+  const std::vector<glm::dvec2> y =
+      eliminate_and_substitute(sub, t_diag, sup, std::vector<glm::dvec2>(rhs.begin(), rhs.end()));
   std::vector<double> u(n, 0.0);
   u[0] = gamma;
   u[n - 1] = corner_bottom;

@@ -41,8 +41,8 @@ constexpr int kUnsignedShort = 5123;
 constexpr int kUnsignedInt = 5125;
 constexpr int kFloat = 5126;
 
-constexpr std::uint32_t kChunkJson = 0x4E4F534A;     // "JSON"
-constexpr std::uint32_t kChunkBin = 0x004E4942;      // "BIN\0"
+constexpr std::uint32_t kChunkJson = 0x4E4F534A;  // "JSON"
+constexpr std::uint32_t kChunkBin = 0x004E4942;   // "BIN\0"
 
 std::uint32_t read_u32(std::string_view bytes, std::size_t at) {
   std::uint32_t v = 0;
@@ -170,8 +170,8 @@ std::optional<Container> read_container(std::string_view bytes, ErrorSink& sink)
   Container c;
   if (bytes.size() < 4 || bytes.substr(0, 4) != "glTF") {
     std::size_t i = bytes.starts_with("\xEF\xBB\xBF") ? 3 : 0;
-    while (i < bytes.size() && (bytes[i] == ' ' || bytes[i] == '\t' || bytes[i] == '\n' ||
-                                bytes[i] == '\r')) {
+    while (i < bytes.size() &&
+           (bytes[i] == ' ' || bytes[i] == '\t' || bytes[i] == '\n' || bytes[i] == '\r')) {
       ++i;
     }
     if (i >= bytes.size() || bytes[i] != '{') {
@@ -183,8 +183,8 @@ std::optional<Container> read_container(std::string_view bytes, ErrorSink& sink)
   }
   c.binary = true;
   if (bytes.size() < 12) {
-    sink.at("", "truncated glb: " + std::to_string(bytes.size()) +
-                    " bytes, the header alone has 12");
+    sink.at("",
+            "truncated glb: " + std::to_string(bytes.size()) + " bytes, the header alone has 12");
     return std::nullopt;
   }
   const std::uint32_t version = read_u32(bytes, 4);
@@ -210,12 +210,12 @@ std::optional<Container> read_container(std::string_view bytes, ErrorSink& sink)
   const std::uint32_t json_length = read_u32(bytes, 12);
   const std::uint32_t json_type = read_u32(bytes, 16);
   if (json_type != kChunkJson) {
-    sink.at("", "wrong glb chunk: the first chunk must be JSON (0x4E4F534A), got 0x" +
-                    [&] {
-                      char b[16];
-                      std::snprintf(b, sizeof b, "%08X", json_type);
-                      return std::string(b);
-                    }());
+    sink.at(
+        "", "wrong glb chunk: the first chunk must be JSON (0x4E4F534A), got 0x" + [&] {
+          char b[16];
+          std::snprintf(b, sizeof b, "%08X", json_type);
+          return std::string(b);
+        }());
     return std::nullopt;
   }
   if (json_length == 0 || json_length > length - 20) {
@@ -443,8 +443,7 @@ bool check_json(const nlohmann::json& root, const Container& c, const std::strin
       const nlohmann::json& name = (*required)[i];
       if (name.is_string() && !harmless_extension(name.get_ref<const std::string&>())) {
         sink.at("/extensionsRequired/" + std::to_string(i),
-                "the file requires the extension " +
-                    in_quotes(name.get_ref<const std::string&>()) +
+                "the file requires the extension " + in_quotes(name.get_ref<const std::string&>()) +
                     ", which this reader does not support");
       }
     }
@@ -508,26 +507,27 @@ bool check_json(const nlohmann::json& root, const Container& c, const std::strin
       const std::string path = joined_path(base_dir, decoded);
       std::error_code ec;
       if (!std::filesystem::is_regular_file(path, ec)) {
-        sink.at(at + "/uri", "cannot read the buffer file " + in_quotes(path) + ": " +
-                                 (std::filesystem::exists(path, ec) ? "not a regular file"
-                                                                    : "no such file"));
+        sink.at(at + "/uri",
+                "cannot read the buffer file " + in_quotes(path) + ": " +
+                    (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file"));
         continue;
       }
       const auto size = std::filesystem::file_size(path, ec);
       if (ec) {
-        sink.at(at + "/uri", "cannot read the buffer file " + in_quotes(path) + ": " + ec.message());
+        sink.at(at + "/uri",
+                "cannot read the buffer file " + in_quotes(path) + ": " + ec.message());
         continue;
       }
       if (size < *length) {
         sink.at(at + "/byteLength", "byteLength " + std::to_string(*length) + " but " +
-                                        in_quotes(path) + " has " + std::to_string(size) + " bytes");
+                                        in_quotes(path) + " has " + std::to_string(size) +
+                                        " bytes");
         continue;
       }
       if (*length > limits.max_file_bytes) {
-        sink.at(at + "/byteLength", "a buffer of " + std::to_string(*length) +
-                                        " bytes is over the limit of " +
-                                        std::to_string(limits.max_file_bytes) +
-                                        " (LoadLimits::max_file_bytes)");
+        sink.at(at + "/byteLength",
+                "a buffer of " + std::to_string(*length) + " bytes is over the limit of " +
+                    std::to_string(limits.max_file_bytes) + " (LoadLimits::max_file_bytes)");
         continue;
       }
       access.allowed[normal_path(path)] = *length;
@@ -612,8 +612,8 @@ class Reader {
       if (a.byteOffset > bytes->size() || a.count > bytes->size() ||
           (a.count - 1) * stride + element > bytes->size() - a.byteOffset) {
         sink_.at(at, std::to_string(a.count) + " elements of " + std::to_string(element) +
-                         " bytes from byteOffset " + std::to_string(a.byteOffset) +
-                         " (stride " + std::to_string(stride) + ") lie outside buffer view " +
+                         " bytes from byteOffset " + std::to_string(a.byteOffset) + " (stride " +
+                         std::to_string(stride) + ") lie outside buffer view " +
                          std::to_string(a.bufferView) + " of " + std::to_string(bytes->size()) +
                          " bytes");
         return std::nullopt;
@@ -659,12 +659,12 @@ class Reader {
                                    std::to_string(model_.buffers.size()) + ")");
       return std::nullopt;
     }
-    const std::vector<unsigned char>& data = model_.buffers[static_cast<std::size_t>(v.buffer)].data;
+    const std::vector<unsigned char>& data =
+        model_.buffers[static_cast<std::size_t>(v.buffer)].data;
     if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset) {
       sink_.at(at, "bytes " + std::to_string(v.byteOffset) + ".." +
                        std::to_string(v.byteOffset + v.byteLength) + " lie outside buffer " +
-                       std::to_string(v.buffer) + " of " + std::to_string(data.size()) +
-                       " bytes");
+                       std::to_string(v.buffer) + " of " + std::to_string(data.size()) + " bytes");
       return std::nullopt;
     }
     return std::span<const unsigned char>(data.data() + v.byteOffset, v.byteLength);
@@ -704,8 +704,8 @@ class Reader {
                                            std::to_string(ibytes->size()) + " bytes");
       return false;
     }
-    const auto vbytes = view_bytes(static_cast<std::size_t>(s.values.bufferView),
-                                   at + "/sparse/values/bufferView");
+    const auto vbytes =
+        view_bytes(static_cast<std::size_t>(s.values.bufferView), at + "/sparse/values/bufferView");
     if (!vbytes) return false;
     const std::size_t voffset = static_cast<std::size_t>(s.values.byteOffset);
     const std::size_t element = n * size;
@@ -720,11 +720,12 @@ class Reader {
     for (std::size_t k = 0; k < count; ++k) {
       const std::size_t index = read_index(ibytes->data() + ioffset + k * isize, itype);
       if (index >= a.count || (k > 0 && index <= previous)) {
-        sink_.at(at + "/sparse/indices",
-                 "index " + std::to_string(k) + " (" + std::to_string(index) + ") " +
-                     (index >= a.count ? "is not below the accessor's count " + std::to_string(a.count)
-                                       : "is not after the previous index " + std::to_string(previous)) +
-                     ": sparse indices must be strictly increasing");
+        sink_.at(
+            at + "/sparse/indices",
+            "index " + std::to_string(k) + " (" + std::to_string(index) + ") " +
+                (index >= a.count ? "is not below the accessor's count " + std::to_string(a.count)
+                                  : "is not after the previous index " + std::to_string(previous)) +
+                ": sparse indices must be strictly increasing");
         return false;
       }
       previous = index;
@@ -816,8 +817,8 @@ std::optional<std::size_t> pick_animation(const tinygltf::Model& model, const st
     names += std::to_string(i) + " " +
              (model.animations[i].name.empty() ? "(unnamed)" : in_quotes(model.animations[i].name));
   }
-  sink.at("/animations", "no animation named or numbered " + in_quotes(wanted) + "; the file has " +
-                             names);
+  sink.at("/animations",
+          "no animation named or numbered " + in_quotes(wanted) + "; the file has " + names);
   return std::nullopt;
 }
 
@@ -909,8 +910,8 @@ class Mapper {
         targets_count = *n;
       }
       const std::string sat = at + "/samplers/" + std::to_string(channel.sampler);
-      const auto data = sampler(animation.samplers[static_cast<std::size_t>(channel.sampler)],
-                                sat, *path, targets_count);
+      const auto data = sampler(animation.samplers[static_cast<std::size_t>(channel.sampler)], sat,
+                                *path, targets_count);
       if (!data) continue;
       last = std::max(last, data->times.back());
       add_channels(scene, names[node], *path, targets_count, *data, channel_names, cat);
@@ -952,8 +953,7 @@ class Mapper {
     }
     if (in.count > limits_.max_points) {
       sink_.at(at + "/input", std::to_string(in.count) + " keys are over the limit of " +
-                                  std::to_string(limits_.max_points) +
-                                  " (LoadLimits::max_points)");
+                                  std::to_string(limits_.max_points) + " (LoadLimits::max_points)");
       return std::nullopt;
     }
     auto times = reader_.read(*input);
@@ -961,8 +961,8 @@ class Mapper {
     for (std::size_t k = 0; k < times->size(); ++k) {
       const double t = (*times)[k];
       if (!std::isfinite(t)) {
-        sink_.at(at + "/input", "time " + std::to_string(k) + " is " + number(t) +
-                                    ": key times must be finite");
+        sink_.at(at + "/input",
+                 "time " + std::to_string(k) + " is " + number(t) + ": key times must be finite");
         return std::nullopt;
       }
       if (t < 0.0) {
@@ -991,8 +991,10 @@ class Mapper {
     const PathInfo& info = kPaths[static_cast<std::size_t>(path)];
     if (o.type != info.accessor_type) {
       if (path == Path::rotation && o.type == TINYGLTF_TYPE_VEC3) {
-        sink_.at(at + "/output", "a rotation has 4 components (a quaternion x, y, z, w), "
-                                 "accessor " + std::to_string(*output) + " is VEC3");
+        sink_.at(at + "/output",
+                 "a rotation has 4 components (a quaternion x, y, z, w), "
+                 "accessor " +
+                     std::to_string(*output) + " is VEC3");
       } else {
         sink_.at(at + "/output", std::string(info.name) + " needs a " +
                                      type_name(info.accessor_type) + " accessor, accessor " +
@@ -1048,8 +1050,7 @@ class Mapper {
         double sum = 0.0;
         for (std::size_t c = 0; c < 4; ++c) sum += (*values)[e * 4 + c] * (*values)[e * 4 + c];
         if (!(sum > 0.0)) {
-          sink_.at(at + "/output", "key " + std::to_string(k) + " (element " +
-                                       std::to_string(e) +
+          sink_.at(at + "/output", "key " + std::to_string(k) + " (element " + std::to_string(e) +
                                        ") is a quaternion of zero length");
           return std::nullopt;
         }
@@ -1069,13 +1070,12 @@ class Mapper {
   }
 
   void add_channels(Scene& scene, const std::string& node, Path path, std::size_t targets_count,
-                    const SamplerData& data, std::set<std::string>& used,
-                    const std::string& at) {
+                    const SamplerData& data, std::set<std::string>& used, const std::string& at) {
     const PathInfo& info = kPaths[static_cast<std::size_t>(path)];
     const std::string track = node + "." + std::string(info.name);
     // Weights: one float channel per target; others: the track's components.
-    const std::size_t channels = path == Path::weights ? targets_count
-                                                       : component_count(info.value_type);
+    const std::size_t channels =
+        path == Path::weights ? targets_count : component_count(info.value_type);
     const std::size_t n = path == Path::weights ? 1 : channels;  // components per element
     const std::size_t element_stride = path == Path::weights ? targets_count : 1;
     if (scene.channels.size() + channels > limits_.max_channels) {
@@ -1086,8 +1086,8 @@ class Mapper {
     const std::size_t first = scene.channels.size();
     for (std::size_t j = 0; j < channels; ++j) {
       ChannelSpec spec;
-      spec.name = path == Path::weights ? track + "." + std::to_string(j)
-                                        : component_name(track, j);
+      spec.name =
+          path == Path::weights ? track + "." + std::to_string(j) : component_name(track, j);
       if (!used.insert(spec.name).second) {
         sink_.at(at, "the channel name " + in_quotes(spec.name) + " is taken by another node's");
         return;
@@ -1143,7 +1143,8 @@ std::pair<std::size_t, std::size_t> line_column(std::string_view text, std::size
   return {line, column};
 }
 
-SceneLoad load(std::string_view bytes, const std::string& base_dir, const GltfOptions& options, const LoadLimits& limits, ErrorSink& sink) {
+SceneLoad load(std::string_view bytes, const std::string& base_dir, const GltfOptions& options,
+               const LoadLimits& limits, ErrorSink& sink) {
   SceneLoad out;
   if (bytes.size() > limits.max_file_bytes) {
     sink.at("", "the file is over the limit of " + std::to_string(limits.max_file_bytes) +
@@ -1251,8 +1252,8 @@ SceneLoad load_gltf(std::string_view bytes, std::string_view file, const std::st
     if (!out.scene && out.errors.empty()) sink.at("", "the file could not be read");
   } catch (const std::exception& e) {
     out.scene.reset();
-    out.errors.push_back({std::string(file), 0, 0, "",
-                          std::string("cannot read the glTF file: ") + e.what()});
+    out.errors.push_back(
+        {std::string(file), 0, 0, "", std::string("cannot read the glTF file: ") + e.what()});
   } catch (...) {
     out.scene.reset();
     out.errors.push_back({std::string(file), 0, 0, "", "cannot read the glTF file"});

@@ -203,8 +203,10 @@ Value evaluate_source(const Source& s, std::span<const Channel> channels, double
       std::array<dquat, 3> q, dq;
       for (std::size_t k = 0; k < 3; ++k) {
         const int axis = axes[k];
-        const double angle = v[static_cast<std::size_t>(axis)] * s.factor[static_cast<std::size_t>(axis)];
-        const double rate = d[static_cast<std::size_t>(axis)] * s.factor[static_cast<std::size_t>(axis)];
+        const double angle =
+            v[static_cast<std::size_t>(axis)] * s.factor[static_cast<std::size_t>(axis)];
+        const double rate =
+            d[static_cast<std::size_t>(axis)] * s.factor[static_cast<std::size_t>(axis)];
         const dvec3 a = unit_axis(axis);
         q[k] = glm::angleAxis(angle, a);
         dq[k] = (0.5 * rate) * (dquat(0.0, a.x, a.y, a.z) * q[k]);
@@ -258,8 +260,7 @@ dvec4 gltf_value(const std::vector<GKey>& keys, Interpolation interp, bool quat,
   const double s = (x - ta) / td;
   const dvec4 va = to_dvec(a.v), vb = to_dvec(b.v);
   switch (interp) {
-    case Interpolation::step:
-      return va;
+    case Interpolation::step: return va;
     case Interpolation::linear: {
       if (!quat) return va + (vb - va) * s;
       const double dot = glm::dot(va, vb);
@@ -301,8 +302,13 @@ class PropertyWriter {
  public:
   PropertyWriter(const Source& source, std::span<const Channel> channels,
                  std::span<const ChannelSpec> specs, double duration, bool loop, double tolerance)
-      : s_(source), ch_(channels), specs_(specs), L_(duration), Lf_(detail::ceil_to_float(duration)),
-        loop_(loop), rel_(tolerance) {}
+      : s_(source),
+        ch_(channels),
+        specs_(specs),
+        L_(duration),
+        Lf_(detail::ceil_to_float(duration)),
+        loop_(loop),
+        rel_(tolerance) {}
 
   // The exact value at float time x: the value at x inside [0, L); from L on, the value at L,
   // or for a looping scene the left limit at L (the end of the cycle, which closes the loop).
@@ -380,7 +386,8 @@ class PropertyWriter {
       take(ref(t).v);
     }
     double r = 0;
-    for (std::size_t i = 0; i < s_.n; ++i) r = std::max(r, hi[static_cast<int>(i)] - lo[static_cast<int>(i)]);
+    for (std::size_t i = 0; i < s_.n; ++i)
+      r = std::max(r, hi[static_cast<int>(i)] - lo[static_cast<int>(i)]);
     return std::isfinite(r) ? r : 0.0;
   }
 
@@ -416,9 +423,9 @@ class PropertyWriter {
         all_constant = all_constant && seg.kind == SegmentKind::constant;
         all_linear = all_linear && seg.kind == SegmentKind::linear;
         all_slerp = all_slerp && seg.kind == SegmentKind::slerp;
-        all_cubic = all_cubic && (seg.kind == SegmentKind::linear ||
-                                  seg.kind == SegmentKind::hermite ||
-                                  (seg.kind == SegmentKind::bezier && thirds));
+        all_cubic =
+            all_cubic && (seg.kind == SegmentKind::linear || seg.kind == SegmentKind::hermite ||
+                          (seg.kind == SegmentKind::bezier && thirds));
         const bool continuous =
             i + 1 == segs.size() || seg.bezier.v[3].y == segs[i + 1].bezier.v[0].y;
         if (!continuous && seg.kind != SegmentKind::constant && seg.kind != SegmentKind::slerp) {
@@ -593,7 +600,8 @@ class PropertyWriter {
   }
 
   // Appends the keys that bring [a, b] within `target` (not b itself).
-  bool split(const GKey& a, GKey b, double target, std::vector<GKey>& out, std::string& error) const {
+  bool split(const GKey& a, GKey b, double target, std::vector<GKey>& out,
+             std::string& error) const {
     align(b, a);
     if (interval_deviation(a, b, 12) <= target) return true;
     if (detail::float_above(a.t) >= b.t) return true;  // no float between: as close as glTF gets
@@ -617,8 +625,8 @@ class PropertyWriter {
   double measure(const std::vector<GKey>& keys, Interpolation interp) const {
     double worst = 0;
     const auto at = [&](float x) {
-      worst = std::max(worst, difference(gltf_value(keys, interp, s_.quat(), x), ref(x).v,
-                                         s_.quat()));
+      worst =
+          std::max(worst, difference(gltf_value(keys, interp, s_.quat(), x), ref(x).v, s_.quat()));
     };
     for (const GKey& k : keys) at(k.t);
     for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
@@ -701,7 +709,8 @@ std::pair<std::string, std::string> split_name(const std::string& name) {
 bool is_weights(const std::string& name) {
   const auto [node, attr] = split_name(name);
   if (attr == "weights") return true;
-  if (!attr.empty() && std::all_of(attr.begin(), attr.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+  if (!attr.empty() &&
+      std::all_of(attr.begin(), attr.end(), [](char c) { return c >= '0' && c <= '9'; })) {
     return split_name(node).second == "weights";
   }
   return false;
@@ -864,8 +873,8 @@ GltfExport export_gltf(const Scene& scene, std::span<const Channel> channels,
   std::string bin;
   nlohmann::json accessors = nlohmann::json::array();
   nlohmann::json views = nlohmann::json::array();
-  const auto add_accessor = [&](const std::vector<float>& data, const char* type,
-                                std::size_t count, bool min_max) {
+  const auto add_accessor = [&](const std::vector<float>& data, const char* type, std::size_t count,
+                                bool min_max) {
     const std::size_t offset = bin.size();
     for (float f : data) detail::append_f32(bin, f);
     views.push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", data.size() * 4}});
@@ -926,8 +935,8 @@ GltfExport export_gltf(const Scene& scene, std::span<const Channel> channels,
       samplers.push_back({{"input", it->second},
                           {"output", output},
                           {"interpolation", kInterpolationNames[static_cast<int>(w->interp)]}});
-      gchannels.push_back(
-          {{"sampler", samplers.size() - 1}, {"target", {{"node", n}, {"path", kPropertyNames[p]}}}});
+      gchannels.push_back({{"sampler", samplers.size() - 1},
+                           {"target", {{"node", n}, {"path", kPropertyNames[p]}}}});
       result.properties.push_back(std::move(w->report));
     }
   }
@@ -950,8 +959,8 @@ GltfExport export_gltf(const Scene& scene, std::span<const Channel> channels,
   }
   doc["buffers"] = nlohmann::json::array({buffer});
 
-  const std::string json = doc.dump(options.binary ? -1 : 1, ' ', false,
-                                    nlohmann::json::error_handler_t::replace);
+  const std::string json =
+      doc.dump(options.binary ? -1 : 1, ' ', false, nlohmann::json::error_handler_t::replace);
   result.bytes = options.binary ? detail::glb_container(json, bin) : json + "\n";
   return result;
 }

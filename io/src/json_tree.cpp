@@ -75,7 +75,6 @@ std::string escape_token(std::string_view token) {
   return out;
 }
 
-
 // nlohmann quotes the token it stopped in ("last read: '...'"), which for an unterminated
 // string is the rest of the file: keep only its end, next to the error.
 std::string shorten_last_read(std::string message) {
@@ -112,9 +111,7 @@ class TreeBuilder final : public nlohmann::json_sax<json> {
   bool boolean(bool b) override { return add(json(b)); }
   bool number_integer(number_integer_t v) override { return add(json(v)); }
   bool number_unsigned(number_unsigned_t v) override { return add(json(v)); }
-  bool number_float(number_float_t v, const string_t& /*text*/) override {
-    return add(json(v));
-  }
+  bool number_float(number_float_t v, const string_t& /*text*/) override { return add(json(v)); }
   bool string(string_t& s) override { return add(json(std::move(s))); }
   bool binary(binary_t& b) override { return add(json::binary(b)); }  // not in JSON text
   bool start_object(std::size_t /*elements*/) override { return open(json::object()); }
@@ -144,8 +141,8 @@ class TreeBuilder final : public nlohmann::json_sax<json> {
       // prefix: the place is reported by our own line and column.
       std::string what = ex.what();
       const std::size_t column = what.find(", column ");
-      const std::size_t colon = column == std::string::npos ? what.find("] ")
-                                                             : what.find(": ", column);
+      const std::size_t colon =
+          column == std::string::npos ? what.find("] ") : what.find(": ", column);
       if (colon != std::string::npos) what.erase(0, colon + 2);
       e.message = shorten_last_read(std::move(what));
     }
@@ -202,7 +199,6 @@ class TreeBuilder final : public nlohmann::json_sax<json> {
   std::vector<Level> stack_;
 };
 
-
 // Byte order marks: nlohmann skips a UTF-8 one silently, but the format is strict UTF-8
 // without one, and a UTF-16 file would otherwise get a puzzling "invalid literal".
 std::optional<std::string> encoding_problem(std::string_view text) {
@@ -249,8 +245,7 @@ std::string describe(const json& v) {
       return (v.is_array() ? "an array of " : "an object of ") + std::to_string(v.size()) +
              (v.size() == 1 ? " element" : " elements");
     }
-    default:
-      return dump(v);
+    default: return dump(v);
   }
 }
 

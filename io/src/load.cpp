@@ -23,10 +23,10 @@
 namespace animcurve {
 namespace {
 
-using nlohmann::json;
-using detail::ErrorSink;
 using detail::child;
 using detail::describe;
+using detail::ErrorSink;
+using nlohmann::json;
 
 std::string joined(std::span<const std::string_view> names) {
   std::string out;
@@ -67,8 +67,10 @@ class Validator {
   std::optional<Scene> scene(const json& root) {
     const std::size_t before = sink_.count();
     if (!root.is_object()) {
-      sink_.at("", "a scene must be a JSON object {\"animcurve\": 1, \"duration\": ..., "
-                   "\"channels\": [...]}, got " + describe(root));
+      sink_.at("",
+               "a scene must be a JSON object {\"animcurve\": 1, \"duration\": ..., "
+               "\"channels\": [...]}, got " +
+                   describe(root));
       return std::nullopt;
     }
     unknown_members(root, "", kSceneMembers, "a scene");
@@ -78,8 +80,10 @@ class Validator {
       if (v->is_number() && (v->get<double>() == 1.0 || v->get<double>() == 2.0)) {
         scene.version = static_cast<int>(v->get<double>());
       } else {
-        sink_.at("/animcurve", "\"animcurve\" must be the format version 1 or 2 (the "
-                               "versions this loader reads), got " + describe(*v));
+        sink_.at("/animcurve",
+                 "\"animcurve\" must be the format version 1 or 2 (the "
+                 "versions this loader reads), got " +
+                     describe(*v));
       }
     }
     version_ = scene.version;
@@ -90,10 +94,9 @@ class Validator {
         sink_.at("/name", "\"name\" must be a string, got " + describe(*v));
       }
     }
-    if (const json* v = required(root, "", "duration",
-                                 "the animation length in seconds, a number > 0")) {
-      scene.duration = positive(*v, "/duration", "\"duration\"",
-                                "the animation length in seconds")
+    if (const json* v =
+            required(root, "", "duration", "the animation length in seconds, a number > 0")) {
+      scene.duration = positive(*v, "/duration", "\"duration\"", "the animation length in seconds")
                            .value_or(scene.duration);
     }
     if (const json* v = member(root, "fps")) {
@@ -107,8 +110,10 @@ class Validator {
         if (v->is_string() && (*v == "seconds" || *v == "frames")) {
           frames_ = *v == "frames";
         } else {
-          sink_.at("/time", "\"time\" must be one of seconds, frames (the unit of key times "
-                            "and tangent widths), got " + describe(*v));
+          sink_.at("/time",
+                   "\"time\" must be one of seconds, frames (the unit of key times "
+                   "and tangent widths), got " +
+                       describe(*v));
         }
       }
     }
@@ -134,8 +139,8 @@ class Validator {
                        std::string_view what) {
     const json* v = member(object, name);
     if (v == nullptr) {
-      sink_.at(child(pointer, name), "missing required member \"" + std::string(name) +
-                                         "\" (" + std::string(what) + ")");
+      sink_.at(child(pointer, name),
+               "missing required member \"" + std::string(name) + "\" (" + std::string(what) + ")");
     }
     return v;
   }
@@ -146,8 +151,7 @@ class Validator {
       if (sink_.stopped()) return;
       const std::string& key = item.key();
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      std::string message = "unknown member " + describe(json(key)) + " in " +
-                            std::string(what);
+      std::string message = "unknown member " + describe(json(key)) + " in " + std::string(what);
       const std::string_view guess = closest_name(key, allowed);
       if (!guess.empty()) message += "; did you mean \"" + std::string(guess) + "\"?";
       message += " (its members are " + joined(allowed) + ")";
@@ -155,16 +159,15 @@ class Validator {
     }
   }
 
-  std::optional<double> positive(const json& v, const std::string& pointer,
-                                 std::string_view name, std::string_view what) {
+  std::optional<double> positive(const json& v, const std::string& pointer, std::string_view name,
+                                 std::string_view what) {
     if (v.is_number() && v.get<double>() > 0.0) return v.get<double>();
     sink_.at(pointer, std::string(name) + " must be a number > 0 (" + std::string(what) +
                           "), got " + describe(v));
     return std::nullopt;
   }
 
-  std::optional<bool> boolean(const json& v, const std::string& pointer,
-                              std::string_view name) {
+  std::optional<bool> boolean(const json& v, const std::string& pointer, std::string_view name) {
     if (v.is_boolean()) return v.get<bool>();
     sink_.at(pointer, std::string(name) + " must be true or false, got " + describe(v));
     return std::nullopt;
@@ -178,8 +181,8 @@ class Validator {
     if (v.is_string()) {
       if (auto parsed = parse(v.get_ref<const std::string&>())) return parsed;
     }
-    std::string message = std::string(name) + " must be one of " + joined(names) + ", got " +
-                          describe(v);
+    std::string message =
+        std::string(name) + " must be one of " + joined(names) + ", got " + describe(v);
     if (v.is_string()) {
       const std::string_view guess = closest_name(v.get_ref<const std::string&>(), names);
       if (!guess.empty()) message += "; did you mean \"" + std::string(guess) + "\"?";
@@ -190,8 +193,7 @@ class Validator {
 
   void channels(const json& v, Scene& scene) {
     if (!v.is_array()) {
-      sink_.at("/channels", "\"channels\" must be an array of channel objects, got " +
-                                describe(v));
+      sink_.at("/channels", "\"channels\" must be an array of channel objects, got " + describe(v));
       return;
     }
     if (v.size() > limits_.max_channels) {
@@ -247,8 +249,8 @@ class Validator {
                    std::map<std::string, NameOwner, std::less<>>& owners) {
     const std::string& name = parsed.spec.name;
     std::vector<std::pair<std::string, NameOwner>> names{{name, {index, "", parsed.type}}};
-    for (std::size_t c = 0; parsed.type != ValueType::scalar &&
-                            c < component_count(parsed.type); ++c) {
+    for (std::size_t c = 0; parsed.type != ValueType::scalar && c < component_count(parsed.type);
+         ++c) {
       names.push_back({component_name(name, c), {index, name, parsed.type}});
     }
     for (const auto& [claimed, owner] : names) {
@@ -260,8 +262,8 @@ class Validator {
         return "the " + std::string(to_string(o.type)) + " track " + describe(json(o.track));
       };
       if (!held.track.empty()) {
-        sink_.at(pointer, describe(json(claimed)) + " is also a component of " +
-                              track_text(held) + " (" + there + ")");
+        sink_.at(pointer, describe(json(claimed)) + " is also a component of " + track_text(held) +
+                              " (" + there + ")");
       } else if (!owner.track.empty()) {
         sink_.at(pointer, describe(json(claimed)) + ", a component of " + track_text(owner) +
                               ", is also the name of " + there);
@@ -278,8 +280,10 @@ class Validator {
   std::optional<ParsedChannel> channel(const json& v, const std::string& pointer,
                                        const Scene& scene) {
     if (!v.is_object()) {
-      sink_.at(pointer, "a channel must be an object {\"name\": ..., \"curve\": ..., "
-                        "\"points\": [...]}, got " + describe(v));
+      sink_.at(pointer,
+               "a channel must be an object {\"name\": ..., \"curve\": ..., "
+               "\"points\": [...]}, got " +
+                   describe(v));
       return std::nullopt;
     }
     const std::size_t before = sink_.count();
@@ -301,11 +305,12 @@ class Validator {
     bool keys_known = true;
     if (const json* t = member(v, "type")) {
       if (keys_member == nullptr) {
-        sink_.at(child(pointer, "type"), "\"type\" applies only to key-form channels "
-                                         "(\"keys\"); a curve channel is a float; remove it");
+        sink_.at(child(pointer, "type"),
+                 "\"type\" applies only to key-form channels "
+                 "(\"keys\"); a curve channel is a float; remove it");
       } else {
-        const std::optional<ValueType> type = keyword(*t, child(pointer, "type"), "\"type\"",
-                                                      kValueTypeNames, parse_value_type);
+        const std::optional<ValueType> type =
+            keyword(*t, child(pointer, "type"), "\"type\"", kValueTypeNames, parse_value_type);
         parsed.type = type.value_or(ValueType::scalar);
         // The keys' values are read for a type; without one they would only add errors.
         if (!type) keys_known = false;
@@ -323,8 +328,7 @@ class Validator {
     } else {
       if (const json* c = required(v, pointer, "curve",
                                    "one of " + joined(kCurveNames) + ", or use \"keys\"")) {
-        curve = keyword(*c, child(pointer, "curve"), "\"curve\"", kCurveNames,
-                        parse_curve_type);
+        curve = keyword(*c, child(pointer, "curve"), "\"curve\"", kCurveNames, parse_curve_type);
         spec.curve = curve.value_or(spec.curve);
       }
       if (const json* p = required(v, pointer, "points", "an array of points [t, θ]")) {
@@ -333,11 +337,12 @@ class Validator {
     }
     if (const json* s = member(v, "smoothing")) {
       if (keys_member == nullptr) {
-        sink_.at(child(pointer, "smoothing"), "\"smoothing\" applies only to key-form "
-                                              "channels (\"keys\"); remove it");
+        sink_.at(child(pointer, "smoothing"),
+                 "\"smoothing\" applies only to key-form "
+                 "channels (\"keys\"); remove it");
       } else {
-        spec.smoothing = keyword(*s, child(pointer, "smoothing"), "\"smoothing\"",
-                                 kSmoothingNames, parse_smoothing)
+        spec.smoothing = keyword(*s, child(pointer, "smoothing"), "\"smoothing\"", kSmoothingNames,
+                                 parse_smoothing)
                              .value_or(spec.smoothing);
       }
     }
@@ -356,9 +361,9 @@ class Validator {
       }
     }
     if (pre != nullptr) {
-      spec.pre = keyword(*pre, child(pointer, "pre"), "\"pre\"", kExtrapolationNames,
-                         parse_extrapolation)
-                     .value_or(spec.pre);
+      spec.pre =
+          keyword(*pre, child(pointer, "pre"), "\"pre\"", kExtrapolationNames, parse_extrapolation)
+              .value_or(spec.pre);
     }
     if (post != nullptr) {
       spec.post = keyword(*post, child(pointer, "post"), "\"post\"", kExtrapolationNames,
@@ -368,17 +373,19 @@ class Validator {
     if (parsed.type == ValueType::quat) {
       for (const auto& [side, mode] : {std::pair{"pre", spec.pre}, std::pair{"post", spec.post}}) {
         if (mode != Extrapolation::linear && mode != Extrapolation::cycle_offset) continue;
-        sink_.at(child(pointer, side),
-                 "\"" + std::string(side) + "\" of a quat track must be hold, cycle or "
-                 "oscillate, got \"" + std::string(to_string(mode)) +
-                     "\" (a rotation has no linear continuation or offset)");
+        sink_.at(child(pointer, side), "\"" + std::string(side) +
+                                           "\" of a quat track must be hold, cycle or "
+                                           "oscillate, got \"" +
+                                           std::string(to_string(mode)) +
+                                           "\" (a rotation has no linear continuation or offset)");
       }
     }
 
     if (const json* t = member(v, "tension")) {
       if (keys_member != nullptr) {
-        sink_.at(child(pointer, "tension"), "\"tension\" applies only to catmull-rom "
-                                            "channels, not to key-form channels; remove it");
+        sink_.at(child(pointer, "tension"),
+                 "\"tension\" applies only to catmull-rom "
+                 "channels, not to key-form channels; remove it");
       } else if (curve && *curve != CurveType::catmull_rom) {
         not_applicable(child(pointer, "tension"), "tension", "catmull-rom", *curve);
       } else if (t->is_number() && t->get<double>() >= 0.0 && t->get<double>() <= 1.0) {
@@ -390,9 +397,10 @@ class Validator {
     }
     if (const json* s = member(v, "slopes")) {
       if (keys_member != nullptr) {
-        sink_.at(child(pointer, "slopes"), "\"slopes\" applies only to hermite channels; a "
-                                           "key-form channel gives each key's \"in\" and "
-                                           "\"out\" tangents instead");
+        sink_.at(child(pointer, "slopes"),
+                 "\"slopes\" applies only to hermite channels; a "
+                 "key-form channel gives each key's \"in\" and "
+                 "\"out\" tangents instead");
       } else if (curve && *curve != CurveType::hermite) {
         not_applicable(child(pointer, "slopes"), "slopes", "hermite", *curve);
       } else {
@@ -416,8 +424,7 @@ class Validator {
   }
 
   std::optional<double> number_member(const json& object, const std::string& pointer,
-                                      std::string_view name, std::string_view what,
-                                      bool needed) {
+                                      std::string_view name, std::string_view what, bool needed) {
     const json* v = needed ? required(object, pointer, name, what) : member(object, name);
     if (v == nullptr) return std::nullopt;
     if (v->is_number()) return v->get<double>();
@@ -432,13 +439,13 @@ class Validator {
     const std::size_t n = component_count(type);
     const std::string head = "a " + std::string(to_string(type)) + " " + std::string(what);
     if (!v.is_array()) {
-      sink_.at(pointer, head + " needs an array of " + std::to_string(n) + " numbers, got " +
-                            describe(v));
+      sink_.at(pointer,
+               head + " needs an array of " + std::to_string(n) + " numbers, got " + describe(v));
       return std::nullopt;
     }
     if (v.size() != n) {
-      sink_.at(pointer, head + " needs " + std::to_string(n) + " numbers, got " +
-                            std::to_string(v.size()));
+      sink_.at(pointer,
+               head + " needs " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
       return std::nullopt;
     }
     std::array<double, 4> out{};
@@ -460,8 +467,10 @@ class Validator {
     ChannelSpec& spec = parsed.spec;
     const bool track = parsed.type != ValueType::scalar;
     if (!v.is_array() || v.empty()) {
-      sink_.at(pointer, "\"keys\" must be an array of at least one key {\"t\": ..., \"v\": "
-                        "...}, got " + describe(v));
+      sink_.at(pointer,
+               "\"keys\" must be an array of at least one key {\"t\": ..., \"v\": "
+               "...}, got " +
+                   describe(v));
       return;
     }
     if (v.size() > limits_.max_points) {
@@ -485,8 +494,7 @@ class Validator {
       if (auto t = number_member(k, at, "t", unit, true)) key.t = seconds(*t, child(at, "t"));
       if (!track) {
         if (auto x = number_member(k, at, "v", "the value", true)) key.v = *x;
-        if (auto x = number_member(k, at, "v_in", "the value approached from the left",
-                                   false)) {
+        if (auto x = number_member(k, at, "v_in", "the value approached from the left", false)) {
           key.v_in = *x;
         }
       } else {
@@ -513,8 +521,8 @@ class Validator {
       };
       if (only("ease", easing, "an easing (sine … elastic)")) {
         if (const json* m = member(k, "ease")) {
-          key.ease = keyword(*m, child(at, "ease"), "\"ease\"", kEaseNames, parse_ease)
-                         .value_or(key.ease);
+          key.ease =
+              keyword(*m, child(at, "ease"), "\"ease\"", kEaseNames, parse_ease).value_or(key.ease);
         }
       }
       if (only("back", key.interp == Interp::back, "back")) {
@@ -535,8 +543,9 @@ class Validator {
       const json* in = member(k, "in");
       const json* out = member(k, "out");
       if (both != nullptr && (in != nullptr || out != nullptr)) {
-        sink_.at(child(at, "tangent"), "\"tangent\" sets both sides; it cannot be combined "
-                                       "with \"in\" or \"out\"");
+        sink_.at(child(at, "tangent"),
+                 "\"tangent\" sets both sides; it cannot be combined "
+                 "with \"in\" or \"out\"");
       } else if (both != nullptr) {
         key.in = key.out = tangent(*both, child(at, "tangent"), parsed.type, values.in);
         values.out = values.in;
@@ -567,16 +576,17 @@ class Validator {
   Tangent tangent(const json& v, const std::string& pointer, ValueType type,
                   std::array<double, 4>& slopes) {
     Tangent t;
-    static constexpr std::string_view kRules[] = {"flat",   "linear",    "vector",  "auto",
-                                                  "auto-clamped", "spline", "auto-ease",
-                                                  "monotone"};
+    static constexpr std::string_view kRules[] = {
+        "flat", "linear", "vector", "auto", "auto-clamped", "spline", "auto-ease", "monotone"};
     if (v.is_string()) {
       if (auto rule = parse_tangent_rule(v.get_ref<const std::string&>())) {
         t.rule = *rule;
         return t;
       }
-      std::string message = "a tangent rule must be one of " + joined(kRules) + " (or an "
-                            "object {\"slope\": S, \"width\": W}), got " + describe(v);
+      std::string message = "a tangent rule must be one of " + joined(kRules) +
+                            " (or an "
+                            "object {\"slope\": S, \"width\": W}), got " +
+                            describe(v);
       const std::string_view guess = closest_name(v.get_ref<const std::string&>(), kRules);
       if (!guess.empty()) message += "; did you mean \"" + std::string(guess) + "\"?";
       sink_.at(pointer, message);
@@ -591,22 +601,24 @@ class Validator {
     t.rule = TangentRule::given;
     if (type == ValueType::scalar) {
       if (auto s = number_member(v, pointer, "slope", "dθ/dt per second", true)) t.slope = *s;
-    } else if (const json* s = required(v, pointer, "slope",
-                                        "dθ/dt per second, an array of numbers")) {
+    } else if (const json* s =
+                   required(v, pointer, "slope", "dθ/dt per second, an array of numbers")) {
       if (auto a = numbers(*s, child(pointer, "slope"), type, "tangent's \"slope\"")) {
         slopes = *a;
         t.slope = slopes[0];
       }
     }
-    if (auto w = number_member(v, pointer, "width",
-                               frames_ ? "the handle width in frames, ≥ 0"
-                                       : "the handle width in seconds, ≥ 0",
-                               false)) {
+    if (auto w = number_member(
+            v, pointer, "width",
+            frames_ ? "the handle width in frames, ≥ 0" : "the handle width in seconds, ≥ 0",
+            false)) {
       if (*w >= 0.0) {
         t.width = seconds(*w, child(pointer, "width"));
       } else {
-        sink_.at(child(pointer, "width"), "\"width\" must be a number ≥ 0 (the handle width), "
-                                          "got " + describe(json(*w)));
+        sink_.at(child(pointer, "width"),
+                 "\"width\" must be a number ≥ 0 (the handle width), "
+                 "got " +
+                     describe(json(*w)));
       }
     }
     return t;
@@ -614,15 +626,14 @@ class Validator {
 
   void not_applicable(const std::string& pointer, std::string_view name,
                       std::string_view applies_to, CurveType curve) {
-    sink_.at(pointer, "\"" + std::string(name) + "\" applies only to " +
-                          std::string(applies_to) + " channels, not to " +
-                          std::string(to_string(curve)) + "; remove it");
+    sink_.at(pointer, "\"" + std::string(name) + "\" applies only to " + std::string(applies_to) +
+                          " channels, not to " + std::string(to_string(curve)) + "; remove it");
   }
 
   void points(const json& v, const std::string& pointer, ChannelSpec& spec) {
     if (!v.is_array() || v.empty()) {
-      sink_.at(pointer, "\"points\" must be an array of at least one point [t, θ], got " +
-                            describe(v));
+      sink_.at(pointer,
+               "\"points\" must be an array of at least one point [t, θ], got " + describe(v));
       return;
     }
     if (v.size() > limits_.max_points) {
@@ -641,8 +652,7 @@ class Validator {
       }
       bool ok = true;
       if (!p[0].is_number()) {
-        sink_.at(child(at, 0), "t must be a number (the time in seconds), got " +
-                                   describe(p[0]));
+        sink_.at(child(at, 0), "t must be a number (the time in seconds), got " + describe(p[0]));
         ok = false;
       }
       if (!p[1].is_number()) {
@@ -666,8 +676,10 @@ class Validator {
       }
     }
     if (!v.is_array()) {
-      sink_.at(pointer, "\"slopes\" must be \"auto\", \"monotone\" or an array with one slope "
-                        "per point, got " + describe(v));
+      sink_.at(pointer,
+               "\"slopes\" must be \"auto\", \"monotone\" or an array with one slope "
+               "per point, got " +
+                   describe(v));
       return;
     }
     if (v.size() > limits_.max_points) {
@@ -685,9 +697,10 @@ class Validator {
       } else if (s.is_array() && s.size() == 2 && s[0].is_number() && s[1].is_number()) {
         spec.slopes.push_back({s[0].get<double>(), s[1].get<double>()});
       } else {
-        sink_.at(child(pointer, i), "a slope must be a number (dθ/dt on both sides of the "
-                                    "key) or an [in, out] pair of numbers, got " +
-                                        describe(s));
+        sink_.at(child(pointer, i),
+                 "a slope must be a number (dθ/dt on both sides of the "
+                 "key) or an [in, out] pair of numbers, got " +
+                     describe(s));
       }
     }
   }
@@ -701,8 +714,7 @@ class Validator {
 
 }  // namespace
 
-SceneLoad load_scene_text(std::string_view text, std::string_view file,
-                          const LoadLimits& limits) {
+SceneLoad load_scene_text(std::string_view text, std::string_view file, const LoadLimits& limits) {
   SceneLoad out;
   ErrorSink sink(out.errors, file, limits.max_errors);
   try {
@@ -714,8 +726,8 @@ SceneLoad load_scene_text(std::string_view text, std::string_view file,
   } catch (const std::exception& e) {
     // Only resource exhaustion can get here; the scene is refused, not half loaded.
     out.scene.reset();
-    out.errors.push_back({std::string(file), 0, 0, "",
-                          std::string("cannot load the scene: ") + e.what()});
+    out.errors.push_back(
+        {std::string(file), 0, 0, "", std::string("cannot load the scene: ") + e.what()});
   }
   return out;
 }
@@ -766,8 +778,8 @@ SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits,
   // An animation asked for by name or index where there is none to choose is a mistake (the
   // wrong file, say), not something to ignore.
   if (!gltf.animation.empty()) {
-    return fail("is an animcurve scene, not a glTF file: it has no animation '" +
-                gltf.animation + "' to choose (--animation is for .gltf and .glb files)");
+    return fail("is an animcurve scene, not a glTF file: it has no animation '" + gltf.animation +
+                "' to choose (--animation is for .gltf and .glb files)");
   }
   return load_scene_text(text, name, limits);
 }

@@ -1,8 +1,8 @@
-// Saving scenes (format 2 when a channel has keys, else 1): every member is written explicitly (the resolved "wrap", "pre", "post",
-// "regression", and "tension" / "slopes" where they apply), so the file loads back to the
-// same specs whatever the defaults become. The text is laid out by hand to keep points on
-// one line per channel when short; numbers are the shortest text that reads back to the same
-// double (format_number), strings are quoted by json_string; "extras" is re-indented by
+// Saving scenes (format 2 when a channel has keys, else 1): every member is written explicitly (the
+// resolved "wrap", "pre", "post", "regression", and "tension" / "slopes" where they apply), so the
+// file loads back to the same specs whatever the defaults become. The text is laid out by hand to
+// keep points on one line per channel when short; numbers are the shortest text that reads back to
+// the same double (format_number), strings are quoted by json_string; "extras" is re-indented by
 // nlohmann.
 #include <animcurve/io/scene.hpp>
 
@@ -76,9 +76,9 @@ std::string tangent(const Tangent& t, std::span<const ChannelSpec> parts, std::s
                     bool in) {
   if (t.rule != TangentRule::given || parts.size() <= 1) return tangent(t);
   std::string out = "{\"slope\": " + components(parts, [&](const ChannelSpec& c) {
-    const Key& k = c.keys[index];
-    return (in ? k.in : k.out).slope;
-  });
+                      const Key& k = c.keys[index];
+                      return (in ? k.in : k.out).slope;
+                    });
   if (t.width) out += ", \"width\": " + number(*t.width);
   return out + "}";
 }

@@ -163,8 +163,7 @@ std::string track_pointer(const std::vector<FilePlace>& places, const std::strin
 
 }  // namespace
 
-SceneChannels build_channels(const Scene& scene, std::string_view file,
-                             const LoadLimits& limits) {
+SceneChannels build_channels(const Scene& scene, std::string_view file, const LoadLimits& limits) {
   SceneChannels out;
   detail::ErrorSink sink(out.errors, file, limits.max_errors);
   try {
@@ -192,8 +191,8 @@ SceneChannels build_channels(const Scene& scene, std::string_view file,
   } catch (const std::exception& e) {
     // Only resource exhaustion can get here; the scene is refused rather than half built.
     out.channels.clear();
-    out.errors.push_back({std::string(file), 0, 0, "",
-                          std::string("cannot build the channels: ") + e.what()});
+    out.errors.push_back(
+        {std::string(file), 0, 0, "", std::string("cannot build the channels: ") + e.what()});
   }
   return out;
 }

@@ -84,8 +84,7 @@ class Builder {
       return finish();
     }
     const bool wraps = c_.wraps();
-    const bool pre_repeats =
-        c_.pre() != Extrapolation::hold && c_.pre() != Extrapolation::linear;
+    const bool pre_repeats = c_.pre() != Extrapolation::hold && c_.pre() != Extrapolation::linear;
     const bool post_repeats =
         c_.post() != Extrapolation::hold && c_.post() != Extrapolation::linear;
     if (t0 < a) {

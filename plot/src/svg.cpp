@@ -19,7 +19,7 @@ namespace animcurve {
 namespace {
 
 // Layout, in pixels.
-constexpr double kLeft = 80;          // room for the θ tick labels and the unit
+constexpr double kLeft = 80;  // room for the θ tick labels and the unit
 constexpr double kRight = 22;
 constexpr double kHeaderOneRow = 62;  // title and one row of legend
 constexpr double kLegendRow = 18;     // each further row of legend
@@ -46,9 +46,8 @@ constexpr std::string_view kText = "#2b2f36";
 constexpr std::string_view kMuted = "#6b717b";
 
 // Overlay colours: a qualitative palette, then hues a golden angle apart.
-constexpr std::string_view kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
-                                         "#9467bd", "#8c564b", "#e377c2", "#17becf",
-                                         "#bcbd22", "#7f7f7f"};
+constexpr std::string_view kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                         "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
 
 std::string hex_colour(double r, double g, double b) {
   char buffer[8];
@@ -66,12 +65,18 @@ std::string overlay_colour(std::size_t i) {
   const double c = (1 - std::abs(2 * l - 1)) * s;
   const double x = c * (1 - std::abs(std::fmod(h, 2.0) - 1));
   double r = 0, g = 0, b = 0;
-  if (h < 1) r = c, g = x;
-  else if (h < 2) r = x, g = c;
-  else if (h < 3) g = c, b = x;
-  else if (h < 4) g = x, b = c;
-  else if (h < 5) r = x, b = c;
-  else r = c, b = x;
+  if (h < 1)
+    r = c, g = x;
+  else if (h < 2)
+    r = x, g = c;
+  else if (h < 3)
+    g = c, b = x;
+  else if (h < 4)
+    g = x, b = c;
+  else if (h < 5)
+    r = x, b = c;
+  else
+    r = c, b = x;
   const double m = l - c / 2;
   return hex_colour(r + m, g + m, b + m);
 }
@@ -192,8 +197,8 @@ class PathData {
       line(v[3]);
       return;
     }
-    text_ += "C" + num(v[1].x) + " " + num(v[1].y) + " " + num(v[2].x) + " " + num(v[2].y) +
-             " " + num(v[3].x) + " " + num(v[3].y);
+    text_ += "C" + num(v[1].x) + " " + num(v[1].y) + " " + num(v[2].x) + " " + num(v[2].y) + " " +
+             num(v[3].x) + " " + num(v[3].y);
     end_ = written_ = v[3];
   }
   std::string finish() {
@@ -342,8 +347,7 @@ std::string panel_caption(const Channel& c) {
   if (c.wraps()) {
     s += " · wraps";
   } else {
-    s += " · pre " + std::string(to_string(c.pre())) + ", post " +
-         std::string(to_string(c.post()));
+    s += " · pre " + std::string(to_string(c.pre())) + ", post " + std::string(to_string(c.post()));
   }
   if (!c.repairs().empty()) {
     s += " · " + std::to_string(c.repairs().size()) +
@@ -356,8 +360,8 @@ class Svg {
  public:
   void raw(std::string_view s) { out_ += s; }
   void line(glm::dvec2 a, glm::dvec2 b, std::string_view style) {
-    out_ += "<line x1=\"" + num(a.x) + "\" y1=\"" + num(a.y) + "\" x2=\"" + num(b.x) +
-            "\" y2=\"" + num(b.y) + "\" " + std::string(style) + "/>\n";
+    out_ += "<line x1=\"" + num(a.x) + "\" y1=\"" + num(a.y) + "\" x2=\"" + num(b.x) + "\" y2=\"" +
+            num(b.y) + "\" " + std::string(style) + "/>\n";
   }
   void text(double x, double y, std::string_view content, std::string_view style) {
     out_ += "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" " + std::string(style) + ">" +
@@ -369,17 +373,16 @@ class Svg {
   }
   void square(glm::dvec2 p, double half, std::string_view style) {
     out_ += "<rect x=\"" + num(p.x - half) + "\" y=\"" + num(p.y - half) + "\" width=\"" +
-            num(2 * half) + "\" height=\"" + num(2 * half) + "\" " + std::string(style) +
-            "/>\n";
+            num(2 * half) + "\" height=\"" + num(2 * half) + "\" " + std::string(style) + "/>\n";
   }
   void diamond(glm::dvec2 p, double r, std::string_view style) {
     out_ += "<polygon points=\"" + num(p.x) + "," + num(p.y - r) + " " + num(p.x + r) + "," +
-            num(p.y) + " " + num(p.x) + "," + num(p.y + r) + " " + num(p.x - r) + "," +
-            num(p.y) + "\" " + std::string(style) + "/>\n";
+            num(p.y) + " " + num(p.x) + "," + num(p.y + r) + " " + num(p.x - r) + "," + num(p.y) +
+            "\" " + std::string(style) + "/>\n";
   }
   void rect(double x, double y, double w, double h, std::string_view style) {
-    out_ += "<rect x=\"" + num(x) + "\" y=\"" + num(y) + "\" width=\"" + num(w) +
-            "\" height=\"" + num(h) + "\" " + std::string(style) + "/>\n";
+    out_ += "<rect x=\"" + num(x) + "\" y=\"" + num(y) + "\" width=\"" + num(w) + "\" height=\"" +
+            num(h) + "\" " + std::string(style) + "/>\n";
   }
   std::string& str() { return out_; }
 
@@ -390,7 +393,14 @@ class Svg {
 // --- The legend ------------------------------------------------------------------------------
 
 enum class Marker : std::uint8_t {
-  line, dashed, key, phantom_key, handle, control_point, phantom_control_point, window
+  line,
+  dashed,
+  key,
+  phantom_key,
+  handle,
+  control_point,
+  phantom_control_point,
+  window
 };
 struct LegendItem {
   Marker marker;
@@ -400,10 +410,10 @@ struct LegendItem {
 // Approximate width of a legend item: its marker and its text at 11 px (DejaVu Sans averages
 // about 0.5 em a character; a little more for wide names).
 double item_width(const LegendItem& item) {
-  const double marker = item.marker == Marker::line || item.marker == Marker::dashed ||
-                                item.marker == Marker::window
-                            ? 28
-                            : 12;
+  const double marker =
+      item.marker == Marker::line || item.marker == Marker::dashed || item.marker == Marker::window
+          ? 28
+          : 12;
   return marker + 5.8 * static_cast<double>(item.label.size()) + 16;
 }
 
@@ -494,12 +504,12 @@ Setup setup(std::span<const Channel> channels, const PlotOptions& options) {
                         std::string(kHandleColour)});
   }
   if (control_points) {
-    s.legend.push_back({Marker::control_point, "control point (de Boor)",
-                        std::string(kHandleColour)});
+    s.legend.push_back(
+        {Marker::control_point, "control point (de Boor)", std::string(kHandleColour)});
   }
   if (phantom_controls) {
-    s.legend.push_back({Marker::phantom_control_point, "phantom control point",
-                        std::string(kHandleColour)});
+    s.legend.push_back(
+        {Marker::phantom_control_point, "phantom control point", std::string(kHandleColour)});
   }
   if (s.loop_length > 0) {
     s.legend.push_back({Marker::window, options.loop ? "loop window [0, L]" : "animation [0, L]",
@@ -553,8 +563,8 @@ void draw_legend(const Setup& s, Svg& svg) {
         advance = 28;
         break;
       case Marker::dashed:
-        svg.line({x, y}, {x + 22, y}, "stroke=\"" + item.colour +
-                                          "\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\"");
+        svg.line({x, y}, {x + 22, y},
+                 "stroke=\"" + item.colour + "\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\"");
         advance = 28;
         break;
       case Marker::key: svg.circle({x + 4, y}, 3.5, fill); break;
@@ -565,8 +575,9 @@ void draw_legend(const Setup& s, Svg& svg) {
         svg.diamond({x + 4, y}, 3.8, hollow + " opacity=\"0.45\"");
         break;
       case Marker::window:
-        svg.rect(x, y - 6, 22, 12, "fill=\"" + std::string(kWindowFill) + "\" stroke=\"" +
-                                       item.colour + "\" stroke-dasharray=\"3 2\"");
+        svg.rect(x, y - 6, 22, 12,
+                 "fill=\"" + std::string(kWindowFill) + "\" stroke=\"" + item.colour +
+                     "\" stroke-dasharray=\"3 2\"");
         advance = 28;
         break;
     }
@@ -589,8 +600,8 @@ struct Styles {
 void draw_handles(const std::vector<Handle>& handles, const Frame& f, const Styles& st, Svg& svg) {
   const std::string handle_colour = st.overlay ? st.colour : std::string(kHandleColour);
   const std::string opacity = st.overlay ? " opacity=\"0.6\"" : "";
-  const std::string handle_line = "class=\"handle-line\" stroke=\"" + handle_colour +
-                                  "\" stroke-width=\"1\"" + opacity;
+  const std::string handle_line =
+      "class=\"handle-line\" stroke=\"" + handle_colour + "\" stroke-width=\"1\"" + opacity;
   const std::string handle_dot = "class=\"handle\" fill=\"#ffffff\" stroke=\"" + handle_colour +
                                  "\" stroke-width=\"1.2\"" + opacity;
   for (const Handle& h : handles) svg.line(f(h.key), f(h.end), handle_line);
@@ -612,8 +623,8 @@ void draw_control_polygon(const Channel& c, const Frame& f, const Styles& st, Sv
       }
     }
   }
-  svg.raw("<polyline class=\"control-polygon\" points=\"" + points +
-          "\" fill=\"none\" stroke=\"" + colour + "\" stroke-width=\"1\" stroke-dasharray=\"3 3\"" +
+  svg.raw("<polyline class=\"control-polygon\" points=\"" + points + "\" fill=\"none\" stroke=\"" +
+          colour + "\" stroke-width=\"1\" stroke-dasharray=\"3 3\"" +
           (st.overlay ? " opacity=\"0.6\"" : "") + "/>\n");
 }
 
@@ -621,8 +632,8 @@ void draw_control_polygon(const Channel& c, const Frame& f, const Styles& st, Sv
 void draw_control_points(const Channel& c, const Frame& f, const Styles& st, Svg& svg) {
   if (!is_bspline(c)) return;
   const std::string colour = st.overlay ? st.colour : std::string(kHandleColour);
-  const std::string control_style = "class=\"control-point\" fill=\"#ffffff\" stroke=\"" +
-                                    colour + "\" stroke-width=\"1.3\"";
+  const std::string control_style =
+      "class=\"control-point\" fill=\"#ffffff\" stroke=\"" + colour + "\" stroke-width=\"1.3\"";
   for (glm::dvec2 p : c.points()) {
     if (p.x >= f.t0 && p.x <= f.t1) svg.diamond(f(p), 4, control_style);
   }
@@ -694,16 +705,16 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
   const std::string title = options.title.empty() ? std::string("animcurve plot") : options.title;
   svg.raw("<title>" + xml_escape(title) + "</title>\n");
   svg.rect(0, 0, width, height, "fill=\"#ffffff\"");
-  svg.text(kLeft, 26, title, "class=\"title\" font-size=\"17\" font-weight=\"bold\" fill=\"" +
-                                 std::string(kText) + "\"");
+  svg.text(
+      kLeft, 26, title,
+      "class=\"title\" font-size=\"17\" font-weight=\"bold\" fill=\"" + std::string(kText) + "\"");
   draw_legend(s, svg);
 
   const double x0 = kLeft, x1 = width - kRight;
   const double px_per_t = (x1 - x0) / (t1 - t0);
   const int samples = static_cast<int>(std::clamp((x1 - x0) * 2, 100.0, 4000.0));
   const Ticks time_ticks = make_ticks(t0, t1, std::max(2.0, (x1 - x0) / 90));
-  const std::string tick_label_style =
-      "font-size=\"10.5\" fill=\"" + std::string(kMuted) + "\"";
+  const std::string tick_label_style = "font-size=\"10.5\" fill=\"" + std::string(kMuted) + "\"";
 
   std::vector<std::vector<Handle>> handles;
   handles.reserve(channels.size());
@@ -734,10 +745,10 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
     const std::string clip = "clip" + std::to_string(panel);
 
     svg.raw("<g class=\"panel\">\n");
-    svg.raw("<defs><clipPath id=\"" + clip + "\"><rect x=\"" + num(f.x0) + "\" y=\"" +
-            num(f.y0) + "\" width=\"" + num(f.x1 - f.x0) + "\" height=\"" + num(f.y1 - f.y0) +
-            "\"/></clipPath><clipPath id=\"" + clip + "m\"><rect x=\"" + num(f.x0 - 5) +
-            "\" y=\"" + num(f.y0 - 5) + "\" width=\"" + num(f.x1 - f.x0 + 10) + "\" height=\"" +
+    svg.raw("<defs><clipPath id=\"" + clip + "\"><rect x=\"" + num(f.x0) + "\" y=\"" + num(f.y0) +
+            "\" width=\"" + num(f.x1 - f.x0) + "\" height=\"" + num(f.y1 - f.y0) +
+            "\"/></clipPath><clipPath id=\"" + clip + "m\"><rect x=\"" + num(f.x0 - 5) + "\" y=\"" +
+            num(f.y0 - 5) + "\" width=\"" + num(f.x1 - f.x0 + 10) + "\" height=\"" +
             num(f.y1 - f.y0 + 10) + "\"/></clipPath></defs>\n");
     std::string name, caption;
     if (overlay) {
@@ -747,11 +758,10 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
       name = shown[0]->name();
       caption = panel_caption(*shown[0]);
     }
-    svg.raw("<text x=\"" + num(f.x0) + "\" y=\"" + num(top + 17) +
-            "\" font-size=\"13\" fill=\"" + std::string(kText) +
-            "\"><tspan font-weight=\"bold\">" + xml_escape(name) + "</tspan><tspan fill=\"" +
-            std::string(kMuted) + "\" font-size=\"11.5\">   " + xml_escape(caption) +
-            "</tspan></text>\n");
+    svg.raw("<text x=\"" + num(f.x0) + "\" y=\"" + num(top + 17) + "\" font-size=\"13\" fill=\"" +
+            std::string(kText) + "\"><tspan font-weight=\"bold\">" + xml_escape(name) +
+            "</tspan><tspan fill=\"" + std::string(kMuted) + "\" font-size=\"11.5\">   " +
+            xml_escape(caption) + "</tspan></text>\n");
 
     // Background, [0, L] window, grid.
     const Ticks value_ticks = make_ticks(lo, hi, std::max(2.0, s.plot_height / 38));
@@ -792,9 +802,11 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
     // range and the whole-or-not-at-all rule), then cut at the plot area the control polygons,
     // extrapolation and curves, then the markers (cut a few pixels outside it, so that a key on
     // its edge stays whole).
-    for (std::size_t k = 0; k < shown.size(); ++k) draw_handles(*shown_handles[k], f, style(k), svg);
+    for (std::size_t k = 0; k < shown.size(); ++k)
+      draw_handles(*shown_handles[k], f, style(k), svg);
     svg.raw("<g clip-path=\"url(#" + clip + ")\">\n");
-    for (std::size_t k = 0; k < shown.size(); ++k) draw_control_polygon(*shown[k], f, style(k), svg);
+    for (std::size_t k = 0; k < shown.size(); ++k)
+      draw_control_polygon(*shown[k], f, style(k), svg);
     for (std::size_t k = 0; k < shown.size(); ++k) {
       const std::string d = path_of(pieces[k], false, f);
       if (d.empty()) continue;
@@ -822,15 +834,16 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
       if (!is_bspline(c)) {
         for (glm::dvec2 p : c.phantoms()) {
           if (p.x >= t0 && p.x <= t1) {
-            svg.circle(f(p), 3.6, "class=\"phantom\" fill=\"" + colour +
-                                      "\" opacity=\"0.3\" stroke=\"#ffffff\" stroke-width=\"1\"");
+            svg.circle(f(p), 3.6,
+                       "class=\"phantom\" fill=\"" + colour +
+                           "\" opacity=\"0.3\" stroke=\"#ffffff\" stroke-width=\"1\"");
           }
         }
       }
       for (glm::dvec2 p : drawn_keys(c)) {
         if (p.x >= t0 && p.x <= t1) {
-          svg.circle(f(p), 3.6, "class=\"key\" fill=\"" + colour +
-                                    "\" stroke=\"#ffffff\" stroke-width=\"1\"");
+          svg.circle(f(p), 3.6,
+                     "class=\"key\" fill=\"" + colour + "\" stroke=\"#ffffff\" stroke-width=\"1\"");
         }
       }
     }
@@ -854,8 +867,8 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
               std::string(kMuted) + "\">" + xml_escape(unit) + "</text>\n");
     }
     if (loop_length > 0 && loop_length >= t0 && loop_length <= t1) {
-      svg.text(f.x(loop_length) + 3, f.y0 + 11, "L", "font-size=\"10\" font-style=\"italic\" fill=\"" +
-                                                  std::string(kWindowEdge) + "\"");
+      svg.text(f.x(loop_length) + 3, f.y0 + 11, "L",
+               "font-size=\"10\" font-style=\"italic\" fill=\"" + std::string(kWindowEdge) + "\"");
     }
     svg.raw("</g>\n");
   }

@@ -119,8 +119,8 @@ void key_times(const Channel& c, double r0, double r1, std::vector<double>& out)
     if (k == 0) continue;
     const Extrapolation mode = k < 0 ? c.pre() : c.post();
     if (!c.wraps() && !repeats(mode)) continue;
-    const bool mirrored = !c.wraps() && mode == Extrapolation::oscillate &&
-                          std::fmod(std::abs(k), 2.0) == 1.0;
+    const bool mirrored =
+        !c.wraps() && mode == Extrapolation::oscillate && std::fmod(std::abs(k), 2.0) == 1.0;
     for (glm::dvec2 key : c.keys()) take(mirrored ? a + k * span + b - key.x : key.x + k * span);
   }
 }
@@ -151,12 +151,13 @@ const char* region_code(CurvePiece::Region r) {
   return "i";
 }
 
-void channel_json(std::string& out, const Channel& c, std::string_view unit,
-                  const ViewOptions& o, double r0, double r1, double frame_width,
-                  const Grid& grid, const std::vector<double>& specials) {
+void channel_json(std::string& out, const Channel& c, std::string_view unit, const ViewOptions& o,
+                  double r0, double r1, double frame_width, const Grid& grid,
+                  const std::vector<double>& specials) {
   out += "{\"name\":" + json_string(c.name());
   out += ",\"unit\":" + json_string(unit);
-  out += ",\"curve\":" + json_string(c.key_form() ? std::string_view("keys") : to_string(c.curve()));
+  out +=
+      ",\"curve\":" + json_string(c.key_form() ? std::string_view("keys") : to_string(c.curve()));
   out += c.wraps() ? ",\"wraps\":true" : ",\"wraps\":false";
   out += ",\"pre\":" + json_string(to_string(c.pre()));
   out += ",\"post\":" + json_string(to_string(c.post()));
@@ -314,11 +315,10 @@ std::string view_html(std::span<const Channel> channels, const ViewOptions& o) {
     r0 = f0;
     r1 = f1;
   }
-  const double per_channel =
-      channels.empty()
-          ? kMaxGridPerChannel
-          : std::clamp(kGridBudget / static_cast<double>(channels.size()), kMinGridPerChannel,
-                       kMaxGridPerChannel);
+  const double per_channel = channels.empty()
+                                 ? kMaxGridPerChannel
+                                 : std::clamp(kGridBudget / static_cast<double>(channels.size()),
+                                              kMinGridPerChannel, kMaxGridPerChannel);
   const Grid grid = make_grid(r0, r1, per_channel);
 
   std::vector<double> specials = {0.0, duration};

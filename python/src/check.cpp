@@ -91,7 +91,8 @@ py::dict check(const PyScene& s, std::optional<bool> loop, bool strict) {
   out["fps"] = s.scene.fps;
   out["loop"] = looping;
   py::list list;
-  for (std::size_t i = 0; i < channels.size(); ++i) list.append(channel_report(channels[i], findings.channels[i]));
+  for (std::size_t i = 0; i < channels.size(); ++i)
+    list.append(channel_report(channels[i], findings.channels[i]));
   out["channels"] = list;
   py::list warnings;
   for (std::size_t i = 0; i < channels.size(); ++i) {
@@ -110,8 +111,7 @@ py::dict check(const PyScene& s, std::optional<bool> loop, bool strict) {
 }  // namespace
 
 void bind_check(py::module_& m) {
-  m.def("check", &check, py::arg("scene"), py::arg("loop") = py::none(),
-        py::arg("strict") = false,
+  m.def("check", &check, py::arg("scene"), py::arg("loop") = py::none(), py::arg("strict") = false,
         "The report of `animcurve check --format json` as a dict: ok, name, duration, fps, loop "
         "and per channel name, curve, keys (the count), start, end, wraps, pre and post (open "
         "channels), repairs, jumps, dropped_closing_key and, when played as a loop, seam "

@@ -41,8 +41,8 @@ struct PyScene {
   Scene scene;
   std::string file;  // the name errors and reports use
   std::shared_ptr<const std::vector<Channel>> channels;
-  py::object mapping;                       // Scene.channels, made on first use
-  std::shared_ptr<const Sampler> sampler;   // Scene.eval(runtime=True), compiled on first use
+  py::object mapping;                      // Scene.channels, made on first use
+  std::shared_ptr<const Sampler> sampler;  // Scene.eval(runtime=True), compiled on first use
 
   PyChannel channel(std::size_t i) const {
     // Shares ownership of the scene's channel vector, so a Channel outlives its Scene.

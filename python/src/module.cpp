@@ -34,8 +34,8 @@ void require_finite(const Times& times, const char* name) {
   const double* t = times.data();
   for (std::size_t i = 0; i < times.size(); ++i) {
     if (std::isfinite(t[i])) continue;
-    std::string where = times.scalar ? std::string(name)
-                                     : std::string(name) + "[" + std::to_string(i) + "]";
+    std::string where =
+        times.scalar ? std::string(name) : std::string(name) + "[" + std::to_string(i) + "]";
     if (!times.scalar && times.array.ndim() != 1) {
       where = std::string(name) + ".flat[" + std::to_string(i) + "]";
     }
@@ -54,7 +54,7 @@ bool is_array_like(py::handle t) {
 py::object as_float64_array(py::handle t) {
   try {
     return py::module_::import("numpy").attr("asarray")(t, py::arg("dtype") = "float64",
-                                                         py::arg("order") = "C");
+                                                        py::arg("order") = "C");
   } catch (py::error_already_set&) {
     return py::object();
   }
@@ -373,14 +373,16 @@ std::vector<std::size_t> pick_channels(const PyScene& s, py::handle names) {
     const auto track = std::find_if(s.scene.tracks.begin(), s.scene.tracks.end(),
                                     [&](const Track& t) { return t.name == name; });
     if (track == s.scene.tracks.end()) throw py::key_error(unknown_channel_message(channels, name));
-    for (std::size_t c = 0; c < component_count(track->type); ++c) picked.push_back(track->first + c);
+    for (std::size_t c = 0; c < component_count(track->type); ++c)
+      picked.push_back(track->first + c);
   }
   return picked;
 }
 
 // The quaternion track each picked channel belongs to (nullptr for the others): its values are
 // the track's, normalised (docs/channels.md, "Tracks"), as `animcurve eval` prints them.
-std::vector<const Track*> quaternion_tracks(const PyScene& s, const std::vector<std::size_t>& picked) {
+std::vector<const Track*> quaternion_tracks(const PyScene& s,
+                                            const std::vector<std::size_t>& picked) {
   std::vector<const Track*> out(picked.size(), nullptr);
   for (std::size_t k = 0; k < picked.size(); ++k) {
     for (const Track& t : s.scene.tracks) {
@@ -401,10 +403,10 @@ void fill_values(const PyScene& s, const double* t, std::size_t count,
   if (!runtime) {
     for (std::size_t f = 0; f < count; ++f) {
       for (std::size_t k = 0; k < width; ++k) {
-        o[f * width + k] =
-            quats[k] != nullptr
-                ? evaluate_track(channels, *quats[k], t[f])[static_cast<int>(picked[k] - quats[k]->first)]
-                : channels[picked[k]].value(t[f]);
+        o[f * width + k] = quats[k] != nullptr
+                               ? evaluate_track(channels, *quats[k],
+                                                t[f])[static_cast<int>(picked[k] - quats[k]->first)]
+                               : channels[picked[k]].value(t[f]);
       }
     }
     return;
@@ -419,13 +421,13 @@ void fill_values(const PyScene& s, const double* t, std::size_t count,
       // A value beyond float's range cannot come from the sampler: the exact value stands in
       // for the infinity, as `animcurve eval --runtime` prints it.
       const float v = row[picked[k]];
-      o[f * width + k] = std::isfinite(v) ? static_cast<double>(v) : channels[picked[k]].value(t[f]);
+      o[f * width + k] =
+          std::isfinite(v) ? static_cast<double>(v) : channels[picked[k]].value(t[f]);
     }
   }
 }
 
-py::array_t<double> eval_scene(PyScene& s, py::handle times_arg, py::handle names,
-                               bool runtime) {
+py::array_t<double> eval_scene(PyScene& s, py::handle times_arg, py::handle names, bool runtime) {
   std::vector<double> frames;
   Times times;
   if (times_arg.is_none()) {
@@ -523,9 +525,10 @@ PYBIND11_MODULE(_animcurve, m) {
       "One animated value θ(t). value() and derivative() are exact (double precision) for any "
       "finite time. Channels come from a Scene or are built in code by from_points / from_keys.")
       .def_property_readonly("name", [](const ap::PyChannel& c) { return c->name(); })
-      .def_property_readonly("curve", [](const ap::PyChannel& c) { return ap::curve_name(*c); },
-                             "The curve type ('linear', 'bezier', …), 'keys' for a key-form "
-                             "channel.")
+      .def_property_readonly(
+          "curve", [](const ap::PyChannel& c) { return ap::curve_name(*c); },
+          "The curve type ('linear', 'bezier', …), 'keys' for a key-form "
+          "channel.")
       .def_property_readonly("key_form", [](const ap::PyChannel& c) { return c->key_form(); })
       .def_property_readonly("wraps", [](const ap::PyChannel& c) { return c->wraps(); })
       .def_property_readonly("period", [](const ap::PyChannel& c) { return c->period(); })
@@ -612,14 +615,14 @@ PYBIND11_MODULE(_animcurve, m) {
       .def_property_readonly("fps", [](const ap::PyScene& s) { return s.scene.fps; })
       .def_property_readonly("loop", [](const ap::PyScene& s) { return s.scene.loop; })
       .def_property_readonly("version", [](const ap::PyScene& s) { return s.scene.version; })
-      .def_property_readonly("file", [](const ap::PyScene& s) { return s.file; },
-                             "The name the scene was loaded under (a path, or loads()' name).")
       .def_property_readonly(
-          "extras",
-          [](const ap::PyScene& s) {
-            if (s.scene.extras.empty()) return py::object(py::none());
-            return ap::json_to_python(nlohmann::json::parse(s.scene.extras));
-          })
+          "file", [](const ap::PyScene& s) { return s.file; },
+          "The name the scene was loaded under (a path, or loads()' name).")
+      .def_property_readonly("extras",
+                             [](const ap::PyScene& s) {
+                               if (s.scene.extras.empty()) return py::object(py::none());
+                               return ap::json_to_python(nlohmann::json::parse(s.scene.extras));
+                             })
       .def_property_readonly(
           "channels",
           [](ap::PyScene& s) {
@@ -671,8 +674,9 @@ PYBIND11_MODULE(_animcurve, m) {
            "Exact double values by default; runtime=True gives what the float runtime Sampler "
            "returns, each float widened exactly to float64 (a value beyond float's range is "
            "the exact double instead of an infinity, as `animcurve eval --runtime` prints it).")
-      .def("to_json", [](const ap::PyScene& s) { return animcurve::save_scene(s.scene); },
-           "The scene as JSON text (save_scene): every member explicit; loads() gives it back.")
+      .def(
+          "to_json", [](const ap::PyScene& s) { return animcurve::save_scene(s.scene); },
+          "The scene as JSON text (save_scene): every member explicit; loads() gives it back.")
       .def(
           "save",
           [](const ap::PyScene& s, py::handle path) {
@@ -700,8 +704,7 @@ PYBIND11_MODULE(_animcurve, m) {
         "Loads a scene file (str or os.PathLike; '-' is standard input) and builds its "
         "channels. Raises SceneError.");
   m.def(
-      "loads",
-      [](py::handle text, const std::string& file) { return ap::load_text(text, file); },
+      "loads", [](py::handle text, const std::string& file) { return ap::load_text(text, file); },
       arg("text"), arg("file") = "<string>",
       "Loads a scene from its JSON text (str or bytes); `file` names it in errors. Raises "
       "SceneError.");

@@ -32,8 +32,9 @@ class CursorUse {
  public:
   explicit CursorUse(PyCursor& c) : c_(c) {
     if (c_.busy) {
-      throw std::runtime_error("this Cursor is in use by another thread; each thread needs its "
-                               "own cursor (Sampler.cursor())");
+      throw std::runtime_error(
+          "this Cursor is in use by another thread; each thread needs its "
+          "own cursor (Sampler.cursor())");
     }
     c_.busy = true;
   }
@@ -71,13 +72,14 @@ class FloatBuffer {
     }
     if (view_.v.readonly) throw py::value_error("out is read-only; pass a writable array");
     if (PyBuffer_IsContiguous(&view_.v, 'C') == 0) {
-      throw py::value_error("out must be C-contiguous (a slice with steps or a transposed "
-                            "array is not); pass numpy.ascontiguousarray(out) or a fresh array");
+      throw py::value_error(
+          "out must be C-contiguous (a slice with steps or a transposed "
+          "array is not); pass numpy.ascontiguousarray(out) or a fresh array");
     }
     const auto n = static_cast<std::size_t>(view_.v.len / 4);
     if (n != count) {
-      throw py::value_error("out has " + std::to_string(n) + " elements; it must have " +
-                            expected + " = " + std::to_string(count));
+      throw py::value_error("out has " + std::to_string(n) + " elements; it must have " + expected +
+                            " = " + std::to_string(count));
     }
   }
   std::span<float> span() const {
@@ -174,8 +176,9 @@ std::unique_ptr<PySampler> make_sampler(py::handle source, double tolerance,
 py::object sample(const PySampler& s, py::handle t_arg, PyCursor& cursor, py::handle out) {
   const double t = finite_time(t_arg);
   const std::size_t count = s.sampler->channel_count();
-  py::object target = out.is_none() ? py::object(py::array_t<float>(static_cast<py::ssize_t>(count)))
-                                    : py::reinterpret_borrow<py::object>(out);
+  py::object target = out.is_none()
+                          ? py::object(py::array_t<float>(static_cast<py::ssize_t>(count)))
+                          : py::reinterpret_borrow<py::object>(out);
   const FloatBuffer buffer(target, count, "channel_count elements");
   const CursorUse use(cursor);
   {
@@ -190,10 +193,10 @@ py::object sample_frames(const PySampler& s, py::handle times_arg, PyCursor& cur
   const Times times = to_time_list(times_arg, "times");
   const std::size_t count = s.sampler->channel_count();
   const std::size_t frames = times.size();
-  py::object target =
-      out.is_none() ? py::object(py::array_t<float>(
-                          {static_cast<py::ssize_t>(frames), static_cast<py::ssize_t>(count)}))
-                    : py::reinterpret_borrow<py::object>(out);
+  py::object target = out.is_none()
+                          ? py::object(py::array_t<float>({static_cast<py::ssize_t>(frames),
+                                                           static_cast<py::ssize_t>(count)}))
+                          : py::reinterpret_borrow<py::object>(out);
   const FloatBuffer buffer(target, frames * count, "len(times) × channel_count elements");
   const CursorUse use(cursor);
   {
@@ -225,21 +228,22 @@ void bind_sampler(py::module_& m) {
            "has), 'avx512', 'avx2' or 'portable' (ValueError for one the CPU lacks).")
       .def_property_readonly("channel_count",
                              [](const PySampler& s) { return s.sampler->channel_count(); })
-      .def_property_readonly("channel_names", [](const PySampler& s) { return s.names; },
-                             "The channels' names, in the order sample() writes them.")
-      .def_property_readonly("kernel", [](const PySampler& s) { return s.sampler->kernel(); },
-                             "'avx512', 'avx2' or 'portable': the instruction set of the hot "
-                             "loop.")
-      .def_property_readonly("tolerance",
-                             [](const PySampler& s) { return s.sampler->tolerance(); },
-                             "The relative accuracy bound the pieces were fitted to.")
-      .def_property_readonly("segment_count",
-                             [](const PySampler& s) { return s.sampler->segment_count(); },
-                             "The number of compiled pieces.")
+      .def_property_readonly(
+          "channel_names", [](const PySampler& s) { return s.names; },
+          "The channels' names, in the order sample() writes them.")
+      .def_property_readonly(
+          "kernel", [](const PySampler& s) { return s.sampler->kernel(); },
+          "'avx512', 'avx2' or 'portable': the instruction set of the hot "
+          "loop.")
+      .def_property_readonly(
+          "tolerance", [](const PySampler& s) { return s.sampler->tolerance(); },
+          "The relative accuracy bound the pieces were fitted to.")
+      .def_property_readonly(
+          "segment_count", [](const PySampler& s) { return s.sampler->segment_count(); },
+          "The number of compiled pieces.")
       .def_property_readonly("memory_bytes",
                              [](const PySampler& s) { return s.sampler->memory_bytes(); })
-      .def_property_readonly("fit_error",
-                             [](const PySampler& s) { return s.sampler->fit_error(); })
+      .def_property_readonly("fit_error", [](const PySampler& s) { return s.sampler->fit_error(); })
       .def(
           "cursor",
           [](const PySampler& s) {
@@ -259,9 +263,8 @@ void bind_sampler(py::module_& m) {
            "channel_count elements (row f is times[f]); returns out, or with out=None a new "
            "(len(times), channel_count) float32 array.")
       .def("__repr__", [](const PySampler& s) {
-        return "<animcurve.Sampler: " + std::to_string(s.sampler->channel_count()) +
-               " channels, " + std::to_string(s.sampler->segment_count()) + " pieces, " +
-               s.sampler->kernel() + ">";
+        return "<animcurve.Sampler: " + std::to_string(s.sampler->channel_count()) + " channels, " +
+               std::to_string(s.sampler->segment_count()) + " pieces, " + s.sampler->kernel() + ">";
       });
 }
 

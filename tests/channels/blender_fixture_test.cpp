@@ -108,8 +108,8 @@ TEST_P(BlenderFixture, SamplesMatchBlender) {
       }
     }
     EXPECT_LE(worst, tol) << GetParam() << " channel " << name << ": at frame " << worst_frame
-                          << " Blender gives " << want_there << ", we give " << got_there
-                          << " (" << samples.size() << " samples)";
+                          << " Blender gives " << want_there << ", we give " << got_there << " ("
+                          << samples.size() << " samples)";
   }
 }
 
@@ -148,17 +148,17 @@ TEST_P(BlenderFixture, HandlesMatchBlender) {
       const double got[4] = {v1.x * loaded.fps, v1.y, v2.x * loaded.fps, v2.y};
       for (int i = 0; i < 4; i += 2) {
         const double xtol = 2e-5 * std::max(1.0, std::abs(want[i]));
-        EXPECT_NEAR(got[i], want[i], xtol)
-            << GetParam() << " " << name << " segment from key " << k << (i ? " in" : " out")
-            << " handle frame";
+        EXPECT_NEAR(got[i], want[i], xtol) << GetParam() << " " << name << " segment from key " << k
+                                           << (i ? " in" : " out") << " handle frame";
         EXPECT_NEAR(got[i + 1], want[i + 1], ytol)
             << GetParam() << " " << name << " segment from key " << k << (i ? " in" : " out")
             << " handle value";
       }
       ++compared;
     }
-    const bool any_bezier = std::any_of(c->segments().begin(), c->segments().end(),
-                                        [](const Segment& s) { return s.kind == SegmentKind::bezier; });
+    const bool any_bezier =
+        std::any_of(c->segments().begin(), c->segments().end(),
+                    [](const Segment& s) { return s.kind == SegmentKind::bezier; });
     EXPECT_EQ(compared > 0, any_bezier) << name;
   }
 }

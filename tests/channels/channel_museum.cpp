@@ -43,46 +43,59 @@ std::vector<Exhibit> museum() {
     m.push_back({std::move(name), std::move(why), std::move(s)});
   };
   using C = CurveType;
-  add("RegressiveS", "both handles reach past the other key, so t(u) runs backwards in the middle and θ(t) "
+  add("RegressiveS",
+      "both handles reach past the other key, so t(u) runs backwards in the middle and θ(t) "
       "would have three values there",
       make(C::bezier, {{0, 0}, {1.6, 1}, {-0.6, 0}, {1, 1}}));
   add("BoldS", "L1 > 1 yet inside the ellipse: t' stays positive, so a repair here would be a bug",
       make(C::bezier, {{0, 0}, {1.1, 1}, {0.7, -0.5}, {1, 1}}));
-  add("CornerJustInside", "on the 4/3–1/3 tip of the region t' has a near-double root: the inversion works "
+  add("CornerJustInside",
+      "on the 4/3–1/3 tip of the region t' has a near-double root: the inversion works "
       "with a t' that all but vanishes mid-segment",
       make(C::bezier, {{0, 0}, {4.0 / 3.0 - 1e-9, 1}, {2.0 / 3.0, 0}, {1, 1}}));
-  add("CornerBeyond", "L1 > 4/3 cannot be reached keeping L1, so keep-start must jump to exactly (4/3, 1/3), "
+  add("CornerBeyond",
+      "L1 > 4/3 cannot be reached keeping L1, so keep-start must jump to exactly (4/3, 1/3), "
       "where t' touches zero",
       make(C::bezier, {{0, 0}, {1.6, 1.2}, {0.4, 0.5}, {1, 1}}));
-  add("NearVertical", "t'(0) = 3e-12: the slope at the key is ~1e12 and the inversion must not lose θ near it",
+  add("NearVertical",
+      "t'(0) = 3e-12: the slope at the key is ~1e12 and the inversion must not lose θ near it",
       make(C::bezier, {{0, 0}, {1e-12, 1}, {0.7, 1}, {1, 0.5}}));
   add("Vertical", "t'(0) = 0 with θ' ≠ 0: the slope is +∞ exactly, never NaN",
       make(C::bezier, {{0, 0}, {0, 1}, {0.7, 1}, {1, 0.5}, {1.3, 0}, {2, 0.2}, {2, 1}}));
-  add("BackwardHandle", "a handle pointing back in time folds t(u) over; it must be collapsed and reported",
+  add("BackwardHandle",
+      "a handle pointing back in time folds t(u) over; it must be collapsed and reported",
       make(C::bezier, {{0, 0}, {-0.5, 1}, {0.6, 1}, {1, 0}, {1.4, -1}, {2.3, 0}, {2, 0.5}}));
-  add("KeysNanoApartLinear", "a segment 1e-9 wide: the slope is huge and Δ is at the edge of the time's "
+  add("KeysNanoApartLinear",
+      "a segment 1e-9 wide: the slope is huge and Δ is at the edge of the time's "
       "precision",
       make(C::linear, {{0, 0}, {1e-9, 1}, {1, 0}}));
-  add("KeysNanoApartCatmullRom", "tangents from the wide neighbour make the tiny segment's widths ~1e8: "
+  add("KeysNanoApartCatmullRom",
+      "tangents from the wide neighbour make the tiny segment's widths ~1e8: "
       "the repair must bring them back without NaN",
       make(C::catmull_rom, {{0, 0}, {1e-9, 1}, {1, 0}, {2, 1}}));
-  add("KeysNanoApartC2", "the natural spline's tangents across a 1e-9 gap are wildly uneven and can point "
+  add("KeysNanoApartC2",
+      "the natural spline's tangents across a 1e-9 gap are wildly uneven and can point "
       "backwards in time",
       make(C::c2_interpolating, {{0, 0}, {1e-9, 1}, {1, 0}, {2, 1}}));
   add("KeysNanoApartHermite", "finite-difference slopes across a 1e-9 gap are ~1e9",
       make(C::hermite, {{0, 0}, {1e-9, 1}, {1, 0}, {2, 1}}));
-  add("TimesNearMillion", "at t ≈ 1e6 a double resolves ~1e-10, so only ~9 digits of the position inside "
+  add("TimesNearMillion",
+      "at t ≈ 1e6 a double resolves ~1e-10, so only ~9 digits of the position inside "
       "a 0.25-wide segment survive",
-      make(C::catmull_rom, {{1e6, 0}, {1e6 + 0.25, 1}, {1e6 + 0.5, -1}, {1e6 + 0.75, 0.5}, {1e6 + 1, 0}}));
-  add("TimesNearMillionBezier", "inverting t(u) at 1e6 with handles: bisection and Newton both stall at "
+      make(C::catmull_rom,
+           {{1e6, 0}, {1e6 + 0.25, 1}, {1e6 + 0.5, -1}, {1e6 + 0.75, 0.5}, {1e6 + 1, 0}}));
+  add("TimesNearMillionBezier",
+      "inverting t(u) at 1e6 with handles: bisection and Newton both stall at "
       "the time's ulp",
       make(C::bezier, {{1e6, 0}, {1e6 + 0.2, 1}, {1e6 + 0.3, 1}, {1e6 + 0.5, 0}}));
-  add("ValuesNear1e30", "θ ≈ 1e30: tolerances must be relative, and squared or cubed intermediates must not "
+  add("ValuesNear1e30",
+      "θ ≈ 1e30: tolerances must be relative, and squared or cubed intermediates must not "
       "overflow",
       make(C::c2_interpolating, {{0, 1e30}, {1, -2e30}, {2, 3e30}, {3, 1e30}}));
   add("ValuesNear1e30Hermite", "auto slopes of 1e30 per second times the interval must stay finite",
       make(C::hermite, {{0, 1e30}, {1, -2e30}, {2, 3e30}}));
-  add("CatmullRomTensionZero", "zero tangents stop the curve at every key, so dθ/dt there is 0/0 and must "
+  add("CatmullRomTensionZero",
+      "zero tangents stop the curve at every key, so dθ/dt there is 0/0 and must "
       "come from the limit",
       [] {
         ChannelSpec s = make(C::catmull_rom, {{0, 0}, {1, 2}, {2, 2}, {3, 5}});
@@ -95,7 +108,8 @@ std::vector<Exhibit> museum() {
         s.tension = 1;
         return s;
       }());
-  add("BSplineUnevenDeBoor", "very uneven de Boor points never regress, and the tripled ends stop the curve",
+  add("BSplineUnevenDeBoor",
+      "very uneven de Boor points never regress, and the tripled ends stop the curve",
       make(C::b_spline, {{0, 0}, {0.001, 3}, {5, -1}, {5.002, 1}}));
   add("HermiteSteepGivenSlopes", "slopes of ±1e6 make θ swing far beyond the keys between them",
       [] {
@@ -104,16 +118,19 @@ std::vector<Exhibit> museum() {
         s.slopes = {{1e6, 1e6}, {-1e6, 1e6}, {0, -1e6}};
         return s;
       }());
-  add("StepWrapped", "the step's closing segment runs to the phantom key at t0 + L and the left limit at "
+  add("StepWrapped",
+      "the step's closing segment runs to the phantom key at t0 + L and the left limit at "
       "the seam is the last key's value",
       make(C::step, {{0, 1}, {1, 2}, {2, 3}}, 3.5));
-  add("BezierClosingHandles", "a multiple-of-three point count turns the last two points into the handles "
+  add("BezierClosingHandles",
+      "a multiple-of-three point count turns the last two points into the handles "
       "of the closing segment, which here also regress",
       make(C::bezier, {{0, 0}, {0.5, 1}, {1, 1}, {1.5, 0}, {4.5, -1}, {0.5, -1}}, 3.0));
   // The smallest channels of every type, open and wrapped.
   for (CurveType c : reference::kAllCurves) {
     const std::string n(to_string(c));
-    add("TwoPoint_" + n, "no interior keys and no real neighbours: every phantom / reflection rule is used "
+    add("TwoPoint_" + n,
+        "no interior keys and no real neighbours: every phantom / reflection rule is used "
         "at once",
         make(c, {{0.5, -1}, {2, 3}}));
     add("TwoPointWrapped_" + n, "two keys and their phantoms are the whole loop",
@@ -136,7 +153,8 @@ class Museum : public ::testing::TestWithParam<Exhibit> {};
 
 TEST_P(Museum, MatchesReferenceInEveryModeWithoutNaN) {
   for (RegressionMode mode : kModes)
-    for (Extrapolation ex : {Extrapolation::hold, Extrapolation::linear, Extrapolation::oscillate}) {
+    for (Extrapolation ex :
+         {Extrapolation::hold, Extrapolation::linear, Extrapolation::oscillate}) {
       ChannelSpec spec = GetParam().spec;
       spec.regression = mode;
       spec.pre = ex;
@@ -150,7 +168,8 @@ TEST_P(Museum, MatchesReferenceInEveryModeWithoutNaN) {
         EXPECT_FALSE(b.errors.empty());
         continue;
       }
-      ASSERT_TRUE(b.ok()) << (b.errors.empty() ? "" : b.errors[0].where + ": " + b.errors[0].message);
+      ASSERT_TRUE(b.ok()) << (b.errors.empty() ? ""
+                                               : b.errors[0].where + ": " + b.errors[0].message);
       const Channel& ch = *b.channel;
       const double tol = 1e-9 * ref.value_scale();
       const double d = ref.constant ? 1.0 : ref.end - ref.start;

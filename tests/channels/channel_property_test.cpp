@@ -24,7 +24,8 @@ std::optional<Channel> build_ok(const ChannelSpec& spec) {
   ChannelBuild b = Channel::build(spec);
   if (!b.ok())
     ADD_FAILURE() << "build failed: " << describe(spec) << "\n  first error: "
-                  << (b.errors.empty() ? std::string("(none)") : b.errors[0].where + ": " + b.errors[0].message);
+                  << (b.errors.empty() ? std::string("(none)")
+                                       : b.errors[0].where + ": " + b.errors[0].message);
   return std::move(b.channel);
 }
 
@@ -41,9 +42,9 @@ std::vector<glm::dvec2> contract_keys(const ChannelSpec& s) {
   return keys;
 }
 
-constexpr CurveType kInterpolating[] = {CurveType::linear, CurveType::step, CurveType::bezier,
-                                        CurveType::catmull_rom, CurveType::c2_interpolating,
-                                        CurveType::hermite};
+constexpr CurveType kInterpolating[] = {CurveType::linear,           CurveType::step,
+                                        CurveType::bezier,           CurveType::catmull_rom,
+                                        CurveType::c2_interpolating, CurveType::hermite};
 
 TEST(ChannelProperties, KeysAreHitExactly) {
   SpecGenerator gen(11);
@@ -52,7 +53,8 @@ TEST(ChannelProperties, KeysAreHitExactly) {
       for (std::size_t count = 1; count <= 9; ++count)
         for (int rep = 0; rep < 3; ++rep) {
           ChannelSpec spec = gen.make(curve, count, wrap == 1);
-          if (curve == CurveType::hermite && rep == 2) spec.slope_rule = SlopeRule::monotone, spec.slopes.clear();
+          if (curve == CurveType::hermite && rep == 2)
+            spec.slope_rule = SlopeRule::monotone, spec.slopes.clear();
           const std::optional<Channel> ch = build_ok(spec);
           if (!ch) continue;
           for (const glm::dvec2& k : contract_keys(spec))
@@ -141,7 +143,8 @@ TEST(ChannelProperties, WrappedChannelsArePeriodic) {
             const double tk = t + k * L;
             // The shifted time itself is rounded: allow the slope times a few of its ulps.
             const double allowance = std::isfinite(e.slope)
-                                         ? std::abs(e.slope) * 16 * std::numeric_limits<double>::epsilon() *
+                                         ? std::abs(e.slope) * 16 *
+                                               std::numeric_limits<double>::epsilon() *
                                                std::max(std::abs(tk), L)
                                          : 0.0;
             if (!std::isfinite(e.slope)) continue;
@@ -176,10 +179,12 @@ TEST(ChannelLoopSeam, ClassMatchesTheCurveType) {
                           Expect{CurveType::linear, Continuity::C0}}) {
     const std::optional<Channel> ch = build_ok(seam_spec(x.curve, keys, L));
     ASSERT_TRUE(ch);
-    ASSERT_TRUE(ch->repairs().empty()) << to_string(x.curve) << ": the keys are chosen to need no repair";
+    ASSERT_TRUE(ch->repairs().empty())
+        << to_string(x.curve) << ": the keys are chosen to need no repair";
     const SeamReport r = analyze_loop_seam(*ch, L);
-    EXPECT_EQ(r.continuity, x.seam) << to_string(x.curve) << " value jump " << r.value_jump << " slope jump "
-                                    << r.slope_jump << " curvature jump " << r.curvature_jump;
+    EXPECT_EQ(r.continuity, x.seam)
+        << to_string(x.curve) << " value jump " << r.value_jump << " slope jump " << r.slope_jump
+        << " curvature jump " << r.curvature_jump;
     EXPECT_NEAR(r.value_jump, 0.0, 1e-9) << to_string(x.curve);
     if (x.seam >= Continuity::C1) {
       EXPECT_NEAR(r.slope_jump, 0.0, 1e-6) << to_string(x.curve);
@@ -217,7 +222,8 @@ TEST(ChannelLoopSeam, OpenHoldChannelWithDifferentEndsIsDiscontinuous) {
 }
 
 TEST(ChannelLoopSeam, StepWrapJumpsAtTheSeam) {
-  const std::optional<Channel> ch = build_ok(seam_spec(CurveType::step, {{0, 1}, {1, 2}, {2, 4}}, 3.0));
+  const std::optional<Channel> ch =
+      build_ok(seam_spec(CurveType::step, {{0, 1}, {1, 2}, {2, 4}}, 3.0));
   ASSERT_TRUE(ch);
   const SeamReport r = analyze_loop_seam(*ch, 3.0);
   EXPECT_EQ(r.continuity, Continuity::discontinuous);
@@ -250,7 +256,8 @@ double tent_expected(Extrapolation pre, Extrapolation post, double t) {
     case Extrapolation::linear: return before ? 2 * t : 1 - (t - 2);
     case Extrapolation::cycle: return tent_inside(f);
     case Extrapolation::cycle_offset: return tent_inside(f) + k * 1.0;
-    case Extrapolation::oscillate: return std::fmod(std::abs(k), 2.0) == 1.0 ? tent_inside(2 - f) : tent_inside(f);
+    case Extrapolation::oscillate:
+      return std::fmod(std::abs(k), 2.0) == 1.0 ? tent_inside(2 - f) : tent_inside(f);
   }
   return NAN;
 }
@@ -260,8 +267,8 @@ TEST(ChannelExtrapolation, HandComputedValues) {
   const std::optional<Channel> a = build_ok(tent(E::hold, E::cycle_offset));
   ASSERT_TRUE(a);
   EXPECT_NEAR(a->value(-5), 0.0, 1e-12);
-  EXPECT_NEAR(a->value(6.5), 4.0, 1e-12);   // k = 3: θ(0.5) + 3
-  EXPECT_NEAR(a->value(3.5), 2.5, 1e-12);   // k = 1: θ(1.5) + 1
+  EXPECT_NEAR(a->value(6.5), 4.0, 1e-12);  // k = 3: θ(0.5) + 3
+  EXPECT_NEAR(a->value(3.5), 2.5, 1e-12);  // k = 1: θ(1.5) + 1
   const std::optional<Channel> b = build_ok(tent(E::oscillate, E::linear));
   ASSERT_TRUE(b);
   EXPECT_NEAR(b->value(-0.5), 1.0, 1e-12);  // mirrored: θ(0.5)
@@ -304,8 +311,8 @@ TEST(ChannelExtrapolation, MixedPairsOnEveryCurveTypeMatchTheReference) {
   // The same definitions on curved channels, through the reference.
   SpecGenerator gen(17);
   using E = Extrapolation;
-  const std::pair<E, E> pairs[] = {{E::hold, E::cycle_offset}, {E::oscillate, E::linear},
-                                   {E::cycle, E::hold},        {E::linear, E::oscillate},
+  const std::pair<E, E> pairs[] = {{E::hold, E::cycle_offset},  {E::oscillate, E::linear},
+                                   {E::cycle, E::hold},         {E::linear, E::oscillate},
                                    {E::cycle_offset, E::cycle}, {E::oscillate, E::cycle_offset}};
   for (CurveType curve : reference::kAllCurves)
     for (const auto& [pre, post] : pairs) {

@@ -84,7 +84,8 @@ TEST(ReferenceCurve, NaturalC2HasZeroSecondDerivativeAtTheEndsAndC2Joints) {
   const ReferenceCurve ref = build_reference(s);
   const auto& seg = ref.segments;
   ASSERT_EQ(seg.size(), 3u);
-  const auto d2s = reference::derivative2(seg.front().v, 0), d2e = reference::derivative2(seg.back().v, 1);
+  const auto d2s = reference::derivative2(seg.front().v, 0),
+             d2e = reference::derivative2(seg.back().v, 1);
   EXPECT_NEAR(d2s.x, 0, 1e-12);
   EXPECT_NEAR(d2s.y, 0, 1e-12);
   EXPECT_NEAR(d2e.x, 0, 1e-12);
@@ -156,13 +157,15 @@ class EveryCurve : public ::testing::TestWithParam<CurveType> {};
 TEST_P(EveryCurve, OpenMatchesReference) {
   SpecGenerator gen(1000 + static_cast<int>(GetParam()));
   for (std::size_t count = 1; count <= 9; ++count)
-    for (int rep = 0; rep < 4; ++rep) expect_matches_reference(gen.make(GetParam(), count, false), gen);
+    for (int rep = 0; rep < 4; ++rep)
+      expect_matches_reference(gen.make(GetParam(), count, false), gen);
 }
 
 TEST_P(EveryCurve, WrappedMatchesReference) {
   SpecGenerator gen(2000 + static_cast<int>(GetParam()));
   for (std::size_t count = 1; count <= 9; ++count)
-    for (int rep = 0; rep < 4; ++rep) expect_matches_reference(gen.make(GetParam(), count, true), gen);
+    for (int rep = 0; rep < 4; ++rep)
+      expect_matches_reference(gen.make(GetParam(), count, true), gen);
 }
 
 TEST_P(EveryCurve, SlopeAndCurvatureMatchFiniteDifferencesOfTheReference) {
@@ -180,7 +183,8 @@ TEST_P(EveryCurve, SlopeAndCurvatureMatchFiniteDifferencesOfTheReference) {
           const double t0 = seg.v[0].x, t1 = seg.v[3].x, w = t1 - t0;
           // Where t'(u) nearly vanishes (the 4/3–1/3 corner of keep-start) θ(t) is nearly a cube
           // root: finite differences there measure their own truncation, not the channel.
-          const bool steep_segment = !seg.constant && reference::min_relative_t_velocity(seg.v) < 0.2;
+          const bool steep_segment =
+              !seg.constant && reference::min_relative_t_velocity(seg.v) < 0.2;
           for (int k = 0; k < 5; ++k) {
             const double t = gen.uniform(t0 + 0.05 * w, t1 - 0.05 * w);
             const reference::RefEval r = ref.eval(t);
@@ -191,7 +195,8 @@ TEST_P(EveryCurve, SlopeAndCurvatureMatchFiniteDifferencesOfTheReference) {
             // And the analytic derivatives of the reference, tighter.
             EXPECT_NEAR(e.slope, r.slope, 1e-9 * std::max(std::abs(r.slope), scale / w)) << t;
             if (r.curvature_known) {
-              EXPECT_NEAR(e.curvature, r.curvature, 1e-7 * std::max(std::abs(r.curvature), scale / (w * w)))
+              EXPECT_NEAR(e.curvature, r.curvature,
+                          1e-7 * std::max(std::abs(r.curvature), scale / (w * w)))
                   << t;
             }
             if (steep_segment) continue;

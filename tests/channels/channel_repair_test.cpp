@@ -22,12 +22,14 @@ using reference::describe;
 constexpr double kT0 = 1.0, kDelta = 2.0;
 
 // One bezier segment from (1, 0) to (3, 1) with normalised handle widths l1, l2.
-ChannelSpec one_segment(double l1, double l2, RegressionMode mode, double h1y = 0.8, double h2y = -0.4) {
+ChannelSpec one_segment(double l1, double l2, RegressionMode mode, double h1y = 0.8,
+                        double h2y = -0.4) {
   ChannelSpec s;
   s.name = "seg";
   s.curve = CurveType::bezier;
   s.regression = mode;
-  s.points = {{kT0, 0.0}, {kT0 + l1 * kDelta, h1y}, {kT0 + kDelta - l2 * kDelta, h2y}, {kT0 + kDelta, 1.0}};
+  s.points = {
+      {kT0, 0.0}, {kT0 + l1 * kDelta, h1y}, {kT0 + kDelta - l2 * kDelta, h2y}, {kT0 + kDelta, 1.0}};
   return s;
 }
 
@@ -46,7 +48,8 @@ void expect_repaired_to(const ChannelSpec& spec, double new_l1, double new_l2, d
   EXPECT_EQ(r.segment, 0u);
   EXPECT_EQ(r.kind, Repair::Kind::regressive);
   EXPECT_EQ(r.mode, spec.regression);
-  const double old_l1 = (spec.points[1].x - kT0) / kDelta, old_l2 = (kT0 + kDelta - spec.points[2].x) / kDelta;
+  const double old_l1 = (spec.points[1].x - kT0) / kDelta,
+               old_l2 = (kT0 + kDelta - spec.points[2].x) / kDelta;
   EXPECT_NEAR(r.old_l1, old_l1, 1e-12);
   EXPECT_NEAR(r.old_l2, old_l2, 1e-12);
   EXPECT_NEAR(r.new_l1, new_l1, tol);
@@ -62,7 +65,8 @@ void expect_repaired_to(const ChannelSpec& spec, double new_l1, double new_l2, d
   EXPECT_EQ(v[3], spec.points[3]);
   // Along their own direction: parallel to the old handle, same sense, length scaled by the
   // width ratio.
-  const glm::dvec2 old_h1 = spec.points[1] - spec.points[0], old_h2 = spec.points[2] - spec.points[3];
+  const glm::dvec2 old_h1 = spec.points[1] - spec.points[0],
+                   old_h2 = spec.points[2] - spec.points[3];
   const glm::dvec2 h1 = v[1] - v[0], h2 = v[2] - v[3];
   EXPECT_NEAR(cross(old_h1, h1), 0.0, 1e-12);
   EXPECT_NEAR(cross(old_h2, h2), 0.0, 1e-12);
@@ -83,8 +87,8 @@ double keep_ratio_l2(double l1, double l2) {
 }
 
 TEST(ChannelRepair, KeepRatioLandsOnTheBoundaryAndKeepsTheRatio) {
-  for (auto [l1, l2] : {std::pair{1.5, 0.8}, std::pair{2.0, 2.0}, std::pair{0.3, 1.9}, std::pair{5.0, 0.4},
-                        std::pair{1.2, 1.1}}) {
+  for (auto [l1, l2] : {std::pair{1.5, 0.8}, std::pair{2.0, 2.0}, std::pair{0.3, 1.9},
+                        std::pair{5.0, 0.4}, std::pair{1.2, 1.1}}) {
     const double n2 = keep_ratio_l2(l1, l2), n1 = l1 / l2 * n2;
     expect_repaired_to(one_segment(l1, l2, RegressionMode::keep_ratio), n1, n2);
     // Just inside the boundary: 1e-5 back from the double root.
@@ -131,13 +135,15 @@ TEST(ChannelRepair, KeepStartKeepsL1AndSolvesTheQuadratic) {
   ASSERT_TRUE(b.ok());
   ASSERT_FALSE(b.channel->repairs().empty());
   const Repair& r = b.channel->repairs()[0];
-  const double q = r.new_l2 * r.new_l2 + (r.new_l1 - 2) * r.new_l2 + (r.new_l1 - 1) * (r.new_l1 - 1);
+  const double q =
+      r.new_l2 * r.new_l2 + (r.new_l1 - 2) * r.new_l2 + (r.new_l1 - 1) * (r.new_l1 - 1);
   EXPECT_LT(q, 0.0);
   EXPECT_GT(q, -1e-4);
 }
 
 TEST(ChannelRepair, KeepStartUsesTheCornerExactlyBeyondFourThirds) {
-  for (auto [l1, l2] : {std::pair{1.5, 0.5}, std::pair{4.0 / 3.0 + 1e-3, 0.9}, std::pair{3.0, 3.0}}) {
+  for (auto [l1, l2] :
+       {std::pair{1.5, 0.5}, std::pair{4.0 / 3.0 + 1e-3, 0.9}, std::pair{3.0, 3.0}}) {
     const ChannelSpec s = one_segment(l1, l2, RegressionMode::keep_start);
     const ChannelBuild b = Channel::build(s);
     ASSERT_TRUE(b.ok());
@@ -154,7 +160,8 @@ TEST(ChannelRepair, ErrorModeRefusesNamingTheSegment) {
   s.name = "arm";
   s.curve = CurveType::bezier;
   s.regression = RegressionMode::error;
-  s.points = {{0, 0}, {0.3, 1}, {0.7, 1}, {1, 0}, {1 + 1.6, 1}, {2 - 1.6, -1}, {2, 0}, {2.3, 1}, {2.7, 1}, {3, 0}};
+  s.points = {{0, 0},        {0.3, 1}, {0.7, 1}, {1, 0},   {1 + 1.6, 1},
+              {2 - 1.6, -1}, {2, 0},   {2.3, 1}, {2.7, 1}, {3, 0}};
   ChannelBuild b;
   EXPECT_NO_THROW(b = Channel::build(s));
   EXPECT_FALSE(b.ok());
@@ -162,7 +169,8 @@ TEST(ChannelRepair, ErrorModeRefusesNamingTheSegment) {
   const std::string all = b.errors[0].where + " " + b.errors[0].message;
   EXPECT_NE(all.find("segment 1"), std::string::npos) << all;
   // The same channel in the other modes builds and reports segment 1.
-  for (RegressionMode m : {RegressionMode::keep_ratio, RegressionMode::contain, RegressionMode::keep_start}) {
+  for (RegressionMode m :
+       {RegressionMode::keep_ratio, RegressionMode::contain, RegressionMode::keep_start}) {
     s.regression = m;
     const ChannelBuild ok = Channel::build(s);
     ASSERT_TRUE(ok.ok());
@@ -186,7 +194,8 @@ TEST(ChannelRepair, ErrorModeAcceptsSegmentsInsideTheRegion) {
 }
 
 TEST(ChannelRepair, BackwardHandleIsCollapsedOntoItsKeyAndReported) {
-  for (RegressionMode m : {RegressionMode::keep_ratio, RegressionMode::contain, RegressionMode::keep_start}) {
+  for (RegressionMode m :
+       {RegressionMode::keep_ratio, RegressionMode::contain, RegressionMode::keep_start}) {
     const ChannelSpec s = one_segment(-0.3, 0.5, m);
     SCOPED_TRACE(describe(s));
     const ChannelBuild b = Channel::build(s);
@@ -217,7 +226,8 @@ TEST(ChannelRepair, BothHandlesBackward) {
 }
 
 TEST(ChannelRepair, ZeroLengthHandleClampsTheOtherWidthToOneInEveryMode) {
-  for (RegressionMode m : {RegressionMode::keep_ratio, RegressionMode::contain, RegressionMode::keep_start}) {
+  for (RegressionMode m :
+       {RegressionMode::keep_ratio, RegressionMode::contain, RegressionMode::keep_start}) {
     // Exactly on its key (zero length, no direction), the other handle far too long.
     ChannelSpec s = one_segment(0.0, 1.7, m, /*h1y=*/0.0);
     SCOPED_TRACE(describe(s));
@@ -238,7 +248,8 @@ TEST(ChannelRepair, ZeroLengthHandleClampsTheOtherWidthToOneInEveryMode) {
 }
 
 TEST(ChannelRepair, BackwardHandleThenTheOtherIsClampedToOne) {
-  for (RegressionMode m : {RegressionMode::keep_ratio, RegressionMode::contain, RegressionMode::keep_start}) {
+  for (RegressionMode m :
+       {RegressionMode::keep_ratio, RegressionMode::contain, RegressionMode::keep_start}) {
     const ChannelSpec s = one_segment(-0.3, 1.4, m);
     SCOPED_TRACE(describe(s));
     const ChannelBuild b = Channel::build(s);
@@ -247,14 +258,16 @@ TEST(ChannelRepair, BackwardHandleThenTheOtherIsClampedToOne) {
     EXPECT_EQ(v[1], v[0]);
     EXPECT_NEAR(reference::width2(v), 1.0, 1e-12);
     bool backward = false;
-    for (const Repair& r : b.channel->repairs()) backward |= r.kind == Repair::Kind::backward_handle;
+    for (const Repair& r : b.channel->repairs())
+      backward |= r.kind == Repair::Kind::backward_handle;
     EXPECT_TRUE(backward);
   }
 }
 
 TEST(ChannelRepair, G1JointStaysG1) {
   // P2, P3, P4 collinear (a G1 joint at P3); segment 0 is regressive.
-  for (RegressionMode m : {RegressionMode::keep_ratio, RegressionMode::contain, RegressionMode::keep_start}) {
+  for (RegressionMode m :
+       {RegressionMode::keep_ratio, RegressionMode::contain, RegressionMode::keep_start}) {
     ChannelSpec s;
     s.curve = CurveType::bezier;
     s.regression = m;
@@ -288,8 +301,8 @@ TEST(ChannelRepair, BoldSInsideTheRegionIsContainedOnly) {
     EXPECT_NEAR(w.l1, 1.0, 1e-12);
     EXPECT_NEAR(w.l2, 0.3, 1e-12);
   }
-  for (RegressionMode m : {RegressionMode::keep_ratio, RegressionMode::keep_start,
-                           RegressionMode::error}) {
+  for (RegressionMode m :
+       {RegressionMode::keep_ratio, RegressionMode::keep_start, RegressionMode::error}) {
     const ChannelSpec s = one_segment(1.1, 0.3, m);
     const ChannelBuild b = Channel::build(s);
     ASSERT_TRUE(b.ok());
@@ -324,7 +337,8 @@ TEST(ChannelRepair, EveryRepairOfRandomChannelsMatchesTheReferenceRecord) {
       ChannelSpec spec = gen.make(curve, 4 + gen.pick(6), gen.pick(2) == 1);
       if (curve != CurveType::bezier)  // uneven spacing makes the interpolating splines regress
         for (std::size_t i = 1; i < spec.points.size(); ++i)
-          spec.points[i].x = spec.points[i - 1].x + (gen.pick(3) == 0 ? 0.02 : gen.uniform(0.5, 1.5));
+          spec.points[i].x =
+              spec.points[i - 1].x + (gen.pick(3) == 0 ? 0.02 : gen.uniform(0.5, 1.5));
       if (spec.wrap && curve != CurveType::bezier)
         spec.period = spec.points.back().x - spec.points.front().x + gen.uniform(0.3, 1.0);
       const reference::ReferenceCurve ref = reference::build_reference(spec);
@@ -338,21 +352,27 @@ TEST(ChannelRepair, EveryRepairOfRandomChannelsMatchesTheReferenceRecord) {
         EXPECT_EQ(r.mode, spec.regression);
         // Contain's records of wide handles inside the region change widths as regressive
         // repairs do (the reference records both the same way).
-        if (r.kind != Repair::Kind::backward_handle) got.push_back(r);
-        else if (got_backward.empty() || got_backward.back() != r.segment) got_backward.push_back(r.segment);
+        if (r.kind != Repair::Kind::backward_handle)
+          got.push_back(r);
+        else if (got_backward.empty() || got_backward.back() != r.segment)
+          got_backward.push_back(r.segment);
       }
       std::vector<reference::RefRepair> want;
       for (const reference::RefRepair& r : ref.repairs) {
-        if (r.backward) want_backward.push_back(r.segment), ++backward;
-        else want.push_back(r), ++regressive;
+        if (r.backward)
+          want_backward.push_back(r.segment), ++backward;
+        else
+          want.push_back(r), ++regressive;
       }
       EXPECT_EQ(got_backward, want_backward) << describe(spec);
       ASSERT_EQ(got.size(), want.size()) << describe(spec);
       for (std::size_t i = 0; i < got.size(); ++i) {
         const reference::RefRepair& e = want[i];
         EXPECT_EQ(got[i].segment, e.segment) << describe(spec);
-        EXPECT_NEAR(got[i].old_l1, e.old_l1, 1e-9 * std::max(1.0, std::abs(e.old_l1))) << describe(spec);
-        EXPECT_NEAR(got[i].old_l2, e.old_l2, 1e-9 * std::max(1.0, std::abs(e.old_l2))) << describe(spec);
+        EXPECT_NEAR(got[i].old_l1, e.old_l1, 1e-9 * std::max(1.0, std::abs(e.old_l1)))
+            << describe(spec);
+        EXPECT_NEAR(got[i].old_l2, e.old_l2, 1e-9 * std::max(1.0, std::abs(e.old_l2)))
+            << describe(spec);
         EXPECT_NEAR(got[i].new_l1, e.new_l1, 1e-9) << describe(spec);
         EXPECT_NEAR(got[i].new_l2, e.new_l2, 1e-9) << describe(spec);
       }

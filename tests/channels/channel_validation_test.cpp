@@ -58,8 +58,8 @@ void expect_error_under(const ChannelSpec& s, const std::string& prefix) {
 }
 
 TEST(ChannelValidation, UnsortedAndDuplicateKeyTimesPointAtTheKey) {
-  for (CurveType c : {CurveType::linear, CurveType::step, CurveType::b_spline, CurveType::catmull_rom,
-                      CurveType::c2_interpolating, CurveType::hermite}) {
+  for (CurveType c : {CurveType::linear, CurveType::step, CurveType::b_spline,
+                      CurveType::catmull_rom, CurveType::c2_interpolating, CurveType::hermite}) {
     SCOPED_TRACE(std::string(to_string(c)));
     expect_error_at(spec_of(c, {{0, 0}, {2, 1}, {1, 0}, {3, 1}}), "/points/2");
     expect_error_at(spec_of(c, {{0, 0}, {1, 1}, {1, 0}}), "/points/2");
@@ -69,10 +69,12 @@ TEST(ChannelValidation, UnsortedAndDuplicateKeyTimesPointAtTheKey) {
 
 TEST(ChannelValidation, BezierOrdersOnlyItsKeys) {
   // Key P6 before key P3.
-  expect_error_at(spec_of(CurveType::bezier, {{0, 0}, {1, 1}, {2, 1}, {3, 0}, {3.5, 1}, {3.6, 1}, {2.5, 0}}),
-                  "/points/6");
+  expect_error_at(
+      spec_of(CurveType::bezier, {{0, 0}, {1, 1}, {2, 1}, {3, 0}, {3.5, 1}, {3.6, 1}, {2.5, 0}}),
+      "/points/6");
   // A leftover point after the last group must come after it.
-  expect_error_at(spec_of(CurveType::bezier, {{0, 0}, {1, 1}, {2, 1}, {3, 0}, {3, 1}}), "/points/4");
+  expect_error_at(spec_of(CurveType::bezier, {{0, 0}, {1, 1}, {2, 1}, {3, 0}, {3, 1}}),
+                  "/points/4");
   // Handles may lie anywhere: these are repaired, not refused.
   const ChannelBuild b = build(spec_of(CurveType::bezier, {{0, 0}, {5, 1}, {-2, 1}, {3, 0}}));
   EXPECT_TRUE(b.ok()) << wheres(b);
@@ -87,7 +89,8 @@ TEST(ChannelValidation, WrapPointsMustLieWithinOnePeriod) {
   bool located = false;
   // The period is the scene's duration, not a channel member: the span is charged to the point
   // or to "wrap".
-  for (const SpecError& e : b.errors) located |= e.where == "/points/2" || e.where == "/wrap" || e.where == "/period";
+  for (const SpecError& e : b.errors)
+    located |= e.where == "/points/2" || e.where == "/wrap" || e.where == "/period";
   EXPECT_TRUE(located) << wheres(b);
   // The same points are fine without wrap.
   s.wrap = false;
@@ -114,8 +117,8 @@ TEST(ChannelValidation, ClosingKeyWithADifferentValueIsAnError) {
 }
 
 TEST(ChannelValidation, ClosingKeyWithTheSameValueIsDroppedAndReported) {
-  for (CurveType c : {CurveType::linear, CurveType::step, CurveType::catmull_rom, CurveType::c2_interpolating,
-                      CurveType::b_spline, CurveType::hermite}) {
+  for (CurveType c : {CurveType::linear, CurveType::step, CurveType::catmull_rom,
+                      CurveType::c2_interpolating, CurveType::b_spline, CurveType::hermite}) {
     SCOPED_TRACE(std::string(to_string(c)));
     ChannelSpec s = spec_of(c, {{0, 0.5}, {1, 1}, {2, -0.5}, {3, 0.5}});
     s.wrap = true;
@@ -140,7 +143,8 @@ TEST(ChannelValidation, ClosingKeyWithTheSameValueIsDroppedAndReported) {
 TEST(ChannelValidation, ClosingKeyOfABezierLoopLeavesTheClosingHandles) {
   // Seven points, the last the closing key: six remain, so P4 and P5 become the handles of the
   // closing segment P3 → P0 + (L, 0) — the same curve as drawn.
-  ChannelSpec s = spec_of(CurveType::bezier, {{0, 0}, {0.5, 1}, {1, 1}, {1.5, 0}, {2, -1}, {2.5, -1}, {3, 0}});
+  ChannelSpec s =
+      spec_of(CurveType::bezier, {{0, 0}, {0.5, 1}, {1, 1}, {1.5, 0}, {2, -1}, {2.5, -1}, {3, 0}});
   s.wrap = true;
   s.period = 3.0;
   const ChannelBuild b = build(s);
@@ -181,7 +185,8 @@ TEST(ChannelValidation, TensionMustLieInZeroToOne) {
 }
 
 TEST(ChannelValidation, NonFiniteNumbersAreLocated) {
-  for (CurveType c : {CurveType::linear, CurveType::bezier, CurveType::b_spline, CurveType::c2_interpolating}) {
+  for (CurveType c :
+       {CurveType::linear, CurveType::bezier, CurveType::b_spline, CurveType::c2_interpolating}) {
     SCOPED_TRACE(std::string(to_string(c)));
     expect_error_under(spec_of(c, {{0, 0}, {1, kNaN}, {2, 0}, {3, 1}}), "/points/1");
     expect_error_under(spec_of(c, {{0, 0}, {1, 1}, {kInf, 0}, {3, 1}}), "/points/2");

@@ -52,9 +52,10 @@ ChannelSpec spec_of(std::vector<Key> keys) {
 
 // θ of an explicit Bézier segment from (t0, v0) with out (s0, w0) to (t1, v1) with in (s1, w1),
 // by bisection on t(u) and de Casteljau (tests/support), never through the channel's code.
-double bezier_reference(double t0, double v0, double s0, double w0, double t1, double v1,
-                        double s1, double w1, double t) {
-  const reference::Control c{{{t0, v0}, {t0 + w0, v0 + s0 * w0}, {t1 - w1, v1 - s1 * w1}, {t1, v1}}};
+double bezier_reference(double t0, double v0, double s0, double w0, double t1, double v1, double s1,
+                        double w1, double t) {
+  const reference::Control c{
+      {{t0, v0}, {t0 + w0, v0 + s0 * w0}, {t1 - w1, v1 - s1 * w1}, {t1, v1}}};
   return reference::de_casteljau(c, reference::solve_u(c, t)).y;
 }
 
@@ -68,12 +69,13 @@ double hermite_reference(double t0, double v0, double m0, double t1, double v1, 
 }
 
 TEST(KeyForm, EveryInterpolationIsExactAtItsKeys) {
-  const Interp kinds[] = {Interp::held,  Interp::held_next, Interp::linear, Interp::bezier,
-                          Interp::hermite, Interp::sine,  Interp::back,   Interp::bounce,
-                          Interp::elastic};
+  const Interp kinds[] = {Interp::held,   Interp::held_next, Interp::linear,
+                          Interp::bezier, Interp::hermite,   Interp::sine,
+                          Interp::back,   Interp::bounce,    Interp::elastic};
   for (Interp interp : kinds) {
     std::vector<Key> keys;
-    for (int i = 0; i < 5; ++i) keys.push_back(key(0.3 * i * i + 0.1 * i, std::sin(1.7 * i) * 3, interp));
+    for (int i = 0; i < 5; ++i)
+      keys.push_back(key(0.3 * i * i + 0.1 * i, std::sin(1.7 * i) * 3, interp));
     const Channel c = build(spec_of(keys));
     for (const Key& k : keys) EXPECT_EQ(c.value(k.t), k.v) << to_string(interp) << " t = " << k.t;
   }
@@ -144,8 +146,8 @@ TEST(KeyForm, VInOnTheFirstKeyOfAWrappedChannelIsTheSeam) {
 }
 
 TEST(KeyForm, WrappedChannelsArePeriodicAndDropTheirClosingKey) {
-  ChannelSpec s = spec_of({key(0, 0), key(0.7, 2, Interp::hermite), key(1.4, -1, Interp::linear),
-                           key(2, 0)});
+  ChannelSpec s =
+      spec_of({key(0, 0), key(0.7, 2, Interp::hermite), key(1.4, -1, Interp::linear), key(2, 0)});
   s.wrap = true;
   s.period = 2;
   const Channel ch = build(s);
@@ -219,7 +221,8 @@ TEST(KeyForm, EasingIsExactAtBothKeysAndStaysOnItsCurve) {
   const Channel c = build(spec_of({a, b}));
   EXPECT_EQ(c.value(0), 1.0);
   EXPECT_EQ(c.value(2), 5.0);
-  for (double t = 0.125; t < 2; t += 0.125) EXPECT_NEAR(c.value(t), 1 + 4 * (t / 2) * (t / 2), 1e-12);
+  for (double t = 0.125; t < 2; t += 0.125)
+    EXPECT_NEAR(c.value(t), 1 + 4 * (t / 2) * (t / 2), 1e-12);
 }
 
 TEST(KeyForm, ContainScalesBackEveryWideHandleWhetherOrNotTheSegmentRegresses) {

@@ -120,23 +120,24 @@ TEST(RegressionExactNumericDomain, RepairKeepsTimeMonotonicAtTheLargestMagnitude
   // 1e300, with spacing from 1e-3 of the magnitude up to the magnitude itself.
   for (double scale : {1.0, 1e150, 1e299, 1e300})
     for (double spacing : {1e-3, 0.1, 1.0})
-      for (RegressionMode mode : {RegressionMode::keep_ratio, RegressionMode::contain,
-                                  RegressionMode::keep_start}) {
+      for (RegressionMode mode :
+           {RegressionMode::keep_ratio, RegressionMode::contain, RegressionMode::keep_start}) {
         // Keys from o to 0.5·scale, handles within ±0.8·scale.
         const double w = 0.999 * scale * spacing / 7.0;
         const double o = 0.5 * scale - 3.5 * w;
-        ChannelSpec s = spec(CurveType::catmull_rom, {{o, 0}, {o + w * 0.01, 1}, {o + w * 2, -1},
-                                                      {o + w * 2.02, 2}, {o + w * 3.5, 0}});
+        ChannelSpec s =
+            spec(CurveType::catmull_rom,
+                 {{o, 0}, {o + w * 0.01, 1}, {o + w * 2, -1}, {o + w * 2.02, 2}, {o + w * 3.5, 0}});
         s.regression = mode;
         s.tension = 1.0;
-        const std::string what = "scale " + std::to_string(scale) + " spacing " +
-                                 std::to_string(spacing);
+        const std::string what =
+            "scale " + std::to_string(scale) + " spacing " + std::to_string(spacing);
         const Channel c = build_ok(s);
         expect_monotonic_time(c, what);
         for (const glm::dvec2& k : s.points) EXPECT_EQ(c.value(k.x), k.y) << what;
         // A bezier with wide, regressive handles at the same scale.
-        ChannelSpec b = spec(CurveType::bezier,
-                             {{o, 0}, {o + w * 5.6, 1}, {o - w * 2.1, 0}, {o + w * 3.5, 1}});
+        ChannelSpec b =
+            spec(CurveType::bezier, {{o, 0}, {o + w * 5.6, 1}, {o - w * 2.1, 0}, {o + w * 3.5, 1}});
         b.regression = mode;
         expect_monotonic_time(build_ok(b), "bezier " + what);
       }

@@ -54,8 +54,8 @@ TEST(RegressionHugeTime, CycleOffsetSaturatesInsteadOfOverflowing) {
 
 // cycle repeats the keyed range: at any time the value is one the keyed range takes.
 TEST(RegressionHugeTime, CycleStaysInsideTheKeyedValues) {
-  const Channel c = build_open(CurveType::linear, {{0.0, -2.0}, {1e-6, 5.0}},
-                               Extrapolation::cycle, Extrapolation::cycle);
+  const Channel c = build_open(CurveType::linear, {{0.0, -2.0}, {1e-6, 5.0}}, Extrapolation::cycle,
+                               Extrapolation::cycle);
   for (double t : {1e300, 7.5e307, kMax, -1e300, -kMax}) {
     const double v = c.value(t);
     EXPECT_GE(v, -2.0) << "t = " << t;

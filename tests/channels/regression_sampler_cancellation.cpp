@@ -38,8 +38,8 @@ void expect_within_documented_bound(const Channel& c, double lo, double hi, doub
     const double exact = c.value(t);
     if (!(std::abs(double(out[0]) - exact) <= bound.at(exact))) {
       ++failures;
-      ADD_FAILURE() << c.name() << " at t = " << t << ": sample " << out[0] << ", exact "
-                    << exact << ", bound " << bound.at(exact);
+      ADD_FAILURE() << c.name() << " at t = " << t << ": sample " << out[0] << ", exact " << exact
+                    << ", bound " << bound.at(exact);
     }
   }
 }
@@ -80,8 +80,8 @@ TEST(SamplerCancellation, LinearExtrapolationThroughZero) {
 
 TEST(SamplerCancellation, CycleOffsetThroughZero) {
   // Each repetition rises by 0.2; 5000 repetitions before the keys the value is near zero.
-  ChannelSpec s = points_spec("stairs", CurveType::catmull_rom,
-                              {{0, 1000.0}, {0.5, 1000.15}, {1, 1000.2}});
+  ChannelSpec s =
+      points_spec("stairs", CurveType::catmull_rom, {{0, 1000.0}, {0.5, 1000.15}, {1, 1000.2}});
   s.pre = s.post = Extrapolation::cycle_offset;
   const Channel c = build(s);
   EXPECT_NEAR(c.value(-5000.0), 0.0, 1e-9);

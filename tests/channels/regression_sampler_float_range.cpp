@@ -92,7 +92,9 @@ TEST(RegressionSamplerFloatRange, SameChannelHeldAtItsEndsCompilesAndAgrees) {
 
 TEST(RegressionSamplerFloatRange, SteepLinearChannelsNearTheirKeysAreRefusedNotNaN) {
   std::vector<Channel> channels;
-  for (double v : {1e29, -3e29}) channels.push_back(build(linear({{1.0, v}, {1.0 + 1e-11, -v}, {1.0 + 2e-11, v}}, Extrapolation::linear)));
+  for (double v : {1e29, -3e29})
+    channels.push_back(
+        build(linear({{1.0, v}, {1.0 + 1e-11, -v}, {1.0 + 2e-11, v}}, Extrapolation::linear)));
   expect_refused(channels, {0, 1}, "slope");
 }
 
@@ -192,12 +194,10 @@ TEST(RegressionSamplerFloatRange, StepCycleOffsetIsWithinTheBoundOfItsKeyRange) 
   ChannelSpec s;
   s.name = "step";
   s.curve = CurveType::step;
-  s.points = {{-0.20616069939047332, 9.9999999999999996e+27},
-              {0.79383930060952668, 9.9999999999999996e+27},
-              {1.7938393006095268, 9.9999999999999996e+27},
-              {2.7938393006095268, 9.9999999999999996e+27},
-              {3.7938393006095268, 9.9998967025534209e+27},
-              {4.7938393006095268, 5.3310376994601505e+27}};
+  s.points = {
+      {-0.20616069939047332, 9.9999999999999996e+27}, {0.79383930060952668, 9.9999999999999996e+27},
+      {1.7938393006095268, 9.9999999999999996e+27},   {2.7938393006095268, 9.9999999999999996e+27},
+      {3.7938393006095268, 9.9998967025534209e+27},   {4.7938393006095268, 5.3310376994601505e+27}};
   s.pre = Extrapolation::cycle;
   s.post = Extrapolation::cycle_offset;
   const std::vector<Channel> channels{build(s)};
@@ -209,8 +209,7 @@ TEST(RegressionSamplerFloatRange, StepCycleOffsetIsWithinTheBoundOfItsKeyRange) 
   // At t = 9.79…: two repetitions (of 5 s) on, at the first key: its value plus twice the
   // rise last − first.
   EXPECT_NEAR(channels[0].value(9.7938393006095268),
-              9.9999999999999996e+27 + 2 * (5.3310376994601505e+27 - 9.9999999999999996e+27),
-              1e15);
+              9.9999999999999996e+27 + 2 * (5.3310376994601505e+27 - 9.9999999999999996e+27), 1e15);
 }
 
 }  // namespace

@@ -55,8 +55,7 @@ TEST(SceneFindings, WithoutALoopThereIsNoSeamToFail) {
 
 TEST(SceneFindings, ARepairFailsOnlyAStrictCheck) {
   // The handles cross in time (t runs 0, 2, −1, 1): the build repairs them.
-  const auto channels =
-      one(points_spec(CurveType::bezier, {{0, 0}, {2, 1}, {-1, 1}, {1, 0}}));
+  const auto channels = one(points_spec(CurveType::bezier, {{0, 0}, {2, 1}, {-1, 1}, {1, 0}}));
   ASSERT_FALSE(channels[0].repairs().empty());
   const SceneFindings f = scene_findings(channels, {}, std::nullopt);
   EXPECT_TRUE(f.repairs);

@@ -15,8 +15,8 @@ namespace {
 
 using animcurve::SamplerKernel;
 using animcurve::detail::kBlock;
-using animcurve::detail::kIndicesSlack;
 using animcurve::detail::Kernels;
+using animcurve::detail::kIndicesSlack;
 
 std::vector<std::uint32_t> reference(const std::vector<std::uint64_t>& masks, std::uint32_t base) {
   std::vector<std::uint32_t> out;
@@ -81,8 +81,8 @@ TEST(SamplerIndices, EveryKernelListsTheSetBitsInOrder) {
   for (const Kernels* k : kernels) {
     for (std::size_t c = 0; c < cases.size(); ++c) {
       for (std::uint32_t base : {0u, 64u, 4096u, 1u << 30}) {
-        expect_indices(*k, cases[c], base, "case " + std::to_string(c) + ", base " +
-                                               std::to_string(base));
+        expect_indices(*k, cases[c], base,
+                       "case " + std::to_string(c) + ", base " + std::to_string(base));
       }
     }
   }

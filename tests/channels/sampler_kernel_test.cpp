@@ -28,10 +28,8 @@ bool cpu_has(SamplerKernel k) {
   const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   switch (k) {
     case SamplerKernel::portable:
-    case SamplerKernel::automatic:
-      return true;
-    case SamplerKernel::avx2:
-      return avx2;
+    case SamplerKernel::automatic: return true;
+    case SamplerKernel::avx2: return avx2;
     case SamplerKernel::avx512:
       return avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
              __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq");
@@ -58,16 +56,16 @@ std::vector<Channel> channels_of_every_type() {
       s.curve = c;
       s.period = 5.0;
       s.wrap = variant == 3;
-      s.pre = variant == 0 ? Extrapolation::linear
+      s.pre = variant == 0   ? Extrapolation::linear
               : variant == 1 ? Extrapolation::oscillate
                              : Extrapolation::cycle;
-      s.post = variant == 0 ? Extrapolation::cycle_offset
+      s.post = variant == 0   ? Extrapolation::cycle_offset
                : variant == 1 ? Extrapolation::hold
                               : Extrapolation::linear;
       double t = 0.2 + 0.01 * variant;
       for (int k = 0; k < 10; ++k, t += 0.45 * gap(rng)) {
-        s.points.push_back({t + (c == CurveType::bezier && k % 3 != 0 ? handle(rng) : 0.0),
-                            value(rng)});
+        s.points.push_back(
+            {t + (c == CurveType::bezier && k % 3 != 0 ? handle(rng) : 0.0), value(rng)});
       }
       if (c == CurveType::bezier) {
         // Bézier points are key, handle, handle, key, …: a whole number of segments.
@@ -194,19 +192,18 @@ TEST(SamplerKernel, EveryKernelMeetsTheBoundAndTheFmaKernelsAgreeBitForBit) {
       const double got = runs[r].values[j];
       if (!(std::abs(got - exact) <= bounds[c].at(exact))) {
         ++failures;
-        ADD_FAILURE() << to_string(kinds[r]) << " " << channels[c].name() << " at t = " << t
-                      << ": " << got << ", exact " << exact;
+        ADD_FAILURE() << to_string(kinds[r]) << " " << channels[c].name() << " at t = " << t << ": "
+                      << got << ", exact " << exact;
       }
       const float first = runs[0].values[j];
-      const bool both_fma = kinds[r] != SamplerKernel::portable &&
-                            kinds[0] != SamplerKernel::portable;
+      const bool both_fma =
+          kinds[r] != SamplerKernel::portable && kinds[0] != SamplerKernel::portable;
       if (both_fma ? std::bit_cast<std::uint32_t>(first) !=
                          std::bit_cast<std::uint32_t>(runs[r].values[j])
                    : !(std::abs(static_cast<double>(first) - got) <= bounds[c].at(exact))) {
         ++failures;
         ADD_FAILURE() << to_string(kinds[r]) << " against " << to_string(kinds[0]) << ", "
-                      << channels[c].name() << " at t = " << t << ": " << got << " and "
-                      << first;
+                      << channels[c].name() << " at t = " << t << ": " << got << " and " << first;
       }
     }
   }

@@ -29,8 +29,8 @@ namespace {
 constexpr double kLength = 4.0;  // the period of wrapped channels
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-constexpr Interp kEasings[] = {Interp::sine,  Interp::quad, Interp::cubic, Interp::quart,
-                               Interp::quint, Interp::expo, Interp::circ,  Interp::back,
+constexpr Interp kEasings[] = {Interp::sine,   Interp::quad,   Interp::cubic, Interp::quart,
+                               Interp::quint,  Interp::expo,   Interp::circ,  Interp::back,
                                Interp::bounce, Interp::elastic};
 constexpr Ease kEases[] = {Ease::automatic, Ease::in, Ease::out, Ease::in_out};
 
@@ -94,13 +94,12 @@ std::vector<Channel> key_form_channels(std::uint32_t seed) {
     ++pair;
   };
   Extrapolation pre, post;
-  for (Interp interp : {Interp::held, Interp::held_next, Interp::linear, Interp::bezier,
-                        Interp::hermite}) {
+  for (Interp interp :
+       {Interp::held, Interp::held_next, Interp::linear, Interp::bezier, Interp::hermite}) {
     for (int copy = 0; copy < 3; ++copy) {
       next_pair(pre, post);
-      add_open_and_wrapped(out, spec_of(std::string(to_string(interp)),
-                                        random_keys(interp, 6, rng)),
-                           pre, post);
+      add_open_and_wrapped(
+          out, spec_of(std::string(to_string(interp)), random_keys(interp, 6, rng)), pre, post);
     }
   }
   for (Interp interp : kEasings) {
@@ -114,14 +113,13 @@ std::vector<Channel> key_form_channels(std::uint32_t seed) {
       }
       if (interp == Interp::back) keys[1].back = 3.0;
       next_pair(pre, post);
-      add_open_and_wrapped(out, spec_of(std::string(to_string(interp)) + " " +
-                                            std::string(to_string(ease)),
-                                        keys),
-                           pre, post);
+      add_open_and_wrapped(
+          out, spec_of(std::string(to_string(interp)) + " " + std::string(to_string(ease)), keys),
+          pre, post);
     }
   }
   // Mixed interpolations with dual-valued keys.
-  const Interp mixed[] = {Interp::linear, Interp::bezier,    Interp::held,   Interp::quad,
+  const Interp mixed[] = {Interp::linear,  Interp::bezier,    Interp::held,   Interp::quad,
                           Interp::hermite, Interp::held_next, Interp::bounce, Interp::bezier};
   for (int copy = 0; copy < 5; ++copy) {
     std::vector<Key> keys = random_keys(Interp::bezier, 9, rng);
@@ -191,8 +189,8 @@ std::vector<double> key_times(const std::vector<Channel>& channels) {
     for (double j : joints) {
       for (double shift : {0.0, -2.0 * kLength, kLength, 3.0 * span, -span}) {
         const double x = j + shift;
-        for (double y : {x, std::nextafter(x, -kInf), std::nextafter(x, kInf), x - 1e-9,
-                         x + 1e-9}) {
+        for (double y :
+             {x, std::nextafter(x, -kInf), std::nextafter(x, kInf), x - 1e-9, x + 1e-9}) {
           t.push_back(y);
         }
       }
@@ -236,8 +234,8 @@ void expect_within_bound(const std::vector<Channel>& channels, const std::vector
       const double err = std::abs(static_cast<double>(out[c]) - ref[f * n + c]);
       if (!(err <= bound) && ++failures <= 10) {
         ADD_FAILURE() << what << ": " << channels[c].name() << " at t = " << times[f]
-                      << ": sampled " << out[c] << ", reference " << ref[f * n + c]
-                      << ", error " << err << " > " << bound;
+                      << ": sampled " << out[c] << ", reference " << ref[f * n + c] << ", error "
+                      << err << " > " << bound;
       }
     }
   }
@@ -299,8 +297,8 @@ TEST(SamplerKeyForm, KeysOfExactKindsAreTheirValueRoundedToFloat) {
 
 TEST(SamplerKeyForm, DualValuedKeysAreTheirValueAndArriveAtVIn) {
   // v_in from the left, v at the key and after it, for every kind of segment arriving.
-  const Interp arriving[] = {Interp::linear, Interp::bezier, Interp::hermite, Interp::held,
-                             Interp::held_next, Interp::sine, Interp::back, Interp::elastic};
+  const Interp arriving[] = {Interp::linear,    Interp::bezier, Interp::hermite, Interp::held,
+                             Interp::held_next, Interp::sine,   Interp::back,    Interp::elastic};
   for (Interp interp : arriving) {
     for (bool wrap : {false, true}) {
       std::vector<Key> keys = {key(0.5, 1.0, interp), key(1.5, 4.0, Interp::linear),
@@ -341,9 +339,9 @@ TEST(SamplerKeyForm, DualValuedKeysAreTheirValueAndArriveAtVIn) {
 TEST(SamplerKeyForm, HeldNextJumpsRightAfterItsKey) {
   for (bool wrap : {false, true}) {
     for (double t0 : {0.0, 0.5, 1e3 + 0.1}) {
-      ChannelSpec s = spec_of("held-next", {key(t0, 2.0, Interp::held_next),
-                                            key(t0 + 1.0, -5.0, Interp::linear),
-                                            key(t0 + 2.0, 1.0)});
+      ChannelSpec s =
+          spec_of("held-next", {key(t0, 2.0, Interp::held_next),
+                                key(t0 + 1.0, -5.0, Interp::linear), key(t0 + 2.0, 1.0)});
       s.wrap = wrap;
       if (wrap) s.period = t0 + 3.0;
       const Channel ch = build(s);

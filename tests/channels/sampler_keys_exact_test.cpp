@@ -57,8 +57,8 @@ TEST(SamplerKeysExact, EveryCurveTypeOpenAndWrapped) {
 
 TEST(SamplerKeysExact, KeyFormChannels) {
   reference::SpecGenerator gen(7);
-  const Interp interps[] = {Interp::held,  Interp::held_next, Interp::linear, Interp::bezier,
-                            Interp::hermite, Interp::sine,    Interp::back,   Interp::bounce};
+  const Interp interps[] = {Interp::held,    Interp::held_next, Interp::linear, Interp::bezier,
+                            Interp::hermite, Interp::sine,      Interp::back,   Interp::bounce};
   const TangentRule rules[] = {TangentRule::auto_clamped, TangentRule::automatic,
                                TangentRule::spline,       TangentRule::auto_ease,
                                TangentRule::flat,         TangentRule::monotone};
@@ -123,9 +123,9 @@ void expect_repetitions_exact(const std::vector<Channel>& channels, const std::s
           if (out[i] != exact || one != exact) {
             ++failures;
             ADD_FAILURE() << what << " " << to_string(kernel) << " channel " << i << " (start "
-                          << c.start() << ", period " << c.period() << ") at key " << key
-                          << " + " << k << " periods = " << t << ": " << out[i] << " and "
-                          << one << ", exact " << exact;
+                          << c.start() << ", period " << c.period() << ") at key " << key << " + "
+                          << k << " periods = " << t << ": " << out[i] << " and " << one
+                          << ", exact " << exact;
           }
         }
       }
@@ -150,8 +150,8 @@ TEST(SamplerKeysExact, WrappedSeamsAndRepetitionsOfEveryCurveType) {
 
 TEST(SamplerKeysExact, WrappedKeyFormSeams) {
   reference::SpecGenerator gen(11);
-  const Interp interps[] = {Interp::held,  Interp::held_next, Interp::linear, Interp::bezier,
-                            Interp::hermite, Interp::sine,    Interp::back,   Interp::bounce};
+  const Interp interps[] = {Interp::held,    Interp::held_next, Interp::linear, Interp::bezier,
+                            Interp::hermite, Interp::sine,      Interp::back,   Interp::bounce};
   std::vector<Channel> channels;
   for (int c = 0; c < 40; ++c) {
     ChannelSpec spec;

@@ -117,8 +117,8 @@ void expect_within_bound(const std::vector<Channel>& channels, const std::vector
       const double err = std::abs(static_cast<double>(out[c]) - ref[f * n + c]);
       if (!(err <= bound) && ++failures <= 10) {
         ADD_FAILURE() << what << ": " << channels[c].name() << " at t = " << times[f]
-                      << ": sampled " << out[c] << ", reference " << ref[f * n + c]
-                      << ", error " << err << " > " << bound;
+                      << ": sampled " << out[c] << ", reference " << ref[f * n + c] << ", error "
+                      << err << " > " << bound;
       }
     }
   }
@@ -153,8 +153,8 @@ void expect_each_as_alone(const Sampler& sampler, const std::vector<Channel>& ch
 
 TEST(SamplerAccuracy, ForwardPlaybackEveryCurveOpenAndWrapped) {
   // From 2 lengths before to 3 after: every extrapolation mode on both sides, ~60 fps.
-  expect_within_bound(every_kind_of_channel(11, 1), forward_times(-2 * kLength, 3 * kLength, 1 / 60.0),
-                      "forward");
+  expect_within_bound(every_kind_of_channel(11, 1),
+                      forward_times(-2 * kLength, 3 * kLength, 1 / 60.0), "forward");
 }
 
 TEST(SamplerAccuracy, BackwardPlayback) {
@@ -349,11 +349,11 @@ TEST(SamplerCursor, NeverStaleAfterJumpsBackwardAndLoops) {
   double t = 0.0;
   for (int i = 0; i < 2000; ++i) {
     switch (i % 5) {
-      case 0: t = jump(rng); break;          // random jump
-      case 1: t += 1 / 60.0; break;          // a frame forward
-      case 2: t -= 0.37; break;              // backward
+      case 0: t = jump(rng); break;              // random jump
+      case 1: t += 1 / 60.0; break;              // a frame forward
+      case 2: t -= 0.37; break;                  // backward
       case 3: t = std::fmod(t, kLength); break;  // loop wrap
-      default: t += 2.9; break;              // skipping several pieces
+      default: t += 2.9; break;                  // skipping several pieces
     }
     sampler.sample(t, cursor, a);
     SamplerCursor fresh = sampler.make_cursor();
@@ -486,7 +486,8 @@ TEST(SamplerApi, RunsOfChannelsSharingATimeMapGiveWhatEachGivesAlone) {
   std::vector<Channel> channels;
   auto add = [&](int count, bool wrap, Extrapolation ends) {
     for (int j = 0; j < count; ++j) {
-      ChannelSpec s = random_spec(kCurves[static_cast<std::size_t>(j) % std::size(kCurves)], 8, rng);
+      ChannelSpec s =
+          random_spec(kCurves[static_cast<std::size_t>(j) % std::size(kCurves)], 8, rng);
       s.wrap = wrap;
       s.pre = s.post = ends;
       s.name += " " + std::to_string(channels.size());
@@ -538,7 +539,8 @@ TEST(SamplerApi, SubsetEqualsTheChosenChannelsOfAFullSample) {
   const std::vector<Channel> channels = every_kind_of_channel(10, 14);
   const Sampler sampler(channels);
   std::mt19937 rng(15);
-  std::uniform_int_distribution<std::uint32_t> pick(0, static_cast<std::uint32_t>(channels.size() - 1));
+  std::uniform_int_distribution<std::uint32_t> pick(
+      0, static_cast<std::uint32_t>(channels.size() - 1));
   std::vector<std::uint32_t> subset(40);
   for (auto& s : subset) s = pick(rng);
   subset[1] = subset[0];  // a repeat is allowed
@@ -610,8 +612,7 @@ TEST(SamplerApi, WrongSizesThrowAndWriteNothing) {
                  "Sampler::sample: out has " + std::to_string(long_out.size()) +
                      " floats, the sampler has " + n + " channels");
   expect_refused([&] { sampler.sample_parallel(1.0, cursor, short_out); }, short_out,
-                 "Sampler::sample_parallel: out has 3 floats, the sampler has " + n +
-                     " channels");
+                 "Sampler::sample_parallel: out has 3 floats, the sampler has " + n + " channels");
   // Subsets: an index beyond the channels, out longer or shorter than the subset.
   const std::vector<std::uint32_t> bad_index = {0, 99999, 1};
   std::vector<float> part(3, 1.0f);
@@ -665,8 +666,8 @@ TEST(SamplerApi, FiniteTimesGiveFiniteValues) {
   }
 }
 
-// Concurrency (docs/robustness.md): one shared Sampler, eight threads, each with its own cursor and playback pattern,
-// give exactly the single-threaded results. Run alone under ThreadSanitizer with
+// Concurrency (docs/robustness.md): one shared Sampler, eight threads, each with its own cursor and
+// playback pattern, give exactly the single-threaded results. Run alone under ThreadSanitizer with
 // --gtest_filter='SamplerThreads.*'.
 TEST(SamplerThreads, EightThreadsShareOneSamplerExactly) {
   const std::vector<Channel> channels = every_kind_of_channel(12, 18);
@@ -675,10 +676,10 @@ TEST(SamplerThreads, EightThreadsShareOneSamplerExactly) {
   constexpr int kThreads = 8, kFrames = 400;
   auto pattern = [](int thread, int frame) {
     switch (thread % 4) {
-      case 0: return frame / 60.0;                                        // forward
-      case 1: return 3 * kLength - frame / 50.0;                          // backward
+      case 0: return frame / 60.0;                                                   // forward
+      case 1: return 3 * kLength - frame / 50.0;                                     // backward
       case 2: return std::fmod(frame * 0.7316 + thread, 7 * kLength) - 2 * kLength;  // jumps
-      default: return std::fmod(frame / 30.0, kLength);                   // looping
+      default: return std::fmod(frame / 30.0, kLength);                              // looping
     }
   };
   auto play = [&](int thread, std::vector<float>& result) {
@@ -687,8 +688,10 @@ TEST(SamplerThreads, EightThreadsShareOneSamplerExactly) {
     result.resize(n * kFrames);
     for (int f = 0; f < kFrames; ++f) {
       const double t = pattern(thread, f) + 0.013 * thread;
-      if (thread >= 4 && f % 7 == 0) sampler.sample_parallel(t, cursor, row);
-      else sampler.sample(t, cursor, row);
+      if (thread >= 4 && f % 7 == 0)
+        sampler.sample_parallel(t, cursor, row);
+      else
+        sampler.sample(t, cursor, row);
       std::copy(row.begin(), row.end(), result.begin() + static_cast<std::ptrdiff_t>(f * n));
     }
   };

@@ -160,8 +160,8 @@ TEST(TangentRules, LinearChordsEndAtTheLeftValueOfADualValuedKey) {
 // Maya's spline tangent: (v_next − v_prev) / (t_next − t_prev), AnimX's "default spline slope"
 // (the unclamped target of its legacy Auto tangent); one-sided chords at open ends.
 TEST(TangentRules, SplineIsTheChordBetweenTheNeighbours) {
-  const std::vector<Key> ks = keys({{0.0, 0.0}, {1.0, 1.0}, {3.0, 2.0}, {6.0, 3.0}, {7.0, 0.0}},
-                                   TangentRule::spline);
+  const std::vector<Key> ks =
+      keys({{0.0, 0.0}, {1.0, 1.0}, {3.0, 2.0}, {6.0, 3.0}, {7.0, 0.0}}, TangentRule::spline);
   const auto r = resolve(ks);
   // scripts/animx_reference.py, case "open": 0.6666666666666666, 0.4, -0.5.
   const double expected[] = {(1.0 - 0.0) / (1.0 - 0.0), (2.0 - 0.0) / (3.0 - 0.0),
@@ -196,8 +196,8 @@ TEST(TangentRules, SplineOnACyclicChannelUsesTheWrappedNeighbours) {
 }
 
 TEST(TangentRules, MovingAKeyChangesItsNeighboursSplineTangentsNotItsOwn) {
-  std::vector<Key> ks = keys({{0.0, 0.0}, {1.0, 1.0}, {3.0, 2.0}, {6.0, 3.0}, {7.0, 0.0}},
-                             TangentRule::spline);
+  std::vector<Key> ks =
+      keys({{0.0, 0.0}, {1.0, 1.0}, {3.0, 2.0}, {6.0, 3.0}, {7.0, 0.0}}, TangentRule::spline);
   const auto before = resolve(ks);
   ks[2].v = 5.0;
   const auto after = resolve(ks);
@@ -235,16 +235,16 @@ void expect_keys(const std::vector<ResolvedKey>& r, const std::vector<Expected>&
 // Values printed by scripts/animx_reference.py (AnimX's autoTangent / _autoTangent with
 // TangentType::AutoEase, re-derived in Python), case "open".
 TEST(TangentRules, AutoEaseMatchesAnimXOnAnOpenChannel) {
-  const std::vector<Key> ks = keys({{0.0, 0.0}, {1.0, 1.0}, {3.0, 2.0}, {6.0, 3.0}, {7.0, 0.0}},
-                                   TangentRule::auto_ease);
-  expect_keys(resolve(ks), {
-                               {0.0, 0.3333333333333333, 0.0, 0.3333333333333333},
-                               {0.8703703703703703, 0.3333333333333333, 0.8703703703703703,
-                                0.6666666666666666},
-                               {0.4413333333333333, 0.6666666666666666, 0.4413333333333333, 1.0},
-                               {0.0, 1.0, 0.0, 0.3333333333333333},
-                               {0.0, 0.3333333333333333, 0.0, 0.3333333333333333},
-                           });
+  const std::vector<Key> ks =
+      keys({{0.0, 0.0}, {1.0, 1.0}, {3.0, 2.0}, {6.0, 3.0}, {7.0, 0.0}}, TangentRule::auto_ease);
+  expect_keys(resolve(ks),
+              {
+                  {0.0, 0.3333333333333333, 0.0, 0.3333333333333333},
+                  {0.8703703703703703, 0.3333333333333333, 0.8703703703703703, 0.6666666666666666},
+                  {0.4413333333333333, 0.6666666666666666, 0.4413333333333333, 1.0},
+                  {0.0, 1.0, 0.0, 0.3333333333333333},
+                  {0.0, 0.3333333333333333, 0.0, 0.3333333333333333},
+              });
   // The same key 1 by hand: chords 1 and 0.5, f = 1/3, u = f − 1/2,
   // g = 0.5 + u(1.5 − 2u²), slope (1 − g)·1 + g·0.5.
   const double u = 1.0 / 3.0 - 0.5, g = 0.5 + u * (1.5 - 2.0 * u * u);
@@ -318,8 +318,8 @@ TEST(TangentRules, AutoEaseIsFlatAtADualValuedKey) {
 }
 
 TEST(TangentRules, MovingAKeyChangesItsNeighboursAutoEaseTangents) {
-  std::vector<Key> ks = keys({{0.0, 0.0}, {1.0, 1.0}, {3.0, 2.0}, {6.0, 3.0}, {8.0, 5.0}},
-                             TangentRule::auto_ease);
+  std::vector<Key> ks =
+      keys({{0.0, 0.0}, {1.0, 1.0}, {3.0, 2.0}, {6.0, 3.0}, {8.0, 5.0}}, TangentRule::auto_ease);
   const auto before = resolve(ks);
   ks[2].v = 2.5;
   const auto after = resolve(ks);
@@ -469,8 +469,8 @@ TEST(TangentRules, ExtremeInputGivesFiniteTangents) {
                                       {2e-300, 1.7e308},
                                       {1e308, 1.7e308}},
                                      rule);
-    for (const auto& r : {resolve(ks), resolve_cyclic(ks, 1.7e308),
-                          resolve_cyclic(ks, std::nan(""))}) {
+    for (const auto& r :
+         {resolve(ks), resolve_cyclic(ks, 1.7e308), resolve_cyclic(ks, std::nan(""))}) {
       for (const ResolvedKey& k : r) {
         EXPECT_TRUE(std::isfinite(k.in.slope) && std::isfinite(k.out.slope));
         EXPECT_TRUE(std::isfinite(k.in.width) && std::isfinite(k.out.width));

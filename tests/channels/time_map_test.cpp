@@ -185,8 +185,7 @@ TEST(TimeMap, WrappingIsStdFmodAndRepetitionIsStdFloor) {
   std::mt19937_64 rng(20261216);
   std::uniform_real_distribution<double> exponent(-3.0, 15.0), unit(0.0, 1.0);
   for (const double period : {2.5, 0.1, 1.0 / 3.0, 7.0, 1e-3}) {
-    ChannelSpec w = points_spec("w", CurveType::linear,
-                                {{0.5, 1.0}, {0.5 + period / 2.0, 3.0}});
+    ChannelSpec w = points_spec("w", CurveType::linear, {{0.5, 1.0}, {0.5 + period / 2.0, 3.0}});
     w.wrap = true;
     w.period = period;
     const Channel wrapped = build(w);

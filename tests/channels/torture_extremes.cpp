@@ -23,7 +23,8 @@ ChannelSpec spaced(CurveType curve, double origin, double spacing, std::vector<d
   s.name = "torture";
   s.curve = curve;
   const double offsets[] = {0.0, 1.0, 2.5, 3.0, 4.75, 6.0};
-  for (std::size_t i = 0; i < 6; ++i) s.points.push_back({origin + spacing * offsets[i], values[i % values.size()]});
+  for (std::size_t i = 0; i < 6; ++i)
+    s.points.push_back({origin + spacing * offsets[i], values[i % values.size()]});
   if (curve == CurveType::hermite) {
     s.slope_rule = SlopeRule::given;
     for (std::size_t i = 0; i < 6; ++i) s.slopes.push_back({i * 0.5 / spacing, -1.0 / spacing});
@@ -48,20 +49,24 @@ void expect_sound_with_sampler(const ChannelSpec& spec) {
 TEST(TortureExtremes, TimesNear1e6WithSpacing1eMinus6OfThat) {
   for (CurveType curve : kAllCurves)
     for (bool wrap : {false, true}) {
-      expect_sound(spaced(curve, 1e6, 1.0, {0, 3, -1, 2}, wrap), name_of(spaced(curve, 1e6, 1.0, {0}, wrap)));
+      expect_sound(spaced(curve, 1e6, 1.0, {0, 3, -1, 2}, wrap),
+                   name_of(spaced(curve, 1e6, 1.0, {0}, wrap)));
       // Relative spacing 1e-9 at 1e6: about 8 ulps of the time between keys.
-      expect_sound(spaced(curve, 1e6, 1e-3, {0, 3, -1, 2}, wrap), "1e-3 at 1e6 " + name_of(spaced(curve, 0, 1, {0}, wrap)));
+      expect_sound(spaced(curve, 1e6, 1e-3, {0, 3, -1, 2}, wrap),
+                   "1e-3 at 1e6 " + name_of(spaced(curve, 0, 1, {0}, wrap)));
     }
 }
 
 TEST(TortureExtremes, KeySpacing1eMinus9NearOne) {
   for (CurveType curve : kAllCurves)
-    for (bool wrap : {false, true}) expect_sound_with_sampler(spaced(curve, 1.0, 1e-9, {0, 1, -1, 0.5}, wrap));
+    for (bool wrap : {false, true})
+      expect_sound_with_sampler(spaced(curve, 1.0, 1e-9, {0, 1, -1, 0.5}, wrap));
 }
 
 TEST(TortureExtremes, ValuesUpTo1e30) {
   for (CurveType curve : kAllCurves)
-    for (bool wrap : {false, true}) expect_sound_with_sampler(spaced(curve, 0.0, 0.25, {1e30, -1e30, 3e29, 0}, wrap));
+    for (bool wrap : {false, true})
+      expect_sound_with_sampler(spaced(curve, 0.0, 0.25, {1e30, -1e30, 3e29, 0}, wrap));
 }
 
 TEST(TortureExtremes, AllEqualValues) {
@@ -71,7 +76,8 @@ TEST(TortureExtremes, AllEqualValues) {
         ChannelSpec s = spaced(curve, -3.0, 0.5, {level}, wrap);
         s.slopes.assign(s.slopes.size(), {0.0, 0.0});
         const Channel c = build_ok(s);
-        for (double t : torture::probe_times(c)) ASSERT_EQ(c.value(t), level) << name_of(s) << " t = " << t;
+        for (double t : torture::probe_times(c))
+          ASSERT_EQ(c.value(t), level) << name_of(s) << " t = " << t;
         expect_sound(s, name_of(s));
       }
 }
@@ -109,8 +115,8 @@ ChannelSpec bezier(std::vector<glm::dvec2> points, bool wrap = false, double per
 
 TEST(TortureExtremes, ExactlyVerticalTangentsGiveInfiniteSlopeNeverNaN) {
   // Handles straight above their keys: t'(0) = t'(1) = 0 while θ' ≠ 0.
-  for (RegressionMode mode : {RegressionMode::keep_ratio, RegressionMode::contain,
-                              RegressionMode::keep_start}) {
+  for (RegressionMode mode :
+       {RegressionMode::keep_ratio, RegressionMode::contain, RegressionMode::keep_start}) {
     ChannelSpec s = bezier({{0, 0}, {0, 1}, {1, 1}, {1, 0}, {1.5, 2}, {2, -2}, {2, 0}}, true, 3.0);
     s.regression = mode;
     expect_sound_with_sampler(s);
@@ -162,8 +168,8 @@ TEST(TortureExtremes, CuspWhereTheVelocityVanishes) {
 TEST(TortureExtremes, RegressiveHandlesAtEveryScale) {
   // The same regressive S from 1e-9 s to 1e6 s long: the repair is scale-free.
   for (double scale : {1e-9, 1e-3, 1.0, 1e3, 1e6})
-    for (RegressionMode mode : {RegressionMode::keep_ratio, RegressionMode::contain,
-                                RegressionMode::keep_start}) {
+    for (RegressionMode mode :
+         {RegressionMode::keep_ratio, RegressionMode::contain, RegressionMode::keep_start}) {
       ChannelSpec s = bezier({{0, 0}, {1.6 * scale, 1}, {-0.6 * scale, 0}, {scale, 1}});
       s.regression = mode;
       expect_sound(s, "scale " + std::to_string(scale));

@@ -43,9 +43,9 @@ TEST_P(TortureRandom, PropertiesHoldOnThousandsOfChannels) {
     ChannelSpec spec = gen.make(curve, count, gen.pick(2) == 0);
     const std::size_t variant = gen.pick(8);
     switch (variant) {
-      case 0: spec = transformed(spec, 1e6, 1.0, 1.0); break;     // far times
-      case 1: spec = transformed(spec, 1.0, 1e-9, 1.0); break;    // keys ~1e-9 apart
-      case 2: spec = transformed(spec, 0.0, 1.0, 1e30); break;    // huge values
+      case 0: spec = transformed(spec, 1e6, 1.0, 1.0); break;   // far times
+      case 1: spec = transformed(spec, 1.0, 1e-9, 1.0); break;  // keys ~1e-9 apart
+      case 2: spec = transformed(spec, 0.0, 1.0, 1e30); break;  // huge values
       default: break;
     }
     const std::string what = "#" + std::to_string(i) + " " + reference::describe(spec);

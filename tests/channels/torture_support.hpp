@@ -53,7 +53,8 @@ inline bool near_values_around(const Channel& c, double t, double dt, double v, 
   for (const Segment& s : c.segments()) {
     const double tj = s.t0() + shift;
     if (tj < t - dt || tj > t + dt) continue;
-    for (double x : {c.value(tj), c.evaluate_left(tj).value}) lo = std::min(lo, x), hi = std::max(hi, x);
+    for (double x : {c.value(tj), c.evaluate_left(tj).value})
+      lo = std::min(lo, x), hi = std::max(hi, x);
   }
   return v >= lo - tol && v <= hi + tol;
 }
@@ -69,7 +70,8 @@ inline std::vector<double> probe_times(const Channel& c, int grid = 16) {
 }
 
 // No NaN or infinity in θ, no NaN in θ' or θ''.
-inline void expect_finite(const Channel& c, std::span<const double> times, const std::string& what) {
+inline void expect_finite(const Channel& c, std::span<const double> times,
+                          const std::string& what) {
   for (double t : times) {
     const Evaluation e = c.evaluate(t);
     ASSERT_TRUE(std::isfinite(e.value)) << what << " t = " << t;
@@ -96,7 +98,8 @@ inline void expect_segments_sound(const Channel& c, const std::string& what, int
     const double delta = segs[i].t1() - segs[i].t0();
     ASSERT_GT(delta, 0.0) << what << " segment " << i;
     double lo = b.v[0].y, hi = lo, mag = 0;
-    for (const auto& p : b.v) lo = std::min(lo, p.y), hi = std::max(hi, p.y), mag = std::max(mag, std::abs(p.y));
+    for (const auto& p : b.v)
+      lo = std::min(lo, p.y), hi = std::max(hi, p.y), mag = std::max(mag, std::abs(p.y));
     const double slack = 8 * kEps * mag;
     for (int k = 0; k <= grid; ++k) {
       const double u = double(k) / grid;
@@ -130,8 +133,8 @@ inline void expect_periodic(const Channel& c, const std::string& what, int count
 
 // The Sampler within 1e-5 × (1 + value range) of Channel::value — plus a few float roundings
 // of the value itself (a float cubic rounds its coefficients, x and each step; extrapolated
-// values can lie far outside the range) — for the times where the bound is promised (|t| ≤ 1e4), in forward,
-// backward and shuffled order through one cursor.
+// values can lie far outside the range) — for the times where the bound is promised (|t| ≤ 1e4), in
+// forward, backward and shuffled order through one cursor.
 inline void expect_sampler_agrees(std::span<const Channel> channels, std::span<const double> times,
                                   const std::string& what) {
   const Sampler sampler(channels);
@@ -152,12 +155,13 @@ inline void expect_sampler_agrees(std::span<const Channel> channels, std::span<c
       const Channel& c = channels[i];
       const double expected = c.value(t);
       if (!(std::abs(expected) <= std::numeric_limits<float>::max())) continue;  // no float for it
-      const double tol = 1e-5 * (1 + ranges[i]) +
-                         4 * std::abs(expected) * std::numeric_limits<float>::epsilon();
+      const double tol =
+          1e-5 * (1 + ranges[i]) + 4 * std::abs(expected) * std::numeric_limits<float>::epsilon();
       const double dt = 8 * kEps * std::max({std::abs(t), std::abs(c.start()), std::abs(c.end())});
       ASSERT_TRUE(near_values_around(c, t, dt, out[i], tol))
-          << what << " channel " << i << " (" << to_string(c.curve()) << (c.wraps() ? ", wrapped" : "")
-          << ") t = " << t << ": sampler " << out[i] << ", reference " << expected;
+          << what << " channel " << i << " (" << to_string(c.curve())
+          << (c.wraps() ? ", wrapped" : "") << ") t = " << t << ": sampler " << out[i]
+          << ", reference " << expected;
     }
   }
 }

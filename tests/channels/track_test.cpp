@@ -50,7 +50,8 @@ Quat gltf_slerp(const Quat& q0, const Quat& q1, double t) {
     return q;
   }
   for (int c = 0; c < 4; ++c) {
-    q[c] = std::sin(a * (1.0 - t)) / std::sin(a) * q0[c] + s * std::sin(a * t) / std::sin(a) * q1[c];
+    q[c] =
+        std::sin(a * (1.0 - t)) / std::sin(a) * q0[c] + s * std::sin(a * t) / std::sin(a) * q1[c];
   }
   return q;
 }
@@ -159,8 +160,7 @@ TEST(Track, SlerpMatchesTheGltfFormula) {
       if (family == 2) {
         ASSERT_NEAR(dot(q0, q1), 1.0 - 1e-15, 3e-16);
       }
-      const Built b = prepare_and_build(track_specs("q", ValueType::quat,
-                                                    {{0.5, q0}, {2.0, q1}}),
+      const Built b = prepare_and_build(track_specs("q", ValueType::quat, {{0.5, q0}, {2.0, q1}}),
                                         ValueType::quat);
       for (int j = 0; j <= 24; ++j) {
         const double s = j / 24.0;
@@ -209,8 +209,8 @@ TEST(Track, KeysExactAndFlippedKeysContinuous) {
                 1e-12, "between keys " + std::to_string(k - 1) + " and " + std::to_string(k));
   }
 
-  std::vector<TrackKey> vkeys = {{0.1, {1.5, -2.25, 0.1, 0}}, {0.7, {3.0, 1e-7, -4.0, 0}},
-                                 {1.9, {-0.3, 2.0, 2.0, 0}}};
+  std::vector<TrackKey> vkeys = {
+      {0.1, {1.5, -2.25, 0.1, 0}}, {0.7, {3.0, 1e-7, -4.0, 0}}, {1.9, {-0.3, 2.0, 2.0, 0}}};
   vkeys[1].interp = Interp::bezier;
   const Built v = prepare_and_build(track_specs("p", ValueType::vec3, vkeys), ValueType::vec3);
   for (const TrackKey& k : vkeys) {
@@ -249,8 +249,7 @@ TEST(Track, HermiteAndHeldQuaternions) {
   const Quat q1 = normalised({0.5, 0.1, 0.3, 0.8});
   const Quat m0 = {0.4, -0.3, 0.2, 0.1}, m1 = {-0.2, 0.5, 0.1, -0.3};
   std::vector<ChannelSpec> specs =
-      track_specs("q", ValueType::quat,
-                  {{1.0, q0, Interp::hermite}, {3.0, q1, Interp::hermite}});
+      track_specs("q", ValueType::quat, {{1.0, q0, Interp::hermite}, {3.0, q1, Interp::hermite}});
   for (int c = 0; c < 4; ++c) {
     Key& a = specs[c].keys[0];
     Key& z = specs[c].keys[1];
@@ -280,7 +279,7 @@ TEST(Track, HermiteAndHeldQuaternions) {
 // glTF's CUBICSPLINE rule for rotations, written out here. A slerp after it starts from the
 // normalised key; the rotation is continuous across that key though the components jump.
 TEST(Track, CubicQuaternionsInterpolateTheStoredValues) {
-  const Quat q0 = {0.2, 1.4, -0.4, 1.2};  // length 2
+  const Quat q0 = {0.2, 1.4, -0.4, 1.2};    // length 2
   const Quat q1 = {0.25, 0.05, 0.15, 0.4};  // length 0.5
   const Quat q2 = normalised({-0.3, 0.2, 0.6, 0.7});
   const Quat m0 = {0.4, -0.3, 0.2, 0.1}, m1 = {-0.2, 0.5, 0.1, -0.3};
@@ -317,12 +316,12 @@ TEST(Track, CubicQuaternionsInterpolateTheStoredValues) {
 TEST(Track, Vec3IsThreeScalarChannels) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> value(-3.0, 3.0);
-  const Interp interps[] = {Interp::bezier, Interp::linear, Interp::hermite, Interp::held,
-                            Interp::quad, Interp::bezier};
+  const Interp interps[] = {Interp::bezier, Interp::linear, Interp::hermite,
+                            Interp::held,   Interp::quad,   Interp::bezier};
   std::vector<TrackKey> keys;
   for (int k = 0; k < 6; ++k) {
-    keys.push_back({0.4 * k + 0.1 * (k % 2), {value(rng), value(rng), value(rng), 0.0},
-                    interps[k]});
+    keys.push_back(
+        {0.4 * k + 0.1 * (k % 2), {value(rng), value(rng), value(rng), 0.0}, interps[k]});
   }
   const Built b = prepare_and_build(track_specs("p", ValueType::vec3, keys), ValueType::vec3);
   for (int c = 0; c < 3; ++c) {
@@ -447,8 +446,8 @@ TEST(Track, PrepareErrorsAreLocated) {
   scalar.name = "before";
   scalar.keys = {Key{}};
   specs.push_back(scalar);
-  for (ChannelSpec& s : track_specs("q", ValueType::quat,
-                                    {{0.0, q}, {1.0, {0, 0, 0, 0}}, {2.0, q}})) {
+  for (ChannelSpec& s :
+       track_specs("q", ValueType::quat, {{0.0, q}, {1.0, {0, 0, 0, 0}}, {2.0, q}})) {
     specs.push_back(s);
   }
   const std::vector<Track> tracks{{"q", ValueType::quat, 1}};
@@ -505,8 +504,8 @@ TEST(Track, PrepareErrorsAreLocated) {
 TEST(Track, Names) {
   EXPECT_EQ(component_name("arm", 0), "arm.x");
   EXPECT_EQ(component_name("arm", 3), "arm.w");
-  for (const ValueType t : {ValueType::scalar, ValueType::vec2, ValueType::vec3, ValueType::vec4,
-                            ValueType::quat}) {
+  for (const ValueType t :
+       {ValueType::scalar, ValueType::vec2, ValueType::vec3, ValueType::vec4, ValueType::quat}) {
     EXPECT_EQ(parse_value_type(to_string(t)), t);
   }
   EXPECT_EQ(to_string(ValueType::scalar), "float");

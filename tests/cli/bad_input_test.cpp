@@ -20,8 +20,8 @@ std::string recipe_text(const nlohmann::json& g) {
 }
 
 // The stderr line that carries the location and the message, if any.
-bool has_located_message(const std::string& err, const std::string& file,
-                         const std::string& where, const std::string& message) {
+bool has_located_message(const std::string& err, const std::string& file, const std::string& where,
+                         const std::string& message) {
   std::string prefix;
   if (where.empty()) {
     prefix = file + ": ";
@@ -65,7 +65,8 @@ TEST(CliBadInput, EverySubcommandRefusesEveryBadSceneWithItsLocatedMessage) {
       const CliRun r = run_cli(args);
       EXPECT_EQ(r.exit, expected_exit) << r.err;
       EXPECT_TRUE(has_located_message(r.err, file, where, message))
-          << "expected \"" << message << "\" at \"" << where << "\", got:\n" << r.err;
+          << "expected \"" << message << "\" at \"" << where << "\", got:\n"
+          << r.err;
       EXPECT_LT(r.seconds, 30.0) << "hang guard";
       EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
     }

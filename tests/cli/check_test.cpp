@@ -97,12 +97,10 @@ TEST(CliCheck, InvalidSceneJsonReportHoldsTheErrorsStderrGets) {
     EXPECT_EQ(r.err, expected_err);
   }
   // Where the errors are: the third point of channel 0, and line 3 column 3 (the "oops").
-  const nlohmann::json order =
-      nlohmann::json::parse(run_cli(cases[0].args).out)["errors"][0];
+  const nlohmann::json order = nlohmann::json::parse(run_cli(cases[0].args).out)["errors"][0];
   EXPECT_EQ(order.at("pointer"), "/channels/0/points/2");
   EXPECT_TRUE(order.at("line").is_null());
-  const nlohmann::json syntax =
-      nlohmann::json::parse(run_cli(cases[1].args).out)["errors"][0];
+  const nlohmann::json syntax = nlohmann::json::parse(run_cli(cases[1].args).out)["errors"][0];
   EXPECT_EQ(syntax.at("line"), 3);
   EXPECT_EQ(syntax.at("column"), 3);
   EXPECT_EQ(syntax.at("pointer"), "");
@@ -267,8 +265,11 @@ TEST(CliCheck, CoarseTimeResolutionWarnsButPasses) {
   EXPECT_EQ(json.exit, 0);
   const std::size_t w = json.out.find("\"warnings\": [");
   ASSERT_NE(w, std::string::npos) << json.out;
-  EXPECT_NE(json.out.find("{\"channel\": \"far\", \"pointer\": \"/channels/1\", \"message\": \"times up to",
-                          w), std::string::npos) << json.out;
+  EXPECT_NE(
+      json.out.find(
+          "{\"channel\": \"far\", \"pointer\": \"/channels/1\", \"message\": \"times up to", w),
+      std::string::npos)
+      << json.out;
   EXPECT_EQ(json.out.find("\"near\"", w), std::string::npos) << json.out;
 }
 
@@ -290,7 +291,9 @@ TEST(CliCheck, RuntimeEvalNamesAChannelBeyondFloat) {
   EXPECT_EQ(runtime.exit, 2);
   EXPECT_TRUE(runtime.out.empty()) << runtime.out;
   EXPECT_NE(runtime.err.find("animcurve: error: --runtime: the float runtime cannot represent "
-                             "channel 'f' (/channels/1): "), std::string::npos) << runtime.err;
+                             "channel 'f' (/channels/1): "),
+            std::string::npos)
+      << runtime.err;
   const CliRun exact = run_cli({"eval", dir / "huge.json", "--times", "0,0.5"});
   EXPECT_EQ(exact.exit, 0);
   EXPECT_EQ(exact.out, "time,ok,f\n0,0,1e+38\n0.5,0.5,0\n");

@@ -73,8 +73,7 @@ std::vector<float> sampler_values(const Reference& ref, const std::vector<std::s
 
 // Checks one printed value: by default exactly the channel's double value in its shortest
 // text; with --runtime exactly the Sampler's float in its shortest text.
-void expect_value(const std::string& text, Values mode, const Channel& c, double t,
-                  float runtime) {
+void expect_value(const std::string& text, Values mode, const Channel& c, double t, float runtime) {
   if (mode == Values::exact) {
     const double expected = c.value(t);
     EXPECT_EQ(read_double(text), expected) << c.name() << " at t = " << t;
@@ -171,9 +170,8 @@ void expect_json_matches(const std::string& text, const Reference& ref,
     EXPECT_EQ(j["times"][f].get<double>(), frames[f]);
   }
   ASSERT_EQ(j.at("channels").size(), ref.channels.size());
-  const std::vector<float> runtime = mode == Values::runtime
-                                         ? sampler_values(ref, names_of(ref), frames)
-                                         : std::vector<float>();
+  const std::vector<float> runtime =
+      mode == Values::runtime ? sampler_values(ref, names_of(ref), frames) : std::vector<float>();
   std::size_t from = text.find("\"channels\"");
   for (std::size_t k = 0; k < ref.channels.size(); ++k) {
     const auto& entry = j.at("channels")[k];
@@ -223,8 +221,8 @@ TEST(CliEval, RuntimePrintsTheSamplersFloatsForEverySample) {
 TEST(CliEval, AKeyPrintsAsItsValueByDefaultAndAsTheSamplersFloatWithRuntime) {
   // walk_cycle.json keys thigh_l.rotate_x at [0, 25].
   const std::string path = kSamples + "walk_cycle.json";
-  const std::vector<std::string> args = {"eval", path, "--times", "0", "--channels",
-                                         "thigh_l.rotate_x"};
+  const std::vector<std::string> args = {"eval", path,         "--times",
+                                         "0",    "--channels", "thigh_l.rotate_x"};
   const CliRun exact = run_cli(args);
   ASSERT_EQ(exact.exit, 0) << exact.err;
   EXPECT_EQ(exact.out, "time,thigh_l.rotate_x\n0,25\n");
@@ -292,7 +290,8 @@ TEST(CliEval, ChannelsPicksAndOrdersColumns) {
 }
 
 TEST(CliEval, UnknownChannelIsAUsageErrorThatNamesIt) {
-  const CliRun r = run_cli({"eval", kSamples + "walk_cycle.json", "--channels", "hips.rotate_z,tail"});
+  const CliRun r =
+      run_cli({"eval", kSamples + "walk_cycle.json", "--channels", "hips.rotate_z,tail"});
   EXPECT_EQ(r.exit, 2);
   EXPECT_NE(r.err.find("'tail'"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
@@ -331,10 +330,12 @@ TEST(CliEval, StartEndAndFpsGiveTheFramesBothEndsIncluded) {
 TEST(CliEval, BadRangesAndTimesAreUsageErrors) {
   const std::string path = kSamples + "pendulum.json";
   const std::vector<std::vector<std::string>> cases = {
-      {"--fps", "0"},          {"--fps", "-30"},      {"--fps", "nan"},
-      {"--start", "inf"},      {"--end", "1e999"},    {"--start", "2", "--end", "1"},
-      {"--fps", "1e12"},       {"--times", "0,nan"},  {"--times", "0,x"},
-      {"--times", "1", "--fps", "10"},                {"--format", "xml"},
+      {"--fps", "0"},      {"--fps", "-30"},
+      {"--fps", "nan"},    {"--start", "inf"},
+      {"--end", "1e999"},  {"--start", "2", "--end", "1"},
+      {"--fps", "1e12"},   {"--times", "0,nan"},
+      {"--times", "0,x"},  {"--times", "1", "--fps", "10"},
+      {"--format", "xml"},
   };
   for (const auto& extra : cases) {
     std::vector<std::string> args = {"eval", path};
@@ -468,12 +469,14 @@ TEST(CliEval, RuntimeBeyondItsBoundWarnsAndTheExactValueStaysExact) {
       run_cli({"eval", dir / "far.json", "--times=1000000000000000.75", "--runtime"});
   EXPECT_EQ(runtime.exit, 0) << runtime.err;
   EXPECT_EQ(runtime.err.rfind("animcurve: warning: --runtime: the float runtime misses the "
-                              "exact values by up to ", 0),
+                              "exact values by up to ",
+                              0),
             0u)
       << runtime.err;
   // Inside the domain there is no warning.
-  const CliRun near = run_cli({"eval", std::string(ANIMCURVE_SOURCE_DIR) + "/samples/walk_cycle.json",
-                               "--runtime", "--fps", "10"});
+  const CliRun near =
+      run_cli({"eval", std::string(ANIMCURVE_SOURCE_DIR) + "/samples/walk_cycle.json", "--runtime",
+               "--fps", "10"});
   EXPECT_EQ(near.exit, 0);
   EXPECT_EQ(near.err, "");
 }

@@ -41,34 +41,37 @@ TEST(CliExport, TheWalkCycleExportsWithinTheToleranceAndSaysSo) {
   EXPECT_EQ(glb.substr(0, 4), "glTF");
   const nlohmann::json doc = nlohmann::json::parse(read_text(dir / "walk.gltf"));
   EXPECT_EQ(doc["asset"]["generator"].get<std::string>().rfind("animcurve ", 0), 0u);
-  EXPECT_EQ(doc["buffers"][0]["uri"].get<std::string>().rfind("data:application/octet-stream;base64,", 0), 0u);
+  EXPECT_EQ(
+      doc["buffers"][0]["uri"].get<std::string>().rfind("data:application/octet-stream;base64,", 0),
+      0u);
   EXPECT_EQ(doc["animations"][0]["name"], "walk cycle");
 }
 
 TEST(CliExport, AToleranceTightensTheBake) {
   TempDir dir;
-  const CliRun coarse = run_cli({"export", kSamples + "walk_cycle.json", "-o", dir / "a.glb",
-                                 "--tolerance", "1e-3"});
-  const CliRun fine = run_cli({"export", kSamples + "walk_cycle.json", "-o", dir / "b.glb",
-                               "--tolerance", "1e-6"});
+  const CliRun coarse =
+      run_cli({"export", kSamples + "walk_cycle.json", "-o", dir / "a.glb", "--tolerance", "1e-3"});
+  const CliRun fine =
+      run_cli({"export", kSamples + "walk_cycle.json", "-o", dir / "b.glb", "--tolerance", "1e-6"});
   ASSERT_EQ(coarse.exit, 0) << coarse.err;
   ASSERT_EQ(fine.exit, 0) << fine.err;
   EXPECT_LE(largest_deviation(coarse.out), 1e-3);
   EXPECT_LE(largest_deviation(fine.out), 1e-6);
   EXPECT_GT(std::filesystem::file_size(dir / "b.glb"), std::filesystem::file_size(dir / "a.glb"));
-  const CliRun bad = run_cli({"export", kSamples + "walk_cycle.json", "-o", dir / "c.glb",
-                              "--tolerance", "0"});
+  const CliRun bad =
+      run_cli({"export", kSamples + "walk_cycle.json", "-o", dir / "c.glb", "--tolerance", "0"});
   EXPECT_EQ(bad.exit, 2);
   EXPECT_NE(bad.err.find("--tolerance"), std::string::npos) << bad.err;
-  const CliRun order = run_cli({"export", kSamples + "walk_cycle.json", "-o", dir / "c.glb",
-                                "--rotation-order", "xxz"});
+  const CliRun order = run_cli(
+      {"export", kSamples + "walk_cycle.json", "-o", dir / "c.glb", "--rotation-order", "xxz"});
   EXPECT_EQ(order.exit, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "c.glb"));
 }
 
 TEST(CliExport, StrictRefusesAChannelWithoutANodeProperty) {
   TempDir dir;
-  const CliRun r = run_cli({"export", kSamples + "walk_cycle.json", "-o", dir / "w.glb", "--strict"});
+  const CliRun r =
+      run_cli({"export", kSamples + "walk_cycle.json", "-o", dir / "w.glb", "--strict"});
   EXPECT_EQ(r.exit, 2);
   EXPECT_NE(r.err.find("--strict"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("foot_l.contact"), std::string::npos) << r.err;
@@ -113,13 +116,14 @@ TEST(CliImport, AnExportedSceneImportsAsTracks) {
   ASSERT_TRUE(load.ok());
   EXPECT_EQ(load.scene->version, 2);
   std::vector<std::string> tracks;
-  for (const Track& t : load.scene->tracks) tracks.push_back(t.name + ":" + std::string(to_string(t.type)));
+  for (const Track& t : load.scene->tracks)
+    tracks.push_back(t.name + ":" + std::string(to_string(t.type)));
   EXPECT_EQ(tracks, (std::vector<std::string>{"hips.translation:vec3", "hips.rotation:quat"}));
   // The linear translation came through exactly: the same values at its keys.
-  const CliRun a = run_cli({"eval", kSamples + "tracks.json", "--times", "0,0.5,1.5,2",
-                            "--channels", "hips.translate"});
-  const CliRun b = run_cli({"eval", dir / "t.json", "--times", "0,0.5,1.5,2", "--channels",
-                            "hips.translation"});
+  const CliRun a = run_cli(
+      {"eval", kSamples + "tracks.json", "--times", "0,0.5,1.5,2", "--channels", "hips.translate"});
+  const CliRun b =
+      run_cli({"eval", dir / "t.json", "--times", "0,0.5,1.5,2", "--channels", "hips.translation"});
   ASSERT_EQ(a.exit, 0) << a.err;
   ASSERT_EQ(b.exit, 0) << b.err;
   const auto rows_a = parse_csv(a.out), rows_b = parse_csv(b.out);

@@ -107,7 +107,8 @@ TEST(CliGltf, CheckReportsEveryAnimationUnlessOneIsChosen) {
   EXPECT_NE(first, std::string::npos) << text.out;
   EXPECT_NE(second, std::string::npos) << text.out;
   EXPECT_LT(first, second);
-  const nlohmann::json json = nlohmann::json::parse(run_cli({"check", file, "--format", "json"}).out);
+  const nlohmann::json json =
+      nlohmann::json::parse(run_cli({"check", file, "--format", "json"}).out);
   EXPECT_EQ(json["ok"], true);
   ASSERT_EQ(json["animations"].size(), 2u);
   EXPECT_EQ(json["animations"][0]["name"], "other");

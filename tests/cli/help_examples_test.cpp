@@ -53,7 +53,7 @@ std::vector<Example> examples_in(const std::string& help_name, const std::string
 std::vector<Example> all_examples() {
   std::vector<Example> all;
   const std::vector<std::vector<std::string>> helps = {
-      {"--help"},         {"eval", "--help"},   {"check", "--help"},  {"plot", "--help"},
+      {"--help"},         {"eval", "--help"},   {"check", "--help"}, {"plot", "--help"},
       {"view", "--help"}, {"export", "--help"}, {"import", "--help"}};
   for (const auto& args : helps) {
     const CliRun r = run_cli(args);
@@ -90,10 +90,10 @@ TEST(CliHelpExamples, EveryExampleRunsWithItsDocumentedExitStatus) {
     std::filesystem::copy(kSamples, work / "samples", std::filesystem::copy_options::recursive);
     std::filesystem::create_directory(work / "bin");
     std::filesystem::create_symlink(ANIMCURVE_CLI, work / "bin/animcurve");
-    const std::string command = "cd " + shell_quote(work.path().string()) + " && PATH=" +
-                                shell_quote(work / "bin") + ":\"$PATH\" timeout 60 sh -c " +
-                                shell_quote(e.command) + " </dev/null >" +
-                                shell_quote(work / "stdout") + " 2>" + shell_quote(work / "stderr");
+    const std::string command =
+        "cd " + shell_quote(work.path().string()) + " && PATH=" + shell_quote(work / "bin") +
+        ":\"$PATH\" timeout 60 sh -c " + shell_quote(e.command) + " </dev/null >" +
+        shell_quote(work / "stdout") + " 2>" + shell_quote(work / "stderr");
     const int status = std::system(command.c_str());
     ASSERT_TRUE(WIFEXITED(status));
     const std::string err = read_text(work / "stderr");

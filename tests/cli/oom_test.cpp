@@ -19,12 +19,13 @@ namespace {
 
 // 2000 channels of 150 keys: about 5 MB of text.
 std::string big_scene() {
-  std::string text = "{\"animcurve\": 1, \"name\": \"big\", \"duration\": 10, \"fps\": 30,\n"
-                     " \"channels\": [\n";
+  std::string text =
+      "{\"animcurve\": 1, \"name\": \"big\", \"duration\": 10, \"fps\": 30,\n"
+      " \"channels\": [\n";
   for (int c = 0; c < 2000; ++c) {
     text += c ? ",\n" : "";
-    text += "  {\"name\": \"chan" + std::to_string(c) +
-            "\", \"curve\": \"catmull-rom\", \"points\": [";
+    text +=
+        "  {\"name\": \"chan" + std::to_string(c) + "\", \"curve\": \"catmull-rom\", \"points\": [";
     for (int k = 0; k < 150; ++k) {
       text += (k ? ", [" : "[") + std::to_string(k / 14.9) + ", " +
               std::to_string(((c * 31 + k * 17) % 101) * 0.5) + "]";
@@ -40,8 +41,8 @@ struct LimitedRun {
 };
 
 LimitedRun run_limited(long kib, const std::string& arguments, const TempDir& dir) {
-  const std::string command = "ulimit -v " + std::to_string(kib) + "; exec " +
-                              shell_quote(ANIMCURVE_CLI) + " " + arguments;
+  const std::string command =
+      "ulimit -v " + std::to_string(kib) + "; exec " + shell_quote(ANIMCURVE_CLI) + " " + arguments;
   const std::string full = "timeout 120 sh -c " + shell_quote(command) + " </dev/null >" +
                            shell_quote(dir / "stdout") + " 2>" + shell_quote(dir / "stderr");
   const int status = std::system(full.c_str());
@@ -84,8 +85,7 @@ TEST(CliOutOfMemory, EveryLimitGivesACompleteResultOrExit2WithAMessage) {
       ASSERT_TRUE(r.exit == 0 || r.exit == 2) << "exit " << r.exit << "\n" << r.err;
       if (r.exit == 2) {
         // Every command names the stage that ran out of memory.
-        EXPECT_NE(r.err.find("animcurve: error: out of memory while "), std::string::npos)
-            << r.err;
+        EXPECT_NE(r.err.find("animcurve: error: out of memory while "), std::string::npos) << r.err;
         EXPECT_EQ(r.err.find("std::bad_alloc"), std::string::npos) << r.err;
         EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
         EXPECT_FALSE(std::filesystem::exists(out)) << "a partial output file";

@@ -78,11 +78,13 @@ CliRun run_shell(const std::string& command) {
 
 // A scene of `channels` smooth channels of 8 keys each, 10 s long.
 std::string many_channels(int channels) {
-  std::string text = "{\"animcurve\": 1, \"name\": \"many\", \"duration\": 10, \"fps\": 30,\n"
-                     " \"channels\": [\n";
+  std::string text =
+      "{\"animcurve\": 1, \"name\": \"many\", \"duration\": 10, \"fps\": 30,\n"
+      " \"channels\": [\n";
   for (int c = 0; c < channels; ++c) {
     text += c ? ",\n" : "";
-    text += "  {\"name\": \"c" + std::to_string(c) + "\", \"curve\": \"catmull-rom\", \"points\": [";
+    text +=
+        "  {\"name\": \"c" + std::to_string(c) + "\", \"curve\": \"catmull-rom\", \"points\": [";
     for (int k = 0; k < 8; ++k) {
       text += (k ? ", [" : "[") + std::to_string(k * 10.0 / 7) + ", " +
               std::to_string((c * 7 + k * 13) % 29) + "]";
@@ -137,8 +139,7 @@ TEST(CliOutputSafety, FileWithoutWriteBitsIsRefusedUnlessForced) {
   EXPECT_EQ(lstat_of(file).mode, 0444u);
   const CliRun plot_forced = run_cli({"plot", kScene, "-o", file, "--force"});
   ASSERT_EQ(plot_forced.exit, 0) << plot_forced.err;
-  EXPECT_EQ(read_text(file).rfind("<svg", 0) == 0 || read_text(file).rfind("<?xml", 0) == 0,
-            true);
+  EXPECT_EQ(read_text(file).rfind("<svg", 0) == 0 || read_text(file).rfind("<?xml", 0) == 0, true);
   EXPECT_EQ(lstat_of(file).mode, 0444u);
   EXPECT_TRUE(no_temporary_files(dir));
 }
@@ -235,8 +236,7 @@ TEST(CliOutputSafety, FullDeviceGivesExit2WithAMessageAndStaysADevice) {
   // A device node of our own when root may make one, else the system's /dev/full.
   TempDir dir;
   std::string full = "/dev/full";
-  if (::geteuid() == 0 &&
-      ::mknod((dir / "full").c_str(), S_IFCHR | 0666, makedev(1, 7)) == 0) {
+  if (::geteuid() == 0 && ::mknod((dir / "full").c_str(), S_IFCHR | 0666, makedev(1, 7)) == 0) {
     full = dir / "full";
   } else {
     std::cout << "not root: writing the system's /dev/full\n";
@@ -311,8 +311,8 @@ TEST(CliOutputSafety, TerminatingSignalsRemoveTheTemporaryFileAndExit128PlusSign
     SCOPED_TRACE(sig);
     write_text(out, "old\n");
     // 500 channels × 39991 frames: some seconds of work.
-    const pid_t pid = spawn_cli({"eval", dir / "many.json", "--fps", "3999", "--end", "10", "-o", out},
-                                dir);
+    const pid_t pid =
+        spawn_cli({"eval", dir / "many.json", "--fps", "3999", "--end", "10", "-o", out}, dir);
     ASSERT_GT(pid, 0);
     bool temp_seen = false;
     for (int i = 0; i < 500 && !temp_seen; ++i) {
@@ -382,8 +382,8 @@ TEST(CliOutputSafety, UnprivilegedUserMayNotReplaceARootOwnedReadOnlyFileWithout
 
   // --force replaces it (the directory allows it); nobody cannot give the file to root, so
   // the new file is nobody's, with the old mode.
-  const CliRun forced = run_shell(as_nobody + shell_quote(kScene) + " --fps 10 -o " +
-                                  shell_quote(file) + " --force");
+  const CliRun forced =
+      run_shell(as_nobody + shell_quote(kScene) + " --fps 10 -o " + shell_quote(file) + " --force");
   ASSERT_EQ(forced.exit, 0) << forced.err;
   EXPECT_EQ(read_text(file), expected_csv());
   EXPECT_EQ(lstat_of(file).mode, 0644u);
@@ -395,15 +395,15 @@ TEST(CliOutputSafety, UnprivilegedUserMayNotReplaceARootOwnedReadOnlyFileWithout
   ASSERT_EQ(::chmod(dir.path().c_str(), 01777), 0);
   std::filesystem::remove(file);
   write_text(file, "old\n");
-  const CliRun sticky = run_shell(as_nobody + shell_quote(kNoScene) + " -o " +
-                                  shell_quote(file) + " --force");
+  const CliRun sticky =
+      run_shell(as_nobody + shell_quote(kNoScene) + " -o " + shell_quote(file) + " --force");
   expect_refused_before_work(sticky, "is sticky");
   EXPECT_EQ(read_text(file), "old\n");
 
   // A directory nobody may not write: refused before the work.
   TempDir closed;
-  const CliRun no_dir = run_shell(as_nobody + shell_quote(kNoScene) + " -o " +
-                                  shell_quote(closed / "x.csv"));
+  const CliRun no_dir =
+      run_shell(as_nobody + shell_quote(kNoScene) + " -o " + shell_quote(closed / "x.csv"));
   expect_refused_before_work(no_dir, "Permission denied");
 }
 

@@ -87,8 +87,8 @@ TEST(CliPlot, TheCurvePassesThroughTheKeysInPixelSpace) {
   const std::string d = paths[0]->attribute("d");
   // Each command's last coordinate pair is where it ends (M x y, L x y, C x1 y1 x2 y2 x y).
   const std::regex command(R"([MLC]((?:-?[0-9.]+[ ,]?)+))");
-  for (auto it = std::sregex_iterator(d.begin(), d.end(), command);
-       it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(d.begin(), d.end(), command); it != std::sregex_iterator();
+       ++it) {
     std::istringstream numbers((*it)[1].str());
     std::vector<double> values;
     for (double v; numbers >> v;) values.push_back(v);
@@ -117,8 +117,9 @@ std::vector<std::string> texts_of_class(const std::string& svg, const std::strin
 }
 
 std::size_t count_class(const std::vector<XmlElement>& elements, const std::string& cls) {
-  return static_cast<std::size_t>(std::count_if(
-      elements.begin(), elements.end(), [&](const XmlElement& e) { return e.attribute("class") == cls; }));
+  return static_cast<std::size_t>(
+      std::count_if(elements.begin(), elements.end(),
+                    [&](const XmlElement& e) { return e.attribute("class") == cls; }));
 }
 
 // The scene's extras.units label the value axes: "rotate" applies to hips.rotate_z (the
@@ -174,7 +175,8 @@ TEST(CliPlot, OverlayDrawsTheChannelsInOnePanelWithALegend) {
 TEST(CliPlot, SizesThatCannotBeHonouredAreRefused) {
   TempDir dir;
   const std::string scene = kSamples + "walk_cycle.json";
-  const CliRun small = run_cli({"plot", scene, "--overlay", "--height", "120", "-o", dir / "s.svg"});
+  const CliRun small =
+      run_cli({"plot", scene, "--overlay", "--height", "120", "-o", dir / "s.svg"});
   EXPECT_EQ(small.exit, 2);
   EXPECT_EQ(small.err.rfind("animcurve: error: --height 120 is too small for the overlay of 17 "
                             "channels: it needs at least ",
@@ -186,9 +188,10 @@ TEST(CliPlot, SizesThatCannotBeHonouredAreRefused) {
   const CliRun fits = run_cli({"plot", scene, "--overlay", "--height", m[1], "-o", dir / "f.svg"});
   EXPECT_EQ(fits.exit, 0) << fits.err;
 
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"--width", "100"}, {"--width", "1000000"},
-        {"--height", "10000000"}, {"--start", "-1e308", "--end", "1e308"}}) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"--width", "100"},
+                                               {"--width", "1000000"},
+                                               {"--height", "10000000"},
+                                               {"--start", "-1e308", "--end", "1e308"}}) {
     std::vector<std::string> all = {"plot", scene, "-o", dir / "x.svg"};
     all.insert(all.end(), args.begin(), args.end());
     const CliRun r = run_cli(all);
@@ -276,13 +279,13 @@ TEST(CliPlot, HeightIsHonouredOrRefusedWithTheLeastHeightThatFits) {
   const int least = std::stoi(m[1]);
   EXPECT_GT(least, 100);
 
-  const CliRun fits = run_cli({"plot", scene, "-o", dir / "fits.svg", "--height",
-                               std::to_string(least)});
+  const CliRun fits =
+      run_cli({"plot", scene, "-o", dir / "fits.svg", "--height", std::to_string(least)});
   ASSERT_EQ(fits.exit, 0) << fits.err;
   EXPECT_EQ(fits.err, "");
   EXPECT_EQ(svg_height(read_text(dir / "fits.svg")), std::to_string(least));
-  const CliRun one_less = run_cli({"plot", scene, "-o", dir / "less.svg", "--height",
-                                   std::to_string(least - 1)});
+  const CliRun one_less =
+      run_cli({"plot", scene, "-o", dir / "less.svg", "--height", std::to_string(least - 1)});
   EXPECT_EQ(one_less.exit, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "less.svg"));
 

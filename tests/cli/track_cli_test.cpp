@@ -39,7 +39,7 @@ Quat slerp(Quat a, Quat b, double s) {
 }
 
 const Quat kQ0 = {0, 0, 0, 1};
-const Quat kQ1 = {0, 0.6, 0, 0.8};            // about y
+const Quat kQ1 = {0, 0.6, 0, 0.8};             // about y
 const Quat kQ2Antipodal = {0, -0.8, 0, -0.6};  // nearly −q1: the shorter arc is short
 
 // p: vec3 linear; r: quat, linear throughout, its second segment to a key nearly opposite.
@@ -92,7 +92,8 @@ TEST_F(TrackCli, CsvHasAColumnPerComponentWithTheFormulasValues) {
     double norm = 0;
     for (std::size_t c = 0; c < 4; ++c) {
       const double v = to_number(rows[f][4 + c]);
-      EXPECT_NEAR(v, q[c], 1e-12) << "r." << "xyzw"[c] << " at " << t;
+      EXPECT_NEAR(v, q[c], 1e-12) << "r."
+                                  << "xyzw"[c] << " at " << t;
       norm += v * v;
     }
     EXPECT_NEAR(norm, 1.0, 1e-15 * 8) << t;
@@ -167,8 +168,8 @@ TEST_F(TrackCli, ChannelsTakesTrackAndComponentNames) {
   EXPECT_NEAR(to_number(rows[1][5]), 2.0, 1e-12);
 
   // In JSON a whole track is one entry, a lone component an entry of its own.
-  const CliRun j = run_cli({"eval", scene(), "--format", "json", "--times", "1", "--channels",
-                            "p.y,r"});
+  const CliRun j =
+      run_cli({"eval", scene(), "--format", "json", "--times", "1", "--channels", "p.y,r"});
   ASSERT_EQ(j.exit, 0) << j.err;
   const nlohmann::json report = nlohmann::json::parse(j.out);
   ASSERT_EQ(report.at("channels").size(), 2u);

@@ -102,8 +102,12 @@ TEST(CliUsage, EveryUsageErrorStartsWithTheCommandsErrorPrefix) {
 
 TEST(CliUsage, HelpAndVersionStillPrintOnStandardOutputAndExitZero) {
   for (const std::vector<std::string>& args :
-       std::vector<std::vector<std::string>>{{"--help"}, {"-h"}, {"--version"}, {"eval", "--help"},
-                                             {"check", "-h"}, {"plot", "--help"}}) {
+       std::vector<std::vector<std::string>>{{"--help"},
+                                             {"-h"},
+                                             {"--version"},
+                                             {"eval", "--help"},
+                                             {"check", "-h"},
+                                             {"plot", "--help"}}) {
     SCOPED_TRACE(::testing::PrintToString(args));
     const CliRun r = run_cli(args);
     EXPECT_EQ(r.exit, 0);
@@ -121,7 +125,8 @@ TEST(CliUsage, AFailedEvalLeavesNoFileAndKeepsAnExistingOne) {
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"bad.json"});
 
   write_text(dir / "old.csv", "previous contents");
-  const CliRun again = run_cli({"eval", kSamples + "pendulum.json", "--fps", "0", "-o", dir / "old.csv"});
+  const CliRun again =
+      run_cli({"eval", kSamples + "pendulum.json", "--fps", "0", "-o", dir / "old.csv"});
   EXPECT_EQ(again.exit, 2);
   EXPECT_EQ(read_text(dir / "old.csv"), "previous contents");
   EXPECT_EQ(dir.entries().size(), 2u);

@@ -30,8 +30,8 @@ void expect_identity(const glm::dmat4& m) {
 }
 
 TEST(Basis, RowsAreReadBackAsWritten) {
-  const glm::dmat4 m = basis_from_rows({1, 2, 3, 4}, {5, 6, 7, 8}, {9, 10, 11, 12},
-                                       {13, 14, 15, 16});
+  const glm::dmat4 m =
+      basis_from_rows({1, 2, 3, 4}, {5, 6, 7, 8}, {9, 10, 11, 12}, {13, 14, 15, 16});
   EXPECT_EQ(row(m, 0), glm::dvec4(1, 2, 3, 4));
   EXPECT_EQ(row(m, 3), glm::dvec4(13, 14, 15, 16));
   // Row 1 times column 2 in the lecture's sense: T · M picks columns.

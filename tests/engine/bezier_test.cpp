@@ -16,10 +16,10 @@
 namespace animcurve {
 namespace {
 
-const CubicBezier kCurve{{glm::dvec2(0.0, 1.0), glm::dvec2(0.7, 4.0), glm::dvec2(2.2, -2.0),
-                          glm::dvec2(3.0, 0.5)}};
-const CubicBezier kLoop{{glm::dvec2(0.0, 0.0), glm::dvec2(4.0, 3.0), glm::dvec2(-1.0, 3.0),
-                         glm::dvec2(3.0, 0.0)}};
+const CubicBezier kCurve{
+    {glm::dvec2(0.0, 1.0), glm::dvec2(0.7, 4.0), glm::dvec2(2.2, -2.0), glm::dvec2(3.0, 0.5)}};
+const CubicBezier kLoop{
+    {glm::dvec2(0.0, 0.0), glm::dvec2(4.0, 3.0), glm::dvec2(-1.0, 3.0), glm::dvec2(3.0, 0.0)}};
 
 // The power-basis coefficients written out by hand from the Bernstein expansion, independent of
 // the library's matrices.
@@ -249,10 +249,8 @@ TEST(BezierInversion, EndsAreExact) {
     const double ulp = std::abs(t3) * std::numeric_limits<double>::epsilon();
     const double after_start = solve_time(b, std::nextafter(t0, t3));
     const double before_end = solve_time(b, std::nextafter(t3, t0));
-    EXPECT_LE(std::abs(bernstein_x(b, after_start) - std::nextafter(t0, t3)), 4.0 * ulp)
-        << c.name;
-    EXPECT_LE(std::abs(bernstein_x(b, before_end) - std::nextafter(t3, t0)), 4.0 * ulp)
-        << c.name;
+    EXPECT_LE(std::abs(bernstein_x(b, after_start) - std::nextafter(t0, t3)), 4.0 * ulp) << c.name;
+    EXPECT_LE(std::abs(bernstein_x(b, before_end) - std::nextafter(t3, t0)), 4.0 * ulp) << c.name;
     EXPECT_LT(after_start, 0.5) << c.name;
     EXPECT_GT(before_end, 0.5) << c.name;
   }
@@ -301,8 +299,8 @@ TEST(BezierCoordinate, FlatStretchesAreBitExact) {
       ASSERT_EQ(bezier_coordinate(a, a, a, a, u), a) << a << " u " << u;
       ASSERT_EQ(bezier_coordinate_d1(a, a, a, a, u), 0.0) << a << " u " << u;
       // The same through the vector forms and subdivision.
-      const CubicBezier flat{{glm::dvec2(0.0, a), glm::dvec2(0.3, a), glm::dvec2(0.8, a),
-                              glm::dvec2(1.0, a)}};
+      const CubicBezier flat{
+          {glm::dvec2(0.0, a), glm::dvec2(0.3, a), glm::dvec2(0.8, a), glm::dvec2(1.0, a)}};
       ASSERT_EQ(flat.de_casteljau(u).y, a) << a << " u " << u;
       const CubicBezier piece = flat.sub(0.5 * u, u);
       for (const glm::dvec2& v : piece.v) ASSERT_EQ(v.y, a) << a << " u " << u;
@@ -340,8 +338,8 @@ TEST(BezierCoordinate, AgreesWithTheCurveAndItsDerivative) {
 // ---- The monotonic-time region --------------------------------------------------------------
 
 TEST(BezierRegression, HandleWidthsAreNormalisedByTheSegment) {
-  const CubicBezier b{{glm::dvec2(2.0, 0.0), glm::dvec2(2.5, 9.0), glm::dvec2(5.0, -9.0),
-                       glm::dvec2(6.0, 1.0)}};
+  const CubicBezier b{
+      {glm::dvec2(2.0, 0.0), glm::dvec2(2.5, 9.0), glm::dvec2(5.0, -9.0), glm::dvec2(6.0, 1.0)}};
   const HandleWidths w = handle_widths(b);
   EXPECT_DOUBLE_EQ(w.l1, 0.5 / 4.0);
   EXPECT_DOUBLE_EQ(w.l2, 1.0 / 4.0);

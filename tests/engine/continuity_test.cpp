@@ -8,8 +8,8 @@
 namespace animcurve {
 namespace {
 
-const CubicBezier kLeft{{glm::dvec2(0.0, 0.0), glm::dvec2(1.0, 2.0), glm::dvec2(2.0, 3.0),
-                         glm::dvec2(3.0, 3.0)}};
+const CubicBezier kLeft{
+    {glm::dvec2(0.0, 0.0), glm::dvec2(1.0, 2.0), glm::dvec2(2.0, 3.0), glm::dvec2(3.0, 3.0)}};
 
 // A right-hand segment starting at `start` whose first two derivatives at u = 0 are d1 and d2:
 // from Q'(0) = 3(W1 − W0) and Q''(0) = 6(W0 − 2W1 + W2).
@@ -73,8 +73,7 @@ TEST(Continuity, OneSidedValuesAreClassifiedTheSameWay) {
   EXPECT_EQ(classify_joint(p, d1, d2, p, d1, d2).continuity, Continuity::C2);
   EXPECT_EQ(classify_joint(p, d1, d2, p, d1, -d2).continuity, Continuity::C1);
   EXPECT_EQ(classify_joint(p, d1, d2, p, 0.5 * d1, d2).continuity, Continuity::G1);
-  EXPECT_EQ(classify_joint(p, d1, d2, p, d1 + glm::dvec2(0.0, 1.0), d2).continuity,
-            Continuity::C0);
+  EXPECT_EQ(classify_joint(p, d1, d2, p, d1 + glm::dvec2(0.0, 1.0), d2).continuity, Continuity::C0);
 }
 
 TEST(Continuity, ToleranceIsRelativeToTheMagnitudes) {

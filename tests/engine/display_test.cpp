@@ -15,13 +15,13 @@
 namespace animcurve {
 namespace {
 
-const CubicBezier kNearlyFlat{{glm::dvec2(0.0, 0.0), glm::dvec2(1.0, 0.001),
-                               glm::dvec2(2.0, -0.001), glm::dvec2(3.0, 0.0)}};
-const CubicBezier kCurly{{glm::dvec2(0.0, 0.0), glm::dvec2(5.0, 4.0), glm::dvec2(-2.0, 4.0),
-                          glm::dvec2(3.0, 0.0)}};
+const CubicBezier kNearlyFlat{
+    {glm::dvec2(0.0, 0.0), glm::dvec2(1.0, 0.001), glm::dvec2(2.0, -0.001), glm::dvec2(3.0, 0.0)}};
+const CubicBezier kCurly{
+    {glm::dvec2(0.0, 0.0), glm::dvec2(5.0, 4.0), glm::dvec2(-2.0, 4.0), glm::dvec2(3.0, 0.0)}};
 // V0 = V3: the chord is empty although the curve is not.
-const CubicBezier kClosedLoop{{glm::dvec2(1.0, 1.0), glm::dvec2(3.0, 4.0),
-                               glm::dvec2(-1.0, 4.0), glm::dvec2(1.0, 1.0)}};
+const CubicBezier kClosedLoop{
+    {glm::dvec2(1.0, 1.0), glm::dvec2(3.0, 4.0), glm::dvec2(-1.0, 4.0), glm::dvec2(1.0, 1.0)}};
 
 double distance_to_segment(glm::dvec2 p, glm::dvec2 a, glm::dvec2 b) {
   const glm::dvec2 ab = b - a;
@@ -84,17 +84,17 @@ TEST(Display, FlatEnoughIsTheLecturesRatioTest) {
   DisplayOptions options;
   options.epsilon = 0.1;
   // Polygon 1 + 1 + 1 over chord 3: exactly flat.
-  EXPECT_TRUE(flat_enough(CubicBezier{{glm::dvec2(0, 0), glm::dvec2(1, 0), glm::dvec2(2, 0),
-                                       glm::dvec2(3, 0)}},
-                          options));
+  EXPECT_TRUE(flat_enough(
+      CubicBezier{{glm::dvec2(0, 0), glm::dvec2(1, 0), glm::dvec2(2, 0), glm::dvec2(3, 0)}},
+      options));
   // Polygon 2·√2 + 2 over chord 4 is 1.207…: not within 1.1.
-  EXPECT_FALSE(flat_enough(CubicBezier{{glm::dvec2(0, 0), glm::dvec2(1, 1), glm::dvec2(3, 1),
-                                        glm::dvec2(4, 0)}},
-                           options));
+  EXPECT_FALSE(flat_enough(
+      CubicBezier{{glm::dvec2(0, 0), glm::dvec2(1, 1), glm::dvec2(3, 1), glm::dvec2(4, 0)}},
+      options));
   options.epsilon = 0.25;
-  EXPECT_TRUE(flat_enough(CubicBezier{{glm::dvec2(0, 0), glm::dvec2(1, 1), glm::dvec2(3, 1),
-                                       glm::dvec2(4, 0)}},
-                          options));
+  EXPECT_TRUE(flat_enough(
+      CubicBezier{{glm::dvec2(0, 0), glm::dvec2(1, 1), glm::dvec2(3, 1), glm::dvec2(4, 0)}},
+      options));
   EXPECT_FALSE(flat_enough(kClosedLoop, options));
 }
 

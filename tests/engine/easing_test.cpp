@@ -20,13 +20,13 @@ constexpr double kPi = std::numbers::pi;
 using F = EasingFunction;
 using S = EasingSide;
 
-constexpr F kFunctions[] = {F::sine, F::quad, F::cubic, F::quart, F::quint,
-                            F::expo, F::circ, F::back, F::bounce, F::elastic};
+constexpr F kFunctions[] = {F::sine, F::quad, F::cubic, F::quart,  F::quint,
+                            F::expo, F::circ, F::back,  F::bounce, F::elastic};
 constexpr S kSides[] = {S::in, S::out, S::in_out};
 
 std::string name(F f, S s) {
-  static const char* const fn[] = {"sine", "quad", "cubic", "quart", "quint",
-                                   "expo", "circ", "back", "bounce", "elastic"};
+  static const char* const fn[] = {"sine", "quad", "cubic", "quart",  "quint",
+                                   "expo", "circ", "back",  "bounce", "elastic"};
   static const char* const sn[] = {"in", "out", "in-out"};
   return std::string(fn[static_cast<int>(f)]) + "-" + sn[static_cast<int>(s)];
 }
@@ -227,8 +227,8 @@ TEST(Easing, ValuesArePennersEquations) {
         const double want = penner(e, x, kBegin, c, kDuration);
         const EasingValue got = evaluate_easing(e, x, kBegin, c, kDuration);
         EXPECT_NEAR(got.value, want, 1e-12 * (1 + std::abs(want)))
-            << name(e.function, e.side) << " amplitude " << e.amplitude << " change " << c
-            << " x " << x;
+            << name(e.function, e.side) << " amplitude " << e.amplitude << " change " << c << " x "
+            << x;
       }
     }
   }

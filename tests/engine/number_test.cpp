@@ -23,7 +23,7 @@ TEST(FormatNumber, WritesTheShortestDecimalThatReadsBack) {
   EXPECT_EQ(format_number(-2.5), "-2.5");
   EXPECT_EQ(format_number(0.0), "0");
   EXPECT_EQ(format_number(-0.0), "-0");
-  EXPECT_EQ(format_number(1e6), "1e+06");      // shorter than "1000000"
+  EXPECT_EQ(format_number(1e6), "1e+06");  // shorter than "1000000"
   EXPECT_EQ(format_number(123456.0), "123456");
   EXPECT_EQ(format_number(2.5e-7), "2.5e-07");
   EXPECT_EQ(format_number(1.0 / 3.0), "0.3333333333333333");

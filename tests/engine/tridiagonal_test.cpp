@@ -82,7 +82,9 @@ TEST(Tridiagonal, RandomDiagonallyDominantSystemsAreSolved) {
 TEST(Tridiagonal, RandomCyclicSystemsAreSolved) { expect_random_systems_solved(true, 7); }
 
 TEST(Tridiagonal, IgnoresTheOutsideCouplingsOfThePlainSystem) {
-  System s{{99.0, 1.0, 1.0}, {4.0, 4.0, 4.0}, {1.0, 1.0, -99.0},
+  System s{{99.0, 1.0, 1.0},
+           {4.0, 4.0, 4.0},
+           {1.0, 1.0, -99.0},
            {glm::dvec2(1.0, 0.0), glm::dvec2(2.0, 1.0), glm::dvec2(3.0, -1.0)}};
   expect_solves(s, solve_tridiagonal(s.sub, s.diag, s.sup, s.rhs), false);
 }

@@ -57,8 +57,8 @@ ChannelSpec make_spec(FuzzedDataProvider& in) {
   const double far[] = {1e15, -7.92e16, 1e20, 1e30, -1e299, 1e300, 1e306, -1.7e308};
   const double origin = extreme ? far[in.ConsumeIntegralInRange(0, 7)] * (0.5 + unit(in))
                                 : origins[in.ConsumeIntegralInRange(0, 5)] + (unit(in) - 0.5);
-  const double spacing = std::pow(10.0, extreme ? in.ConsumeIntegralInRange(-320, 308)
-                                                : in.ConsumeIntegralInRange(-9, 6));
+  const double spacing = std::pow(
+      10.0, extreme ? in.ConsumeIntegralInRange(-320, 308) : in.ConsumeIntegralInRange(-9, 6));
   const double magnitude = std::pow(10.0, in.ConsumeIntegralInRange(0, extreme ? 308 : 30));
   const bool all_equal = in.ConsumeIntegralInRange(0, 7) == 0;
   const double level = magnitude * (2 * unit(in) - 1);
@@ -80,7 +80,8 @@ ChannelSpec make_spec(FuzzedDataProvider& in) {
       for (std::size_t h : {g + 1, g + 2}) {
         const double width = in.ConsumeBool() ? 3 * unit(in) - 1 : unit(in);
         s.points[h].x = h == g + 1 ? t0 + width * d : t3 - width * d;
-        if (in.ConsumeIntegralInRange(0, 7) == 0) s.points[h].x = s.points[h == g + 1 ? g : g + 3].x;
+        if (in.ConsumeIntegralInRange(0, 7) == 0)
+          s.points[h].x = s.points[h == g + 1 ? g : g + 3].x;
       }
     }
   }
@@ -103,8 +104,8 @@ ChannelSpec make_spec(FuzzedDataProvider& in) {
   s.slope_rule = static_cast<SlopeRule>(in.ConsumeIntegralInRange(0, 2));
   if (s.slope_rule == SlopeRule::given) {
     const double slope_scale = std::pow(10.0, in.ConsumeIntegralInRange(-3, extreme ? 308 : 12));
-    const std::size_t slopes = invalid ? in.ConsumeIntegralInRange<std::size_t>(0, count + 1)
-                                       : count;
+    const std::size_t slopes =
+        invalid ? in.ConsumeIntegralInRange<std::size_t>(0, count + 1) : count;
     for (std::size_t i = 0; i < slopes; ++i) {
       const double a = slope_scale * (2 * unit(in) - 1);
       const double b = in.ConsumeBool() ? a : slope_scale * (2 * unit(in) - 1);
@@ -134,7 +135,8 @@ void check_segments(const Channel& c) {
     if (!(segs[i].t0() <= segs[i].t1()))
       fuzz::fail("a segment runs backwards in time", c, segs[i].t0(), segs[i].t1(), segs[i].t0());
     double lo = b.v[0].y, hi = lo, mag = 0;
-    for (const auto& p : b.v) lo = std::min(lo, p.y), hi = std::max(hi, p.y), mag = std::max(mag, std::abs(p.y));
+    for (const auto& p : b.v)
+      lo = std::min(lo, p.y), hi = std::max(hi, p.y), mag = std::max(mag, std::abs(p.y));
     const double slack = 8 * std::numeric_limits<double>::epsilon() * mag;
     const double delta = segs[i].t1() - segs[i].t0();
     // The control points' t are doubles: near t = 1e6 a segment 1e-7 long holds only ~900 of
@@ -144,8 +146,7 @@ void check_segments(const Channel& c) {
         std::max({std::abs(b.v[0].x), std::abs(b.v[1].x), std::abs(b.v[2].x), std::abs(b.v[3].x)});
     for (int k = 0; k <= 32; ++k) {
       const double u = k / 32.0;
-      if (segs[i].kind != SegmentKind::constant &&
-          b.d1(u).x < -1e-9 * delta - t_rounding)
+      if (segs[i].kind != SegmentKind::constant && b.d1(u).x < -1e-9 * delta - t_rounding)
         fuzz::fail("t'(u) < 0 after repair", c, b.de_casteljau(u).x, b.d1(u).x, 0.0);
       const double t = segs[i].t0() + u * delta;
       // The joints belong to either neighbour (and with keys an ulp apart, so may t).
@@ -178,7 +179,8 @@ void check_period(const Channel& c, FuzzedDataProvider& in) {
                       std::max({std::abs(shifted), std::abs(t), std::abs(k * L)});
     const double got = c.value(shifted);
     const double a = c.value(t - dt), b = c.value(t), d = c.value(t + dt);
-    const double tol = 1e-9 * (1 + range) + 4 * std::numeric_limits<double>::epsilon() * std::abs(b);
+    const double tol =
+        1e-9 * (1 + range) + 4 * std::numeric_limits<double>::epsilon() * std::abs(b);
     // θ over the whole window, not only at its ends and middle: the convex hull of every
     // segment it touches (a steep curve may peak between the three times), the window taken
     // modulo the period at either end.

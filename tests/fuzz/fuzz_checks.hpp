@@ -18,7 +18,8 @@ namespace animcurve::fuzz {
 
 [[noreturn]] inline void fail(const char* what, const Channel& c, double t, double got,
                               double expected) {
-  std::fprintf(stderr, "fuzz violation: %s\n  channel \"%s\" (%s, %s) at t = %.17g: got %.17g, "
+  std::fprintf(stderr,
+               "fuzz violation: %s\n  channel \"%s\" (%s, %s) at t = %.17g: got %.17g, "
                "expected %.17g\n",
                what, c.name().c_str(), to_string(c.curve()).data(), c.wraps() ? "wrapped" : "open",
                t, got, expected);
@@ -75,8 +76,8 @@ inline bool sample_agrees(const Channel& c, const Sampler::Bound& bound, double 
   const double expected = c.value(t);
   const double tol = bound.at(expected);
   if (std::abs(double(sample) - expected) <= tol) return true;
-  const double scale = std::max({std::abs(t), std::abs(c.start()), std::abs(c.end()),
-                                 c.wraps() ? c.period() : 0.0});
+  const double scale =
+      std::max({std::abs(t), std::abs(c.start()), std::abs(c.end()), c.wraps() ? c.period() : 0.0});
   const double dt = 8 * std::numeric_limits<double>::epsilon() * scale;
   double lo = std::min({c.value(t - dt), c.value(t + dt), expected});
   double hi = std::max({c.value(t - dt), c.value(t + dt), expected});
@@ -85,7 +86,8 @@ inline bool sample_agrees(const Channel& c, const Sampler::Bound& bound, double 
   for (const Segment& s : c.segments()) {
     const double tj = s.t0() + shift;
     if (tj < t - dt || tj > t + dt) continue;
-    for (double v : {c.value(tj), c.evaluate_left(tj).value}) lo = std::min(lo, v), hi = std::max(hi, v);
+    for (double v : {c.value(tj), c.evaluate_left(tj).value})
+      lo = std::min(lo, v), hi = std::max(hi, v);
   }
   return double(sample) >= lo - tol && double(sample) <= hi + tol;
 }
@@ -187,7 +189,7 @@ inline void check_sampler(std::span<const Channel> channels, std::vector<double>
 
   std::vector<double> sorted = times;
   std::sort(sorted.begin(), sorted.end());
-  std::vector<double> order = sorted;                   // forward playback
+  std::vector<double> order = sorted;                         // forward playback
   order.insert(order.end(), sorted.rbegin(), sorted.rend());  // backward
   order.insert(order.end(), times.begin(), times.end());      // jumps, in probe order
   SamplerCursor cursor = sampler.make_cursor();

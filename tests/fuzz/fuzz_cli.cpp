@@ -63,10 +63,10 @@ constexpr std::array<std::pair<const char*, const char*>, 4> kScenes{{
 
 // Words of the command line a one-byte token stands for (byte 1 is kWords[0], …).
 constexpr std::string_view kWords[] = {
-    "eval", "check", "plot", "--fps", "--start", "--end", "--times", "--channels", "--format",
-    "csv", "json", "text", "--runtime", "-o", "--force", "--loop", "--strict", "--width",
-    "--height", "--help", "--version", "-", "a.json", "loop.json", "keys.json", "bad.json",
-    "out.csv", "out.svg", "x,y", "0,0.5,1", "10"};
+    "eval",      "check",    "plot",     "--fps",   "--start",   "--end",   "--times", "--channels",
+    "--format",  "csv",      "json",     "text",    "--runtime", "-o",      "--force", "--loop",
+    "--strict",  "--width",  "--height", "--help",  "--version", "-",       "a.json",  "loop.json",
+    "keys.json", "bad.json", "out.csv",  "out.svg", "x,y",       "0,0.5,1", "10"};
 
 // Options whose value sets how much work a run does: a value beyond these is skipped (a scene
 // of a few seconds at 1e3 fps is thousands of frames; the command's own limits are far larger

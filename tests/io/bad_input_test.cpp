@@ -92,8 +92,8 @@ TEST(BadInput, EveryCaseIsRefusedWithItsMessageAtItsPlace) {
       EXPECT_EQ(e.format().rfind(file, 0), 0u) << e.format();
       EXPECT_LT(e.message.size(), 600u) << e.message.substr(0, 600);
       EXPECT_TRUE(valid_utf8(e.message)) << e.message;
-      const bool place = by_line ? (e.line == line && e.column == column)
-                                 : (e.line == 0 && e.pointer == where);
+      const bool place =
+          by_line ? (e.line == line && e.column == column) : (e.line == 0 && e.pointer == where);
       if (place && e.message.find(message) != std::string::npos) found = true;
     }
     std::string all;
@@ -124,8 +124,7 @@ TEST(BadInput, TheFileReaderRefusesAFileOverTheSizeLimitWithoutParsingIt) {
   const std::string file = kBad + "unterminated_long_string.json";
   const SceneLoad load = load_scene_file(file, small);
   ASSERT_EQ(load.errors.size(), 1u);
-  EXPECT_NE(load.errors[0].message.find("larger than the limit of 100 bytes"),
-            std::string::npos);
+  EXPECT_NE(load.errors[0].message.find("larger than the limit of 100 bytes"), std::string::npos);
   EXPECT_EQ(load.errors[0].line, 0u);
 }
 

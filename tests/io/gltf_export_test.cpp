@@ -286,9 +286,9 @@ TEST(GltfExport, EulerAnglesComposeLikeTheMatrixProductInEveryOrder) {
     for (const glm::dvec3& angles : angle_sets) {
       // "xyz" applies X first: the matrix is Rz · Ry · Rx (the first axis rightmost).
       const int first = name[0] - 'x', second = name[1] - 'x', third = name[2] - 'x';
-      const Mat expected = multiply(axis_matrix(third, angles[third]),
-                                    multiply(axis_matrix(second, angles[second]),
-                                             axis_matrix(first, angles[first])));
+      const Mat expected = multiply(
+          axis_matrix(third, angles[third]),
+          multiply(axis_matrix(second, angles[second]), axis_matrix(first, angles[first])));
       const glm::dquat q = euler_to_quat(angles, *order);
       EXPECT_NEAR(glm::length(q), 1.0, 1e-14);
       const Mat got = quat_matrix(q);
@@ -325,9 +325,9 @@ TEST(GltfExport, TheRotationOrderChosenIsTheOneWritten) {
       q[c] = spec->keys.back().v;
     }
     const int first = name[0] - 'x', second = name[1] - 'x', third = name[2] - 'x';
-    const Mat expected = multiply(axis_matrix(third, angles[third]),
-                                  multiply(axis_matrix(second, angles[second]),
-                                           axis_matrix(first, angles[first])));
+    const Mat expected =
+        multiply(axis_matrix(third, angles[third]),
+                 multiply(axis_matrix(second, angles[second]), axis_matrix(first, angles[first])));
     const Mat got = quat_matrix(glm::normalize(q));
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) EXPECT_NEAR(got[i][j], expected[i][j], 1e-6) << name;
@@ -342,7 +342,8 @@ TEST(GltfExport, EulerUnitsComeFromTheScenesExtras) {
       {"name": "n.rotate_z", "keys": [{"t": 0, "v": 0, "interp": "linear"},
                                       {"t": 1, "v": )") +
                           std::to_string(quarter) + R"(}]}],
-      "extras": {"units": {"rotate": ")" + unit + R"("}}})");
+      "extras": {"units": {"rotate": ")" +
+                          unit + R"("}}})");
     const GltfExport out = export_ok(b, true);
     const Scene s = read_back(out, std::string(unit) + ".glb");
     // 90° about z at the end: (0, 0, sin 45°, cos 45°).
@@ -437,9 +438,9 @@ TEST(GltfExport, TheBakedWalkCycleStaysWithinTheToleranceAtFloatTimes) {
   // Dense float times over [0, L] and the float neighbours of every written key.
   std::vector<float> times;
   for (int i = 0; i <= 6000; ++i) times.push_back(static_cast<float>(L * i / 6000));
-  const std::vector<std::string> nodes = {"hips", "spine", "thigh_l", "thigh_r", "knee_l",
-                                          "knee_r", "ankle_l", "ankle_r", "shoulder_l",
-                                          "shoulder_r", "elbow_l", "elbow_r"};
+  const std::vector<std::string> nodes = {"hips",       "spine",      "thigh_l", "thigh_r",
+                                          "knee_l",     "knee_r",     "ankle_l", "ankle_r",
+                                          "shoulder_l", "shoulder_r", "elbow_l", "elbow_r"};
   std::size_t checked = 0;
   for (const std::string& node : nodes) {
     for (const bool rotation : {false, true}) {
@@ -462,12 +463,12 @@ TEST(GltfExport, TheBakedWalkCycleStaysWithinTheToleranceAtFloatTimes) {
         std::vector<double> e(n);
         if (rotation) {
           const double d = std::numbers::pi / 180;  // the walk cycle's angles are in degrees
-          const glm::dquat qx = glm::angleAxis(d * value_of(lc, node + ".rotate_x", x, L, 0),
-                                               glm::dvec3(1, 0, 0));
-          const glm::dquat qy = glm::angleAxis(d * value_of(lc, node + ".rotate_y", x, L, 0),
-                                               glm::dvec3(0, 1, 0));
-          const glm::dquat qz = glm::angleAxis(d * value_of(lc, node + ".rotate_z", x, L, 0),
-                                               glm::dvec3(0, 0, 1));
+          const glm::dquat qx =
+              glm::angleAxis(d * value_of(lc, node + ".rotate_x", x, L, 0), glm::dvec3(1, 0, 0));
+          const glm::dquat qy =
+              glm::angleAxis(d * value_of(lc, node + ".rotate_y", x, L, 0), glm::dvec3(0, 1, 0));
+          const glm::dquat qz =
+              glm::angleAxis(d * value_of(lc, node + ".rotate_z", x, L, 0), glm::dvec3(0, 0, 1));
           const glm::dquat q = qz * qy * qx;  // xyz: X applied first
           e = {q.x, q.y, q.z, q.w};
         } else {
@@ -506,7 +507,8 @@ TEST(GltfExport, TheBakedWalkCycleStaysWithinTheToleranceAtFloatTimes) {
       }
       double worst = 0;
       for (std::size_t i = 0; i < exact.size(); ++i) {
-        for (std::size_t c = 0; c < n; ++c) worst = std::max(worst, std::abs(gltf[i][c] - exact[i][c]));
+        for (std::size_t c = 0; c < n; ++c)
+          worst = std::max(worst, std::abs(gltf[i][c] - exact[i][c]));
       }
       EXPECT_LE(worst, 1e-5 * (1 + range)) << "range " << range;
       ++checked;
@@ -544,7 +546,8 @@ TEST(GltfExport, AJumpBecomesTwoKeysOneFloatStepApart) {
     double t, before, after;
   };
   // The left key holds the value just before the jump, the right one the value from it on.
-  for (const Case& c : {Case{"j.translation", 0.7, 1.0, 2.0}, Case{"k.translation", 0.5, 1.0, 5.0}}) {
+  for (const Case& c :
+       {Case{"j.translation", 0.7, 1.0, 2.0}, Case{"k.translation", 0.5, 1.0, 5.0}}) {
     SCOPED_TRACE(c.track);
     const float right = float_at_or_after(c.t);
     const float left = float_before(right);

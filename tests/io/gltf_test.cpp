@@ -114,10 +114,8 @@ TEST(Gltf, RobotArmKeysExactly) {
   expect_keys(scene, "base.translation", 2, t3, {0, 0, 3}, Interp::linear);
   // shoulder: LINEAR rotation, the third key stored negated.
   expect_keys(scene, "shoulder.rotation", 0, t3, {0, 0, 0}, Interp::linear);
-  expect_keys(scene, "shoulder.rotation", 2, t3, {0, f32(kS), f32(-0.92387953)},
-              Interp::linear);
-  expect_keys(scene, "shoulder.rotation", 3, t3, {1, f32(kS), f32(-0.38268343)},
-              Interp::linear);
+  expect_keys(scene, "shoulder.rotation", 2, t3, {0, f32(kS), f32(-0.92387953)}, Interp::linear);
+  expect_keys(scene, "shoulder.rotation", 3, t3, {1, f32(kS), f32(-0.38268343)}, Interp::linear);
   // wrist: normalised shorts (0, 0, 0, 32767) and (15728, -19660, 0, 20971).
   const std::vector<double> t2 = {0.0, 1.0};
   expect_keys(scene, "wrist.rotation", 0, t2, {snorm16(0), snorm16(15728)}, Interp::linear);
@@ -225,10 +223,9 @@ TEST(Gltf, NodeNamesWeightsAndAnimationChoice) {
   std::vector<std::string> names;
   for (const ChannelSpec& s : all.channels) names.push_back(s.name);
   const std::vector<std::string> expected = {
-      "node0.translation.x", "node0.translation.y", "node0.translation.z",
-      "arm.scale.x",         "arm.scale.y",         "arm.scale.z",
-      "arm#2.translation.x", "arm#2.translation.y", "arm#2.translation.z",
-      "face.weights.0",      "face.weights.1"};
+      "node0.translation.x", "node0.translation.y", "node0.translation.z", "arm.scale.x",
+      "arm.scale.y",         "arm.scale.z",         "arm#2.translation.x", "arm#2.translation.y",
+      "arm#2.translation.z", "face.weights.0",      "face.weights.1"};
   EXPECT_EQ(names, expected);
   ASSERT_EQ(all.tracks.size(), 3u);  // the weights are float channels, not a track
   EXPECT_EQ(all.tracks[2].name, "arm#2.translation");
@@ -308,8 +305,7 @@ const BadCase kBadCases[] = {
     {"input_not_float.gltf", "/animations/0/samplers/3/input", "SCALAR FLOAT"},
     {"sparse_index_out_of_range.gltf", "/accessors/1/sparse/indices",
      "not below the accessor's count"},
-    {"duplicate_target.gltf", "/animations/0/channels/2/target",
-     "animated by an earlier channel"},
+    {"duplicate_target.gltf", "/animations/0/channels/2/target", "animated by an earlier channel"},
     {"sampler_missing.gltf", "/animations/0/channels/0/sampler", "sampler 9 does not exist"},
     {"node_missing.gltf", "/animations/0/channels/0/target/node", "node 40 does not exist"},
     {"extension_required.gltf", "/extensionsRequired/0",
@@ -415,7 +411,8 @@ TEST(Gltf, LocatedMessageFormat) {
   const SceneLoad load = load_scene_file(kBad + "zero_quaternion.gltf");
   ASSERT_FALSE(load.ok());
   EXPECT_EQ(load.errors[0].format().rfind(kBad + "zero_quaternion.gltf: "
-                                          "/animations/0/samplers/1/output: ", 0),
+                                                 "/animations/0/samplers/1/output: ",
+                                          0),
             0u)
       << load.errors[0].format();
 }
@@ -457,7 +454,8 @@ glm::dvec4 value(const Built& b, const std::string& track, double t) {
 void expect_near4(const glm::dvec4& got, const glm::dvec4& want, std::size_t n, double tol,
                   const std::string& what) {
   for (std::size_t c = 0; c < n; ++c) {
-    EXPECT_NEAR(got[static_cast<int>(c)], want[static_cast<int>(c)], tol) << what << " component " << c;
+    EXPECT_NEAR(got[static_cast<int>(c)], want[static_cast<int>(c)], tol)
+        << what << " component " << c;
   }
 }
 
@@ -546,8 +544,7 @@ TEST(GltfValues, CubicSplineTranslationAndRotation) {
     expect_near4(value(b, "tool.translation", t), want, 3, 1e-12, "tool t = " + std::to_string(t));
   }
   // elbow: td = 1.5, the result normalised.
-  const glm::dvec4 v0(0, 0, 0, 1), b0(0.5, 0, 0, 0), v1(0.5, 0.5, 0.5, 0.5),
-      a1(0.25, 0, 0, -0.25);
+  const glm::dvec4 v0(0, 0, 0, 1), b0(0.5, 0, 0, 0), v1(0.5, 0.5, 0.5, 0.5), a1(0.25, 0, 0, -0.25);
   for (const double t : {0.0, 0.3, 0.75, 1.2, 1.5, 4.0}) {
     const glm::dvec4 want = normalised(cubic(v0, b0, v1, a1, 1.5, std::min(t, 1.5) / 1.5));
     expect_near4(value(b, "elbow.rotation", t), want, 4, 1e-12, "elbow t = " + std::to_string(t));

@@ -63,7 +63,8 @@ TEST(LoadScene, TheIssueExampleLoadsWithEveryMemberInItsSpec) {
   EXPECT_EQ(s.duration, 2.0);
   EXPECT_EQ(s.fps, 30.0);
   EXPECT_TRUE(s.loop);
-  EXPECT_EQ(nlohmann::json::parse(s.extras), nlohmann::json({{"anything", "free-form, kept on save"}}));
+  EXPECT_EQ(nlohmann::json::parse(s.extras),
+            nlohmann::json({{"anything", "free-form, kept on save"}}));
   ASSERT_EQ(s.channels.size(), 3u);
 
   const ChannelSpec& hip = s.channels[0];
@@ -131,13 +132,18 @@ TEST(LoadScene, DefaultsOfOptionalMembers) {
 TEST(LoadScene, WrapFollowsLoopUnlessTheChannelSaysOtherwise) {
   const std::string loop = R"("loop": true, )";
   EXPECT_TRUE(one_channel(R"({"name": "a", "curve": "linear", "points": [[0, 0]]})", loop).wrap);
-  EXPECT_FALSE(one_channel(R"({"name": "a", "curve": "linear", "points": [[0, 0]], "wrap": false})",
-                           loop).wrap);
-  EXPECT_FALSE(one_channel(R"({"name": "a", "curve": "linear", "points": [[0, 0]], "pre": "linear"})",
-                           loop).wrap);
-  EXPECT_FALSE(one_channel(R"({"name": "a", "curve": "linear", "points": [[0, 0]], "post": "oscillate"})",
-                           loop).wrap);
-  EXPECT_TRUE(one_channel(R"({"name": "a", "curve": "linear", "points": [[0, 0]], "wrap": true})").wrap);
+  EXPECT_FALSE(
+      one_channel(R"({"name": "a", "curve": "linear", "points": [[0, 0]], "wrap": false})", loop)
+          .wrap);
+  EXPECT_FALSE(
+      one_channel(R"({"name": "a", "curve": "linear", "points": [[0, 0]], "pre": "linear"})", loop)
+          .wrap);
+  EXPECT_FALSE(
+      one_channel(R"({"name": "a", "curve": "linear", "points": [[0, 0]], "post": "oscillate"})",
+                  loop)
+          .wrap);
+  EXPECT_TRUE(
+      one_channel(R"({"name": "a", "curve": "linear", "points": [[0, 0]], "wrap": true})").wrap);
   const ChannelSpec mixed = one_channel(
       R"({"name": "a", "curve": "linear", "points": [[0, 0]], "wrap": false, "pre": "cycle-offset", "post": "linear"})",
       loop);
@@ -147,34 +153,40 @@ TEST(LoadScene, WrapFollowsLoopUnlessTheChannelSaysOtherwise) {
 
 TEST(LoadScene, EveryKeywordOfEveryOptionIsAccepted) {
   for (std::size_t i = 0; i < std::size(kCurveNames); ++i) {
-    const ChannelSpec c = one_channel(R"({"name": "a", "curve": ")" +
-                                      std::string(kCurveNames[i]) + R"(", "points": [[0, 0]]})");
+    const ChannelSpec c = one_channel(R"({"name": "a", "curve": ")" + std::string(kCurveNames[i]) +
+                                      R"(", "points": [[0, 0]]})");
     EXPECT_EQ(static_cast<std::size_t>(c.curve), i) << kCurveNames[i];
   }
   for (std::size_t i = 0; i < std::size(kExtrapolationNames); ++i) {
     const std::string e(kExtrapolationNames[i]);
-    const ChannelSpec c = one_channel(R"({"name": "a", "curve": "step", "points": [[0, 0]], "pre": ")" +
-                                      e + R"(", "post": ")" + e + R"("})");
+    const ChannelSpec c =
+        one_channel(R"({"name": "a", "curve": "step", "points": [[0, 0]], "pre": ")" + e +
+                    R"(", "post": ")" + e + R"("})");
     EXPECT_EQ(static_cast<std::size_t>(c.pre), i) << e;
     EXPECT_EQ(static_cast<std::size_t>(c.post), i) << e;
   }
   for (std::size_t i = 0; i < std::size(kRegressionNames); ++i) {
-    const ChannelSpec c = one_channel(R"({"name": "a", "curve": "bezier", "points": [[0, 0]], "regression": ")" +
-                                      std::string(kRegressionNames[i]) + R"("})");
+    const ChannelSpec c =
+        one_channel(R"({"name": "a", "curve": "bezier", "points": [[0, 0]], "regression": ")" +
+                    std::string(kRegressionNames[i]) + R"("})");
     EXPECT_EQ(static_cast<std::size_t>(c.regression), i) << kRegressionNames[i];
   }
-  EXPECT_EQ(one_channel(R"({"name": "a", "curve": "hermite", "points": [[0, 0]], "slopes": "monotone"})")
-                .slope_rule,
-            SlopeRule::monotone);
-  EXPECT_EQ(one_channel(R"({"name": "a", "curve": "hermite", "points": [[0, 0]], "slopes": "auto"})")
-                .slope_rule,
-            SlopeRule::automatic);
-  EXPECT_EQ(one_channel(R"({"name": "a", "curve": "catmull-rom", "points": [[0, 0]], "tension": 0})")
-                .tension,
-            0.0);
-  EXPECT_EQ(one_channel(R"({"name": "a", "curve": "catmull-rom", "points": [[0, 0]], "tension": 1})")
-                .tension,
-            1.0);
+  EXPECT_EQ(
+      one_channel(R"({"name": "a", "curve": "hermite", "points": [[0, 0]], "slopes": "monotone"})")
+          .slope_rule,
+      SlopeRule::monotone);
+  EXPECT_EQ(
+      one_channel(R"({"name": "a", "curve": "hermite", "points": [[0, 0]], "slopes": "auto"})")
+          .slope_rule,
+      SlopeRule::automatic);
+  EXPECT_EQ(
+      one_channel(R"({"name": "a", "curve": "catmull-rom", "points": [[0, 0]], "tension": 0})")
+          .tension,
+      0.0);
+  EXPECT_EQ(
+      one_channel(R"({"name": "a", "curve": "catmull-rom", "points": [[0, 0]], "tension": 1})")
+          .tension,
+      1.0);
 }
 
 TEST(LoadScene, ExtrasKeepAnyJson) {
@@ -203,10 +215,12 @@ TEST(LoadScene, ErrorMessagesQuoteTheValueAndWhatWasExpected) {
     EXPECT_EQ(errors.size(), 1u);
     return errors.empty() ? SceneError{} : errors[0];
   };
-  SceneError e = only(scene_with(R"({"name": "a", "curve": "catmull-rom", "points": [[0, 0]], "tension": 1.25})"));
+  SceneError e = only(
+      scene_with(R"({"name": "a", "curve": "catmull-rom", "points": [[0, 0]], "tension": 1.25})"));
   EXPECT_EQ(e.pointer, "/channels/0/tension");
   EXPECT_EQ(e.message, "\"tension\" must be a number from 0 to 1, got 1.25");
-  EXPECT_EQ(e.format(), "t.json: /channels/0/tension: \"tension\" must be a number from 0 to 1, got 1.25");
+  EXPECT_EQ(e.format(),
+            "t.json: /channels/0/tension: \"tension\" must be a number from 0 to 1, got 1.25");
 
   e = only(R"({"animcurve": 1, "duration": 0.0, "channels": []})");
   EXPECT_EQ(e.pointer, "/duration");
@@ -214,7 +228,8 @@ TEST(LoadScene, ErrorMessagesQuoteTheValueAndWhatWasExpected) {
   EXPECT_NE(e.message.find("got 0.0"), std::string::npos);
 
   e = only(scene_with(R"({"name": "a", "curve": "linear", "points": [[0, 0]], "tension": 0.5})"));
-  EXPECT_EQ(e.message, "\"tension\" applies only to catmull-rom channels, not to linear; remove it");
+  EXPECT_EQ(e.message,
+            "\"tension\" applies only to catmull-rom channels, not to linear; remove it");
 
   e = only(scene_with(R"({"name": "a", "curve": "linear", "points": [[0, 0]], "Curve": "step"})"));
   EXPECT_EQ(e.pointer, "/channels/0/Curve");
@@ -230,10 +245,10 @@ TEST(LoadScene, ErrorMessagesQuoteTheValueAndWhatWasExpected) {
 }
 
 TEST(LoadScene, TheBuilderReportsCurveSemanticsUnderTheChannelsPointer) {
-  const SceneLoad load = load_scene_text(
-      scene_with(R"({"name": "ok", "curve": "linear", "points": [[0, 0]]},
+  const SceneLoad load =
+      load_scene_text(scene_with(R"({"name": "ok", "curve": "linear", "points": [[0, 0]]},
                     {"name": "bad", "curve": "step", "points": [[0, 0], [1, 1], [0.5, 1]]})"),
-      "t.json");
+                      "t.json");
   ASSERT_TRUE(load.ok());
   const SceneChannels built = build_channels(*load.scene, "t.json");
   ASSERT_FALSE(built.ok());
@@ -371,7 +386,7 @@ TEST(LoadScene2, EveryKeyMemberIsParsed) {
   EXPECT_EQ(b.back, 2.5);
   EXPECT_EQ(b.in.rule, TangentRule::given);
   EXPECT_EQ(b.in.slope, -2.0);
-  EXPECT_FALSE(b.in.width.has_value());  // a third of the interval, resolved when building
+  EXPECT_FALSE(b.in.width.has_value());        // a third of the interval, resolved when building
   EXPECT_EQ(b.out.rule, TangentRule::linear);  // "vector" is Blender's name for it
 
   // "tangent" sets both sides to the same tangent.
@@ -417,8 +432,8 @@ TEST(LoadScene2, DefaultsOfAKeyAndOfAKeyFormChannel) {
   EXPECT_EQ(first_key(R"({"t": 0, "v": 1, "interp": "back"})").back, 1.70158);
 
   // "loop": true makes a key-form channel wrap like a curve channel.
-  EXPECT_TRUE(one_channel2(R"({"name": "a", "keys": [{"t": 0, "v": 1}]})", R"("loop": true, )")
-                  .wrap);
+  EXPECT_TRUE(
+      one_channel2(R"({"name": "a", "keys": [{"t": 0, "v": 1}]})", R"("loop": true, )").wrap);
 }
 
 TEST(LoadScene2, FramesConvertTimesWidthsAndPeriodsExactlyButNotSlopes) {
@@ -430,7 +445,9 @@ TEST(LoadScene2, FramesConvertTimesWidthsAndPeriodsExactlyButNotSlopes) {
     const SceneLoad load = load_scene_text(scene2_with(R"({"name": "a", "keys": [
         {"t": 23, "v": 1, "out": {"slope": 2.5, "width": 31}, "in": {"slope": -3}},
         {"t": 46, "v": 2, "interp": "elastic", "period": 7, "tangent": {"slope": 0.1, "width": 0}},
-        {"t": 77, "v": 0}]})", top), "t.json");
+        {"t": 77, "v": 0}]})",
+                                                       top),
+                                           "t.json");
     ASSERT_TRUE(load.ok()) << load.errors.at(0).format();
     const Scene& s = *load.scene;
     EXPECT_EQ(s.duration, 2.0);  // seconds, whatever "time" says
@@ -453,8 +470,9 @@ TEST(LoadScene2, FramesConvertTimesWidthsAndPeriodsExactlyButNotSlopes) {
   EXPECT_EQ(first_key(R"({"t": 23, "v": 0})", R"("time": "frames", "fps": 30, )").t, 23.0 / 30.0);
   EXPECT_NE(23.0 * (1.0 / 30.0), 23.0 / 30.0);  // the premise of the test above
   // "seconds" (the default) keeps the numbers.
-  const Key k = first_key(R"({"t": 23, "v": 0, "interp": "elastic", "period": 7, "out": {"slope": 1, "width": 31}})",
-                          R"("time": "seconds", "fps": 30, )");
+  const Key k = first_key(
+      R"({"t": 23, "v": 0, "interp": "elastic", "period": 7, "out": {"slope": 1, "width": 31}})",
+      R"("time": "seconds", "fps": 30, )");
   EXPECT_EQ(k.t, 23.0);
   EXPECT_EQ(*k.period, 7.0);
   EXPECT_EQ(*k.out.width, 31.0);
@@ -489,8 +507,8 @@ TEST(LoadScene2, FpsIsEveryChannelSpecsFps) {
 
 TEST(LoadScene2, EveryNameOfEveryKeyOptionIsAccepted) {
   for (std::size_t i = 0; i < std::size(kInterpNames); ++i) {
-    const Key k = first_key(R"({"t": 0, "v": 0, "interp": ")" + std::string(kInterpNames[i]) +
-                            R"("})");
+    const Key k =
+        first_key(R"({"t": 0, "v": 0, "interp": ")" + std::string(kInterpNames[i]) + R"("})");
     EXPECT_EQ(static_cast<std::size_t>(k.interp), i) << kInterpNames[i];
   }
   for (std::size_t i = 0; i < std::size(kEaseNames); ++i) {
@@ -502,7 +520,8 @@ TEST(LoadScene2, EveryNameOfEveryKeyOptionIsAccepted) {
   for (std::size_t i = 0; i < std::size(kTangentRuleNames); ++i) {
     const std::string rule(kTangentRuleNames[i]);
     if (rule == "given") continue;
-    const Key k = first_key(R"({"t": 0, "v": 0, "in": ")" + rule + R"(", "out": ")" + rule + R"("})");
+    const Key k =
+        first_key(R"({"t": 0, "v": 0, "in": ")" + rule + R"(", "out": ")" + rule + R"("})");
     EXPECT_EQ(static_cast<std::size_t>(k.in.rule), i) << rule;
     EXPECT_EQ(static_cast<std::size_t>(k.out.rule), i) << rule;
     const Key both = first_key(R"({"t": 0, "v": 0, "tangent": ")" + rule + R"("})");
@@ -511,14 +530,15 @@ TEST(LoadScene2, EveryNameOfEveryKeyOptionIsAccepted) {
   }
   EXPECT_EQ(first_key(R"({"t": 0, "v": 0, "in": "vector"})").in.rule, TangentRule::linear);
   for (std::size_t i = 0; i < std::size(kSmoothingNames); ++i) {
-    const ChannelSpec c = one_channel2(R"({"name": "a", "keys": [{"t": 0, "v": 0}], "smoothing": ")" +
-                                       std::string(kSmoothingNames[i]) + R"("})");
+    const ChannelSpec c =
+        one_channel2(R"({"name": "a", "keys": [{"t": 0, "v": 0}], "smoothing": ")" +
+                     std::string(kSmoothingNames[i]) + R"("})");
     EXPECT_EQ(static_cast<std::size_t>(c.smoothing), i) << kSmoothingNames[i];
   }
   for (const char* unit : {"seconds", "frames"}) {
-    EXPECT_TRUE(load_scene_text(scene2_with("", R"("time": ")" + std::string(unit) + R"(", )"),
-                                "t.json")
-                    .ok())
+    EXPECT_TRUE(
+        load_scene_text(scene2_with("", R"("time": ")" + std::string(unit) + R"(", )"), "t.json")
+            .ok())
         << unit;
   }
 }
@@ -529,7 +549,8 @@ TEST(LoadScene2, AVersion1FileMayNotUseFormat2Members) {
       {"name": "b", "curve": "linear", "points": [[0, 0]], "smoothing": "none"}]})");
   std::set<std::string> pointers;
   for (const SceneError& e : errors) pointers.insert(e.pointer);
-  EXPECT_EQ(pointers, (std::set<std::string>{"/time", "/channels/0/keys", "/channels/1/smoothing"}));
+  EXPECT_EQ(pointers,
+            (std::set<std::string>{"/time", "/channels/0/keys", "/channels/1/smoothing"}));
   for (const SceneError& e : errors) {
     if (e.pointer != "/channels/1/smoothing") {
       EXPECT_NE(e.message.find("needs format version 2: declare \"animcurve\": 2"),
@@ -561,11 +582,11 @@ TEST(LoadScene2, KeyFormErrorsAreReportedTogetherWithTheirPlaces) {
        "smoothing": "on", "tension": 0.5}]})");
   std::set<std::string> pointers;
   for (const SceneError& e : errors) pointers.insert(e.pointer);
-  EXPECT_EQ(pointers, (std::set<std::string>{
-                          "/time", "/channels/0/keys/0/interp", "/channels/0/keys/0/in",
-                          "/channels/0/keys/1/v", "/channels/0/keys/1/tangent",
-                          "/channels/0/keys/2/ease", "/channels/0/keys/2/out/width",
-                          "/channels/0/smoothing", "/channels/0/tension"}));
+  EXPECT_EQ(pointers,
+            (std::set<std::string>{"/time", "/channels/0/keys/0/interp", "/channels/0/keys/0/in",
+                                   "/channels/0/keys/1/v", "/channels/0/keys/1/tangent",
+                                   "/channels/0/keys/2/ease", "/channels/0/keys/2/out/width",
+                                   "/channels/0/smoothing", "/channels/0/tension"}));
   for (const SceneError& e : errors) {
     if (e.pointer == "/channels/0/keys/0/interp") {
       EXPECT_NE(e.message.find("did you mean \"linear\"?"), std::string::npos) << e.message;
@@ -574,11 +595,10 @@ TEST(LoadScene2, KeyFormErrorsAreReportedTogetherWithTheirPlaces) {
 }
 
 TEST(LoadScene2, TheBuilderReportsKeySemanticsUnderTheChannelsPointer) {
-  const SceneLoad load = load_scene_text(
-      scene2_with(R"({"name": "ok", "keys": [{"t": 0, "v": 0}]},
+  const SceneLoad load = load_scene_text(scene2_with(R"({"name": "ok", "keys": [{"t": 0, "v": 0}]},
                      {"name": "bad", "keys": [{"t": 0, "v": 0, "v_in": 1}, {"t": 1, "v": 1},
                                               {"t": 0.5, "v": 1}]})"),
-      "t.json");
+                                         "t.json");
   ASSERT_TRUE(load.ok()) << load.errors.at(0).format();
   const SceneChannels built = build_channels(*load.scene, "t.json");
   ASSERT_FALSE(built.ok());
@@ -600,7 +620,7 @@ TEST(LoadScene2, LinearExtrapolationOfKeyFormChannels) {
       {"name": "tangents", "keys": [{"t": 0, "v": 1, "in": {"slope": -4}, "out": {"slope": 0}},
                                     {"t": 1, "v": 3, "in": {"slope": 0}, "out": {"slope": 5}}],
        "pre": "linear", "post": "linear"})"),
-      "t.json");
+                                         "t.json");
   ASSERT_TRUE(load.ok()) << load.errors.at(0).format();
   const SceneChannels built = build_channels(*load.scene, "t.json");
   ASSERT_TRUE(built.ok()) << built.errors.at(0).format();
@@ -630,7 +650,10 @@ TEST(SceneFormatDoc, EveryExampleSceneLoadsAndBuilds) {
     const nlohmann::json j = nlohmann::json::parse(block);
     if (!j.is_object() || !j.contains("animcurve")) continue;
     ++examples;
-    const std::size_t line = static_cast<std::size_t>(std::count(doc.begin(), doc.begin() + static_cast<std::ptrdiff_t>(at), '\n')) + 1;
+    const std::size_t line =
+        static_cast<std::size_t>(
+            std::count(doc.begin(), doc.begin() + static_cast<std::ptrdiff_t>(at), '\n')) +
+        1;
     SCOPED_TRACE("the example at docs/scene-format.md:" + std::to_string(line));
     const SceneLoad load = load_scene_text(block, "doc.json");
     ASSERT_TRUE(load.ok()) << load.errors.at(0).format();
@@ -771,21 +794,22 @@ TEST(SceneSchema, TheLoaderAcceptsEveryListedMemberAndNoOther) {
   EXPECT_TRUE(build_channels(*load2.scene, "t.json").ok());
 
   for (const std::string extra : {"Duration", "channel", "version", "x"}) {
-    const auto errors = errors_of(R"({"animcurve": 1, "duration": 1, "channels": [], ")" + extra +
-                                  R"(": 1})");
+    const auto errors =
+        errors_of(R"({"animcurve": 1, "duration": 1, "channels": [], ")" + extra + R"(": 1})");
     ASSERT_EQ(errors.size(), 1u) << extra;
     EXPECT_EQ(errors[0].pointer, "/" + extra);
   }
   // Unknown members of a key and of a tangent.
   for (const std::string extra : {"value", "time", "slope", "Interp"}) {
-    const auto errors = errors_of(scene2_with(R"({"name": "a", "keys": [{"t": 0, "v": 0, ")" +
-                                              extra + R"(": 1}]})"));
+    const auto errors = errors_of(
+        scene2_with(R"({"name": "a", "keys": [{"t": 0, "v": 0, ")" + extra + R"(": 1}]})"));
     ASSERT_EQ(errors.size(), 1u) << extra;
     EXPECT_EQ(errors[0].pointer, "/channels/0/keys/0/" + extra);
   }
   for (const std::string extra : {"Slope", "t", "v", "rule"}) {
-    const auto errors = errors_of(scene2_with(
-        R"({"name": "a", "keys": [{"t": 0, "v": 0, "out": {"slope": 0, ")" + extra + R"(": 1}}]})"));
+    const auto errors =
+        errors_of(scene2_with(R"({"name": "a", "keys": [{"t": 0, "v": 0, "out": {"slope": 0, ")" +
+                              extra + R"(": 1}}]})"));
     ASSERT_EQ(errors.size(), 1u) << extra;
     EXPECT_EQ(errors[0].pointer, "/channels/0/keys/0/out/" + extra);
   }

@@ -154,8 +154,7 @@ std::set<std::string> keys_of_object(const nlohmann::json& object) {
 Scene round_tripped(const Scene& scene) {
   const std::string text = save_scene(scene);
   const SceneLoad load = load_scene_text(text, "saved.json");
-  EXPECT_TRUE(load.ok()) << (load.errors.empty() ? "" : load.errors[0].format()) << "\n"
-                         << text;
+  EXPECT_TRUE(load.ok()) << (load.errors.empty() ? "" : load.errors[0].format()) << "\n" << text;
   return load.ok() ? *load.scene : Scene{};
 }
 
@@ -373,10 +372,10 @@ TEST(RoundTrip, SaveWritesVersion2ExactlyWhenAChannelHasKeys) {
   // The curve channel is written as in version 1, the key-form one with every member.
   const nlohmann::json& c = saved.at("channels").at(0);
   EXPECT_EQ(keys_of_object(c), (std::set<std::string>{"name", "curve", "points", "wrap", "pre",
-                                                       "post", "regression"}));
+                                                      "post", "regression"}));
   const nlohmann::json& k = saved.at("channels").at(1);
   EXPECT_EQ(keys_of_object(k), (std::set<std::string>{"name", "keys", "wrap", "pre", "post",
-                                                       "smoothing", "regression"}));
+                                                      "smoothing", "regression"}));
   EXPECT_EQ(keys_of_object(k.at("keys").at(0)),
             (std::set<std::string>{"t", "v", "interp", "in", "out"}));
   EXPECT_EQ(k.at("keys").at(0).at("interp"), "bezier");
@@ -408,15 +407,18 @@ TEST(RoundTrip, SavedKeysWriteTheMembersThatApply) {
   c.keys = {elastic, back, last};
   s.channels.push_back(c);
   const nlohmann::json keys = nlohmann::json::parse(save_scene(s)).at("channels").at(0).at("keys");
-  EXPECT_EQ(keys.at(0), nlohmann::json::parse(
-                            R"({"t": 0, "v": 0, "interp": "elastic", "ease": "in-out", "amplitude": 1.5,
+  EXPECT_EQ(keys.at(0),
+            nlohmann::json::parse(
+                R"({"t": 0, "v": 0, "interp": "elastic", "ease": "in-out", "amplitude": 1.5,
                                 "period": 0.25, "in": {"slope": -1}, "out": {"slope": 2, "width": 0.125}})"));
-  EXPECT_EQ(keys.at(1), nlohmann::json::parse(
-                            R"({"t": 1, "v": 0, "v_in": 4, "interp": "back", "ease": "auto", "back": 2,
+  EXPECT_EQ(keys.at(1),
+            nlohmann::json::parse(
+                R"({"t": 1, "v": 0, "v_in": 4, "interp": "back", "ease": "auto", "back": 2,
                                 "in": "auto-ease", "out": "auto-clamped"})"));
   // An elastic key without a period keeps it unset (4.1 frames at the scene's fps).
-  EXPECT_EQ(keys.at(2), nlohmann::json::parse(
-                            R"({"t": 1.5, "v": 0, "interp": "sine", "ease": "auto", "in": "auto-clamped",
+  EXPECT_EQ(keys.at(2),
+            nlohmann::json::parse(
+                R"({"t": 1.5, "v": 0, "interp": "sine", "ease": "auto", "in": "auto-clamped",
                                 "out": "auto-clamped"})"));
   expect_same_specs(s, round_tripped(s));
 }

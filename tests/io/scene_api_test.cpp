@@ -78,11 +78,11 @@ TEST(SceneApi, UnitsApplyByAttributePrefixTheLongestKeyWinning) {
   const Scene s = scene_with_extras(
       R"({"units": {"rotate": "degrees", "rotate_z": "turns", "translate": "m", "scale": 3}})");
   EXPECT_EQ(channel_unit(s, "hips.rotate_x"), "degrees");
-  EXPECT_EQ(channel_unit(s, "hips.rotate_z"), "turns");        // the longer key
-  EXPECT_EQ(channel_unit(s, "arm.l.translate_y"), "m");        // after the last '.'
-  EXPECT_EQ(channel_unit(s, "rotate_x.lift"), "");             // the attribute is "lift"
-  EXPECT_EQ(channel_unit(s, "translate"), "m");                // no '.': the whole name
-  EXPECT_EQ(channel_unit(s, "hips.scale_x"), "");              // not a string
+  EXPECT_EQ(channel_unit(s, "hips.rotate_z"), "turns");  // the longer key
+  EXPECT_EQ(channel_unit(s, "arm.l.translate_y"), "m");  // after the last '.'
+  EXPECT_EQ(channel_unit(s, "rotate_x.lift"), "");       // the attribute is "lift"
+  EXPECT_EQ(channel_unit(s, "translate"), "m");          // no '.': the whole name
+  EXPECT_EQ(channel_unit(s, "hips.scale_x"), "");        // not a string
   EXPECT_EQ(channel_unit(scene_with_extras("[1, 2]"), "a.rotate"), "");
   EXPECT_EQ(channel_unit(scene_with_extras(R"({"units": "m"})"), "a.rotate"), "");
   EXPECT_EQ(channel_unit(Scene{}, "a.rotate"), "");
@@ -137,8 +137,13 @@ TEST(SceneApi, TheScenesTimingIsEachSpecsAndFollowsAnEditedScene) {
 }
 
 TEST(JsonString, AnIndependentParserReadsBackTheSameText) {
-  const std::string cases[] = {"", "plain", "quote \" and \\ backslash", "tab\tnew\nline\r",
-                               std::string("nul\0byte", 8), "\x01\x1f\x7f", "é θ 漢 😀",
+  const std::string cases[] = {"",
+                               "plain",
+                               "quote \" and \\ backslash",
+                               "tab\tnew\nline\r",
+                               std::string("nul\0byte", 8),
+                               "\x01\x1f\x7f",
+                               "é θ 漢 😀",
                                "/slash"};
   for (const std::string& text : cases) {
     const std::string quoted = json_string(text);
@@ -152,7 +157,10 @@ TEST(JsonString, InvalidUtf8BecomesReplacementCharactersAndStaysValidJson) {
   // Overlong forms, surrogates, code points above U+10FFFF, stray continuation bytes and
   // truncated sequences: each bad byte becomes U+FFFD, good text around it is kept.
   const std::pair<std::string, std::string> cases[] = {
-      {"a\xC0\xAF" "b", "a\uFFFD\uFFFD" "b"},
+      {"a\xC0\xAF"
+       "b",
+       "a\uFFFD\uFFFD"
+       "b"},
       {"\xED\xA0\x80", "\uFFFD\uFFFD\uFFFD"},
       {"\xF4\x90\x80\x80", "\uFFFD\uFFFD\uFFFD\uFFFD"},
       {"\x80x", "\uFFFDx"},

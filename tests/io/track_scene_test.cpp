@@ -20,8 +20,8 @@ SceneLoad load(const std::string& text, const LoadLimits& limits = {}) {
 
 // A version-2 scene around the given channel objects.
 std::string scene_with(const std::string& channels, const std::string& head = "") {
-  return R"({"animcurve": 2, "duration": 2, "fps": 24, )" + head + R"("channels": [)" +
-         channels + "]}";
+  return R"({"animcurve": 2, "duration": 2, "fps": 24, )" + head + R"("channels": [)" + channels +
+         "]}";
 }
 
 std::vector<std::string> formatted(const std::vector<SceneError>& errors) {
@@ -55,8 +55,9 @@ const std::string kVec3 = R"({"name": "hips.translate", "type": "vec3", "keys": 
 // ---- loading ------------------------------------------------------------------------------
 
 TEST(TrackScene, AVec3TrackLoadsAsThreeConsecutiveComponentSpecs) {
-  const SceneLoad l = load(scene_with(R"({"name": "before", "keys": [{"t": 0, "v": 7}]}, )" +
-                                      kVec3 + R"(, {"name": "after", "keys": [{"t": 0, "v": 8}]})"));
+  const SceneLoad l =
+      load(scene_with(R"({"name": "before", "keys": [{"t": 0, "v": 7}]}, )" + kVec3 +
+                      R"(, {"name": "after", "keys": [{"t": 0, "v": 8}]})"));
   ASSERT_TRUE(l.ok()) << ::testing::PrintToString(formatted(l.errors));
   const Scene& s = *l.scene;
   ASSERT_EQ(s.channels.size(), 5u);
@@ -96,7 +97,8 @@ TEST(TrackScene, AVec3TrackLoadsAsThreeConsecutiveComponentSpecs) {
 }
 
 TEST(TrackScene, FloatIsTheDefaultTypeAndHasNoTrackEntry) {
-  const SceneLoad l = load(scene_with(R"({"name": "a", "type": "float", "keys": [{"t": 0, "v": 1}]})"));
+  const SceneLoad l =
+      load(scene_with(R"({"name": "a", "type": "float", "keys": [{"t": 0, "v": 1}]})"));
   ASSERT_TRUE(l.ok());
   ASSERT_EQ(l.scene->channels.size(), 1u);
   EXPECT_EQ(l.scene->channels[0].name, "a");
@@ -111,8 +113,8 @@ TEST(TrackScene, EveryTypeHasItsComponentNames) {
   ASSERT_TRUE(l.ok()) << ::testing::PrintToString(formatted(l.errors));
   std::vector<std::string> names;
   for (const ChannelSpec& c : l.scene->channels) names.push_back(c.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"p.x", "p.y", "c.x", "c.y", "c.z", "c.w", "r.x",
-                                             "r.y", "r.z", "r.w"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"p.x", "p.y", "c.x", "c.y", "c.z", "c.w", "r.x", "r.y",
+                                             "r.z", "r.w"}));
   ASSERT_EQ(l.scene->tracks.size(), 3u);
   EXPECT_EQ(l.scene->tracks[1].first, 2u);
   EXPECT_EQ(l.scene->tracks[2].first, 6u);
@@ -137,7 +139,8 @@ TEST(TrackScene, TimesInFramesApplyToTracksToo) {
 // ---- errors -------------------------------------------------------------------------------
 
 TEST(TrackSceneErrors, ATypoGetsDidYouMean) {
-  const std::string e = only_error(scene_with(R"({"name": "r", "type": "quatt", "keys": [{"t": 0, "v": [0, 0, 0, 1]}]})"));
+  const std::string e = only_error(
+      scene_with(R"({"name": "r", "type": "quatt", "keys": [{"t": 0, "v": [0, 0, 0, 1]}]})"));
   EXPECT_NE(e.find("t.json: /channels/0/type: \"type\" must be one of float, vec2, vec3, vec4, "
                    "quat, got \"quatt\"; did you mean \"quat\"?"),
             std::string::npos)
@@ -163,7 +166,8 @@ TEST(TrackSceneErrors, EveryMismatchOfATrackKeyIsLocated) {
          {"name": "q", "keys": [{"t": 0, "v": [1, 2]}]})"));
   ASSERT_FALSE(l.ok());
   const auto& e = l.errors;
-  EXPECT_TRUE(has_error(e, "/channels/0/keys/0/v", "a vec2 key needs an array of 2 numbers, got 5"));
+  EXPECT_TRUE(
+      has_error(e, "/channels/0/keys/0/v", "a vec2 key needs an array of 2 numbers, got 5"));
   EXPECT_TRUE(has_error(e, "/channels/0/keys/1/v/1", "must be a number, got \"x\""));
   EXPECT_TRUE(has_error(e, "/channels/0/keys/1/v_in", "a vec2 key needs 2 numbers, got 3"));
   EXPECT_TRUE(has_error(e, "/channels/0/keys/2/in/slope", "needs an array of 2 numbers, got 1"));
@@ -190,7 +194,8 @@ TEST(TrackSceneErrors, AQuaternionTrackHasNoLinearOrOffsetExtrapolation) {
           "pre": "cycle", "post": "oscillate"},
          {"name": "v", "type": "vec3", "keys": [{"t": 0, "v": [0, 0, 1]}], "pre": "linear"})"));
   ASSERT_FALSE(l.ok());
-  EXPECT_TRUE(has_error(l.errors, "/channels/0/pre", "of a quat track must be hold, cycle or oscillate, got \"linear\""));
+  EXPECT_TRUE(has_error(l.errors, "/channels/0/pre",
+                        "of a quat track must be hold, cycle or oscillate, got \"linear\""));
   EXPECT_TRUE(has_error(l.errors, "/channels/0/post", "got \"cycle-offset\""));
   EXPECT_EQ(l.errors.size(), 2u) << ::testing::PrintToString(formatted(l.errors));
 }
@@ -232,9 +237,11 @@ TEST(TrackSceneErrors, TheChannelLimitCountsComponents) {
   LoadLimits limits;
   limits.max_channels = 4;
   const std::string track = R"({"name": "a", "type": "vec3", "keys": [{"t": 0, "v": [0, 0, 0]}]})";
-  EXPECT_TRUE(load(scene_with(track + R"(, {"name": "b", "keys": [{"t": 0, "v": 0}]})"), limits).ok());
-  const SceneLoad l = load(scene_with(track + R"(, {"name": "b", "type": "vec2", "keys": [{"t": 0, "v": [0, 0]}]})"),
-                           limits);
+  EXPECT_TRUE(
+      load(scene_with(track + R"(, {"name": "b", "keys": [{"t": 0, "v": 0}]})"), limits).ok());
+  const SceneLoad l = load(
+      scene_with(track + R"(, {"name": "b", "type": "vec2", "keys": [{"t": 0, "v": [0, 0]}]})"),
+      limits);
   ASSERT_FALSE(l.ok());
   ASSERT_EQ(l.errors.size(), 1u);
   EXPECT_EQ(l.errors[0].pointer, "/channels");

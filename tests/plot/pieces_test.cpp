@@ -154,8 +154,8 @@ TEST(CurvePieces, ClippedCubicsEndOnTheValuesAtTheRangeEdges) {
 TEST(CurvePieces, RepetitionsAreTheCubicsMovedAsMapTimeMapsThem) {
   for (Extrapolation mode :
        {Extrapolation::cycle, Extrapolation::cycle_offset, Extrapolation::oscillate}) {
-    for (CurveType curve : {CurveType::bezier, CurveType::hermite, CurveType::step,
-                            CurveType::b_spline}) {
+    for (CurveType curve :
+         {CurveType::bezier, CurveType::hermite, CurveType::step, CurveType::b_spline}) {
       SCOPED_TRACE(std::string(to_string(mode)) + " " + std::string(to_string(curve)));
       ChannelSpec spec = points_spec(curve, points_for(curve));
       spec.pre = spec.post = mode;
@@ -254,8 +254,8 @@ TEST(CurvePieces, StepsAndDualValuedKeysAreJumps) {
 }
 
 TEST(CurvePieces, EasingIsFlattenedWithinTheTolerance) {
-  for (Interp interp : {Interp::sine, Interp::expo, Interp::back, Interp::bounce,
-                        Interp::elastic}) {
+  for (Interp interp :
+       {Interp::sine, Interp::expo, Interp::back, Interp::bounce, Interp::elastic}) {
     SCOPED_TRACE(std::string(to_string(interp)));
     ChannelSpec spec;
     spec.name = "e";
@@ -280,8 +280,8 @@ TEST(CurvePieces, EasingIsFlattenedWithinTheTolerance) {
           points += p.points.size();
         }
       }
-      EXPECT_GE(polylines, 3u);     // inside and the mirrored copies on both sides
-      EXPECT_LE(points, 20000u);    // adaptive, not thousands of points per pixel
+      EXPECT_GE(polylines, 3u);   // inside and the mirrored copies on both sides
+      EXPECT_LE(points, 20000u);  // adaptive, not thousands of points per pixel
     }
   }
 }
@@ -289,12 +289,15 @@ TEST(CurvePieces, EasingIsFlattenedWithinTheTolerance) {
 // A quaternion track's slerp components are no cubic in (t, θ): drawn point by point, within
 // the tolerance of the channel's own values (not as the chord of their control points).
 TEST(CurvePieces, SlerpComponentsAreFlattenedWithinTheTolerance) {
-  const double s45 = std::sin(3.14159265358979323846 / 4), c45 = std::cos(3.14159265358979323846 / 4);
-  const std::array<std::array<double, 4>, 3> q = {{{0, 0, 0, 1}, {0, s45, 0, c45}, {s45, 0, 0, -c45}}};
+  const double s45 = std::sin(3.14159265358979323846 / 4),
+               c45 = std::cos(3.14159265358979323846 / 4);
+  const std::array<std::array<double, 4>, 3> q = {
+      {{0, 0, 0, 1}, {0, s45, 0, c45}, {s45, 0, 0, -c45}}};
   std::vector<ChannelSpec> specs(4);
   for (std::size_t c = 0; c < 4; ++c) {
     specs[c].name = component_name("r", c);
-    for (std::size_t k = 0; k < 3; ++k) specs[c].keys.push_back(key(1.0 * k, q[k][c], Interp::linear));
+    for (std::size_t k = 0; k < 3; ++k)
+      specs[c].keys.push_back(key(1.0 * k, q[k][c], Interp::linear));
   }
   const std::vector<Track> tracks{{"r", ValueType::quat, 0}};
   ASSERT_TRUE(prepare_tracks(specs, tracks).empty());
@@ -342,8 +345,8 @@ TEST(CurvePieces, AFarZoomOutOfACycleIsSampledAndBounded) {
 TEST(CurvePieces, BadRangesGiveNothingAndHugeOnesStayFinite) {
   const Channel c = build(points_spec(CurveType::linear, {{0, 0}, {1, 1}}));
   const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
-  for (auto [t0, t1] : {std::pair{1.0, 1.0}, std::pair{2.0, 1.0}, std::pair{nan, 1.0},
-                        std::pair{0.0, inf}}) {
+  for (auto [t0, t1] :
+       {std::pair{1.0, 1.0}, std::pair{2.0, 1.0}, std::pair{nan, 1.0}, std::pair{0.0, inf}}) {
     PieceOptions o;
     o.t0 = t0;
     o.t1 = t1;

@@ -46,7 +46,9 @@ struct Element {
 // the stack on a long path).
 std::vector<Element> elements(const std::string& svg) {
   std::vector<Element> out;
-  auto is_name = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == ':'; };
+  auto is_name = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == ':';
+  };
   for (std::size_t i = svg.find('<'); i != std::string::npos; i = svg.find('<', i)) {
     ++i;
     if (i >= svg.size() || !std::isalpha(static_cast<unsigned char>(svg[i]))) continue;
@@ -136,7 +138,8 @@ PixelMap map_from_keys(const std::vector<Element>& key_markers, std::span<const 
 TEST(PlotSvg, CurvesAreTheSegmentsOwnCubicsInPixels) {
   ChannelSpec keyed;
   keyed.name = "keyed";
-  Key a = key(0, 0, Interp::bezier), b = key(0.8, 3, Interp::hermite), c = key(2, -1, Interp::bezier);
+  Key a = key(0, 0, Interp::bezier), b = key(0.8, 3, Interp::hermite),
+      c = key(2, -1, Interp::bezier);
   keyed.keys = {a, b, c};
   const std::vector<Channel> channels = {
       build(points_spec("bezier", CurveType::bezier,
@@ -245,15 +248,16 @@ TEST(PlotSvg, HandlesAreNeverCutOff) {
   ChannelSpec steep = points_spec("steep", CurveType::hermite, {{0, 0}, {1, 1}, {2, 0}});
   steep.slope_rule = SlopeRule::given;
   steep.slopes = {{60, 60}, {0, 0}, {60, 60}};
-  ChannelSpec wide = points_spec("wide", CurveType::bezier,
-                                 {{0, 0}, {0.2, 9}, {0.8, -9}, {1, 0}, {1.3, 0.1}, {1.7, 0}, {2, 0}});
+  ChannelSpec wide =
+      points_spec("wide", CurveType::bezier,
+                  {{0, 0}, {0.2, 9}, {0.8, -9}, {1, 0}, {1.3, 0.1}, {1.7, 0}, {2, 0}});
   // A Catmull-Rom curve's reflected phantom keys lie beyond the curve's values.
   ChannelSpec reflected =
       points_spec("reflected", CurveType::catmull_rom, {{0, 0}, {0.3, 5}, {1.7, 5}, {2, 0}});
   for (const ChannelSpec& spec : {steep, wide, reflected}) {
     const Channel channel = build(spec);
-    for (auto [start, end] : {std::pair{-0.5, 2.5}, std::pair{0.0, 2.0}, std::pair{0.1, 1.5},
-                              std::pair{0.5, 0.9}}) {
+    for (auto [start, end] :
+         {std::pair{-0.5, 2.5}, std::pair{0.0, 2.0}, std::pair{0.1, 1.5}, std::pair{0.5, 0.9}}) {
       SCOPED_TRACE(spec.name + " " + std::to_string(start) + " " + std::to_string(end));
       PlotOptions o;
       o.start = start;
@@ -367,7 +371,8 @@ TEST(PlotSvg, BSplinePointsAreControlPointsNotKeys) {
 TEST(PlotSvg, TheLeastHeightIsWhatIsDrawnWhenAskedFor) {
   std::vector<Channel> channels;
   for (int i = 0; i < 5; ++i) {
-    channels.push_back(build(points_spec("c" + std::to_string(i), CurveType::linear, {{0, 0}, {1, 1}})));
+    channels.push_back(
+        build(points_spec("c" + std::to_string(i), CurveType::linear, {{0, 0}, {1, 1}})));
   }
   for (bool overlay : {false, true}) {
     PlotOptions o;

@@ -117,7 +117,8 @@ TEST(View, KeyValuesAsFormatNumberPrintsThem) {
 // limit comes with it.
 TEST(View, SamplesAreTheEvaluatorsValuesAtEveryKeyTime) {
   std::vector<Channel> channels = load("walk_cycle.json");
-  channels.push_back(build(points_spec("step", CurveType::step, {{0, 1}, {0.25, -7.125}, {0.75, 3}})));
+  channels.push_back(
+      build(points_spec("step", CurveType::step, {{0, 1}, {0.25, -7.125}, {0.75, 3}})));
   const std::string html = view_html(channels, options("walk", 1, true));
   const nlohmann::json data = page_data(html);
   const nlohmann::json& grid = data["grid"];
@@ -144,8 +145,8 @@ TEST(View, SamplesAreTheEvaluatorsValuesAtEveryKeyTime) {
   }
   // The step's jump at 0.25: the value there is the new key's, the left limit the old one's.
   const nlohmann::json& step = data["channels"].back();
-  const std::size_t j = static_cast<std::size_t>(
-      std::find(specials.begin(), specials.end(), 0.25) - specials.begin());
+  const std::size_t j = static_cast<std::size_t>(std::find(specials.begin(), specials.end(), 0.25) -
+                                                 specials.begin());
   ASSERT_LT(j, specials.size());
   EXPECT_EQ(step["sv"][j].get<double>(), -7.125);
   bool found = false;
@@ -196,7 +197,8 @@ TEST(View, LoopSeamClassified) {
 TEST(View, NamesCannotBreakThePage) {
   // A name that would end the script, bytes that are not UTF-8, quotes and a control character.
   std::vector<Channel> channels = {
-      build(points_spec("x</script><script>alert(1)</script>", CurveType::linear, {{0, 0}, {1, 1}})),
+      build(
+          points_spec("x</script><script>alert(1)</script>", CurveType::linear, {{0, 0}, {1, 1}})),
       build(points_spec(std::string("bad \xff\xfe utf-8 \"q\" \x01 <!--"), CurveType::linear,
                         {{0, 1}, {1, 0}}))};
   ViewOptions o = options("</script>", 1);
@@ -238,8 +240,10 @@ TEST(View, InitialFrameAndTheDataAroundIt) {
 TEST(View, DegenerateInputGivesAValidPage) {
   // No channels; a constant; a bad duration: a page all the same, never NaN or infinity.
   for (const std::vector<Channel>& channels :
-       {std::vector<Channel>{}, std::vector<Channel>{build(points_spec("k", CurveType::linear, {{2, 5}}))}}) {
-    for (double duration : {1.0, 0.0, -3.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+       {std::vector<Channel>{},
+        std::vector<Channel>{build(points_spec("k", CurveType::linear, {{2, 5}}))}}) {
+    for (double duration :
+         {1.0, 0.0, -3.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
       const std::string html = view_html(channels, options("", duration, true));
       const nlohmann::json data = page_data(html);
       EXPECT_EQ(data["channels"].size(), channels.size());

@@ -26,8 +26,7 @@ inline Channel build(const ChannelSpec& spec) {
 }
 
 // A curve-and-points spec with every other member at its default.
-inline ChannelSpec points_spec(std::string name, CurveType curve,
-                               std::vector<glm::dvec2> points) {
+inline ChannelSpec points_spec(std::string name, CurveType curve, std::vector<glm::dvec2> points) {
   ChannelSpec s;
   s.name = std::move(name);
   s.curve = curve;

@@ -1,9 +1,9 @@
 // An independent reference evaluator of θ(t) for a ChannelSpec, written from the documented
-// contract (docs/channels.md) and the lecture, never from channels/src: it builds its own cubic Bézier segments
-// per curve type (the lecture's basis matrices and a dense Gaussian elimination instead of the
-// tridiagonal solver), applies the monotonic-time repair from the documented formulas, inverts
-// t(u) by plain bisection on de Casteljau and wraps / extrapolates straight from the
-// definitions. It is slow on purpose and knows nothing about the implementation's layout.
+// contract (docs/channels.md) and the lecture, never from channels/src: it builds its own cubic
+// Bézier segments per curve type (the lecture's basis matrices and a dense Gaussian elimination
+// instead of the tridiagonal solver), applies the monotonic-time repair from the documented
+// formulas, inverts t(u) by plain bisection on de Casteljau and wraps / extrapolates straight from
+// the definitions. It is slow on purpose and knows nothing about the implementation's layout.
 //
 // Not covered (tests check these by properties instead): the "monotone" hermite slope rule
 // (its exact Fritsch–Carlson variant is not part of the contract) and validation errors (the
@@ -110,7 +110,9 @@ inline Control hermite_to_bezier(Point p1, Point p4, Point r1, Point r4) {
 inline Control bspline_window(Point d0, Point d1, Point d2, Point d3) {
   return power_to_bezier(times(bspline_matrix(), {d0, d1, d2, d3}));
 }
-inline Control straight(Point a, Point b) { return {a, lerp(a, b, 1 / 3.0), lerp(a, b, 2 / 3.0), b}; }
+inline Control straight(Point a, Point b) {
+  return {a, lerp(a, b, 1 / 3.0), lerp(a, b, 2 / 3.0), b};
+}
 
 // Dense Gaussian elimination with partial pivoting (deliberately not the tridiagonal solver).
 inline std::vector<Point> solve_dense(std::vector<std::vector<double>> a, std::vector<Point> b) {
@@ -251,7 +253,8 @@ class ReferenceCurve {
 
   bool linear_extrapolated(double t) const {
     return !constant && !wrap &&
-           ((t < start && pre == Extrapolation::linear) || (t > end && post == Extrapolation::linear));
+           ((t < start && pre == Extrapolation::linear) ||
+            (t > end && post == Extrapolation::linear));
   }
 
   // The largest |θ| spread over all control points: the scale of tolerances.
@@ -259,7 +262,8 @@ class ReferenceCurve {
     if (constant) return std::max(1e-300, std::abs(constant_value));
     double lo = segments.front().v[0].y, hi = lo, mag = 0;
     for (const auto& s : segments)
-      for (const auto& p : s.v) lo = std::min(lo, p.y), hi = std::max(hi, p.y), mag = std::max(mag, std::abs(p.y));
+      for (const auto& p : s.v)
+        lo = std::min(lo, p.y), hi = std::max(hi, p.y), mag = std::max(mag, std::abs(p.y));
     return std::max({hi - lo, 1e-12 * mag, 1e-300});
   }
 
@@ -288,8 +292,7 @@ class ReferenceCurve {
         if (!std::isfinite(e.slope)) return {base, 0, 0, true};
         return {base + e.slope * (t - (before ? start : end)), e.slope, 0, true};
       }
-      case Extrapolation::cycle:
-        return inside(start + f, false);
+      case Extrapolation::cycle: return inside(start + f, false);
       case Extrapolation::cycle_offset: {
         RefEval e = inside(start + f, false);
         e.value += k * (end_value - inside(start, false).value);
@@ -364,7 +367,9 @@ inline ReferenceCurve build_reference(const ChannelSpec& spec) {
   }
   const std::size_t n = p.size() - 1;
   const bool wrap = spec.wrap;
-  auto add = [&](const Control& v, bool constant = false) { ref.segments.push_back({v, constant}); };
+  auto add = [&](const Control& v, bool constant = false) {
+    ref.segments.push_back({v, constant});
+  };
   // C_i with phantoms: shifted by ±L when wrapping, reflected at open ends.
   auto c_at = [&](long i) -> Point {
     const long m = static_cast<long>(n) + 1;
@@ -381,7 +386,8 @@ inline ReferenceCurve build_reference(const ChannelSpec& spec) {
   const std::size_t last_key_segment = wrap ? n + 1 : n;  // segments between keys
   switch (spec.curve) {
     case CurveType::linear:
-      for (std::size_t i = 0; i < last_key_segment; ++i) add(straight(c_at(long(i)), c_at(long(i) + 1)));
+      for (std::size_t i = 0; i < last_key_segment; ++i)
+        add(straight(c_at(long(i)), c_at(long(i) + 1)));
       break;
     case CurveType::step:
       for (std::size_t i = 0; i < last_key_segment; ++i) {
@@ -402,13 +408,15 @@ inline ReferenceCurve build_reference(const ChannelSpec& spec) {
     }
     case CurveType::b_spline:
       if (wrap) {
-        for (long i = 0; i <= long(n); ++i) add(bspline_window(c_at(i - 1), c_at(i), c_at(i + 1), c_at(i + 2)));
+        for (long i = 0; i <= long(n); ++i)
+          add(bspline_window(c_at(i - 1), c_at(i), c_at(i + 1), c_at(i + 2)));
       } else {
         std::vector<Point> d{p[0], p[0]};
         d.insert(d.end(), p.begin(), p.end());
         d.push_back(p[n]);
         d.push_back(p[n]);
-        for (std::size_t i = 0; i + 3 < d.size(); ++i) add(bspline_window(d[i], d[i + 1], d[i + 2], d[i + 3]));
+        for (std::size_t i = 0; i + 3 < d.size(); ++i)
+          add(bspline_window(d[i], d[i + 1], d[i + 2], d[i + 3]));
       }
       break;
     case CurveType::catmull_rom: {
@@ -479,7 +487,8 @@ inline ReferenceCurve build_reference(const ChannelSpec& spec) {
   if (spec.curve == CurveType::b_spline) {
     // The lecture's matrix leaves rounding noise at the joints; the curve itself is contiguous
     // and (open) starts at P_0 and ends at P_n exactly.
-    for (std::size_t i = 1; i < ref.segments.size(); ++i) ref.segments[i].v[0] = ref.segments[i - 1].v[3];
+    for (std::size_t i = 1; i < ref.segments.size(); ++i)
+      ref.segments[i].v[0] = ref.segments[i - 1].v[3];
     if (wrap) {
       ref.segments.back().v[3] = ref.segments.front().v[0] + shift;
     } else {
@@ -503,18 +512,20 @@ inline ReferenceCurve build_reference(const ChannelSpec& spec) {
 // ---------------------------------------------------------------------------------------------
 // Shared test helpers: random specs (fixed seeds) and the tolerance rule.
 
-inline constexpr CurveType kAllCurves[] = {CurveType::linear,   CurveType::step,
-                                           CurveType::bezier,   CurveType::b_spline,
+inline constexpr CurveType kAllCurves[] = {CurveType::linear,      CurveType::step,
+                                           CurveType::bezier,      CurveType::b_spline,
                                            CurveType::catmull_rom, CurveType::c2_interpolating,
                                            CurveType::hermite};
 inline constexpr Extrapolation kAllExtrapolations[] = {
-    Extrapolation::hold, Extrapolation::linear, Extrapolation::cycle,
-    Extrapolation::cycle_offset, Extrapolation::oscillate};
+    Extrapolation::hold, Extrapolation::linear, Extrapolation::cycle, Extrapolation::cycle_offset,
+    Extrapolation::oscillate};
 
 class SpecGenerator {
  public:
   explicit SpecGenerator(std::uint64_t seed) : rng_(seed) {}
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
+  double uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng_);
+  }
   std::size_t pick(std::size_t count) {
     return std::uniform_int_distribution<std::size_t>(0, count - 1)(rng_);
   }
@@ -616,9 +627,11 @@ inline double min_relative_t_velocity(const Control& v, int grid = 2000) {
 inline Control control_of(const Segment& s) { return s.bezier.v; }
 
 inline std::string describe(const ChannelSpec& s) {
-  std::string out = std::string(to_string(s.curve)) + (s.wrap ? " wrap L=" + std::to_string(s.period) : " open");
+  std::string out =
+      std::string(to_string(s.curve)) + (s.wrap ? " wrap L=" + std::to_string(s.period) : " open");
   out += " pre=" + std::string(to_string(s.pre)) + " post=" + std::string(to_string(s.post));
-  out += " regression=" + std::string(to_string(s.regression)) + " tension=" + std::to_string(s.tension);
+  out += " regression=" + std::string(to_string(s.regression)) +
+         " tension=" + std::to_string(s.tension);
   out += " points:";
   char buf[64];
   for (const auto& p : s.points) {

@@ -10,8 +10,7 @@ namespace animcurve {
 
 double Sampler::Bound::at(double exact) const {
   constexpr double kFloatEpsilon = std::numeric_limits<float>::epsilon();
-  return tolerance * (1.0 + range) +
-         4.0 * kFloatEpsilon * (std::abs(exact) + 2.0 * magnitude);
+  return tolerance * (1.0 + range) + 4.0 * kFloatEpsilon * (std::abs(exact) + 2.0 * magnitude);
 }
 
 Sampler::Bound Sampler::accuracy_bound(const Channel& channel, double tolerance) {

@@ -99,9 +99,9 @@ struct PieceArrays {
       coef.insert(coef.end(), coefs[p].begin(), coefs[p].begin() + count);
       if (store) coef.push_back(ends[p]);
     }
-    coef_shape.push_back(static_cast<std::uint8_t>(
-        count | (store ? detail::SamplerData::kEndsStored : 0) |
-        (cyclic ? detail::SamplerData::kCyclic : 0)));
+    coef_shape.push_back(static_cast<std::uint8_t>(count |
+                                                   (store ? detail::SamplerData::kEndsStored : 0) |
+                                                   (cyclic ? detail::SamplerData::kCyclic : 0)));
     starts.clear();
     coefs.clear();
     ends.clear();
@@ -769,7 +769,7 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
       // Wrapped: [start, end); open: [start, end] on the sides that repeat.
       const bool wraps = ch.wraps();
       const double lo = wraps || detail::repeats(ch.pre()) ? ch.start() : -kInf;
-      const double hi = wraps                          ? ch.end()
+      const double hi = wraps                        ? ch.end()
                         : detail::repeats(ch.post()) ? std::nextafter(ch.end(), kInf)
                                                      : kInf;
       d.aux[i] = static_cast<std::uint32_t>(d.cycles.size());

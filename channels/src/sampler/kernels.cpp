@@ -1,8 +1,8 @@
 // The Sampler's hot loops (kernels.hpp), compiled once per instruction set by
 // ANIMCURVE_SAMPLER_KERNELS: each instantiation is a namespace of five functions with that
-// instruction set's target attribute and its Kernels table. Horner is written once, branch-free, for
-// the compiler to vectorise across channels; the check, which turns comparisons into bit masks, and
-// the gather of each channel's time are written with each instruction set's intrinsics
+// instruction set's target attribute and its Kernels table. Horner is written once, branch-free,
+// for the compiler to vectorise across channels; the check, which turns comparisons into bit masks,
+// and the gather of each channel's time are written with each instruction set's intrinsics
 // (check_portable, check_avx2, check_avx512 and the same for gather). Adding an instruction set is
 // those two functions, one instantiation line and the list of the CPU features it needs for
 // select_kernels.
@@ -26,8 +26,9 @@ namespace {
 
 // The check compares doubles, a vector at a time, straight into the bit masks (a movemask, or
 // AVX-512's mask registers), written with intrinsics per instruction set: the auto-vectorised
-// byte-per-channel loops cost twice the instructions, packing the comparisons into bytes. Each vector function has its instruction set's target attribute, so that it inlines
-// into that kernel only; the scalar loops finish a block's last channels (fewer than a vector).
+// byte-per-channel loops cost twice the instructions, packing the comparisons into bytes. Each
+// vector function has its instruction set's target attribute, so that it inlines into that kernel
+// only; the scalar loops finish a block's last channels (fewer than a vector).
 //
 // The comparisons are ordered, as C++'s are: a NaN time misses nothing.
 template <bool kPerChannel>
@@ -130,11 +131,8 @@ template <bool kPerChannel>
 }
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-[[gnu::always_inline, gnu::target("avx2,fma")]] inline void gather_avx2(const std::uint8_t* slot,
-                                                                        std::uint32_t n,
-                                                                        const double* table,
-                                                                        std::uint32_t,
-                                                                        double* times) {
+[[gnu::always_inline, gnu::target("avx2,fma")]] inline void gather_avx2(
+    const std::uint8_t* slot, std::uint32_t n, const double* table, std::uint32_t, double* times) {
   std::uint32_t j = 0;
   for (; j + 4 <= n; j += 4) {
     std::int32_t four;
@@ -223,8 +221,7 @@ constexpr BitPositions kBitPositions;
 [[gnu::always_inline, gnu::target(ANIMCURVE_SAMPLER_AVX512_FEATURES)]] inline std::uint32_t
 indices_avx512(const std::uint64_t* masks, std::uint32_t count, std::uint32_t base,
                std::uint32_t* out) {
-  const __m512i lanes =
-      _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   std::uint32_t n = 0;
   for (std::uint32_t k = 0; k < count; ++k) {
     const std::uint64_t m = masks[k];
@@ -284,29 +281,29 @@ template <bool kFma, bool kPerChannel>
 
 // One instruction set's Kernels table: NAME (the namespace and Sampler::kernel()'s name), TARGET
 // (the functions' attribute, empty for the baseline), FMA (fused multiply-adds in Horner).
-#define ANIMCURVE_SAMPLER_KERNELS(NAME, TARGET, FMA)                                          \
-  namespace NAME {                                                                            \
-  TARGET Flags check(const Block& b, const double* u, double step) {                          \
-    return check_##NAME<false>(b, u, step);                                                   \
-  }                                                                                           \
-  TARGET Flags check_each(const Block& b, const double* u, double step) {                     \
-    return check_##NAME<true>(b, u, step);                                                    \
-  }                                                                                           \
-  TARGET void evaluate(const Block& b, const double* u, float* out) {                         \
-    evaluate_body<FMA, false>(b, u, out);                                                     \
-  }                                                                                           \
-  TARGET void evaluate_each(const Block& b, const double* u, float* out) {                    \
-    evaluate_body<FMA, true>(b, u, out);                                                      \
-  }                                                                                           \
-  TARGET void gather(const std::uint8_t* slot, std::uint32_t n, const double* table,          \
-                     std::uint32_t size, double* times) {                                     \
-    gather_##NAME(slot, n, table, size, times);                                               \
-  }                                                                                           \
-  TARGET std::uint32_t indices(const std::uint64_t* masks, std::uint32_t count,               \
-                               std::uint32_t base, std::uint32_t* out) {                      \
-    return indices_##NAME(masks, count, base, out);                                           \
-  }                                                                                           \
-  const Kernels table{check, check_each, evaluate, evaluate_each, gather, indices, #NAME};    \
+#define ANIMCURVE_SAMPLER_KERNELS(NAME, TARGET, FMA)                                       \
+  namespace NAME {                                                                         \
+  TARGET Flags check(const Block& b, const double* u, double step) {                       \
+    return check_##NAME<false>(b, u, step);                                                \
+  }                                                                                        \
+  TARGET Flags check_each(const Block& b, const double* u, double step) {                  \
+    return check_##NAME<true>(b, u, step);                                                 \
+  }                                                                                        \
+  TARGET void evaluate(const Block& b, const double* u, float* out) {                      \
+    evaluate_body<FMA, false>(b, u, out);                                                  \
+  }                                                                                        \
+  TARGET void evaluate_each(const Block& b, const double* u, float* out) {                 \
+    evaluate_body<FMA, true>(b, u, out);                                                   \
+  }                                                                                        \
+  TARGET void gather(const std::uint8_t* slot, std::uint32_t n, const double* table,       \
+                     std::uint32_t size, double* times) {                                  \
+    gather_##NAME(slot, n, table, size, times);                                            \
+  }                                                                                        \
+  TARGET std::uint32_t indices(const std::uint64_t* masks, std::uint32_t count,            \
+                               std::uint32_t base, std::uint32_t* out) {                   \
+    return indices_##NAME(masks, count, base, out);                                        \
+  }                                                                                        \
+  const Kernels table{check, check_each, evaluate, evaluate_each, gather, indices, #NAME}; \
   }
 
 namespace {
@@ -351,8 +348,8 @@ std::string missing(std::initializer_list<const char*> features) {
   return out;
 }
 
-constexpr std::initializer_list<const char*> kAvx512Features = {"avx512f", "avx512vl", "avx512bw",
-                                                                "avx512dq", "avx2", "fma"};
+constexpr std::initializer_list<const char*> kAvx512Features = {"avx512f",  "avx512vl", "avx512bw",
+                                                                "avx512dq", "avx2",     "fma"};
 constexpr std::initializer_list<const char*> kAvx2Features = {"avx2", "fma"};
 
 [[noreturn]] void refuse(const char* what, const std::string& lacks) {
@@ -366,8 +363,7 @@ const Kernels& portable_kernels() { return portable::table; }
 
 const Kernels& select_kernels(SamplerKernel kernel) {
   switch (kernel) {
-    case SamplerKernel::portable:
-      return portable::table;
+    case SamplerKernel::portable: return portable::table;
     case SamplerKernel::avx2: {
       const std::string lacks = missing(kAvx2Features);
       if (!lacks.empty()) refuse("avx2", lacks);
@@ -403,14 +399,10 @@ namespace animcurve {
 
 const char* to_string(SamplerKernel kernel) {
   switch (kernel) {
-    case SamplerKernel::automatic:
-      return "automatic";
-    case SamplerKernel::avx512:
-      return "avx512";
-    case SamplerKernel::avx2:
-      return "avx2";
-    case SamplerKernel::portable:
-      return "portable";
+    case SamplerKernel::automatic: return "automatic";
+    case SamplerKernel::avx512: return "avx512";
+    case SamplerKernel::avx2: return "avx2";
+    case SamplerKernel::portable: return "portable";
   }
   return "unknown";
 }

@@ -84,8 +84,8 @@ struct Kernels {
   void (*evaluate_each)(const Block&, const double* u, float* out);
   // For n ≤ kBlock channels: times[j] = table[slot[j]] (each channel's time from its time slot;
   // every slot[j] < size).
-  void (*gather)(const std::uint8_t* slot, std::uint32_t n, const double* table,
-                 std::uint32_t size, double* times);
+  void (*gather)(const std::uint8_t* slot, std::uint32_t n, const double* table, std::uint32_t size,
+                 double* times);
   // The channels of count consecutive blocks whose bits are set, as a list: for every bit j of
   // masks[k], lowest first, base + k · kBlock + j into out; returns how many. out has room for
   // count · kBlock + kIndicesSlack (the vector forms store whole registers past the last).

@@ -166,8 +166,14 @@ void SamplerRuntime::normalise_subset(const SamplerData& d, std::span<const std:
 }
 
 Block SamplerRuntime::block(const SamplerCursor& cursor) {
-  return Block{cursor.lo_.data(), cursor.hi_.data(), cursor.scale_.data(), cursor.end_.data(),
-               cursor.c_.data(),  cursor.count_,     0,                     0};
+  return Block{cursor.lo_.data(),
+               cursor.hi_.data(),
+               cursor.scale_.data(),
+               cursor.end_.data(),
+               cursor.c_.data(),
+               cursor.count_,
+               0,
+               0};
 }
 
 void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i,
@@ -193,29 +199,14 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
   const std::size_t n = cursor.count_;
   float* to = cursor.c_.data() + i;
   switch (m) {  // from the last one down, unrolled
-    case 8:
-      to[7 * n] = c[7];
-      [[fallthrough]];
-    case 7:
-      to[6 * n] = c[6];
-      [[fallthrough]];
-    case 6:
-      to[5 * n] = c[5];
-      [[fallthrough]];
-    case 5:
-      to[4 * n] = c[4];
-      [[fallthrough]];
-    case 4:
-      to[3 * n] = c[3];
-      [[fallthrough]];
-    case 3:
-      to[2 * n] = c[2];
-      [[fallthrough]];
-    case 2:
-      to[n] = c[1];
-      [[fallthrough]];
-    default:
-      to[0] = c[0];
+    case 8: to[7 * n] = c[7]; [[fallthrough]];
+    case 7: to[6 * n] = c[6]; [[fallthrough]];
+    case 6: to[5 * n] = c[5]; [[fallthrough]];
+    case 5: to[4 * n] = c[4]; [[fallthrough]];
+    case 4: to[3 * n] = c[3]; [[fallthrough]];
+    case 3: to[2 * n] = c[2]; [[fallthrough]];
+    case 2: to[n] = c[1]; [[fallthrough]];
+    default: to[0] = c[0];
   }
 }
 
@@ -424,7 +415,8 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
     count = k.indices(miss, blocks, gb, list);
     for (std::uint32_t e = 0; e < count; ++e) refill(d, times[list[e] - gb], list[e], cursor);
     count = k.indices(leave, blocks, gb, list);
-    for (std::uint32_t e = 0; e < count; ++e) predict(d, times[list[e] - gb], step, list[e], cursor);
+    for (std::uint32_t e = 0; e < count; ++e)
+      predict(d, times[list[e] - gb], step, list[e], cursor);
     for (std::uint32_t g = 0; g < blocks; ++g) {
       evaluate(gb + g * kBlock, times + g * kBlock, remapped[g]);
     }
@@ -474,16 +466,18 @@ double SamplerRuntime::map_one(const SamplerData& d, double t, std::uint32_t i,
   const std::uint64_t bit = std::uint64_t{1} << (i % kBlock);
   // Loaded already: the cursor's piece, on its own times (an empty range in a fresh cursor).
   const double lo = cursor.lo_[i], hi = cursor.hi_[i];
-  const bool loaded = cursor.piece_[i] == p && !windowed(cursor, i) &&
-                      lo < hi && lo <= m.local && m.local <= hi;
+  const bool loaded =
+      cursor.piece_[i] == p && !windowed(cursor, i) && lo < hi && lo <= m.local && m.local <= hi;
   if (!loaded) {
     load(d, p, i, cursor);
     cursor.windowed_[i / kBlock] &= ~bit;
   }
   const double offset = m.offset && c.offset != 0.0 ? m.cycles * c.offset : 0.0;
   cursor.offset_[d.aux[i]] = offset;
-  if (offset != 0.0) cursor.offset_on_[i / kBlock] |= bit;
-  else cursor.offset_on_[i / kBlock] &= ~bit;
+  if (offset != 0.0)
+    cursor.offset_on_[i / kBlock] |= bit;
+  else
+    cursor.offset_on_[i / kBlock] &= ~bit;
   return enter_window(d, c.span, m, t, i, p, playing, cursor) ? t : m.local;
 }
 
@@ -527,8 +521,8 @@ bool SamplerRuntime::enter_window(const SamplerData& d, const TimeSpan& span, co
   // ends are a few such units from the estimate's: they move in by multiples of that until both
   // are inside. Where that is more than a negligible part of the piece (2^−26, with x counting
   // from the end so moved), the channel keeps its time map.
-  const double unit = (std::abs(base) + std::abs(next) + std::abs(span.start) +
-                       std::abs(span.end)) * 0x1p-52;
+  const double unit =
+      (std::abs(base) + std::abs(next) + std::abs(span.start) + std::abs(span.end)) * 0x1p-52;
   if (!(unit * 0x1p4 <= (t1 - t0) * 0x1p-26)) return false;
   const auto inside = [&](double u) {
     const MappedTime w = map_time(span, u);
@@ -627,8 +621,7 @@ std::size_t Sampler::memory_bytes() const {
 std::size_t Sampler::hot_bytes_per_frame() const {
   // lo, hi, scale, end value, kDegree + 1 coefficients; the time slot; the float written.
   return channel_count() * (2 * sizeof(double) + 2 * sizeof(float) +
-                            detail::kCoefs * sizeof(float) + sizeof(std::uint8_t) +
-                            sizeof(float));
+                            detail::kCoefs * sizeof(float) + sizeof(std::uint8_t) + sizeof(float));
 }
 
 double Sampler::fit_error() const { return data().fit_error; }

@@ -79,7 +79,7 @@ class SamplerRuntime {
   // Copies piece p of channel i into the cursor (a mapped channel's clipped to the times that map
   // to themselves; the caller clears its window and offset bits).
   [[gnu::always_inline]] static inline void load(const SamplerData& d, std::uint32_t p,
-                                                std::uint32_t i, SamplerCursor& cursor);
+                                                 std::uint32_t i, SamplerCursor& cursor);
   // Whether mapped channel i holds its piece on a repetition's window (enter_window).
   static bool windowed(const SamplerCursor& cursor, std::uint32_t i) {
     return ((cursor.windowed_[i / kBlock] >> (i % kBlock)) & 1u) != 0;

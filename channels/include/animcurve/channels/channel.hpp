@@ -22,10 +22,10 @@ namespace animcurve {
 
 // How a segment's θ depends on t — the runtime reduces each kind to the fewest coefficients.
 enum class SegmentKind : std::uint8_t {
-  constant,  // θ = V0.θ on [t0, t1) (step)
-  linear,    // straight: handles on the chord at thirds, t(u) linear
-  hermite,   // cubic in t: handles at one third of the interval, t(u) linear, no inversion
-  bezier,    // general parametric segment: t(u) must be inverted
+  constant,       // θ = V0.θ on [t0, t1) (step)
+  linear,         // straight: handles on the chord at thirds, t(u) linear
+  hermite,        // cubic in t: handles at one third of the interval, t(u) linear, no inversion
+  bezier,         // general parametric segment: t(u) must be inverted
   constant_next,  // θ = V0.θ at t0 and V3.θ after it (held-next): handles on the chord
   easing,         // θ = evaluate_easing(easing, t − t0, V0.θ, V3.θ − V0.θ, t1 − t0)
   // θ = (θ0 sin((1 − s)Ω) + θ1 sin(sΩ)) / sin Ω, s = (t − t0)/(t1 − t0), Ω = Segment::arc: one
@@ -38,7 +38,7 @@ struct Segment {
   // V0 = (t0, θ0), V3 = (t1, θ1); t(u) monotonic non-decreasing. θ1 may differ from the next
   // segment's θ0 (a dual-valued key); for constant, V3.θ = θ0.
   CubicBezier bezier;
-  Easing easing{};  // SegmentKind::easing only
+  Easing easing{};   // SegmentKind::easing only
   double arc = 0.0;  // SegmentKind::slerp only: Ω in radians, 0 ≤ Ω ≤ π
   double t0() const { return bezier.v[0].x; }
   double t1() const { return bezier.v[3].x; }

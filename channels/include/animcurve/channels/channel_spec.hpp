@@ -46,9 +46,10 @@ std::optional<Extrapolation> parse_extrapolation(std::string_view name);
 std::optional<RegressionMode> parse_regression_mode(std::string_view name);
 
 // Every curve type and extrapolation mode, in the order of the enums (to iterate over them).
-inline constexpr CurveType kCurveTypes[] = {
-    CurveType::linear,      CurveType::step,             CurveType::bezier, CurveType::b_spline,
-    CurveType::catmull_rom, CurveType::c2_interpolating, CurveType::hermite};
+inline constexpr CurveType kCurveTypes[] = {CurveType::linear,      CurveType::step,
+                                            CurveType::bezier,      CurveType::b_spline,
+                                            CurveType::catmull_rom, CurveType::c2_interpolating,
+                                            CurveType::hermite};
 inline constexpr Extrapolation kExtrapolations[] = {
     Extrapolation::hold, Extrapolation::linear, Extrapolation::cycle, Extrapolation::cycle_offset,
     Extrapolation::oscillate};
@@ -71,7 +72,16 @@ enum class Interp : std::uint8_t {
   bezier,     // cubic Bézier with the keys' out and in handles
   hermite,    // cubic Hermite in t: the slopes only, widths one third of the interval
   // Blender's easing interpolations (Robert Penner's equations), from v to the next value.
-  sine, quad, cubic, quart, quint, expo, circ, back, bounce, elastic,
+  sine,
+  quad,
+  cubic,
+  quart,
+  quint,
+  expo,
+  circ,
+  back,
+  bounce,
+  elastic,
   // Spherical linear interpolation of a quaternion track's component (docs/channels.md,
   // "Tracks"): produced by prepare_tracks only, never read from a scalar channel's file.
   slerp,
@@ -98,8 +108,8 @@ enum class Smoothing : std::uint8_t { none, continuous_acceleration };
 // at (t − width, v − slope·width) for `in` and (t + width, v + slope·width) for `out`.
 struct Tangent {
   TangentRule rule = TangentRule::auto_clamped;
-  double slope = 0.0;            // TangentRule::given only
-  std::optional<double> width;   // TangentRule::given only; unset: a third of the interval
+  double slope = 0.0;           // TangentRule::given only
+  std::optional<double> width;  // TangentRule::given only; unset: a third of the interval
 };
 
 struct Key {
@@ -121,8 +131,8 @@ struct Key {
 // The interpolation names of the scene format (Interp::slerp, produced by prepare_tracks, is
 // not among them; to_string gives "slerp").
 inline constexpr std::string_view kInterpNames[] = {
-    "held", "held-next", "linear", "bezier", "hermite", "sine", "quad", "cubic",
-    "quart", "quint", "expo", "circ", "back", "bounce", "elastic"};
+    "held",  "held-next", "linear", "bezier", "hermite", "sine",   "quad",   "cubic",
+    "quart", "quint",     "expo",   "circ",   "back",    "bounce", "elastic"};
 inline constexpr std::string_view kEaseNames[] = {"auto", "in", "out", "in-out"};
 // "vector" is accepted as an alias of "linear" when parsing.
 inline constexpr std::string_view kTangentRuleNames[] = {
@@ -161,9 +171,9 @@ struct ChannelSpec {
   bool wrap = false;
   // The animation length L: the period of a wrapped channel. Must be finite and > 0 when wrap.
   double period = 1.0;
-  Extrapolation pre = Extrapolation::hold;   // before the first key (no wrap only)
-  Extrapolation post = Extrapolation::hold;  // after the last key (no wrap only)
-  double tension = 0.5;                      // catmull-rom only, 0..1
+  Extrapolation pre = Extrapolation::hold;      // before the first key (no wrap only)
+  Extrapolation post = Extrapolation::hold;     // after the last key (no wrap only)
+  double tension = 0.5;                         // catmull-rom only, 0..1
   SlopeRule slope_rule = SlopeRule::automatic;  // hermite only
   std::vector<KeySlope> slopes;                 // hermite with SlopeRule::given: one per point
   RegressionMode regression = RegressionMode::keep_ratio;

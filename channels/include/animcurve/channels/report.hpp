@@ -33,8 +33,8 @@ bool is_sign_flip(std::span<const Channel> rotation, const ValueJump& jump);
 // The loop seam of each component of a quaternion track (`rotation`: x, y, z, w), as
 // analyze_loop_seam reports it, with the left side's sign flipped when the rotation arrives
 // at the seam as −q (q̂_left · q̂_right < 0): the seam of the rotation, written with one sign.
-std::array<SeamReport, 4> analyze_rotation_seam(std::span<const Channel> rotation,
-                                                double length, double tol = 1e-6);
+std::array<SeamReport, 4> analyze_rotation_seam(std::span<const Channel> rotation, double length,
+                                                double tol = 1e-6);
 
 // What a check reports about channel `index` of a scene's `channels` (with its `tracks`): its
 // value jumps less a quaternion track's sign flips (is_sign_flip), and, for a loop of
@@ -48,9 +48,8 @@ struct ChannelFindings {
   bool pops() const { return seam && seam->continuity == Continuity::discontinuous; }
   bool kinks() const { return seam && seam->continuity == Continuity::C0; }
 };
-ChannelFindings channel_findings(std::span<const Channel> channels,
-                                 std::span<const Track> tracks, std::size_t index,
-                                 std::optional<double> loop_length);
+ChannelFindings channel_findings(std::span<const Channel> channels, std::span<const Track> tracks,
+                                 std::size_t index, std::optional<double> loop_length);
 
 // The findings of every channel of a scene and the check's verdict (README, "Using the
 // command"): a loop fails where a channel pops; a strict check also where one kinks or was

@@ -17,9 +17,9 @@ std::string_view to_string(Continuity c);
 
 struct JointReport {
   Continuity continuity = Continuity::discontinuous;
-  double position_jump = 0.0;      // |B(0) − A(1)|
-  double d1_jump = 0.0;            // |B'(0) − A'(1)|
-  double d2_jump = 0.0;            // |B''(0) − A''(1)|
+  double position_jump = 0.0;  // |B(0) − A(1)|
+  double d1_jump = 0.0;        // |B'(0) − A'(1)|
+  double d2_jump = 0.0;        // |B''(0) − A''(1)|
 };
 
 // Relative tolerance: two quantities x, y agree when |x − y| ≤ tol · max(1, |x|, |y|).

@@ -7,14 +7,23 @@
 namespace animcurve {
 
 enum class EasingFunction : std::uint8_t {
-  sine, quad, cubic, quart, quint, expo, circ, back, bounce, elastic,
+  sine,
+  quad,
+  cubic,
+  quart,
+  quint,
+  expo,
+  circ,
+  back,
+  bounce,
+  elastic,
 };
 enum class EasingSide : std::uint8_t { in, out, in_out };
 
 struct Easing {
   EasingFunction function = EasingFunction::sine;
   EasingSide side = EasingSide::in;
-  double back = 1.70158;   // back: overshoot
+  double back = 1.70158;  // back: overshoot
   // elastic: amplitude in value units; used as such when ≥ |change|, otherwise the swing has
   // amplitude |change| scaled by amplitude/|change| (Blender's rule)
   double amplitude = 0.8;

@@ -59,19 +59,19 @@ struct GltfPropertyReport {
   // Exact: the sources' keys. Baked: the points it started from, the sources' keys and
   // segment joints inside [0, duration] (repeated by wrap and cycles) with 0 and duration.
   std::size_t source_keys = 0;
-  std::size_t keys = 0;              // keys written
-  double range = 0.0;                // the largest component range over [0, duration]
-  double deviation = 0.0;            // the largest measured |glTF − exact| (component-wise)
-  double relative_deviation = 0.0;   // deviation / (1 + range)
-  std::vector<double> jumps;         // times of jumps written as two keys one float step apart
+  std::size_t keys = 0;             // keys written
+  double range = 0.0;               // the largest component range over [0, duration]
+  double deviation = 0.0;           // the largest measured |glTF − exact| (component-wise)
+  double relative_deviation = 0.0;  // deviation / (1 + range)
+  std::vector<double> jumps;        // times of jumps written as two keys one float step apart
 };
 
 struct GltfExport {
-  std::string bytes;                      // the file, empty after errors
+  std::string bytes;  // the file, empty after errors
   std::vector<GltfPropertyReport> properties;
-  std::vector<std::string> unmapped;      // channels that map to no node property (skipped)
-  std::vector<std::string> weights;       // morph-target weights channels (skipped)
-  std::vector<std::string> errors;        // nothing written when not empty
+  std::vector<std::string> unmapped;  // channels that map to no node property (skipped)
+  std::vector<std::string> weights;   // morph-target weights channels (skipped)
+  std::vector<std::string> errors;    // nothing written when not empty
   std::size_t nodes = 0;
   bool ok() const { return errors.empty(); }
 };

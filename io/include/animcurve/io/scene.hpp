@@ -18,10 +18,10 @@ namespace animcurve {
 // The members of a scene object and of a channel object, in the order save_scene writes
 // them; any other member is an error.
 inline constexpr std::string_view kSceneMembers[] = {"animcurve", "name", "duration", "fps",
-                                                     "loop", "time", "channels", "extras"};
+                                                     "loop",      "time", "channels", "extras"};
 inline constexpr std::string_view kChannelMembers[] = {
-    "name", "type", "curve", "points", "keys", "wrap", "pre", "post", "tension", "slopes",
-    "smoothing", "regression"};
+    "name", "type", "curve",   "points", "keys",      "wrap",
+    "pre",  "post", "tension", "slopes", "smoothing", "regression"};
 // The members of a key object (format version 2).
 inline constexpr std::string_view kKeyMembers[] = {
     "t", "v", "v_in", "interp", "ease", "back", "amplitude", "period", "tangent", "in", "out"};
@@ -32,11 +32,11 @@ inline constexpr std::string_view kTangentMembers[] = {"slope", "width"};
 inline constexpr int kSceneVersions[] = {1, 2};
 
 struct Scene {
-  int version = 1;                  // "animcurve": 1, or 2 when the scene uses keys or "time"
-  std::string name;                 // "name"
-  double duration = 1.0;            // "duration": the animation length L
-  double fps = 30.0;                // "fps"
-  bool loop = false;                // "loop"
+  int version = 1;        // "animcurve": 1, or 2 when the scene uses keys or "time"
+  std::string name;       // "name"
+  double duration = 1.0;  // "duration": the animation length L
+  double fps = 30.0;      // "fps"
+  bool loop = false;      // "loop"
   // The loader resolves every option of a channel ("wrap" defaults to "loop", false when
   // "pre" or "post" is set) and applies apply_scene_timing, so a spec is complete without the
   // scene around it.

@@ -24,7 +24,8 @@ namespace animcurve {
 struct CurvePiece {
   enum class Kind : std::uint8_t {
     cubic,     // `cubic` holds the piece's control points, t(u) monotonic non-decreasing
-    polyline,  // `points` holds a flattened non-cubic piece (easing, slerp, or sampled), t increasing
+    polyline,  // `points` holds a flattened non-cubic piece (easing, slerp, or sampled), t
+               // increasing
   };
   // before / after: extrapolation, or a repetition outside [start(), end()] (drawn dashed).
   enum class Region : std::uint8_t { inside, before, after };
@@ -39,9 +40,9 @@ struct CurvePiece {
 };
 
 struct PieceOptions {
-  double t0 = 0, t1 = 1;                // the time range drawn
+  double t0 = 0, t1 = 1;                    // the time range drawn
   double t_per_px = 1e-3, v_per_px = 1e-3;  // the picture's scale: seconds and θ per pixel
-  double tolerance_px = 0.25;           // how far a flattened piece may stray, in pixels
+  double tolerance_px = 0.25;               // how far a flattened piece may stray, in pixels
 };
 
 // The pieces in time order (a jump between the pieces it joins). Empty for a bad range

@@ -13,12 +13,12 @@
 namespace animcurve {
 
 struct PlotOptions {
-  double start = 0.0;    // time range shown
+  double start = 0.0;  // time range shown
   double end = 1.0;
   double loop_length = 0.0;  // L: the window [0, L] is marked when > 0
   bool loop = false;         // the scene plays as a loop: [0, L] is labelled the loop window
-  int width = 900;       // pixels
-  int height = 0;        // 0: chosen from the number of panels
+  int width = 900;           // pixels
+  int height = 0;            // 0: chosen from the number of panels
   std::string title;
   // All channels in one panel, each in its own colour, named in a legend.
   bool overlay = false;
