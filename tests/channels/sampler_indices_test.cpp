@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cpu_kernels.hpp"
 #include "sampler/kernels.hpp"
 
 namespace {
@@ -28,17 +29,12 @@ std::vector<std::uint32_t> reference(const std::vector<std::uint64_t>& masks, st
   return out;
 }
 
-// The kernels this CPU has (a named one it lacks throws).
-std::vector<const Kernels*> available() {
-  std::vector<const Kernels*> out;
-  for (SamplerKernel k : {SamplerKernel::portable, SamplerKernel::avx2, SamplerKernel::avx512}) {
-    try {
-      out.push_back(&animcurve::detail::select_kernels(k));
-    } catch (const std::invalid_argument&) {
-    }
-  }
-  return out;
-}
+// Every test runs once per kernel (the ones this CPU lacks are skipped, saying so); kernel() is
+// the instance's hot loops.
+class SamplerIndices : public animcurve::testing_support::PerKernel {
+ protected:
+  const Kernels& kernel() const { return animcurve::detail::select_kernels(GetParam()); }
+};
 
 void expect_indices(const Kernels& k, const std::vector<std::uint64_t>& masks, std::uint32_t base,
                     const std::string& what) {
@@ -53,9 +49,7 @@ void expect_indices(const Kernels& k, const std::vector<std::uint64_t>& masks, s
   }
 }
 
-TEST(SamplerIndices, EveryKernelListsTheSetBitsInOrder) {
-  const std::vector<const Kernels*> kernels = available();
-  ASSERT_FALSE(kernels.empty());
+TEST_P(SamplerIndices, ListsTheSetBitsInOrder) {
   std::vector<std::vector<std::uint64_t>> cases = {
       {0},
       {~std::uint64_t{0}},
@@ -78,21 +72,21 @@ TEST(SamplerIndices, EveryKernelListsTheSetBitsInOrder) {
       cases.push_back(masks);
     }
   }
-  for (const Kernels* k : kernels) {
-    for (std::size_t c = 0; c < cases.size(); ++c) {
-      for (std::uint32_t base : {0u, 64u, 4096u, 1u << 30}) {
-        expect_indices(*k, cases[c], base,
-                       "case " + std::to_string(c) + ", base " + std::to_string(base));
-      }
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    for (std::uint32_t base : {0u, 64u, 4096u, 1u << 30}) {
+      expect_indices(kernel(), cases[c], base,
+                     "case " + std::to_string(c) + ", base " + std::to_string(base));
     }
   }
 }
 
-TEST(SamplerIndices, NoMasksListNothing) {
-  for (const Kernels* k : available()) {
-    std::uint32_t out[kIndicesSlack];
-    EXPECT_EQ(k->indices(nullptr, 0, 0, out), 0u) << k->name;
-  }
+TEST_P(SamplerIndices, NoMasksListNothing) {
+  std::uint32_t out[kIndicesSlack];
+  EXPECT_EQ(kernel().indices(nullptr, 0, 0, out), 0u) << kernel().name;
 }
+
+INSTANTIATE_TEST_SUITE_P(Kernels, SamplerIndices,
+                         ::testing::ValuesIn(animcurve::testing_support::kNamedKernels),
+                         animcurve::testing_support::kernel_name);
 
 }  // namespace

@@ -18,30 +18,13 @@
 #include <animcurve/channels/channel.hpp>
 #include <animcurve/channels/sampler.hpp>
 
+#include "cpu_kernels.hpp"
+
 namespace animcurve {
 namespace {
 
-// Whether this CPU has what a kernel needs, asked here independently of the library.
-bool cpu_has(SamplerKernel k) {
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-  __builtin_cpu_init();
-  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  switch (k) {
-    case SamplerKernel::portable:
-    case SamplerKernel::automatic: return true;
-    case SamplerKernel::avx2: return avx2;
-    case SamplerKernel::avx512:
-      return avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-             __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq");
-  }
-  return false;
-#else
-  return k == SamplerKernel::portable || k == SamplerKernel::automatic;
-#endif
-}
-
-constexpr SamplerKernel kNamed[] = {SamplerKernel::avx512, SamplerKernel::avx2,
-                                    SamplerKernel::portable};
+using testing_support::cpu_has;
+constexpr auto& kNamed = testing_support::kNamedKernels;
 
 // Every curve type, open with a linear and a repeating end, open with a repeating and a hold end,
 // and wrapped; jittered keys and Bézier handles.
@@ -168,67 +151,97 @@ TEST(SamplerKernel, AKernelTheCpuLacksIsRefusedByName) {
   }
 }
 
-TEST(SamplerKernel, EveryKernelMeetsTheBoundAndTheFmaKernelsAgreeBitForBit) {
+// One instance per named kernel; the instances of kernels this CPU lacks are skipped (the
+// refusal itself is tested above).
+class SamplerEveryKernel : public testing_support::PerKernel {};
+
+TEST_P(SamplerEveryKernel, MeetsTheBoundThroughEveryEntryPoint) {
+  const SamplerKernel k = GetParam();
   const std::vector<Channel> channels = channels_of_every_type();
-  std::vector<Sampler::Bound> bounds;
-  for (const Channel& c : channels) bounds.push_back(Sampler::accuracy_bound(c));
-  std::vector<Samples> runs;
-  std::vector<SamplerKernel> kinds;
-  for (SamplerKernel k : kNamed) {
-    if (!cpu_has(k)) continue;
-    const Sampler s(channels, {}, {.kernel = k});
-    ASSERT_STREQ(s.kernel(), to_string(k));
-    runs.push_back(sample_all(s, channels.size()));
-    kinds.push_back(k);
-  }
-  ASSERT_FALSE(runs.empty());
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    ASSERT_EQ(runs[r].values.size(), runs[0].values.size());
-    int failures = 0;
-    for (std::size_t j = 0; j < runs[r].values.size() && failures < 10; ++j) {
-      const std::uint32_t c = runs[r].which[j];
-      const double t = runs[r].times[j];
-      const double exact = channels[c].value(t);
-      const double got = runs[r].values[j];
-      if (!(std::abs(got - exact) <= bounds[c].at(exact))) {
-        ++failures;
-        ADD_FAILURE() << to_string(kinds[r]) << " " << channels[c].name() << " at t = " << t << ": "
-                      << got << ", exact " << exact;
-      }
-      const float first = runs[0].values[j];
-      const bool both_fma =
-          kinds[r] != SamplerKernel::portable && kinds[0] != SamplerKernel::portable;
-      if (both_fma ? std::bit_cast<std::uint32_t>(first) !=
-                         std::bit_cast<std::uint32_t>(runs[r].values[j])
-                   : !(std::abs(static_cast<double>(first) - got) <= bounds[c].at(exact))) {
-        ++failures;
-        ADD_FAILURE() << to_string(kinds[r]) << " against " << to_string(kinds[0]) << ", "
-                      << channels[c].name() << " at t = " << t << ": " << got << " and " << first;
-      }
+  const Sampler s(channels, {}, {.kernel = k});
+  ASSERT_STREQ(s.kernel(), to_string(k));
+  const Samples run = sample_all(s, channels.size());
+  int failures = 0;
+  for (std::size_t j = 0; j < run.values.size() && failures < 10; ++j) {
+    const std::uint32_t c = run.which[j];
+    const double t = run.times[j];
+    const double exact = channels[c].value(t);
+    const double got = run.values[j];
+    if (!(std::abs(got - exact) <= Sampler::accuracy_bound(channels[c]).at(exact))) {
+      ++failures;
+      ADD_FAILURE() << to_string(k) << " " << channels[c].name() << " at t = " << t << ": " << got
+                    << ", exact " << exact;
     }
   }
 }
 
-TEST(SamplerKernel, EveryKernelIsExactAtTheKeys) {
+TEST_P(SamplerEveryKernel, IsExactAtTheKeys) {
+  const SamplerKernel k = GetParam();
   const std::vector<Channel> channels = channels_of_every_type();
-  for (SamplerKernel k : kNamed) {
-    if (!cpu_has(k)) continue;
-    const Sampler s(channels, {}, {.kernel = k});
-    SamplerCursor cursor = s.make_cursor();
-    std::vector<float> out(channels.size());
-    for (std::uint32_t c = 0; c < channels.size(); ++c) {
-      std::vector<double> keys;
-      for (const Segment& seg : channels[c].segments()) keys.push_back(seg.t0());
-      if (!channels[c].wraps()) keys.push_back(channels[c].end());
-      for (double t : keys) {
-        s.sample(t, cursor, out);
-        EXPECT_EQ(out[c], static_cast<float>(channels[c].value(t)))
-            << to_string(k) << " " << channels[c].name() << " at t = " << t;
-        float one;
-        s.sample(t, cursor, std::span<const std::uint32_t>(&c, 1), std::span<float>(&one, 1));
-        EXPECT_EQ(one, static_cast<float>(channels[c].value(t)))
-            << to_string(k) << " subset, " << channels[c].name() << " at t = " << t;
-      }
+  const Sampler s(channels, {}, {.kernel = k});
+  SamplerCursor cursor = s.make_cursor();
+  std::vector<float> out(channels.size());
+  for (std::uint32_t c = 0; c < channels.size(); ++c) {
+    std::vector<double> keys;
+    for (const Segment& seg : channels[c].segments()) keys.push_back(seg.t0());
+    if (!channels[c].wraps()) keys.push_back(channels[c].end());
+    for (double t : keys) {
+      s.sample(t, cursor, out);
+      EXPECT_EQ(out[c], static_cast<float>(channels[c].value(t)))
+          << to_string(k) << " " << channels[c].name() << " at t = " << t;
+      float one;
+      s.sample(t, cursor, std::span<const std::uint32_t>(&c, 1), std::span<float>(&one, 1));
+      EXPECT_EQ(one, static_cast<float>(channels[c].value(t)))
+          << to_string(k) << " subset, " << channels[c].name() << " at t = " << t;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Kernels, SamplerEveryKernel, ::testing::ValuesIn(kNamed),
+                         testing_support::kernel_name);
+
+// The two FMA kernels give the same floats bit for bit.
+TEST(SamplerKernel, TheFmaKernelsAgreeBitForBit) {
+  if (!cpu_has(SamplerKernel::avx512) || !cpu_has(SamplerKernel::avx2)) {
+    GTEST_SKIP() << "needs both FMA kernels (AVX-512 and AVX2) on this CPU";
+  }
+  const std::vector<Channel> channels = channels_of_every_type();
+  const Samples avx512 =
+      sample_all(Sampler(channels, {}, {.kernel = SamplerKernel::avx512}), channels.size());
+  const Samples avx2 =
+      sample_all(Sampler(channels, {}, {.kernel = SamplerKernel::avx2}), channels.size());
+  ASSERT_EQ(avx2.values.size(), avx512.values.size());
+  int failures = 0;
+  for (std::size_t j = 0; j < avx512.values.size() && failures < 10; ++j) {
+    if (std::bit_cast<std::uint32_t>(avx512.values[j]) !=
+        std::bit_cast<std::uint32_t>(avx2.values[j])) {
+      ++failures;
+      ADD_FAILURE() << "avx2 against avx512, " << channels[avx512.which[j]].name()
+                    << " at t = " << avx512.times[j] << ": " << avx2.values[j] << " and "
+                    << avx512.values[j];
+    }
+  }
+}
+
+// The portable kernel rounds each multiply-add twice: it agrees with the FMA kernels within the
+// accuracy bound.
+TEST(SamplerKernel, ThePortableKernelAgreesWithTheFmaOnesWithinTheBound) {
+  if (!cpu_has(SamplerKernel::avx2)) GTEST_SKIP() << "needs the AVX2 (FMA) kernel on this CPU";
+  const std::vector<Channel> channels = channels_of_every_type();
+  const Samples fma =
+      sample_all(Sampler(channels, {}, {.kernel = SamplerKernel::avx2}), channels.size());
+  const Samples portable =
+      sample_all(Sampler(channels, {}, {.kernel = SamplerKernel::portable}), channels.size());
+  ASSERT_EQ(portable.values.size(), fma.values.size());
+  int failures = 0;
+  for (std::size_t j = 0; j < fma.values.size() && failures < 10; ++j) {
+    const std::uint32_t c = fma.which[j];
+    const double exact = channels[c].value(fma.times[j]);
+    if (!(std::abs(static_cast<double>(portable.values[j]) - fma.values[j]) <=
+          Sampler::accuracy_bound(channels[c]).at(exact))) {
+      ++failures;
+      ADD_FAILURE() << "portable against avx2, " << channels[c].name() << " at t = " << fma.times[j]
+                    << ": " << portable.values[j] << " and " << fma.values[j];
     }
   }
 }

@@ -13,6 +13,7 @@
 #include <animcurve/channels/channel.hpp>
 #include <animcurve/channels/sampler.hpp>
 
+#include "cpu_kernels.hpp"
 #include "reference_curve.hpp"
 
 namespace animcurve {
@@ -26,20 +27,24 @@ std::vector<double> joints(const Channel& c) {
   return t;
 }
 
-void expect_keys_exact(const std::vector<Channel>& channels, const std::string& what) {
-  const Sampler sampler(channels);
+void expect_keys_exact(const std::vector<Channel>& channels, SamplerKernel kernel,
+                       const std::string& what) {
+  const Sampler sampler(channels, {}, {.kernel = kernel});
   SamplerCursor cursor = sampler.make_cursor();
   std::vector<float> out(channels.size());
   for (std::size_t i = 0; i < channels.size(); ++i) {
     for (double t : joints(channels[i])) {
       sampler.sample(t, cursor, out);
       EXPECT_EQ(out[i], static_cast<float>(channels[i].value(t)))
-          << what << " channel " << i << " at t = " << t;
+          << what << " " << to_string(kernel) << " channel " << i << " at t = " << t;
     }
   }
 }
 
-TEST(SamplerKeysExact, EveryCurveTypeOpenAndWrapped) {
+// Every test of this file runs once per kernel (the ones this CPU lacks are skipped).
+class SamplerKeysExact : public testing_support::PerKernel {};
+
+TEST_P(SamplerKeysExact, EveryCurveTypeOpenAndWrapped) {
   reference::SpecGenerator gen(2027);
   for (CurveType curve : kCurveTypes) {
     for (int wrap = 0; wrap < 2; ++wrap) {
@@ -50,12 +55,13 @@ TEST(SamplerKeysExact, EveryCurveTypeOpenAndWrapped) {
           if (b.ok()) channels.push_back(std::move(*b.channel));
         }
       }
-      expect_keys_exact(channels, std::string(to_string(curve)) + (wrap ? " wrapped" : " open"));
+      expect_keys_exact(channels, GetParam(),
+                        std::string(to_string(curve)) + (wrap ? " wrapped" : " open"));
     }
   }
 }
 
-TEST(SamplerKeysExact, KeyFormChannels) {
+TEST_P(SamplerKeysExact, KeyFormChannels) {
   reference::SpecGenerator gen(7);
   const Interp interps[] = {Interp::held,    Interp::held_next, Interp::linear, Interp::bezier,
                             Interp::hermite, Interp::sine,      Interp::back,   Interp::bounce};
@@ -82,29 +88,15 @@ TEST(SamplerKeysExact, KeyFormChannels) {
     ASSERT_TRUE(b.ok());
     channels.push_back(std::move(*b.channel));
   }
-  expect_keys_exact(channels, "key form");
-}
-
-// The kernels this CPU runs (the others are refused: sampler_kernel_test.cpp).
-std::vector<SamplerKernel> kernels_here(const std::vector<Channel>& channels) {
-  std::vector<SamplerKernel> out;
-  for (SamplerKernel k : {SamplerKernel::avx512, SamplerKernel::avx2, SamplerKernel::portable}) {
-    try {
-      const Sampler s(channels, {}, {.kernel = k});
-      out.push_back(k);
-    } catch (const std::invalid_argument&) {
-    }
-  }
-  return out;
+  expect_keys_exact(channels, GetParam(), "key form");
 }
 
 // At t_i + k·period for every segment start t_i and k in [−3, 3] (k = 1 at the first key: the
 // seam start + period), in double as a caller computes them, so that most round: the full sample
 // and the subset both return float(Channel::value(t)) exactly, in every kernel.
-void expect_repetitions_exact(const std::vector<Channel>& channels, const std::string& what) {
-  const std::vector<SamplerKernel> kernels = kernels_here(channels);
-  ASSERT_FALSE(kernels.empty());
-  for (SamplerKernel kernel : kernels) {
+void expect_repetitions_exact(const std::vector<Channel>& channels, SamplerKernel kernel,
+                              const std::string& what) {
+  {
     const Sampler sampler(channels, {}, {.kernel = kernel});
     SamplerCursor cursor = sampler.make_cursor(), single = sampler.make_cursor();
     std::vector<float> out(channels.size());
@@ -133,7 +125,7 @@ void expect_repetitions_exact(const std::vector<Channel>& channels, const std::s
   }
 }
 
-TEST(SamplerKeysExact, WrappedSeamsAndRepetitionsOfEveryCurveType) {
+TEST_P(SamplerKeysExact, WrappedSeamsAndRepetitionsOfEveryCurveType) {
   reference::SpecGenerator gen(4049);
   for (CurveType curve : kCurveTypes) {
     std::vector<Channel> channels;
@@ -144,11 +136,11 @@ TEST(SamplerKeysExact, WrappedSeamsAndRepetitionsOfEveryCurveType) {
       }
     }
     ASSERT_GT(channels.size(), 20u) << to_string(curve);
-    expect_repetitions_exact(channels, std::string(to_string(curve)));
+    expect_repetitions_exact(channels, GetParam(), std::string(to_string(curve)));
   }
 }
 
-TEST(SamplerKeysExact, WrappedKeyFormSeams) {
+TEST_P(SamplerKeysExact, WrappedKeyFormSeams) {
   reference::SpecGenerator gen(11);
   const Interp interps[] = {Interp::held,    Interp::held_next, Interp::linear, Interp::bezier,
                             Interp::hermite, Interp::sine,      Interp::back,   Interp::bounce};
@@ -172,14 +164,14 @@ TEST(SamplerKeysExact, WrappedKeyFormSeams) {
     ASSERT_TRUE(b.ok());
     channels.push_back(std::move(*b.channel));
   }
-  expect_repetitions_exact(channels, "key form");
+  expect_repetitions_exact(channels, GetParam(), "key form");
 }
 
 // A dual-valued key after a sloped segment: the segment ends at v_in, the next starts at v. The
 // times just before the key (one double below it, where the piece's local time rounds to 1) give
 // the left value float(v_in) exactly and the key time the right value float(v), open and
 // wrapped, repeated, in every kernel: a piece's end value is not always the next piece's start.
-TEST(SamplerKeysExact, DualValuedKeysEndTheirSegmentOnTheLeftValue) {
+TEST_P(SamplerKeysExact, DualValuedKeysEndTheirSegmentOnTheLeftValue) {
   std::vector<Channel> channels;
   for (const bool wrap : {false, true}) {
     for (const Interp interp : {Interp::linear, Interp::hermite, Interp::bezier, Interp::sine}) {
@@ -204,7 +196,8 @@ TEST(SamplerKeysExact, DualValuedKeysEndTheirSegmentOnTheLeftValue) {
       channels.push_back(std::move(*built.channel));
     }
   }
-  for (SamplerKernel kernel : kernels_here(channels)) {
+  {
+    const SamplerKernel kernel = GetParam();
     const Sampler sampler(channels, {}, {.kernel = kernel});
     SamplerCursor cursor = sampler.make_cursor();
     std::vector<float> out(channels.size());
@@ -224,6 +217,10 @@ TEST(SamplerKeysExact, DualValuedKeysEndTheirSegmentOnTheLeftValue) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Kernels, SamplerKeysExact,
+                         ::testing::ValuesIn(testing_support::kNamedKernels),
+                         testing_support::kernel_name);
 
 }  // namespace
 }  // namespace animcurve

@@ -31,47 +31,74 @@ bool cpu_has(const std::string& kernel) {
 
 const std::string kWalk = kSamples + "walk_cycle.json";
 
-TEST(CliEvalKernel, EveryKernelTheCpuHasPrintsTheRuntimesValues) {
+constexpr const char* kKernels[] = {"auto", "avx512", "avx2", "portable"};
+
+// Once per kernel name; the instances of kernels this CPU lacks are skipped, saying so (their
+// refusal is the next test's).
+class CliEvalKernel : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    if (!cpu_has(GetParam())) {
+      GTEST_SKIP() << "this CPU lacks the " << GetParam() << " kernel's instructions";
+    }
+  }
+};
+
+TEST_P(CliEvalKernel, PrintsTheRuntimesValues) {
   const CliRun exact = run_cli({"eval", kWalk, "--fps", "30"});
   ASSERT_EQ(exact.exit, 0) << exact.err;
   const auto reference = parse_csv(exact.out);
-  std::string fma_output;
-  for (const std::string kernel : {"auto", "avx512", "avx2", "portable"}) {
-    SCOPED_TRACE(kernel);
-    const CliRun r = run_cli({"eval", kWalk, "--fps", "30", "--runtime", "--kernel", kernel});
-    if (!cpu_has(kernel)) {
-      EXPECT_EQ(r.exit, 2);
-      EXPECT_NE(r.err.find("--kernel " + kernel), std::string::npos) << r.err;
-      EXPECT_NE(r.err.find("--kernel auto"), std::string::npos) << r.err;
-      EXPECT_TRUE(r.out.empty());
-      continue;
-    }
-    ASSERT_EQ(r.exit, 0) << r.err;
-    const auto rows = parse_csv(r.out);
-    ASSERT_EQ(rows.size(), reference.size());
-    ASSERT_EQ(rows[0], reference[0]);  // the header
-    for (std::size_t f = 1; f < rows.size(); ++f) {
-      ASSERT_EQ(rows[f].size(), reference[f].size());
-      EXPECT_EQ(rows[f][0], reference[f][0]);  // the time
-      for (std::size_t k = 1; k < rows[f].size(); ++k) {
-        const double got = std::strtod(rows[f][k].c_str(), nullptr);
-        const double want = std::strtod(reference[f][k].c_str(), nullptr);
-        // The walk cycle's channels span less than 100: 1e-5 × (1 + 100), and float rounding.
-        EXPECT_LE(std::abs(got - want), 1e-5 * 101 + 1e-6 * std::abs(want))
-            << reference[0][k] << " at " << rows[f][0];
-      }
-    }
-    if (kernel == "avx512" || kernel == "avx2") {
-      if (fma_output.empty()) {
-        fma_output = r.out;
-      } else {
-        EXPECT_EQ(r.out, fma_output) << "avx512 and avx2 differ";
-      }
+  const CliRun r = run_cli({"eval", kWalk, "--fps", "30", "--runtime", "--kernel", GetParam()});
+  ASSERT_EQ(r.exit, 0) << r.err;
+  const auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), reference.size());
+  ASSERT_EQ(rows[0], reference[0]);  // the header
+  for (std::size_t f = 1; f < rows.size(); ++f) {
+    ASSERT_EQ(rows[f].size(), reference[f].size());
+    EXPECT_EQ(rows[f][0], reference[f][0]);  // the time
+    for (std::size_t k = 1; k < rows[f].size(); ++k) {
+      const double got = std::strtod(rows[f][k].c_str(), nullptr);
+      const double want = std::strtod(reference[f][k].c_str(), nullptr);
+      // The walk cycle's channels span less than 100: 1e-5 × (1 + 100), and float rounding.
+      EXPECT_LE(std::abs(got - want), 1e-5 * 101 + 1e-6 * std::abs(want))
+          << reference[0][k] << " at " << rows[f][0];
     }
   }
 }
 
-TEST(CliEvalKernel, KernelNeedsRuntimeAndAKnownName) {
+INSTANTIATE_TEST_SUITE_P(Kernels, CliEvalKernel,
+                         ::testing::Values("auto", "avx512", "avx2", "portable"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return info.param;
+                         });
+
+TEST(CliEvalKernels, AKernelTheCpuLacksIsAUsageError) {
+  int lacking = 0;
+  for (const std::string kernel : kKernels) {
+    if (cpu_has(kernel)) continue;  // the kernels it has are the test above's
+    ++lacking;
+    SCOPED_TRACE(kernel);
+    const CliRun r = run_cli({"eval", kWalk, "--fps", "30", "--runtime", "--kernel", kernel});
+    EXPECT_EQ(r.exit, 2);
+    EXPECT_NE(r.err.find("--kernel " + kernel), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--kernel auto"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+  if (lacking == 0) GTEST_SKIP() << "this CPU has every kernel: none to refuse";
+}
+
+TEST(CliEvalKernels, TheTwoFmaKernelsPrintTheSameFloats) {
+  if (!cpu_has("avx512") || !cpu_has("avx2")) {
+    GTEST_SKIP() << "needs both FMA kernels (AVX-512 and AVX2) on this CPU";
+  }
+  const CliRun a = run_cli({"eval", kWalk, "--fps", "30", "--runtime", "--kernel", "avx512"});
+  const CliRun b = run_cli({"eval", kWalk, "--fps", "30", "--runtime", "--kernel", "avx2"});
+  ASSERT_EQ(a.exit, 0) << a.err;
+  ASSERT_EQ(b.exit, 0) << b.err;
+  EXPECT_EQ(a.out, b.out) << "avx512 and avx2 differ";
+}
+
+TEST(CliEvalKernels, KernelNeedsRuntimeAndAKnownName) {
   const CliRun alone = run_cli({"eval", kWalk, "--kernel", "portable"});
   EXPECT_EQ(alone.exit, 2);
   EXPECT_NE(alone.err.find("--runtime"), std::string::npos) << alone.err;
