@@ -362,13 +362,22 @@ TEST(CliOutputSafety, UnprivilegedUserMayNotReplaceARootOwnedReadOnlyFileWithout
   if (std::system("command -v setpriv >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "setpriv is not installed";
   }
+  // What nobody runs and reads is copied into a directory of its own: the checkout may lie in
+  // a directory other users cannot enter (a home directory of mode 700, a mktemp -d folder).
+  TempDir bin;
+  ASSERT_EQ(::chmod(bin.path().c_str(), 0755), 0);
+  const std::string cli = bin / "animcurve", scene = bin / "pendulum.json";
+  std::filesystem::copy_file(ANIMCURVE_CLI, cli);
+  std::filesystem::copy_file(kScene, scene);
+  ASSERT_EQ(::chmod(cli.c_str(), 0755), 0);
+  ASSERT_EQ(::chmod(scene.c_str(), 0644), 0);
   TempDir dir;
   ASSERT_EQ(::chmod(dir.path().c_str(), 0777), 0);  // world-writable, not sticky
   const std::string file = dir / "root.csv";
   write_text(file, "old\n");
   ASSERT_EQ(::chmod(file.c_str(), 0444), 0);
-  const std::string as_nobody = "setpriv --reuid=nobody --regid=nogroup --clear-groups " +
-                                shell_quote(ANIMCURVE_CLI) + " eval ";
+  const std::string as_nobody =
+      "setpriv --reuid=nobody --regid=nogroup --clear-groups " + shell_quote(cli) + " eval ";
   const CliRun refused = run_shell(as_nobody + shell_quote(kNoScene) + " -o " + shell_quote(file));
   expect_refused_before_work(refused, "read-only (mode 444)");
   EXPECT_EQ(read_text(file), "old\n");
@@ -383,7 +392,7 @@ TEST(CliOutputSafety, UnprivilegedUserMayNotReplaceARootOwnedReadOnlyFileWithout
   // --force replaces it (the directory allows it); nobody cannot give the file to root, so
   // the new file is nobody's, with the old mode.
   const CliRun forced =
-      run_shell(as_nobody + shell_quote(kScene) + " --fps 10 -o " + shell_quote(file) + " --force");
+      run_shell(as_nobody + shell_quote(scene) + " --fps 10 -o " + shell_quote(file) + " --force");
   ASSERT_EQ(forced.exit, 0) << forced.err;
   EXPECT_EQ(read_text(file), expected_csv());
   EXPECT_EQ(lstat_of(file).mode, 0644u);
