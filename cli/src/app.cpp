@@ -7,6 +7,7 @@
 #include <iostream>
 #include <new>
 #include <string_view>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -85,6 +86,50 @@ bool check_subcommand_name(int argc, char** argv) {
   }
   print_error(message);
   return false;
+}
+
+// For arguments CLI11 did not expect: the first that looks like an option the subcommand does
+// not have ("unknown option '--fsp'; did you mean '--fps'?"), else the unexpected arguments in
+// the order given. Empty when argv has no subcommand to ask.
+std::string unexpected_arguments_message(CLI::App& app, int argc, char** argv) {
+  if (argc < 2) return {};
+  CLI::App* sub = nullptr;
+  try {
+    sub = app.get_subcommand(argv[1]);
+  } catch (const CLI::OptionNotFound&) {
+    return {};
+  }
+  std::vector<std::string> names;
+  for (const CLI::Option* opt : sub->get_options()) {
+    for (const std::string& l : opt->get_lnames()) names.push_back("--" + l);
+    for (const std::string& s : opt->get_snames()) names.push_back("-" + s);
+  }
+  const std::vector<std::string_view> views(names.begin(), names.end());
+  for (int i = 2; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "--") break;
+    if (arg.size() < 2 || arg[0] != '-') continue;
+    double number = 0;
+    const auto [end, error] = std::from_chars(arg.data(), arg.data() + arg.size(), number);
+    if (error == std::errc() && end == arg.data() + arg.size()) continue;  // a negative value
+    const std::string name(arg.substr(0, arg.find('=')));
+    if (sub->get_option_no_throw(name) != nullptr) continue;
+    std::string message = "unknown option '" + name + "'";
+    // A one-letter option is one letter from every other: no guess for those.
+    const bool short_option = name.size() == 2;
+    if (const std::string_view best = animcurve::closest_name(name, views);
+        !short_option && !best.empty()) {
+      return message + "; did you mean '" + std::string(best) + "'?";
+    }
+    return message + " (see 'animcurve " + sub->get_name() + " --help')";
+  }
+  std::vector<std::string> extras = sub->remaining();
+  if (extras.empty()) return {};
+  std::string message = extras.size() == 1 ? "unexpected argument " : "unexpected arguments ";
+  for (std::size_t k = 0; k < extras.size(); ++k) {
+    message += (k == 0 ? "'" : ", '") + extras[k] + "'";
+  }
+  return message + " (see 'animcurve " + sub->get_name() + " --help')";
 }
 
 // --times T1,T2,... (the option may be repeated): every item a finite number. Prints the
@@ -339,6 +384,13 @@ int run(int argc, char** argv) {
     if (argc > 1 && std::find(std::begin(kSubcommands), std::end(kSubcommands),
                               std::string_view(argv[1])) != std::end(kSubcommands)) {
       help += std::string(" ") + argv[1];
+    }
+    if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
+      if (const std::string message = unexpected_arguments_message(app, argc, argv);
+          !message.empty()) {
+        print_error(message);
+        return kExitInvalid;
+      }
     }
     print_error(std::string(e.what()) + " (see '" + help + " --help')");
     return kExitInvalid;

@@ -66,6 +66,31 @@ TEST(CliUsage, AnUnknownSubcommandIsNamedWithTheNearestOne) {
   EXPECT_EQ(far.err.find("did you mean"), std::string::npos) << far.err;
 }
 
+TEST(CliUsage, AnUnknownOptionIsNamedWithTheNearestOneOfItsSubcommand) {
+  const std::string scene = kSamples + "pendulum.json";
+  // A transposition, a missing letter, the =VALUE form, after a negative value.
+  for (const auto& [args, want] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"eval", scene, "--fsp", "10"}, "unknown option '--fsp'; did you mean '--fps'?"},
+           {{"eval", scene, "--fsp=10"}, "unknown option '--fsp'; did you mean '--fps'?"},
+           {{"eval", scene, "--start", "-1", "--chanels", "x"},
+            "unknown option '--chanels'; did you mean '--channels'?"},
+           {{"check", scene, "--lop"}, "unknown option '--lop'; did you mean '--loop'?"},
+           {{"plot", scene, "-o", "/nonexistent/x.svg", "--overlya"},
+            "unknown option '--overlya'; did you mean '--overlay'?"},
+           // Nothing near, and one-letter options (every letter is one from the others).
+           {{"eval", scene, "--zzzzzz"}, "unknown option '--zzzzzz' (see 'animcurve eval --help')"},
+           {{"eval", scene, "-x"}, "unknown option '-x' (see 'animcurve eval --help')"},
+           // Not options: listed in the order given.
+           {{"eval", scene, "extra", "more"},
+            "unexpected arguments 'extra', 'more' (see 'animcurve eval --help')"},
+       }) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.exit, 2) << ::testing::PrintToString(args);
+    EXPECT_EQ(r.err, "animcurve: error: " + want + "\n") << ::testing::PrintToString(args);
+    EXPECT_EQ(r.out, "");
+  }
+}
+
 // Usage errors, CLI11's own included, are one line each in the command's error form.
 TEST(CliUsage, EveryUsageErrorStartsWithTheCommandsErrorPrefix) {
   const std::string scene = kSamples + "pendulum.json";
