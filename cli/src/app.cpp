@@ -207,9 +207,12 @@ int run(int argc, char** argv) {
                        "Evaluate at these times instead of frames, comma-separated (T1,T2,...)")
           ->allow_extra_args(false);
   add_channels(eval_cmd, eval.channels);
-  eval_cmd->add_option("--format", eval.format, "Output format")
-      ->check(CLI::IsMember({"csv", "json"}))
-      ->capture_default_str();
+  CLI::Option* eval_format =
+      eval_cmd
+          ->add_option("--format", eval.format,
+                       "Output format [default: what -o's extension names (.csv, .json), else "
+                       "csv]")
+          ->check(CLI::IsMember({"csv", "json"}));
   CLI::Option* runtime_flag =
       eval_cmd->add_flag("--runtime", eval.runtime,
                          "Print what the float runtime Sampler returns (each value the shortest "
@@ -265,6 +268,10 @@ int run(int argc, char** argv) {
   add_scene(plot_cmd, plot.scene, plot.gltf);
   plot_cmd->add_option("-o,--output", plot.output, "SVG file to write (complete or not at all)")
       ->required();
+  plot_cmd
+      ->add_option("--format", plot.format,
+                   "svg: write SVG whatever -o's extension [default: -o must end in .svg]")
+      ->check(CLI::IsMember({"svg"}));
   add_force(plot_cmd, plot.force);
   add_channels(plot_cmd, plot.channels);
   add_number(plot_cmd, "--start", plot.start,
@@ -305,6 +312,11 @@ int run(int argc, char** argv) {
       ->add_option("-o,--output", view.output,
                    "HTML file to write (complete or not at all); - for standard output")
       ->required();
+  view_cmd
+      ->add_option("--format", view.format,
+                   "html: write HTML whatever -o's extension [default: -o must end in .html or "
+                   ".htm]")
+      ->check(CLI::IsMember({"html"}));
   add_force(view_cmd, view.force);
   add_channels(view_cmd, view.channels);
   add_number(view_cmd, "--start", view.start,
@@ -334,8 +346,13 @@ int run(int argc, char** argv) {
   export_cmd
       ->add_option("-o,--output", export_options.output,
                    "glTF file to write (complete or not at all): .glb for binary glTF, "
-                   "otherwise .gltf JSON; - for standard output (JSON)")
+                   ".gltf for glTF JSON; - for standard output (JSON)")
       ->required();
+  export_cmd
+      ->add_option("--format", export_options.format,
+                   "gltf or glb, whatever -o's extension [default: what it names, .gltf or "
+                   ".glb]")
+      ->check(CLI::IsMember({"gltf", "glb"}));
   add_force(export_cmd, export_options.force);
   export_cmd
       ->add_option("--tolerance", export_options.tolerance,
@@ -366,6 +383,11 @@ int run(int argc, char** argv) {
   import_cmd->add_option("-o,--output", import_options.output,
                          "Scene file to write (complete or not at all) [default: standard "
                          "output]");
+  import_cmd
+      ->add_option("--format", import_options.format,
+                   "json: write the scene whatever -o's extension [default: -o must end in "
+                   ".json]")
+      ->check(CLI::IsMember({"json"}));
   add_animation(import_cmd, import_options.animation);
   add_force(import_cmd, import_options.force);
   import_cmd->footer(
@@ -396,6 +418,7 @@ int run(int argc, char** argv) {
     return kExitInvalid;
   }
   eval.times_given = times_opt->count() > 0;
+  eval.format_given = eval_format->count() > 0;
   if (!parse_times(times_text, eval.times)) return kExitInvalid;
 
   if (eval_cmd->parsed()) return run_eval(eval);

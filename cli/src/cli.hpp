@@ -31,7 +31,8 @@ struct EvalOptions {
   std::vector<double> times;  // explicit times; frames when empty
   bool times_given = false;
   std::vector<std::string> channels;
-  std::string format = "csv";
+  std::string format = "csv";  // --format, or what -o's extension names (format_given: false)
+  bool format_given = false;
   std::string output;           // empty or "-": standard output
   bool force = false;           // -o may replace a file without write permission (output.hpp)
   bool runtime = false;         // the float runtime Sampler's values instead of the exact doubles
@@ -50,6 +51,7 @@ struct PlotCommandOptions {
   std::string scene;
   GltfOptions gltf;
   std::string output;
+  std::string format;  // --format ("" : -o's extension decides)
   bool force = false;
   std::vector<std::string> channels;
   std::optional<double> start, end;

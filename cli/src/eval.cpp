@@ -94,6 +94,12 @@ int run_eval(const EvalOptions& o) {
 
   // The output is checked and opened before any work: a path that cannot be written is
   // refused at once.
+  static constexpr std::string_view kCsv[] = {".csv"}, kJson[] = {".json"};
+  static constexpr OutputFormat kFormats[] = {{"csv", "CSV", kCsv}, {"json", "JSON", kJson}};
+  const std::optional<std::string_view> format =
+      choose_output_format("eval", o.output, kFormats, o.format_given ? o.format : "");
+  if (!format) return kExitInvalid;
+  const bool json = *format == "json";
   Output out;
   if (!out.open(o.output, o.force)) return kExitInvalid;
   std::optional<SelectedScene> selected = load_selected(o.scene, o.gltf, o.channels);
@@ -238,7 +244,7 @@ int run_eval(const EvalOptions& o) {
   };
 
   std::string text;
-  if (o.format == "json") {
+  if (json) {
     text = "{\"times\": [";
     for (std::size_t f = 0; f < times.size(); ++f) {
       if (f) text += ", ";

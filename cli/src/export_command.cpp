@@ -16,14 +16,6 @@
 namespace animcurve::cli {
 namespace {
 
-bool ends_with_glb(const std::string& path) {
-  if (path.size() < 4) return false;
-  std::string tail = path.substr(path.size() - 4);
-  std::transform(tail.begin(), tail.end(), tail.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return tail == ".glb";
-}
-
 std::string joined(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
@@ -49,6 +41,12 @@ int run_export(const ExportCommandOptions& o) {
     print_error("--rotation-order '" + o.rotation_order + "': one of xyz, xzy, yxz, yzx, zxy, zyx");
     return kExitInvalid;
   }
+  static constexpr std::string_view kGltf[] = {".gltf"}, kGlb[] = {".glb"};
+  static constexpr OutputFormat kFormats[] = {{"gltf", "glTF JSON", kGltf},
+                                              {"glb", "binary glTF", kGlb}};
+  const std::optional<std::string_view> format =
+      choose_output_format("export", o.output, kFormats, o.format);
+  if (!format) return kExitInvalid;
   Output out;  // checked and opened before any work
   if (!out.open(o.output, o.force)) return kExitInvalid;
   std::optional<LoadedScene> loaded = load_and_build(o.scene, o.gltf);
@@ -57,7 +55,7 @@ int run_export(const ExportCommandOptions& o) {
   GltfExportOptions options;
   options.tolerance = o.tolerance;
   options.rotation_order = *order;
-  options.binary = ends_with_glb(o.output);
+  options.binary = *format == "glb";
   options.generator = std::string("animcurve ") + ANIMCURVE_VERSION;
   set_stage("writing glTF");
   const GltfExport result = export_gltf(loaded->scene, loaded->channels, options);

@@ -8,6 +8,9 @@
 namespace animcurve::cli {
 
 int run_import(const ImportCommandOptions& o) {
+  static constexpr std::string_view kJson[] = {".json"};
+  static constexpr OutputFormat kFormats[] = {{"json", "an animcurve scene", kJson}};
+  if (!choose_output_format("import", o.output, kFormats, o.format)) return kExitInvalid;
   Output out;  // checked and opened before any work
   if (!out.open(o.output, o.force)) return kExitInvalid;
   const std::string file = file_label(o.file);

@@ -12,7 +12,9 @@
 #include <cerrno>
 #include <climits>
 #include <cstdlib>
+#include <cctype>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <streambuf>
@@ -513,6 +515,36 @@ bool Output::commit() {
     ::close(dir_fd);
   }
   return true;
+}
+
+std::optional<std::string_view> choose_output_format(std::string_view command,
+                                                     const std::string& path,
+                                                     std::span<const OutputFormat> formats,
+                                                     std::string_view chosen) {
+  if (!chosen.empty()) return chosen;
+  const bool stream = path.empty() || path == "-" || path.rfind("/dev/", 0) == 0;
+  std::string extension = stream ? std::string() : std::filesystem::path(path).extension().string();
+  if (extension.empty()) return formats.front().name;
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const OutputFormat& f : formats) {
+    for (std::string_view e : f.extensions) {
+      if (e == extension) return f.name;
+    }
+  }
+  std::string can, names;
+  for (std::size_t i = 0; i < formats.size(); ++i) {
+    const OutputFormat& f = formats[i];
+    can += i == 0 ? "" : i + 1 == formats.size() ? " or " : ", ";
+    can += std::string(f.description) + " (";
+    for (std::size_t k = 0; k < f.extensions.size(); ++k) {
+      can += (k == 0 ? "" : ", ") + std::string(f.extensions[k]);
+    }
+    can += ")";
+    names += (i == 0 ? "" : "|") + std::string(f.name);
+  }
+  print_error("-o " + path + ": " + std::string(command) + " writes " + can + ", not '" +
+              extension + "'; name the file so, or choose the format with --format " + names);
+  return std::nullopt;
 }
 
 }  // namespace animcurve::cli

@@ -12,10 +12,30 @@
 //    early ends it quietly with exit 0.
 #pragma once
 
+#include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
 namespace animcurve::cli {
+
+// A format a subcommand writes: the name --format takes, how messages call it, and the file
+// extensions that ask for it (lower case, with the dot).
+struct OutputFormat {
+  std::string_view name;
+  std::string_view description;
+  std::span<const std::string_view> extensions;
+};
+
+// The format `command` writes to `path` (docs/robustness.md, "Output files"): `chosen` (the
+// --format given, "" for none) when given; else the format whose extension the file name has
+// (case-insensitively); else — standard output, a device, a name without an extension — the
+// first. A file name whose extension names none of `formats` while no --format was given is
+// refused: the message names the formats the command writes, and nullopt is returned.
+std::optional<std::string_view> choose_output_format(std::string_view command,
+                                                     const std::string& path,
+                                                     std::span<const OutputFormat> formats,
+                                                     std::string_view chosen);
 
 // Thrown by Output::write when the output cannot take more (after the message was printed):
 // the command stops with `status` (2, or 0 when a pipe's reader went away).

@@ -25,6 +25,9 @@ std::string panels_text(std::size_t channels, bool overlay) {
 
 int run_plot(const PlotCommandOptions& o) {
   if (!check_time_range(o.start, o.end)) return kExitInvalid;
+  static constexpr std::string_view kSvg[] = {".svg"};
+  static constexpr OutputFormat kFormats[] = {{"svg", "SVG", kSvg}};
+  if (!choose_output_format("plot", o.output, kFormats, o.format)) return kExitInvalid;
   Output out;  // checked and opened before any work
   if (!out.open(o.output, o.force)) return kExitInvalid;
   std::optional<SelectedScene> selected = load_selected(o.scene, o.gltf, o.channels);

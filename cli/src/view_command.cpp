@@ -12,6 +12,9 @@ namespace animcurve::cli {
 
 int run_view(const ViewCommandOptions& o) {
   if (!check_time_range(o.start, o.end)) return kExitInvalid;
+  static constexpr std::string_view kHtml[] = {".html", ".htm"};
+  static constexpr OutputFormat kFormats[] = {{"html", "HTML", kHtml}};
+  if (!choose_output_format("view", o.output, kFormats, o.format)) return kExitInvalid;
   Output out;  // checked and opened before any work
   if (!out.open(o.output, o.force)) return kExitInvalid;
   std::optional<SelectedScene> selected = load_selected(o.scene, o.gltf, o.channels);

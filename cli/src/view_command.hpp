@@ -13,6 +13,7 @@ struct ViewCommandOptions {
   std::string scene;
   GltfOptions gltf;                   // --animation, when the scene is a glTF file
   std::string output;                 // "-": standard output
+  std::string format;                 // --format ("" : -o's extension decides)
   bool force = false;                 // -o may replace a file without write permission (output.hpp)
   std::vector<std::string> channels;  // empty: every channel
   std::optional<double> start, end;   // the time range shown at first

@@ -65,10 +65,11 @@ TEST(CliOutOfMemory, EveryLimitGivesACompleteResultOrExit2WithAMessage) {
   for (int c = 0; c < 50; ++c) fifty += (c ? "," : "") + std::string("chan") + std::to_string(c);
   const std::string out = dir / "out.data";
   const std::vector<std::string> commands = {
-      "eval " + shell_quote(scene) + " -o " + shell_quote(out),
+      "eval " + shell_quote(scene) + " --format csv -o " + shell_quote(out),
       "eval " + shell_quote(scene) + " --format json --runtime -o " + shell_quote(out),
       "check " + shell_quote(scene) + " --format json",
-      "plot " + shell_quote(scene) + " --channels " + fifty + " -o " + shell_quote(out),
+      "plot " + shell_quote(scene) + " --format svg --channels " + fifty + " -o " +
+          shell_quote(out),
   };
   int out_of_memory = 0, finished = 0;
   for (const std::string& args : commands) {

@@ -130,14 +130,14 @@ TEST(CliOutputSafety, FileWithoutWriteBitsIsRefusedUnlessForced) {
   const CliRun refused = run_cli({"eval", kNoScene, "-o", file});
   expect_refused_before_work(refused, "read-only (mode 444); --force replaces it");
   EXPECT_EQ(read_text(file), "old\n");
-  const CliRun plot_refused = run_cli({"plot", kNoScene, "-o", file});
+  const CliRun plot_refused = run_cli({"plot", kNoScene, "--format", "svg", "-o", file});
   expect_refused_before_work(plot_refused, "--force");
 
   const CliRun forced = run_cli({"eval", kScene, "--fps", "10", "-o", file, "--force"});
   ASSERT_EQ(forced.exit, 0) << forced.err;
   EXPECT_EQ(read_text(file), expected_csv());
   EXPECT_EQ(lstat_of(file).mode, 0444u);
-  const CliRun plot_forced = run_cli({"plot", kScene, "-o", file, "--force"});
+  const CliRun plot_forced = run_cli({"plot", kScene, "--format", "svg", "-o", file, "--force"});
   ASSERT_EQ(plot_forced.exit, 0) << plot_forced.err;
   EXPECT_EQ(read_text(file).rfind("<svg", 0) == 0 || read_text(file).rfind("<?xml", 0) == 0, true);
   EXPECT_EQ(lstat_of(file).mode, 0444u);
