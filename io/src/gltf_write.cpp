@@ -293,7 +293,7 @@ std::vector<float> grid_between(float a, float b, int count) {
 }
 
 constexpr std::size_t kMaxKeys = 1000000;  // per property
-// How far from unit length a LINEAR or STEP rotation key may be and still be written as
+// How far from unit length a STEP rotation key may be and still be written as
 // stored: the rounding of normalised-integer components (a signed byte's half step, 1/254,
 // per component) leaves keys up to about 0.0077 off, which the Khronos glTF-Validator accepts.
 constexpr double kUnitSlack = 0.0075;
@@ -507,12 +507,14 @@ class PropertyWriter {
         }
       }
       // Cubic quaternion keys stay as stored (interpolated, then normalised: glTF's rule).
-      // LINEAR and STEP ones must be unit quaternions. Slerp keys are unit already (tracks
-      // normalise them when prepared); a held key within kUnitSlack of unit length (a float
-      // or normalised-integer key a glTF file stored) is written as it is, so a file imported
-      // and exported keeps its keys; others are normalised.
-      if (s_.quat() && form != Interpolation::cubic &&
-          !(std::abs(glm::length(v) - 1.0) <= kUnitSlack)) {
+      // LINEAR and STEP ones must be unit quaternions. LINEAR keys are written normalised
+      // (slerp runs between the normalised keys; the keys that end a track's last segment are
+      // not normalised when tracks are prepared); a held key within kUnitSlack of unit length
+      // (a float or normalised-integer key a glTF file stored) is written as it is, so a file
+      // imported and exported keeps its keys; others are normalised.
+      if (s_.quat() &&
+          (form == Interpolation::linear ||
+           (form == Interpolation::step && !(std::abs(glm::length(v) - 1.0) <= kUnitSlack)))) {
         v = glm::normalize(v);
       }
       key.v = to_floats(v);

@@ -129,8 +129,9 @@ TEST(CliGltf, CheckReportsEveryAnimationUnlessOneIsChosen) {
 
 // import, then export of the scene it wrote, gives the glTF file's keys back exactly: times,
 // values (normalised shorts and sparse accessors read as floats stay those floats),
-// interpolations and CUBICSPLINE tangents. The wrist's normalised shorts are 3.7e-6 off unit
-// length and stay as stored.
+// interpolations and CUBICSPLINE tangents, except that a LINEAR rotation key is written as its
+// unit quaternion (glTF's rule): the wrist's normalised shorts, 3.7e-6 off unit length, come
+// back normalised.
 TEST(CliGltf, ImportThenExportGivesTheKeysBackExactly) {
   TempDir dir;
   const std::string original = kSamples + "robot_arm.gltf";
@@ -157,8 +158,19 @@ TEST(CliGltf, ImportThenExportGivesTheKeysBackExactly) {
         EXPECT_EQ(y.in.slope, x.in.slope) << k;
         EXPECT_EQ(y.out.slope, x.out.slope) << k;
         // Float components read back as themselves; the wrist's shorts as c / 32767 rounded
-        // once to float (the exported accessor is float).
-        EXPECT_EQ(y.v, static_cast<double>(static_cast<float>(x.v))) << k;
+        // once to float (the exported accessor is float); a LINEAR rotation key as its unit
+        // quaternion, within a float rounding.
+        if (track.type == ValueType::quat && x.interp == Interp::linear) {
+          double length2 = 0.0;
+          for (std::size_t j = 0; j < 4; ++j) {
+            const double v = a.scene->channels[track.first + j].keys[k].v;
+            length2 += v * v;
+          }
+          const double unit = x.v / std::sqrt(length2);
+          EXPECT_NEAR(y.v, unit, 6e-8 * std::abs(unit) + 1e-12) << k;
+        } else {
+          EXPECT_EQ(y.v, static_cast<double>(static_cast<float>(x.v))) << k;
+        }
       }
     }
   }

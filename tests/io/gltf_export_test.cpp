@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -225,6 +226,56 @@ TEST(GltfExport, RotationKeysAreWrittenAsUnitQuaternions) {
       }
     }
   }
+}
+
+// Every LINEAR rotation key is written of unit length, the last one too (it ends the track's
+// last slerp segment, whose keys are normalised only where a segment starts): the robot arm's
+// wrist ends on a key stored 0.9999963 long.
+TEST(GltfExport, EveryLinearRotationKeyOfTheRobotArmIsWrittenOfUnitLength) {
+  SceneLoad load = load_scene_file(kSamples + "robot_arm.glb", {}, GltfOptions{});
+  ASSERT_TRUE(load.ok());
+  SceneChannels built = build_channels(*load.scene, "robot_arm.glb");
+  ASSERT_TRUE(built.ok());
+  const GltfExport out = export_ok({*load.scene, built.channels}, false);
+  const nlohmann::json gltf = nlohmann::json::parse(out.bytes);
+  const std::string uri = gltf.at("buffers").at(0).at("uri").get<std::string>();
+  const std::string base64 = uri.substr(uri.find(',') + 1);
+  std::string bytes;  // the embedded buffer, decoded
+  int bits = 0;
+  unsigned value = 0;
+  for (char ch : base64) {
+    const std::string_view alphabet =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const std::size_t d = alphabet.find(ch);
+    if (d == std::string_view::npos) break;
+    value = (value << 6) | static_cast<unsigned>(d);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      bytes.push_back(static_cast<char>((value >> bits) & 0xff));
+    }
+  }
+  std::size_t checked = 0;
+  for (const auto& anim : gltf.at("animations")) {
+    for (const auto& ch : anim.at("channels")) {
+      if (ch.at("target").at("path") != "rotation") continue;
+      const auto& sampler = anim.at("samplers").at(ch.at("sampler").get<std::size_t>());
+      if (sampler.value("interpolation", "LINEAR") != "LINEAR") continue;
+      const auto& acc = gltf.at("accessors").at(sampler.at("output").get<std::size_t>());
+      const auto& view = gltf.at("bufferViews").at(acc.at("bufferView").get<std::size_t>());
+      const std::size_t offset =
+          view.value("byteOffset", std::size_t{0}) + acc.value("byteOffset", std::size_t{0});
+      for (std::size_t k = 0; k < acc.at("count").get<std::size_t>(); ++k) {
+        float q[4];
+        std::memcpy(q, bytes.data() + offset + 16 * k, sizeof q);
+        const double length = std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] +
+                                        double(q[2]) * q[2] + double(q[3]) * q[3]);
+        EXPECT_NEAR(length, 1.0, 4e-7) << "key " << k << " of node " << ch.at("target").at("node");
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 5u);  // the shoulder's three keys and the wrist's two
 }
 
 TEST(GltfExport, BinaryAndJsonHoldTheSameKeys) {
