@@ -113,6 +113,10 @@ Evaluation evaluate_segment(const Segment& s, double t) {
   return e;
 }
 
+std::string_view curve_label(const Channel& channel) {
+  return channel.key_form() ? std::string_view("keys") : to_string(channel.curve());
+}
+
 Channel::TimeMap Channel::map_time(double t) const { return map_time_sided(t, false); }
 
 Channel::TimeMap Channel::map_time_sided(double t, bool left) const {

@@ -28,7 +28,7 @@ std::string_view repair_kind(Repair::Kind k) {
 // What a channel is made of, as the report names it: its curve type, or "keys" with the
 // interpolations its segments use (a key-form channel).
 std::string curve_text(const Channel& c) {
-  if (!c.key_form()) return std::string(to_string(c.curve()));
+  if (!c.key_form()) return std::string(curve_label(c));
   const std::pair<SegmentKind, const char*> kinds[] = {{SegmentKind::bezier, "bezier"},
                                                        {SegmentKind::hermite, "hermite"},
                                                        {SegmentKind::linear, "linear"},
@@ -45,7 +45,8 @@ std::string curve_text(const Channel& c) {
       break;
     }
   }
-  return used.empty() ? "keys" : "keys (" + used + ")";
+  const std::string label(curve_label(c));
+  return used.empty() ? label : label + " (" + used + ")";
 }
 
 // A channel's findings (report.hpp: its jumps less a quaternion track's sign flips, its seam)
@@ -145,8 +146,7 @@ std::string json_report(const LoadedScene& s, const std::vector<ChannelVerdict>&
   for (std::size_t i = 0; i < s.channels.size(); ++i) {
     const Channel& c = s.channels[i];
     text += i ? ",\n  " : "\n  ";
-    text += "{\"name\": " + json_string(c.name()) +
-            ", \"curve\": " + json_string(c.key_form() ? "keys" : to_string(c.curve())) +
+    text += "{\"name\": " + json_string(c.name()) + ", \"curve\": " + json_string(curve_label(c)) +
             (point_count(c).control_points ? ", \"control_points\": " : ", \"keys\": ") +
             std::to_string(point_count(c).count) + ", \"start\": " + format_number(c.start()) +
             ", \"end\": " + format_number(c.end()) +

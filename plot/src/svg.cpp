@@ -336,7 +336,7 @@ std::span<const glm::dvec2> drawn_keys(const Channel& c) {
 
 std::string panel_caption(const Channel& c) {
   // A channel named after its curve type (a gallery) need not say the type twice.
-  const std::string_view curve = c.key_form() ? std::string_view("keys") : to_string(c.curve());
+  const std::string_view curve = curve_label(c);
   std::string s = c.name() == curve ? std::string() : std::string(curve) + " · ";
   if (is_bspline(c)) {
     const std::size_t n = c.points().size();

@@ -156,8 +156,7 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
                   const std::vector<double>& specials) {
   out += "{\"name\":" + json_string(c.name());
   out += ",\"unit\":" + json_string(unit);
-  out +=
-      ",\"curve\":" + json_string(c.key_form() ? std::string_view("keys") : to_string(c.curve()));
+  out += ",\"curve\":" + json_string(curve_label(c));
   out += c.wraps() ? ",\"wraps\":true" : ",\"wraps\":false";
   out += ",\"pre\":" + json_string(to_string(c.pre()));
   out += ",\"post\":" + json_string(to_string(c.post()));

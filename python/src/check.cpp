@@ -40,7 +40,7 @@ py::dict channel_report(const Channel& c, const ChannelFindings& findings) {
   const std::optional<SeamReport>& seam = findings.seam;
   py::dict d;
   d["name"] = c.name();
-  d["curve"] = c.key_form() ? std::string("keys") : std::string(to_string(c.curve()));
+  d["curve"] = std::string(curve_label(c));
   // A b-spline's de Boor points are its control points (as `animcurve check` reports them).
   const PointCount points = point_count(c);
   d[points.control_points ? "control_points" : "keys"] = points.count;

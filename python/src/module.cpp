@@ -281,10 +281,6 @@ py::array_t<double> points_array(std::span<const glm::dvec2> points) {
   return out;
 }
 
-std::string curve_name(const Channel& c) {
-  return c.key_form() ? "keys" : std::string(to_string(c.curve()));
-}
-
 // --- Scenes ---------------------------------------------------------------------------------
 
 std::shared_ptr<PyScene> make_scene(SceneLoad load, const std::string& file) {
@@ -526,7 +522,7 @@ PYBIND11_MODULE(_animcurve, m) {
       "finite time. Channels come from a Scene or are built in code by from_points / from_keys.")
       .def_property_readonly("name", [](const ap::PyChannel& c) { return c->name(); })
       .def_property_readonly(
-          "curve", [](const ap::PyChannel& c) { return ap::curve_name(*c); },
+          "curve", [](const ap::PyChannel& c) { return std::string(animcurve::curve_label(*c)); },
           "The curve type ('linear', 'bezier', …), 'keys' for a key-form "
           "channel.")
       .def_property_readonly("key_form", [](const ap::PyChannel& c) { return c->key_form(); })
@@ -603,9 +599,9 @@ PYBIND11_MODULE(_animcurve, m) {
           "('seconds' or 'frames').")
       .def("__repr__", [](const ap::PyChannel& c) {
         return "<animcurve.Channel " + py::repr(py::str(c->name())).cast<std::string>() + ": " +
-               ap::curve_name(*c) + ", " + std::to_string(c->keys().size()) + " keys, t in [" +
-               animcurve::format_number(c->start()) + ", " + animcurve::format_number(c->end()) +
-               "]>";
+               std::string(animcurve::curve_label(*c)) + ", " + std::to_string(c->keys().size()) +
+               " keys, t in [" + animcurve::format_number(c->start()) + ", " +
+               animcurve::format_number(c->end()) + "]>";
       });
 
   py::class_<ap::PyScene, std::shared_ptr<ap::PyScene>>(

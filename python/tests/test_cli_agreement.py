@@ -1,10 +1,12 @@
 """Scene.eval and animcurve.check against the command's JSON on every sample: the same doubles
 (eval), the same floats (eval --runtime), the same report (check --format json)."""
+import json
+
 import numpy as np
 import pytest
 
 import animcurve
-from conftest import CLI_SCENES, SAMPLES, run_cli
+from conftest import CLI_SCENES, SAMPLES, SOURCE_DIR, run_cli
 
 SCENES = SAMPLES + CLI_SCENES
 IDS = [f"{p.parent.name}/{p.name}" for p in SCENES]
@@ -140,3 +142,18 @@ def test_check_warns_about_coarse_time_resolution_as_the_command_does(tmp_path):
     assert [w["channel"] for w in report["warnings"]] == ["far"]
     assert report["warnings"][0]["pointer"] == "/channels/1"
     assert report["ok"] is True
+
+
+def test_curve_labels_are_the_files_and_the_commands():
+    # Every curve type and key-form channels: Channel.curve and check()'s "curve" say what the
+    # file gives ("keys" for a key-form channel), as `check --format json` and `view` do.
+    path = SOURCE_DIR / "tests" / "data" / "cli" / "curve_labels.json"
+    declared = {c["name"]: ("keys" if "keys" in c else c["curve"])
+                for c in json.loads(path.read_text())["channels"]}
+    assert set(declared.values()) >= {"linear", "step", "bezier", "b-spline", "catmull-rom",
+                                      "c2-interpolating", "hermite", "keys"}
+    s = animcurve.load(path)
+    assert {name: c.curve for name, c in s.channels.items()} == declared
+    assert {c["name"]: c["curve"] for c in animcurve.check(s)["channels"]} == declared
+    command = run_cli("check", path, "--format", "json")
+    assert {c["name"]: c["curve"] for c in command["channels"]} == declared

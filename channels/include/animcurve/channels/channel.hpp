@@ -152,6 +152,11 @@ class Channel {
   friend class ChannelBuilder;
 };
 
+// What a channel is made of, as every report, plot and binding names it: its curve type
+// (to_string(CurveType)), or "keys" for a key-form channel, whose segments each have their own
+// kind (curve() says bezier there, which would misname a linear or held key).
+std::string_view curve_label(const Channel& channel);
+
 // The outcome of building: a channel, or the located errors that prevented it.
 struct ChannelBuild {
   std::optional<Channel> channel;
