@@ -10,6 +10,7 @@
 #include <string>
 #include <unordered_map>
 
+#include <animcurve/channels/frames.hpp>
 #include <animcurve/channels/sampler.hpp>
 #include <animcurve/channels/track.hpp>
 
@@ -19,8 +20,8 @@ namespace animcurve::cli {
 
 namespace {
 
-// Bounds that keep a mistyped --fps from turning into minutes of output or gigabytes of memory.
-constexpr double kMaxFrames = 1e7;
+// Frames × channels: a bound that keeps a long range of many channels from turning into minutes
+// of output or gigabytes of memory (the frames alone are bounded by kMaxFrames, frames.hpp).
 constexpr double kMaxValues = 2e7;
 
 // A count as a whole number while doubles hold it exactly.
@@ -28,24 +29,16 @@ std::string count_text(double n) {
   return n < 0x1p53 ? std::to_string(static_cast<long long>(n)) : format_number(n);
 }
 
-// The frames k/fps from start to end, both ends included (end when it falls on a frame,
-// allowing for the rounding of (end − start)·fps: 1e-9 of the span, but never more than a
-// thousandth of a frame, so that a long range gains no frame past its end).
-std::optional<std::vector<double>> frame_times(double start, double end, double fps) {
-  const double span = (end - start) * fps;
-  const double tolerance = std::min(1e-9 * std::max(1.0, std::abs(span)), 1e-3);
-  const double last = std::floor(span + tolerance);
-  if (!(last + 1 <= kMaxFrames)) {
+// The frames of [start, end] at fps (frames.hpp), refused beyond kMaxFrames.
+std::optional<std::vector<double>> frames_of(double start, double end, double fps) {
+  const double count = frame_count(start, end, fps);
+  if (!(count <= kMaxFrames)) {
     print_error("--start " + format_number(start) + " to --end " + format_number(end) + " at " +
-                format_number(fps) + " fps is " + count_text(last + 1) + " frames; at most " +
+                format_number(fps) + " fps is " + count_text(count) + " frames; at most " +
                 count_text(kMaxFrames) + " (lower --fps or narrow the range)");
     return std::nullopt;
   }
-  std::vector<double> times;
-  const auto count = static_cast<std::size_t>(last) + 1;
-  times.reserve(count);
-  for (std::size_t k = 0; k < count; ++k) times.push_back(start + static_cast<double>(k) / fps);
-  return times;
+  return frame_times(start, end, fps);
 }
 
 bool finite_option(const std::optional<double>& value, const char* name) {
@@ -111,7 +104,7 @@ int run_eval(const EvalOptions& o) {
       return kExitInvalid;
     }
     std::optional<std::vector<double>> frames =
-        frame_times(start, end, o.fps.value_or(loaded->scene.fps));
+        frames_of(start, end, o.fps.value_or(loaded->scene.fps));
     if (!frames) return kExitInvalid;
     times = std::move(*frames);
   }

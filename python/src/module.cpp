@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <animcurve/channels/frames.hpp>
 #include <animcurve/channels/track.hpp>
 #include <animcurve/engine/number.hpp>
 
@@ -317,8 +318,9 @@ std::shared_ptr<PyScene> load_text(py::handle text, const std::string& file) {
   return make_scene(load_scene_text(t, file), file);
 }
 
-// The frames k/fps from start to end, both included, as `animcurve eval` lists them.
-std::vector<double> frame_times(double start, double end, double fps) {
+// The frames k/fps from start to end, both included (frames.hpp), as `animcurve eval` lists
+// them.
+std::vector<double> frames_of(double start, double end, double fps) {
   if (!std::isfinite(start) || !std::isfinite(end) || !std::isfinite(fps)) {
     throw py::value_error("frames(): fps, start and end must be finite numbers");
   }
@@ -327,18 +329,12 @@ std::vector<double> frame_times(double start, double end, double fps) {
     throw py::value_error("frames(): end " + format_number(end) + " is before start " +
                           format_number(start));
   }
-  const double span = (end - start) * fps;
-  const double last = std::floor(span + 1e-9 * std::max(1.0, std::abs(span)));
-  constexpr double kMaxFrames = 1e7;
-  if (!(last + 1 <= kMaxFrames)) {
-    throw py::value_error("frames(): " + format_number(last + 1) + " frames; at most " +
+  const double count = frame_count(start, end, fps);
+  if (!(count <= kMaxFrames)) {
+    throw py::value_error("frames(): " + format_number(count) + " frames; at most " +
                           format_number(kMaxFrames));
   }
-  std::vector<double> times;
-  const auto count = static_cast<std::size_t>(last) + 1;
-  times.reserve(count);
-  for (std::size_t k = 0; k < count; ++k) times.push_back(start + static_cast<double>(k) / fps);
-  return times;
+  return frame_times(start, end, fps);
 }
 
 std::vector<std::size_t> pick_channels(const PyScene& s, py::handle names) {
@@ -427,7 +423,7 @@ py::array_t<double> eval_scene(PyScene& s, py::handle times_arg, py::handle name
   std::vector<double> frames;
   Times times;
   if (times_arg.is_none()) {
-    frames = frame_times(0.0, s.scene.duration, s.scene.fps);
+    frames = frames_of(0.0, s.scene.duration, s.scene.fps);
   } else {
     times = to_time_list(times_arg, "times");
   }
@@ -656,7 +652,7 @@ PYBIND11_MODULE(_animcurve, m) {
           [](const ap::PyScene& s, std::optional<double> fps, double start,
              std::optional<double> end) {
             const std::vector<double> t =
-                ap::frame_times(start, end.value_or(s.scene.duration), fps.value_or(s.scene.fps));
+                ap::frames_of(start, end.value_or(s.scene.duration), fps.value_or(s.scene.fps));
             return py::array_t<double>(static_cast<py::ssize_t>(t.size()), t.data());
           },
           arg("fps") = py::none(), arg("start") = 0.0, arg("end") = py::none(),

@@ -3,6 +3,7 @@ import json
 import pathlib
 import subprocess
 import types
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -126,6 +127,29 @@ def test_every_bad_input_raises_located_scene_error(name, case, tmp_path):
                           check=False)
     assert done.returncode == case["exit"]
     assert str(info.value) == done.stderr.rstrip("\n")
+
+
+def test_frames_of_a_long_range_gain_no_frame_past_the_end():
+    # At 30 fps, end 166666.66653 lies 0.0041 frames before frame 5,000,000, more than the
+    # thousandth of a frame the rounding tolerance allows: frames k = 0 … 4,999,999, as
+    # `animcurve eval` lists them (tests/cli/eval_test.cpp).
+    end = 166666.66653
+    assert Fraction(5_000_000, 30) - Fraction(end) > Fraction(1, 1000 * 30)
+    f = animcurve.load(PENDULUM).frames(fps=30, end=end)
+    assert len(f) == 5_000_000
+    assert f[-1] == 4_999_999 / 30 and f[-1] <= end
+
+
+def test_frames_refused_beyond_the_limit_count_as_the_command_does():
+    # Three times that range: 15,000,000 frames, in Python's error and the command's.
+    s = animcurve.load(PENDULUM)
+    with pytest.raises(ValueError, match=r"^frames\(\): (\S+) frames; at most") as info:
+        s.frames(fps=30, end=499999.99959)
+    assert float(str(info.value).split()[1]) == 15_000_000
+    done = subprocess.run([cli_path(), "eval", str(PENDULUM), "--fps", "30", "--end",
+                           "499999.99959"], capture_output=True, text=True, check=False)
+    assert done.returncode == 2
+    assert "is 15000000 frames; at most 10000000 " in done.stderr
 
 
 def test_frames_like_the_command():

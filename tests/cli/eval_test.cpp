@@ -2,6 +2,7 @@
 // Channel::value of the same file loaded through the library (bit for bit), and with --runtime
 // against the float Sampler (bit for bit); frames, --times, --channels, standard input, output
 // files.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -406,6 +407,36 @@ TEST(CliEval, TheFrameLimitMessageGivesTheExactFrameCount) {
     EXPECT_NE(r.err.find(count), std::string::npos) << r.err;
     EXPECT_EQ(r.out, "");
   }
+}
+
+// A long range gains no frame past its end: at 30 fps, --end 166666.66653 lies 0.0041 frames
+// before frame 5,000,000 (at 166666.666…), more than the thousandth of a frame that the rounding
+// tolerance allows, though within 1e-9 of the span. The frames are k = 0 … 4,999,999.
+TEST(CliEval, ALongRangeGainsNoFramePastItsEnd) {
+  const double end = 166666.66653, fps = 30;
+  ASSERT_GT(5e6 / fps - end, 1e-3 / fps);                // frame 5,000,000 is past the tolerance
+  ASSERT_LT(5e6 / fps - end, 1e-9 * (end * fps) / fps);  // but within 1e-9 of the span
+  const std::string path = kSamples + "pendulum.json";
+  TempDir dir;
+  const CliRun r = run_cli({"eval", path, "--fps", "30", "--end", "166666.66653", "--channels",
+                            "bob.lift", "-o", dir / "frames.csv"});
+  ASSERT_EQ(r.exit, 0) << r.err;
+  const std::string csv = read_text(dir / "frames.csv");
+  // A header and one row per frame.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5'000'001);
+  const std::size_t last_row = csv.rfind('\n', csv.size() - 2) + 1;
+  const std::string last_time = csv.substr(last_row, csv.find(',', last_row) - last_row);
+  EXPECT_EQ(read_double(last_time), 4'999'999 / fps);
+  EXPECT_LE(read_double(last_time), end);
+}
+
+// The same rule where the count is refused: three times that range is 15,000,000 frames (not
+// 15,000,001), as Python's Scene.frames says too (python/tests/test_scene.py).
+TEST(CliEval, TheFrameLimitCountsNoFramePastTheEnd) {
+  const CliRun r =
+      run_cli({"eval", kSamples + "pendulum.json", "--fps", "30", "--end", "499999.99959"});
+  EXPECT_EQ(r.exit, 2);
+  EXPECT_NE(r.err.find("is 15000000 frames; at most 10000000 "), std::string::npos) << r.err;
 }
 
 TEST(CliEval, StandardInputGivesTheSameOutputAsTheFile) {
