@@ -113,6 +113,15 @@ Evaluation evaluate_segment(const Segment& s, double t) {
   return e;
 }
 
+std::string_view to_string(Repair::Kind kind) {
+  switch (kind) {
+    case Repair::Kind::backward_handle: return "backward-handle";
+    case Repair::Kind::regressive: return "regressive";
+    case Repair::Kind::contained: return "contained";
+  }
+  return "regressive";
+}
+
 std::string_view curve_label(const Channel& channel) {
   return channel.key_form() ? std::string_view("keys") : to_string(channel.curve());
 }

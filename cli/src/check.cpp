@@ -1,12 +1,15 @@
-// `animcurve check`: validates a scene and reports per channel what building it did (repairs,
-// a dropped closing key) and, for a loop, how smooth the seam at t = L → 0 is.
+// `animcurve check`: validates a scene and prints its report (io/check.hpp: per channel what
+// building it did — repairs, a dropped closing key — and, for a loop, how smooth the seam at
+// t = L → 0 is) as text or JSON.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include <animcurve/channels/report.hpp>
 #include <animcurve/engine/continuity.hpp>
+#include <animcurve/io/check.hpp>
 
 #include "cli.hpp"
 
@@ -15,15 +18,6 @@ namespace animcurve::cli {
 namespace {
 
 // Six significant digits: the text report is read by people (the JSON form keeps every digit).
-
-std::string_view repair_kind(Repair::Kind k) {
-  switch (k) {
-    case Repair::Kind::backward_handle: return "backward-handle";
-    case Repair::Kind::regressive: return "regressive";
-    case Repair::Kind::contained: return "contained";
-  }
-  return "regressive";
-}
 
 // What a channel is made of, as the report names it: its curve type, or "keys" with the
 // interpolations its segments use (a key-form channel).
@@ -49,26 +43,18 @@ std::string curve_text(const Channel& c) {
   return used.empty() ? label : label + " (" + used + ")";
 }
 
-// A channel's findings (report.hpp: its jumps less a quaternion track's sign flips, its seam)
-// and its time resolution warning.
-struct ChannelVerdict : ChannelFindings {
-  std::string warning;  // time_resolution_warning
-};
-
 std::string point_text(glm::dvec2 p) {
   return "(" + format_readable(p.x) + ", " + format_readable(p.y) + ")";
 }
 
-void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdicts, bool looping,
-                int status, bool strict) {
-  std::cout << (s.scene.name.empty() ? std::string("scene") : '"' + s.scene.name + '"') << ": "
-            << s.channels.size() << " channel" << (s.channels.size() == 1 ? "" : "s")
-            << ", duration " << format_readable(s.scene.duration) << " s, "
-            << format_readable(s.scene.fps) << " fps" << (looping ? ", played as a loop" : "")
-            << '\n';
-  std::size_t pops = 0, kinks = 0, repairs = 0;
-  for (std::size_t i = 0; i < s.channels.size(); ++i) {
-    const Channel& c = s.channels[i];
+void print_text(const CheckReport& report) {
+  const std::size_t count = report.channels.size();
+  std::cout << (report.name.empty() ? std::string("scene") : '"' + report.name + '"') << ": "
+            << count << " channel" << (count == 1 ? "" : "s") << ", duration "
+            << format_readable(report.duration) << " s, " << format_readable(report.fps) << " fps"
+            << (report.loop ? ", played as a loop" : "") << '\n';
+  for (const ChannelCheck& verdict : report.channels) {
+    const Channel& c = *verdict.channel;
     const PointCount n = point_count(c);
     std::cout << "  " << c.name() << ": " << curve_text(c) << ", " << n.count
               << (n.control_points ? (n.count == 1 ? " control point" : " control points")
@@ -81,14 +67,14 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
       std::cout << ", pre " << to_string(c.pre()) << ", post " << to_string(c.post());
     }
     std::cout << '\n';
-    if (!verdicts[i].warning.empty()) std::cout << "    warning: " << verdicts[i].warning << '\n';
-    if (const SeamReport* seam = verdicts[i].seam ? &*verdicts[i].seam : nullptr) {
+    if (!verdict.warning.empty()) std::cout << "    warning: " << verdict.warning << '\n';
+    if (const SeamReport* seam = verdict.seam ? &*verdict.seam : nullptr) {
       std::cout << "    seam: " << to_string(seam->continuity) << " (jumps: value "
                 << format_readable(seam->value_jump) << ", slope "
                 << format_readable(seam->slope_jump) << ", curvature "
                 << format_readable(seam->curvature_jump) << ")";
-      if (verdicts[i].pops()) std::cout << "  <- pops";
-      if (verdicts[i].kinks()) std::cout << "  <- kinks";
+      if (verdict.pops()) std::cout << "  <- pops";
+      if (verdict.kinks()) std::cout << "  <- kinks";
       std::cout << '\n';
     }
     for (const Segment& seg : c.segments()) {
@@ -97,13 +83,13 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
                 << format_readable(seg.t1()) << "] at " << format_readable(seg.bezier.v[0].y)
                 << '\n';
     }
-    for (const ValueJump& j : verdicts[i].jumps) {
+    for (const ValueJump& j : verdict.jumps) {
       std::cout << "    jump " << (j.after ? "right after" : "at")
                 << " t = " << format_readable(j.t) << ": value " << format_readable(j.from) << " → "
                 << format_readable(j.to) << '\n';
     }
     for (const Repair& r : c.repairs()) {
-      std::cout << "    repair: segment " << r.segment << ", " << repair_kind(r.kind) << ", "
+      std::cout << "    repair: segment " << r.segment << ", " << to_string(r.kind) << ", "
                 << to_string(r.mode) << ": widths (" << format_readable(r.old_l1) << ", "
                 << format_readable(r.old_l2) << ") → (" << format_readable(r.new_l1) << ", "
                 << format_readable(r.new_l2) << ")\n";
@@ -112,14 +98,13 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
       std::cout << "    dropped closing key " << point_text(*key)
                 << " (it repeats the first key one period later)\n";
     }
-    pops += verdicts[i].pops();
-    kinks += verdicts[i].kinks();
-    repairs += c.repairs().size();
   }
-  if (status == kExitOk) {
+  const std::size_t pops = report.pops, kinks = report.kinks, repairs = report.repairs;
+  const bool strict = report.strict;
+  if (report.ok) {
     std::cout << "ok";
-    if (looping) std::cout << ": the loop has no pop";
-    if (looping && kinks) std::cout << " (" << kinks << " channel(s) kink at the seam)";
+    if (report.loop) std::cout << ": the loop has no pop";
+    if (report.loop && kinks) std::cout << " (" << kinks << " channel(s) kink at the seam)";
     if (repairs) std::cout << "; " << repairs << " repair(s) made";
     std::cout << '\n';
   } else {
@@ -135,16 +120,16 @@ void print_text(const LoadedScene& s, const std::vector<ChannelVerdict>& verdict
 }
 
 // The JSON report of one scene (one animation of a glTF file), without a final newline.
-std::string json_report(const LoadedScene& s, const std::vector<ChannelVerdict>& verdicts,
-                        bool looping, int status) {
+std::string json_report(const CheckReport& report) {
   std::string text = "{\"ok\": ";
-  text += status == kExitOk ? "true" : "false";
-  text += ", \"name\": " + json_string(s.scene.name) +
-          ", \"duration\": " + format_number(s.scene.duration) +
-          ", \"fps\": " + format_number(s.scene.fps) +
-          ", \"loop\": " + (looping ? "true" : "false") + ",\n \"channels\": [";
-  for (std::size_t i = 0; i < s.channels.size(); ++i) {
-    const Channel& c = s.channels[i];
+  text += report.ok ? "true" : "false";
+  text += ", \"name\": " + json_string(report.name) +
+          ", \"duration\": " + format_number(report.duration) +
+          ", \"fps\": " + format_number(report.fps) +
+          ", \"loop\": " + (report.loop ? "true" : "false") + ",\n \"channels\": [";
+  for (std::size_t i = 0; i < report.channels.size(); ++i) {
+    const ChannelCheck& verdict = report.channels[i];
+    const Channel& c = *verdict.channel;
     text += i ? ",\n  " : "\n  ";
     text += "{\"name\": " + json_string(c.name()) + ", \"curve\": " + json_string(curve_label(c)) +
             (point_count(c).control_points ? ", \"control_points\": " : ", \"keys\": ") +
@@ -161,14 +146,14 @@ std::string json_report(const LoadedScene& s, const std::vector<ChannelVerdict>&
       text += first ? "" : ", ";
       first = false;
       text += "{\"segment\": " + std::to_string(r.segment) +
-              ", \"kind\": " + json_string(repair_kind(r.kind)) +
+              ", \"kind\": " + json_string(to_string(r.kind)) +
               ", \"mode\": " + json_string(to_string(r.mode)) + ", \"old\": [" +
               format_number(r.old_l1) + ", " + format_number(r.old_l2) + "], \"new\": [" +
               format_number(r.new_l1) + ", " + format_number(r.new_l2) + "]}";
     }
     text += "], \"jumps\": [";
     first = true;
-    for (const ValueJump& j : verdicts[i].jumps) {
+    for (const ValueJump& j : verdict.jumps) {
       text += first ? "" : ", ";
       first = false;
       text += "{\"t\": " + format_number(j.t) + ", \"from\": " + format_number(j.from) +
@@ -181,7 +166,7 @@ std::string json_report(const LoadedScene& s, const std::vector<ChannelVerdict>&
     } else {
       text += "null";
     }
-    if (const auto& seam = verdicts[i].seam) {
+    if (const auto& seam = verdict.seam) {
       text += ", \"seam\": {\"continuity\": " + json_string(to_string(seam->continuity)) +
               ", \"value_jump\": " + format_number(seam->value_jump) +
               ", \"slope_jump\": " + format_number(seam->slope_jump) +
@@ -191,13 +176,14 @@ std::string json_report(const LoadedScene& s, const std::vector<ChannelVerdict>&
   }
   text += "],\n \"warnings\": [";
   bool first_warning = true;
-  for (std::size_t i = 0; i < s.channels.size(); ++i) {
-    if (verdicts[i].warning.empty()) continue;
+  for (std::size_t i = 0; i < report.channels.size(); ++i) {
+    const ChannelCheck& verdict = report.channels[i];
+    if (verdict.warning.empty()) continue;
     text += first_warning ? "\n  " : ",\n  ";
     first_warning = false;
-    text += "{\"channel\": " + json_string(s.channels[i].name()) +
+    text += "{\"channel\": " + json_string(verdict.channel->name()) +
             ", \"pointer\": " + json_string("/channels/" + std::to_string(i)) +
-            ", \"message\": " + json_string(verdicts[i].warning) + "}";
+            ", \"message\": " + json_string(verdict.warning) + "}";
   }
   text += "]}";
   return text;
@@ -220,34 +206,19 @@ void print_json_errors(const std::vector<SceneError>& errors) {
   std::cout << text;
 }
 
-// The verdicts of one loaded scene and its exit status.
+// One loaded scene and its report (which points into the scene's channels: the scene is
+// held here, unmoved, for as long as the report is printed).
 struct Checked {
   LoadedScene scene;
-  std::vector<ChannelVerdict> verdicts;
-  bool looping = false;
-  int status = kExitOk;
+  CheckReport report;
+  int status() const { return report.ok ? kExitOk : kExitPop; }
 };
 
-Checked check_scene(LoadedScene scene, const CheckOptions& o) {
-  Checked out;
-  out.scene = std::move(scene);
-  const LoadedScene* loaded = &out.scene;
-  const bool looping = o.loop || loaded->scene.loop;
-  const std::span<const Channel> channels(loaded->channels);
-  // A quaternion track's components all changing sign is the same rotation: no jump, and at the
-  // seam the rotation is compared (report.hpp, channel_findings).
-  SceneFindings findings =
-      scene_findings(channels, loaded->scene.tracks,
-                     looping ? std::optional<double>(loaded->scene.duration) : std::nullopt);
-  std::vector<ChannelVerdict> verdicts(channels.size());
-  for (std::size_t i = 0; i < channels.size(); ++i) {
-    static_cast<ChannelFindings&>(verdicts[i]) = std::move(findings.channels[i]);
-    verdicts[i].warning = time_resolution_warning(channels[i]);
-  }
-  const bool bad = !findings.ok(o.strict);
-  out.verdicts = std::move(verdicts);
-  out.looping = looping;
-  out.status = bad ? kExitPop : kExitOk;
+std::unique_ptr<Checked> check_loaded(LoadedScene scene, const CheckOptions& o) {
+  auto out = std::make_unique<Checked>();
+  out->scene = std::move(scene);
+  out->report = check_scene(out->scene.scene, out->scene.channels,
+                            o.loop ? std::optional<bool>(true) : std::nullopt, o.strict);
   return out;
 }
 
@@ -270,8 +241,8 @@ int run_check(const CheckOptions& o) {
                   " animations; checking the first (name the file to check every one, or "
                   "choose one with --animation)");
   }
-  std::vector<Checked> checked;
-  checked.push_back(check_scene(std::move(*loaded), o));
+  std::vector<std::unique_ptr<Checked>> checked;
+  checked.push_back(check_loaded(std::move(*loaded), o));
   for (std::size_t k = 1; every && k < animations; ++k) {
     CheckOptions one = o;
     one.gltf.animation = std::to_string(k);
@@ -281,21 +252,18 @@ int run_check(const CheckOptions& o) {
       std::cout.flush();
       return kExitInvalid;
     }
-    checked.push_back(check_scene(std::move(*next), o));
+    checked.push_back(check_loaded(std::move(*next), o));
   }
   int status = kExitOk;
-  for (const Checked& c : checked) status = std::max(status, c.status);
+  for (const auto& c : checked) status = std::max(status, c->status());
   if (o.format == "json") {
     if (!every) {
-      std::cout << json_report(checked[0].scene, checked[0].verdicts, checked[0].looping,
-                               checked[0].status)
-                << '\n';
+      std::cout << json_report(checked[0]->report) << '\n';
     } else {
       std::string text =
           std::string("{\"ok\": ") + (status == kExitOk ? "true" : "false") + ", \"animations\": [";
       for (std::size_t k = 0; k < checked.size(); ++k) {
-        text += (k ? ",\n" : "\n") + json_report(checked[k].scene, checked[k].verdicts,
-                                                 checked[k].looping, checked[k].status);
+        text += (k ? ",\n" : "\n") + json_report(checked[k]->report);
       }
       std::cout << text << "]}\n";
     }
@@ -304,8 +272,7 @@ int run_check(const CheckOptions& o) {
       if (every) {
         std::cout << (k ? "\n" : "") << "animation " << k << " of " << animations << ":\n";
       }
-      print_text(checked[k].scene, checked[k].verdicts, checked[k].looping, checked[k].status,
-                 o.strict);
+      print_text(checked[k]->report);
     }
   }
   std::cout.flush();

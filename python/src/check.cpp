@@ -1,5 +1,6 @@
-// animcurve.check: the report of `animcurve check --format json` as a dict — what building
-// each channel did (repairs, value jumps, a dropped closing key) and, for a loop, the seam.
+// animcurve.check: the report of `animcurve check --format json` (io/check.hpp, check_scene) as
+// a dict — what building each channel did (repairs, value jumps, a dropped closing key) and,
+// for a loop, the seam.
 #include <algorithm>
 #include <optional>
 #include <string>
@@ -7,21 +8,13 @@
 
 #include <animcurve/channels/report.hpp>
 #include <animcurve/engine/continuity.hpp>
+#include <animcurve/io/check.hpp>
 
 #include "common.hpp"
 
 namespace animcurve::python {
 
 namespace {
-
-const char* repair_kind(Repair::Kind k) {
-  switch (k) {
-    case Repair::Kind::backward_handle: return "backward-handle";
-    case Repair::Kind::regressive: return "regressive";
-    case Repair::Kind::contained: return "contained";
-  }
-  return "regressive";
-}
 
 py::list jumps(const std::vector<ValueJump>& found) {
   py::list out;
@@ -36,7 +29,8 @@ py::list jumps(const std::vector<ValueJump>& found) {
   return out;
 }
 
-py::dict channel_report(const Channel& c, const ChannelFindings& findings) {
+py::dict channel_report(const ChannelCheck& findings) {
+  const Channel& c = *findings.channel;
   const std::optional<SeamReport>& seam = findings.seam;
   py::dict d;
   d["name"] = c.name();
@@ -55,7 +49,7 @@ py::dict channel_report(const Channel& c, const ChannelFindings& findings) {
   for (const Repair& r : c.repairs()) {
     py::dict rd;
     rd["segment"] = r.segment;
-    rd["kind"] = repair_kind(r.kind);
+    rd["kind"] = std::string(to_string(r.kind));
     rd["mode"] = std::string(to_string(r.mode));
     rd["old"] = py::list(py::make_tuple(r.old_l1, r.old_l2));
     rd["new"] = py::list(py::make_tuple(r.new_l1, r.new_l2));
@@ -80,28 +74,24 @@ py::dict channel_report(const Channel& c, const ChannelFindings& findings) {
 }
 
 py::dict check(const PyScene& s, std::optional<bool> loop, bool strict) {
-  const bool looping = loop.value_or(s.scene.loop);
-  const std::vector<Channel>& channels = *s.channels;
-  const SceneFindings findings = scene_findings(
-      channels, s.scene.tracks, looping ? std::optional<double>(s.scene.duration) : std::nullopt);
+  const CheckReport report = check_scene(s.scene, *s.channels, loop, strict);
   py::dict out;
-  out["ok"] = findings.ok(strict);
-  out["name"] = s.scene.name;
-  out["duration"] = s.scene.duration;
-  out["fps"] = s.scene.fps;
-  out["loop"] = looping;
+  out["ok"] = report.ok;
+  out["name"] = report.name;
+  out["duration"] = report.duration;
+  out["fps"] = report.fps;
+  out["loop"] = report.loop;
   py::list list;
-  for (std::size_t i = 0; i < channels.size(); ++i)
-    list.append(channel_report(channels[i], findings.channels[i]));
+  for (const ChannelCheck& c : report.channels) list.append(channel_report(c));
   out["channels"] = list;
   py::list warnings;
-  for (std::size_t i = 0; i < channels.size(); ++i) {
-    const std::string message = time_resolution_warning(channels[i]);
-    if (message.empty()) continue;
+  for (std::size_t i = 0; i < report.channels.size(); ++i) {
+    const ChannelCheck& c = report.channels[i];
+    if (c.warning.empty()) continue;
     py::dict w;
-    w["channel"] = channels[i].name();
+    w["channel"] = c.channel->name();
     w["pointer"] = "/channels/" + std::to_string(i);
-    w["message"] = message;
+    w["message"] = c.warning;
     warnings.append(w);
   }
   out["warnings"] = warnings;

@@ -105,7 +105,12 @@ def test_eval_argument_errors():
     assert s.eval([0.0], channels=one).shape == (1, 1)
 
 
-@pytest.mark.parametrize("path", SCENES, ids=IDS)
+# The glTF samples too: check reads a glTF animation as a scene.
+GLTF = sorted((SOURCE_DIR / "samples").glob("*.glb")) + sorted(
+    (SOURCE_DIR / "samples").glob("*.gltf"))
+
+
+@pytest.mark.parametrize("path", SCENES + GLTF, ids=IDS + [p.name for p in GLTF])
 @pytest.mark.parametrize("flags", [(), ("--loop",), ("--strict",), ("--loop", "--strict")],
                          ids=["plain", "loop", "strict", "loop-strict"])
 def test_check_equals_the_commands_report(path, flags):

@@ -57,6 +57,8 @@ struct Repair {
   double old_l1 = 0, old_l2 = 0;  // normalised handle widths before
   double new_l1 = 0, new_l2 = 0;  // and after
 };
+// "backward-handle", "regressive", "contained": the kind as reports name it.
+std::string_view to_string(Repair::Kind kind);
 
 // θ and its first two time derivatives at one time.
 struct Evaluation {
