@@ -144,11 +144,7 @@ Channel::TimeMap Channel::map_time_sided(double t, bool left) const {
   const detail::MappedTime mapped = detail::map_time(span, t, left);
   m.local_t = mapped.local;
   m.mirrored = mapped.mirrored;
-  switch (mapped.region) {
-    case detail::MappedTime::Region::inside: m.region = TimeMap::Region::inside; break;
-    case detail::MappedTime::Region::before: m.region = TimeMap::Region::before; break;
-    case detail::MappedTime::Region::after: m.region = TimeMap::Region::after; break;
-  }
+  m.region = mapped.region;
   if (mapped.offset) {
     const double rise = end_value_ - segments_.front().bezier.v[0].y;
     m.value_offset = rise == 0.0 ? 0.0 : saturate(mapped.cycles * rise);

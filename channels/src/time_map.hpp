@@ -88,12 +88,9 @@ struct TimeSpan {
 };
 
 struct MappedTime {
-  enum class Region : std::uint8_t {
-    inside,  // local is the time whose value t takes (t itself, or a
-             // repetition's)
-    before,  // hold or linear before start: local is t
-    after,   // hold or linear after end: local is t
-  };
+  // inside: local is the time whose value t takes (t itself, or a repetition's); before, after:
+  // hold or linear before start or after end, local is t.
+  using Region = TimeRegion;
   double local = 0.0;
   // The repetition k of a time outside the keyed range of a wrapped channel or on a side that
   // repeats (t − start = k·T + r), else 0; a cycle-offset repetition adds the rise k times.

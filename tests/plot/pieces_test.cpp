@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include <gtest/gtest.h>
 
@@ -178,6 +179,40 @@ TEST(CurvePieces, RepetitionsAreTheCubicsMovedAsMapTimeMapsThem) {
       EXPECT_GE(before, 2 * c.segments().size() + 1);
       EXPECT_GE(after, 2 * c.segments().size() + 1);
     }
+  }
+}
+
+// One region enum (TimeRegion) for the time map and the pieces: under hold and linear
+// extrapolation every piece lies in the region Channel::map_time gives its middle; under
+// repetition map_time says inside (a repetition of the keyed range) where the piece says before
+// or after (drawn dashed), on the side of the keyed range it lies.
+TEST(CurvePieces, PiecesAndTheTimeMapShareOneRegion) {
+  static_assert(std::is_same_v<CurvePiece::Region, Channel::TimeMap::Region>);
+  static_assert(std::is_same_v<CurvePiece::Region, TimeRegion>);
+  for (Extrapolation mode : kExtrapolations) {
+    SCOPED_TRACE(std::string(to_string(mode)));
+    ChannelSpec spec = points_spec(CurveType::hermite, points_for(CurveType::hermite));
+    spec.pre = spec.post = mode;
+    const Channel c = build(spec);
+    PieceOptions o;
+    o.t0 = c.start() - 3.1;
+    o.t1 = c.end() + 2.9;
+    std::size_t checked = 0;
+    for (const CurvePiece& p : curve_pieces(c, o)) {
+      if (p.jump) continue;
+      const double middle = 0.5 * (piece_start(p).x + piece_end(p).x);
+      const Channel::TimeMap m = c.map_time(middle);
+      const TimeRegion side = middle < c.start() ? TimeRegion::before
+                              : middle > c.end() ? TimeRegion::after
+                                                 : TimeRegion::inside;
+      EXPECT_EQ(p.region, side) << middle;
+      EXPECT_EQ(m.region, mode == Extrapolation::hold || mode == Extrapolation::linear
+                              ? side
+                              : TimeRegion::inside)
+          << middle;
+      ++checked;
+    }
+    EXPECT_GE(checked, 3u);
   }
 }
 

@@ -122,7 +122,9 @@ class Channel {
     double local_t = 0.0;
     double value_offset = 0.0;
     bool mirrored = false;  // oscillate: slope changes sign
-    enum class Region : std::uint8_t { inside, before, after } region = Region::inside;
+    // inside, or before / after where hold or linear extrapolation applies
+    using Region = TimeRegion;
+    Region region = Region::inside;
   };
   TimeMap map_time(double t) const;
 

@@ -26,6 +26,11 @@ enum class CurveType : std::uint8_t {
 // Extrapolation outside the keyed range of a channel that does not wrap.
 enum class Extrapolation : std::uint8_t { hold, linear, cycle, cycle_offset, oscillate };
 
+// Where a time lies for a channel: inside its keyed range [start, end] (or a repetition of it),
+// or before or after it where the pre or post extrapolation applies. The time map
+// (Channel::TimeMap, the Sampler's replay) and the plot's pieces (CurvePiece) all speak of it.
+enum class TimeRegion : std::uint8_t { inside, before, after };
+
 // What to do with a Bézier segment whose t(u) is not monotonic.
 enum class RegressionMode : std::uint8_t { keep_ratio, contain, keep_start, error };
 

@@ -28,7 +28,7 @@ struct CurvePiece {
                // increasing
   };
   // before / after: extrapolation, or a repetition outside [start(), end()] (drawn dashed).
-  enum class Region : std::uint8_t { inside, before, after };
+  using Region = TimeRegion;
   Kind kind = Kind::cubic;
   Region region = Region::inside;
   bool phantom = false;  // a repetition of a wrapped channel outside its period
