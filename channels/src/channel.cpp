@@ -221,12 +221,6 @@ Evaluation Channel::evaluate_sided(double t, bool left) const {
 
 namespace {
 
-// Agreement with a relative tolerance; infinities agree only with themselves.
-bool agree(double a, double b, double tol) {
-  if (std::isinf(a) || std::isinf(b)) return a == b;
-  return std::abs(a - b) <= tol * std::max({1.0, std::abs(a), std::abs(b)});
-}
-
 double jump(double left, double right) {
   if (left == right) return 0.0;
   const double d = right - left;
@@ -244,14 +238,14 @@ SeamReport classify_seam(const Evaluation& l, const Evaluation& r, double tol) {
   s.value_jump = jump(l.value, r.value);
   s.slope_jump = jump(l.slope, r.slope);
   s.curvature_jump = jump(l.curvature, r.curvature);
-  if (!agree(l.value, r.value, tol))
-    s.continuity = Continuity::discontinuous;
-  else if (!agree(l.slope, r.slope, tol))
-    s.continuity = Continuity::C0;
-  else if (!agree(l.curvature, r.curvature, tol))
-    s.continuity = Continuity::C1;
-  else
-    s.continuity = Continuity::C2;
+  // The seam is a joint of the curve (t, θ(t)) with itself, each side in its own local time:
+  // position (0, θ), velocity (1, θ'), acceleration (0, θ''). The joint's rule then compares
+  // θ, θ' and θ'' each relative to max(1, |l|, |r|). A graph of θ(t) that turns the same way on
+  // both sides has the same slope, so the joint's G1 — a slope difference within the rule for
+  // directions but not for velocities — is a kink here: C0.
+  const JointReport joint = classify_joint({0.0, l.value}, {1.0, l.slope}, {0.0, l.curvature},
+                                           {0.0, r.value}, {1.0, r.slope}, {0.0, r.curvature}, tol);
+  s.continuity = joint.continuity == Continuity::G1 ? Continuity::C0 : joint.continuity;
   return s;
 }
 

@@ -19,6 +19,8 @@ std::string_view to_string(Continuity c) {
 }
 
 bool nearly_equal(double x, double y, double tol) {
+  // |∞ − ∞| is NaN and |∞ − x| ≤ tol · ∞ holds: infinities are compared for themselves.
+  if (std::isinf(x) || std::isinf(y)) return x == y;
   return std::abs(x - y) <= tol * std::max({1.0, std::abs(x), std::abs(y)});
 }
 
@@ -29,6 +31,7 @@ double max_abs(glm::dvec2 a) { return std::max(std::abs(a.x), std::abs(a.y)); }
 // The vector form of nearly_equal: one scale for both components, so a tiny θ next to a large
 // t is judged against the size of the whole vector.
 bool nearly_equal(glm::dvec2 a, glm::dvec2 b, double tol) {
+  if (std::isinf(max_abs(a)) || std::isinf(max_abs(b))) return a == b;
   return max_abs(a - b) <= tol * std::max({1.0, max_abs(a), max_abs(b)});
 }
 

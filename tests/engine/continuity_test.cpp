@@ -1,6 +1,9 @@
 // The joint classifier on constructed joints of each class, with the reported jumps.
 #include <animcurve/engine/continuity.hpp>
 
+#include <cmath>
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include <glm/geometric.hpp>
@@ -90,6 +93,27 @@ TEST(Continuity, ToleranceIsRelativeToTheMagnitudes) {
   // A velocity turned by an angle below the tolerance is still the same direction.
   EXPECT_EQ(classify_joint(p, d1, d2, p, 2.0 * d1 + glm::dvec2(0.0, 1e-8), d2).continuity,
             Continuity::G1);
+}
+
+// |∞ − ∞| is NaN and |∞ − x| ≤ tol · ∞: without its own case an infinity would agree with every
+// finite number and not with itself. A vertical tangent (an infinite slope) is one.
+TEST(Continuity, AnInfinityAgreesOnlyWithItself) {
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(nearly_equal(inf, inf, 1e-9));
+  EXPECT_TRUE(nearly_equal(-inf, -inf, 1e-9));
+  EXPECT_FALSE(nearly_equal(inf, -inf, 1e-9));
+  EXPECT_FALSE(nearly_equal(inf, 1e300, 1e-9));
+  EXPECT_FALSE(nearly_equal(5.0, inf, 1e-9));
+  EXPECT_FALSE(nearly_equal(std::nan(""), std::nan(""), 1e-9));
+  EXPECT_FALSE(nearly_equal(0.0, std::nan(""), 1e-9));
+  // The vector form in classify_joint: the same rule for an infinite component.
+  const glm::dvec2 p(0.0, 1.0), d2(0.0, 2.0);
+  EXPECT_EQ(classify_joint(p, {1.0, inf}, d2, p, {1.0, inf}, d2).continuity, Continuity::C2);
+  const Continuity vertical_to_finite =
+      classify_joint(p, {1.0, inf}, d2, p, {1.0, 5.0}, d2).continuity;
+  EXPECT_TRUE(vertical_to_finite != Continuity::C1 && vertical_to_finite != Continuity::C2)
+      << to_string(vertical_to_finite);
+  EXPECT_EQ(classify_joint(p, d2, d2, {0.0, inf}, d2, d2).continuity, Continuity::discontinuous);
 }
 
 TEST(Continuity, NamesOfTheClasses) {

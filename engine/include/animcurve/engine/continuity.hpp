@@ -22,13 +22,15 @@ struct JointReport {
   double d2_jump = 0.0;        // |B''(0) − A''(1)|
 };
 
-// Relative tolerance: two quantities x, y agree when |x − y| ≤ tol · max(1, |x|, |y|).
+// The one near-equality rule of joints and seams: x and y agree when |x − y| ≤ tol ·
+// max(1, |x|, |y|) (relative, absolute below 1). An infinity (a vertical tangent) agrees only
+// with itself, NaN with nothing.
 bool nearly_equal(double x, double y, double tol);
 
-// Classifies the joint where segment a ends and segment b starts. Vectors agree when their
-// largest component difference is within tol · max(1, largest component magnitude of either
-// side). G1: the velocities differ, neither agrees with zero, |a × b| ≤ tol · |a| · |b| and
-// a · b > 0.
+// Classifies the joint where segment a ends and segment b starts. Vectors agree by the same
+// rule in the largest-component norm: their largest component difference is within tol · max(1,
+// largest component magnitude of either side), infinite components agreeing only when equal.
+// G1: the velocities differ, neither agrees with zero, |a × b| ≤ tol · |a| · |b| and a · b > 0.
 JointReport classify_joint(const CubicBezier& a, const CubicBezier& b, double tol = 1e-9);
 
 // The same from the one-sided values: position, first and second derivative left and right.
