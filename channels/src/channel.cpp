@@ -152,6 +152,21 @@ Channel::TimeMap Channel::map_time_sided(double t, bool left) const {
   return m;
 }
 
+Channel::Repetition Channel::repetition(double k) const {
+  Repetition r;
+  const double length = repetition_length();
+  if (segments_.empty() || !(length > 0)) return r;
+  // The map of the repetition's middle, away from its ends where rounding could land a time in
+  // the repetition next to it.
+  const double middle = start_ + (k + 0.5) * length;
+  const TimeMap m = map_time(middle);
+  r.repeats = m.region == TimeMap::Region::inside;
+  r.mirrored = m.mirrored;
+  r.value_offset = m.value_offset;
+  r.shift = m.mirrored ? middle + m.local_t : middle - m.local_t;
+  return r;
+}
+
 Evaluation Channel::evaluate(double t) const { return evaluate_sided(t, false); }
 Evaluation Channel::evaluate_left(double t) const { return evaluate_sided(t, true); }
 

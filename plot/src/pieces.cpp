@@ -221,12 +221,12 @@ class Builder {
   }
 
   // The repetitions of the keyed range (or of a wrapped channel's period) over [ta, tb], each
-  // the segments moved as Channel::map_time maps a time in the middle of that repetition.
+  // the segments moved as Channel::repetition places them.
   void repetitions(double ta, double tb, Region region) {
     if (!(tb > ta)) return;
     const bool phantom = c_.wraps();
     const double a = c_.start();
-    const double span = c_.wraps() ? c_.period() : c_.end() - c_.start();
+    const double span = c_.repetition_length();
     if (!(span > 0)) return;
     const double first = std::floor((ta - a) / span);
     const double last = std::ceil((tb - a) / span) - 1.0;
@@ -239,12 +239,11 @@ class Builder {
     for (double k = first; k <= last; ++k) {
       const double lo = std::max(ta, a + k * span), hi = std::min(tb, a + (k + 1) * span);
       if (!(hi > lo)) continue;
-      const double middle = a + (k + 0.5) * span;
-      const Channel::TimeMap m = c_.map_time(middle);
+      const Channel::Repetition r = c_.repetition(k);
       Copy copy;
-      copy.mirrored = m.mirrored;
-      copy.offset = m.value_offset;
-      copy.shift = m.mirrored ? middle + m.local_t : middle - m.local_t;
+      copy.mirrored = r.mirrored;
+      copy.offset = r.value_offset;
+      copy.shift = r.shift;
       segments(copy, lo, hi, region, phantom);
     }
   }

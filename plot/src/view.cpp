@@ -99,10 +99,8 @@ Grid make_grid(double r0, double r1, double count) {
   return g;
 }
 
-bool repeats(Extrapolation e) { return e != Extrapolation::hold && e != Extrapolation::linear; }
-
 // The times in [r0, r1] where the channel takes a key's place: its keys and phantom keys, and
-// their images in the repetitions of a wrapped or cycling channel.
+// their images in the repetitions of a wrapped or cycling channel (Channel::repetition).
 void key_times(const Channel& c, double r0, double r1, std::vector<double>& out) {
   auto take = [&](double t) {
     if (t >= r0 && t <= r1 && std::isfinite(t)) out.push_back(t);
@@ -110,18 +108,16 @@ void key_times(const Channel& c, double r0, double r1, std::vector<double>& out)
   for (glm::dvec2 k : c.keys()) take(k.x);
   for (glm::dvec2 k : c.phantoms()) take(k.x);
   if (c.segments().empty()) return;
-  const double a = c.start(), b = c.end();
-  const double span = c.wraps() ? c.period() : b - a;
+  const double a = c.start();
+  const double span = c.repetition_length();
   if (!(span > 0) || !std::isfinite(span)) return;
   const double first = std::floor((r0 - a) / span), last = std::floor((r1 - a) / span);
   if (!(last - first <= 2 * kMaxRepetitions)) return;
   for (double k = first; k <= last; ++k) {
     if (k == 0) continue;
-    const Extrapolation mode = k < 0 ? c.pre() : c.post();
-    if (!c.wraps() && !repeats(mode)) continue;
-    const bool mirrored =
-        !c.wraps() && mode == Extrapolation::oscillate && std::fmod(std::abs(k), 2.0) == 1.0;
-    for (glm::dvec2 key : c.keys()) take(mirrored ? a + k * span + b - key.x : key.x + k * span);
+    const Channel::Repetition repetition = c.repetition(k);
+    if (!repetition.repeats) continue;
+    for (glm::dvec2 key : c.keys()) take(repetition.time(key.x));
   }
 }
 

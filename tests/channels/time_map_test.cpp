@@ -220,3 +220,44 @@ TEST(TimeMap, WrappingIsStdFmodAndRepetitionIsStdFloor) {
 
 }  // namespace
 }  // namespace animcurve
+
+namespace animcurve {
+namespace {
+
+// Channel::repetition, which places the plot's copies of the keyed range: copy k holds the
+// key x at x + k·L, or at start + k·L + (end − x) running backwards on an odd oscillate copy
+// (L the keyed range, or the period when wrapped), where θ is the key's value plus k times the
+// rise for cycle-offset; hold and linear sides hold no copy.
+TEST(TimeMap, RepetitionsPlaceTheKeysAsTheMapDoes) {
+  for (const Channel& c : edge_channels()) {
+    SCOPED_TRACE(c.name());
+    const double a = c.start(), b = c.end(), length = c.wraps() ? c.period() : b - a;
+    EXPECT_EQ(c.repetition_length(), length);
+    const double rise = c.value(b) - c.value(a);
+    for (double k = -3; k <= 3; ++k) {
+      if (k == 0) continue;
+      const Extrapolation mode = k < 0 ? c.pre() : c.post();
+      const Channel::Repetition r = c.repetition(k);
+      const bool repeats = c.wraps() || mode == Extrapolation::cycle ||
+                           mode == Extrapolation::cycle_offset || mode == Extrapolation::oscillate;
+      ASSERT_EQ(r.repeats, repeats) << k;
+      if (!repeats) continue;
+      const bool backwards = !c.wraps() && mode == Extrapolation::oscillate && std::fmod(k, 2) != 0;
+      EXPECT_EQ(r.mirrored, backwards);
+      const double offset = !c.wraps() && mode == Extrapolation::cycle_offset ? k * rise : 0.0;
+      EXPECT_NEAR(r.value_offset, offset, 1e-12);
+      for (glm::dvec2 key : c.keys()) {
+        const double expected = backwards ? a + k * length + (b - key.x) : key.x + k * length;
+        EXPECT_NEAR(r.time(key.x), expected, 1e-12) << k << " " << key.x;
+        // The channel takes an inner key's value there (the end keys are also the ends of the
+        // copies next to them, and a step's key is the side of its jump).
+        if (c.curve() != CurveType::step && key.x > a && key.x < b) {
+          EXPECT_NEAR(c.value(r.time(key.x)), c.value(key.x) + offset, 1e-9) << k << " " << key.x;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace animcurve

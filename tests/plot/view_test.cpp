@@ -159,6 +159,46 @@ TEST(View, SamplesAreTheEvaluatorsValuesAtEveryKeyTime) {
   EXPECT_TRUE(found);
 }
 
+// The page marks every key's image in the repetitions of a cycling, oscillating or wrapped
+// channel (Channel::repetition): copy k of the keyed range [a, b] (length L) holds key x at
+// x + k·L, or, running backwards on an odd oscillate copy, at a + k·L + (b − x).
+TEST(View, KeyImagesInEveryRepetitionAreSpecialTimes) {
+  struct Case {
+    Extrapolation mode;
+    bool wrap;
+  };
+  for (const Case& m : {Case{Extrapolation::cycle, false}, Case{Extrapolation::cycle_offset, false},
+                        Case{Extrapolation::oscillate, false}, Case{Extrapolation::hold, true}}) {
+    SCOPED_TRACE(std::string(to_string(m.mode)) + (m.wrap ? " wrap" : ""));
+    ChannelSpec spec = points_spec(CurveType::catmull_rom, {{0.2, 0}, {0.5, 2}, {0.9, 1}});
+    spec.pre = spec.post = m.mode;
+    spec.wrap = m.wrap;
+    spec.period = 1.0;
+    const Channel c = build(spec);
+    ViewOptions o = options("r", 1);
+    o.start = -2.0;
+    o.end = 3.0;
+    const nlohmann::json data = page_data(view_html(std::vector<Channel>{c}, o));
+    const std::vector<double> specials = data["specials"].get<std::vector<double>>();
+    const double r0 = data["range"][0], r1 = data["range"][1];
+    const double a = c.start(), b = c.end(), length = m.wrap ? 1.0 : b - a;
+    std::size_t images = 0;
+    for (double k = -10; k <= 10; ++k) {
+      if (k == 0) continue;
+      for (glm::dvec2 key : c.keys()) {
+        const bool backwards = m.mode == Extrapolation::oscillate && std::fmod(k, 2.0) != 0.0;
+        const double t = backwards ? a + k * length + (b - key.x) : key.x + k * length;
+        if (t < r0 + 1e-9 || t > r1 - 1e-9) continue;
+        ++images;
+        const auto near = std::find_if(specials.begin(), specials.end(),
+                                       [&](double s) { return std::abs(s - t) <= 1e-12; });
+        EXPECT_NE(near, specials.end()) << "key " << key.x << " copy " << k << " at " << t;
+      }
+    }
+    EXPECT_GE(images, 20u);
+  }
+}
+
 TEST(View, BezierPiecesCarryTheChannelsOwnControlPoints) {
   const std::vector<glm::dvec2> points = {{0, 0}, {0.3, 2.5}, {0.6, 3}, {1, 2}};
   const std::vector<Channel> channels = {build(points_spec("b", CurveType::bezier, points))};

@@ -128,6 +128,22 @@ class Channel {
   };
   TimeMap map_time(double t) const;
 
+  // The length the channel repeats with: period() when it wraps, end() − start() otherwise.
+  double repetition_length() const { return wrap_ ? period_ : end_ - start_; }
+  // Repetition k (k ≠ 0, negative before start()) of the keyed range, the times from start() +
+  // k·L to start() + (k + 1)·L (L = repetition_length()), as map_time maps them: a time x of the
+  // keyed range (a key, a control point) appears there at time(x), with the value θ(x) +
+  // value_offset. `repeats` is false where hold or linear extrapolation applies instead, and for
+  // a constant channel.
+  struct Repetition {
+    double shift = 0.0;
+    double value_offset = 0.0;
+    bool mirrored = false;  // oscillate: the repetition runs backwards
+    bool repeats = false;
+    double time(double x) const { return mirrored ? shift - x : shift + x; }
+  };
+  Repetition repetition(double k) const;
+
  private:
   Evaluation evaluate_sided(double t, bool left) const;
   // map_time with left limits: a time on a repetition boundary maps to the end of the
