@@ -11,7 +11,9 @@
 #include <animcurve/engine/number.hpp>
 #include <animcurve/engine/tridiagonal.hpp>
 
+#include "monotone.hpp"
 #include "regression.hpp"
+#include "saturate.hpp"
 #include "slerp.hpp"
 #include "tangents.hpp"
 
@@ -703,7 +705,11 @@ class ChannelBuilder {
       const dvec2 a = pts_[k];
       const dvec2 b = k + 1 < n ? pts_[k + 1] : pts_[0] + shift();
       h[k] = b.x - a.x;
-      delta[k] = (b.y - a.y) / h[k];
+      // Monotone slopes take the chords saturated, as the key-form rule does (an overflowing
+      // chord bounds the slopes, which the limiter then scales); automatic slopes that
+      // overflow are refused as too steep.
+      delta[k] = spec_.slope_rule == SlopeRule::monotone ? detail::chord(b.y - a.y, h[k])
+                                                         : (b.y - a.y) / h[k];
     }
     std::vector<double> m(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -715,25 +721,18 @@ class ChannelBuilder {
         } else {
           m[i] = has_next ? delta[next] : delta[prev];
         }
-      } else if (has_prev && has_next) {
-        m[i] = delta[prev] * delta[next] <= 0.0 ? 0.0 : (delta[prev] + delta[next]) / 2.0;
       } else {
-        m[i] = has_next ? delta[next] : delta[prev];
+        // Fritsch–Carlson (monotone.hpp), as the key-form `monotone` tangent rule.
+        m[i] = detail::monotone_start(has_prev ? std::optional<double>(delta[prev]) : std::nullopt,
+                                      has_next ? std::optional<double>(delta[next]) : std::nullopt);
       }
     }
     if (spec_.slope_rule == SlopeRule::monotone) {
       for (std::size_t k = 0; k < secants; ++k) {
         const std::size_t k1 = (k + 1) % n;
-        if (delta[k] == 0.0) {
-          m[k] = m[k1] = 0.0;
-          continue;
-        }
-        const double alpha = m[k] / delta[k], beta = m[k1] / delta[k];
-        const double norm = alpha * alpha + beta * beta;
-        if (norm > 9.0) {
-          const double tau = 3.0 / std::sqrt(norm);
-          m[k] = tau * alpha * delta[k];
-          m[k1] = tau * beta * delta[k];
+        if (const auto limited = detail::monotone_limit(delta[k], m[k], m[k1])) {
+          m[k] = limited->out;
+          m[k1] = limited->in;
         }
       }
     }

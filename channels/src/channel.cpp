@@ -7,6 +7,7 @@
 
 #include <animcurve/channels/channel.hpp>
 
+#include "saturate.hpp"
 #include "slerp.hpp"
 #include "time_map.hpp"
 
@@ -49,14 +50,9 @@ void time_derivatives(glm::dvec2 d1, glm::dvec2 d2, glm::dvec2 d3, Evaluation& e
   e.curvature = 0.0;
 }
 
-constexpr double kMax = std::numeric_limits<double>::max();
-
 // Values beyond the double range (cycle-offset or linear ramps at huge times) saturate at the
 // largest finite double of their sign: never infinity, never NaN.
-double saturate(double x) {
-  if (std::isnan(x)) return 0.0;
-  return std::clamp(x, -kMax, kMax);
-}
+using detail::saturate;
 
 }  // namespace
 

@@ -23,16 +23,15 @@
 #include <limits>
 #include <optional>
 
+#include "monotone.hpp"
+#include "saturate.hpp"
 #include "tangents.hpp"
 
 namespace animcurve::detail {
 namespace {
 
-constexpr double kMax = std::numeric_limits<double>::max();
-
-// Overflow saturates and an undefined quotient is flat, so no rule hands out inf or NaN.
-double saturate(double x) { return std::isnan(x) ? 0.0 : std::clamp(x, -kMax, kMax); }
-double chord(double dv, double dt) { return dt > 0.0 ? saturate(dv / dt) : 0.0; }
+// Overflow saturates and an undefined quotient is flat (saturate.hpp), so no rule hands out
+// inf or NaN.
 
 struct Point {
   double t, v;
@@ -204,11 +203,12 @@ MonotoneSlopes monotone_slopes(const Neighbourhood& nb) {
   MonotoneSlopes m{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
   for (std::size_t i = 0; i < n; ++i) {
     const auto a = nb.chord_prev(i), b = nb.chord_next(i);
-    if (a && b && !nb.discontinuous(i)) {
-      m.in[i] = m.out[i] = *a * *b <= 0.0 ? 0.0 : saturate(*a / 2.0 + *b / 2.0);
+    if (!nb.discontinuous(i)) {
+      m.in[i] = m.out[i] = monotone_start(a, b);
     } else {
-      m.in[i] = a ? *a : b ? *b : 0.0;
-      m.out[i] = b ? *b : a ? *a : 0.0;
+      // Each side of a discontinuity is an end of its own run of keys.
+      m.in[i] = monotone_start(a, a ? std::nullopt : b);
+      m.out[i] = monotone_start(b ? std::nullopt : a, b);
     }
   }
   // The seam of a channel that cycles on both sides: key 0 and the last key are one point.
@@ -237,22 +237,9 @@ MonotoneSlopes monotone_slopes(const Neighbourhood& nb) {
   const std::size_t segments = n == 0 ? 0 : (wrap_segment ? n : n - 1);
   for (std::size_t k = 0; k < segments; ++k) {
     const std::size_t k1 = (k + 1) % n;
-    const double delta = *nb.chord_next(k);
-    if (delta == 0.0) {
-      set_out(k, 0.0);
-      set_in(k1, 0.0);
-      continue;
-    }
-    const double alpha = m.out[k] / delta, beta = m.in[k1] / delta;
-    const double norm = alpha * alpha + beta * beta;
-    if (norm > 9.0 && std::isfinite(norm)) {
-      const double tau = 3.0 / std::sqrt(norm);
-      set_out(k, saturate(tau * alpha * delta));
-      set_in(k1, saturate(tau * beta * delta));
-    } else if (!std::isfinite(norm)) {
-      // α or β beyond double range: the slope is at most three times the chord.
-      set_out(k, saturate(std::clamp(alpha, -3.0, 3.0) * delta));
-      set_in(k1, saturate(std::clamp(beta, -3.0, 3.0) * delta));
+    if (const auto limited = monotone_limit(*nb.chord_next(k), m.out[k], m.in[k1])) {
+      set_out(k, limited->out);
+      set_in(k1, limited->in);
     }
   }
   return m;
