@@ -107,7 +107,10 @@ class Scene:
         """Track name → {"type": "vec2" | "vec3" | "vec4" | "quat", "channels": its component
         channel names}, read-only, in file order."""
     def frames(self, fps: float | None = None, start: float = 0.0,
-               end: float | None = None) -> npt.NDArray[np.float64]: ...
+               end: float | None = None) -> npt.NDArray[np.float64]:
+        """The frame times start + k/fps from start to end, both included (end when it lies on
+        a frame within a rounding tolerance of a thousandth of a frame), as `animcurve eval`
+        lists them; fps defaults to the scene's, end to its duration."""
     def eval(self, times: npt.ArrayLike | None = None,
              channels: str | Iterable[str] | None = None,
              runtime: bool = False) -> npt.NDArray[np.float64]:
