@@ -7,6 +7,7 @@
 
 #include <animcurve/channels/channel.hpp>
 
+#include "saturate.hpp"
 #include "slerp.hpp"
 #include "time_map.hpp"
 
@@ -49,14 +50,9 @@ void time_derivatives(glm::dvec2 d1, glm::dvec2 d2, glm::dvec2 d3, Evaluation& e
   e.curvature = 0.0;
 }
 
-constexpr double kMax = std::numeric_limits<double>::max();
-
 // Values beyond the double range (cycle-offset or linear ramps at huge times) saturate at the
 // largest finite double of their sign: never infinity, never NaN.
-double saturate(double x) {
-  if (std::isnan(x)) return 0.0;
-  return std::clamp(x, -kMax, kMax);
-}
+using detail::saturate;
 
 }  // namespace
 
@@ -113,6 +109,19 @@ Evaluation evaluate_segment(const Segment& s, double t) {
   return e;
 }
 
+std::string_view to_string(Repair::Kind kind) {
+  switch (kind) {
+    case Repair::Kind::backward_handle: return "backward-handle";
+    case Repair::Kind::regressive: return "regressive";
+    case Repair::Kind::contained: return "contained";
+  }
+  return "regressive";
+}
+
+std::string_view curve_label(const Channel& channel) {
+  return channel.key_form() ? std::string_view("keys") : to_string(channel.curve());
+}
+
 Channel::TimeMap Channel::map_time(double t) const { return map_time_sided(t, false); }
 
 Channel::TimeMap Channel::map_time_sided(double t, bool left) const {
@@ -131,16 +140,27 @@ Channel::TimeMap Channel::map_time_sided(double t, bool left) const {
   const detail::MappedTime mapped = detail::map_time(span, t, left);
   m.local_t = mapped.local;
   m.mirrored = mapped.mirrored;
-  switch (mapped.region) {
-    case detail::MappedTime::Region::inside: m.region = TimeMap::Region::inside; break;
-    case detail::MappedTime::Region::before: m.region = TimeMap::Region::before; break;
-    case detail::MappedTime::Region::after: m.region = TimeMap::Region::after; break;
-  }
+  m.region = mapped.region;
   if (mapped.offset) {
     const double rise = end_value_ - segments_.front().bezier.v[0].y;
     m.value_offset = rise == 0.0 ? 0.0 : saturate(mapped.cycles * rise);
   }
   return m;
+}
+
+Channel::Repetition Channel::repetition(double k) const {
+  Repetition r;
+  const double length = repetition_length();
+  if (segments_.empty() || !(length > 0)) return r;
+  // The map of the repetition's middle, away from its ends where rounding could land a time in
+  // the repetition next to it.
+  const double middle = start_ + (k + 0.5) * length;
+  const TimeMap m = map_time(middle);
+  r.repeats = m.region == TimeMap::Region::inside;
+  r.mirrored = m.mirrored;
+  r.value_offset = m.value_offset;
+  r.shift = m.mirrored ? middle + m.local_t : middle - m.local_t;
+  return r;
 }
 
 Evaluation Channel::evaluate(double t) const { return evaluate_sided(t, false); }
@@ -212,12 +232,6 @@ Evaluation Channel::evaluate_sided(double t, bool left) const {
 
 namespace {
 
-// Agreement with a relative tolerance; infinities agree only with themselves.
-bool agree(double a, double b, double tol) {
-  if (std::isinf(a) || std::isinf(b)) return a == b;
-  return std::abs(a - b) <= tol * std::max({1.0, std::abs(a), std::abs(b)});
-}
-
 double jump(double left, double right) {
   if (left == right) return 0.0;
   const double d = right - left;
@@ -235,14 +249,14 @@ SeamReport classify_seam(const Evaluation& l, const Evaluation& r, double tol) {
   s.value_jump = jump(l.value, r.value);
   s.slope_jump = jump(l.slope, r.slope);
   s.curvature_jump = jump(l.curvature, r.curvature);
-  if (!agree(l.value, r.value, tol))
-    s.continuity = Continuity::discontinuous;
-  else if (!agree(l.slope, r.slope, tol))
-    s.continuity = Continuity::C0;
-  else if (!agree(l.curvature, r.curvature, tol))
-    s.continuity = Continuity::C1;
-  else
-    s.continuity = Continuity::C2;
+  // The seam is a joint of the curve (t, θ(t)) with itself, each side in its own local time:
+  // position (0, θ), velocity (1, θ'), acceleration (0, θ''). The joint's rule then compares
+  // θ, θ' and θ'' each relative to max(1, |l|, |r|). A graph of θ(t) that turns the same way on
+  // both sides has the same slope, so the joint's G1 — a slope difference within the rule for
+  // directions but not for velocities — is a kink here: C0.
+  const JointReport joint = classify_joint({0.0, l.value}, {1.0, l.slope}, {0.0, l.curvature},
+                                           {0.0, r.value}, {1.0, r.slope}, {0.0, r.curvature}, tol);
+  s.continuity = joint.continuity == Continuity::G1 ? Continuity::C0 : joint.continuity;
   return s;
 }
 

@@ -57,6 +57,8 @@ struct Repair {
   double old_l1 = 0, old_l2 = 0;  // normalised handle widths before
   double new_l1 = 0, new_l2 = 0;  // and after
 };
+// "backward-handle", "regressive", "contained": the kind as reports name it.
+std::string_view to_string(Repair::Kind kind);
 
 // θ and its first two time derivatives at one time.
 struct Evaluation {
@@ -120,9 +122,27 @@ class Channel {
     double local_t = 0.0;
     double value_offset = 0.0;
     bool mirrored = false;  // oscillate: slope changes sign
-    enum class Region : std::uint8_t { inside, before, after } region = Region::inside;
+    // inside, or before / after where hold or linear extrapolation applies
+    using Region = TimeRegion;
+    Region region = Region::inside;
   };
   TimeMap map_time(double t) const;
+
+  // The length the channel repeats with: period() when it wraps, end() − start() otherwise.
+  double repetition_length() const { return wrap_ ? period_ : end_ - start_; }
+  // Repetition k (k ≠ 0, negative before start()) of the keyed range, the times from start() +
+  // k·L to start() + (k + 1)·L (L = repetition_length()), as map_time maps them: a time x of the
+  // keyed range (a key, a control point) appears there at time(x), with the value θ(x) +
+  // value_offset. `repeats` is false where hold or linear extrapolation applies instead, and for
+  // a constant channel.
+  struct Repetition {
+    double shift = 0.0;
+    double value_offset = 0.0;
+    bool mirrored = false;  // oscillate: the repetition runs backwards
+    bool repeats = false;
+    double time(double x) const { return mirrored ? shift - x : shift + x; }
+  };
+  Repetition repetition(double k) const;
 
  private:
   Evaluation evaluate_sided(double t, bool left) const;
@@ -152,6 +172,11 @@ class Channel {
   friend class ChannelBuilder;
 };
 
+// What a channel is made of, as every report, plot and binding names it: its curve type
+// (to_string(CurveType)), or "keys" for a key-form channel, whose segments each have their own
+// kind (curve() says bezier there, which would misname a linear or held key).
+std::string_view curve_label(const Channel& channel);
+
 // The outcome of building: a channel, or the located errors that prevented it.
 struct ChannelBuild {
   std::optional<Channel> channel;
@@ -169,8 +194,10 @@ struct SeamReport {
 };
 SeamReport analyze_loop_seam(const Channel& channel, double length, double tol = 1e-6);
 // The seam between a left side `l` (θ, θ', θ'' arriving) and a right side `r` (leaving): the
-// jumps r − l and the continuity class, each agreement relative to max(1, |l|, |r|) within
-// `tol`. analyze_loop_seam is this at t = length (left) and t = 0 (right).
+// jumps r − l and the continuity class, which is classify_joint's (engine/continuity.hpp) for
+// the curve (t, θ(t)) joined to itself — θ, θ' and θ'' each agreeing by nearly_equal within
+// `tol` — with its G1 reported as C0 (a graph cannot turn without a slope jump).
+// analyze_loop_seam is this at t = length (left) and t = 0 (right).
 SeamReport classify_seam(const Evaluation& l, const Evaluation& r, double tol = 1e-6);
 
 // The index of the first channel named `name`, if any.
