@@ -137,8 +137,8 @@ class ChannelBuilder {
     out.channel = std::move(c_);
     return out;
   }
-  void error(std::string where, std::string message) {
-    errors_.push_back({std::move(where), std::move(message)});
+  void error(ErrorKind kind, std::string where, std::string message) {
+    errors_.push_back({kind, std::move(where), std::move(message)});
   }
 
   // --- key-form channels (docs/channels.md, "Keys") --------------------------------------
@@ -206,17 +206,19 @@ class ChannelBuilder {
   // A finite input number beyond the exact path's domain.
   void in_domain(const std::string& where, const char* what, double x) {
     if (std::isfinite(x) && !(std::abs(x) <= kMaxInput)) {
-      error(where, std::string(what) + " = " + number(x) + " is beyond ±" + number(kMaxInput) +
-                       ", the range evaluated in double precision without overflow (docs/"
-                       "channels.md, \"Numeric domain\")");
+      error(ErrorKind::range, where,
+            std::string(what) + " = " + number(x) + " is beyond ±" + number(kMaxInput) +
+                ", the range evaluated in double precision without overflow (docs/"
+                "channels.md, \"Numeric domain\")");
     }
   }
   void period_in_domain() {
     if (spec_.wrap && std::isfinite(spec_.period) && spec_.period > kMaxInput) {
-      error("/wrap", "the period (the animation length) " + number(spec_.period) + " is beyond " +
-                         number(kMaxInput) +
-                         ", the range evaluated in double precision without overflow (docs/"
-                         "channels.md, \"Numeric domain\")");
+      error(ErrorKind::range, "/wrap",
+            "the period (the animation length) " + number(spec_.period) + " is beyond " +
+                number(kMaxInput) +
+                ", the range evaluated in double precision without overflow (docs/"
+                "channels.md, \"Numeric domain\")");
     }
   }
 
@@ -229,7 +231,8 @@ class ChannelBuilder {
         if (std::abs(v.x) <= kMaxBuilt && std::abs(v.y) <= kMaxBuilt) continue;
         const std::size_t at =
             source_[s] + (spec_.curve == CurveType::bezier && !spec_.key_form() ? 1 : 0);
-        error(spec_.key_form() ? pointer("keys", source_[s]) : pointer("points", at),
+        error(ErrorKind::range,
+              spec_.key_form() ? pointer("keys", source_[s]) : pointer("points", at),
               "segment " + std::to_string(s) + " (t = " + number(seg.t0()) + " to " +
                   number(seg.t1()) + ") has a control point at (" + number(v.x) + ", " +
                   number(v.y) + "), beyond ±" + number(kMaxBuilt) +
@@ -242,14 +245,16 @@ class ChannelBuilder {
 
   void validate_keys() {
     if (!spec_.points.empty()) {
-      error("", "a channel has either points (with a curve type) or keys, not both");
+      error(ErrorKind::conflict, "",
+            "a channel has either points (with a curve type) or keys, not both");
     }
     if (!(std::isfinite(spec_.fps) && spec_.fps > 0.0)) {
-      error("", "fps = " + number(spec_.fps) + " must be a finite number > 0");
+      error(ErrorKind::range, "", "fps = " + number(spec_.fps) + " must be a finite number > 0");
     }
     if (spec_.wrap && !(std::isfinite(spec_.period) && spec_.period > 0.0)) {
-      error("/wrap", "wrapping needs a finite period (the animation length) > 0, got " +
-                         number(spec_.period));
+      error(
+          ErrorKind::range, "/wrap",
+          "wrapping needs a finite period (the animation length) > 0, got " + number(spec_.period));
     }
     period_in_domain();
     for (std::size_t i = 0; i < spec_.keys.size(); ++i) {
@@ -257,7 +262,7 @@ class ChannelBuilder {
       const std::string at = pointer("keys", i);
       auto finite = [&](const char* member, double x) {
         if (!std::isfinite(x)) {
-          error(at + "/" + member,
+          error(ErrorKind::range, at + "/" + member,
                 std::string(member) + " = " + number(x) + " is not a finite number");
           return false;
         }
@@ -268,7 +273,7 @@ class ChannelBuilder {
       if (k.v_in) {
         if (finite("v_in", *k.v_in)) in_domain(at + "/v_in", "v_in", *k.v_in);
         if (i == 0 && !spec_.wrap) {
-          error(at + "/v_in",
+          error(ErrorKind::conflict, at + "/v_in",
                 "the first key of a channel that does not wrap has no segment "
                 "arriving at it; v_in is allowed on its other keys, or on the "
                 "first key when the channel wraps");
@@ -278,29 +283,30 @@ class ChannelBuilder {
       for (const auto& [side, tangent] : sides) {
         if (tangent->rule != TangentRule::given) continue;
         if (!std::isfinite(tangent->slope)) {
-          error(at + "/" + side + "/slope",
+          error(ErrorKind::range, at + "/" + side + "/slope",
                 "slope = " + number(tangent->slope) + " is not a finite number");
         }
         if (tangent->width && !(std::isfinite(*tangent->width) && *tangent->width >= 0.0)) {
-          error(at + "/" + side + "/width",
+          error(ErrorKind::range, at + "/" + side + "/width",
                 "width = " + number(*tangent->width) + " must be a finite number ≥ 0 (seconds)");
         }
       }
       if (k.interp == Interp::slerp && !(k.arc >= 0.0 && k.arc <= kMaxArc)) {
-        error(at + "/arc", "arc = " + number(k.arc) + " must be an angle from 0 to " +
-                               number(kMaxArc) +
-                               " radians (within 1e-9 of π the two ends of "
-                               "a slerp are opposite and the arc between them has no "
-                               "direction)");
+        error(ErrorKind::range, at + "/arc",
+              "arc = " + number(k.arc) + " must be an angle from 0 to " + number(kMaxArc) +
+                  " radians (within 1e-9 of π the two ends of "
+                  "a slerp are opposite and the arc between them has no "
+                  "direction)");
       }
       if (is_easing(k.interp)) {
         if (k.interp == Interp::back) finite("back", k.back);
         if (k.interp == Interp::elastic) {
           if (finite("amplitude", k.amplitude) && k.amplitude < 0.0) {
-            error(at + "/amplitude", "amplitude = " + number(k.amplitude) + " must be ≥ 0");
+            error(ErrorKind::range, at + "/amplitude",
+                  "amplitude = " + number(k.amplitude) + " must be ≥ 0");
           }
           if (k.period && !(std::isfinite(*k.period) && *k.period > 0.0)) {
-            error(at + "/period",
+            error(ErrorKind::range, at + "/period",
                   "period = " + number(*k.period) + " must be a finite number > 0 (seconds)");
           }
         }
@@ -319,7 +325,7 @@ class ChannelBuilder {
     const std::size_t n = keys_.size() - 1;
     const double vscale = std::max({1.0, std::abs(first.v), std::abs(last.v)});
     if (std::abs(last.v - first.v) > 1e-12 * vscale) {
-      error(pointer("keys", n) + "/v",
+      error(ErrorKind::mismatch, pointer("keys", n) + "/v",
             "the closing key at t = " + number(last.t) + " (first t + duration) has v = " +
                 number(last.v) + " but the first key has v = " + number(first.v) +
                 "; a wrapped channel's closing key must repeat the first value");
@@ -337,7 +343,7 @@ class ChannelBuilder {
   void check_key_times() {
     for (std::size_t k = 1; k < keys_.size(); ++k) {
       if (!(keys_[k].t > keys_[k - 1].t)) {
-        error(pointer("keys", k) + "/t",
+        error(ErrorKind::order, pointer("keys", k) + "/t",
               "t = " + number(keys_[k].t) + " is not after the previous key's t = " +
                   number(keys_[k - 1].t) + "; keys must have strictly increasing t" +
                   (keys_[k].t == keys_[k - 1].t ? resolution_note(keys_[k].t) : ""));
@@ -346,13 +352,13 @@ class ChannelBuilder {
     if (spec_.wrap && errors_.empty() && keys_.size() > 1) {
       const double t0 = keys_.front().t, L = spec_.period;
       if (!(keys_.back().t - t0 < L)) {
-        error(pointer("keys", keys_.size() - 1) + "/t",
+        error(ErrorKind::order, pointer("keys", keys_.size() - 1) + "/t",
               "t = " + number(keys_.back().t) +
                   " is not within one period of the first key (t0 = " + number(t0) +
                   ", duration = " + number(L) +
                   "); a wrapped channel needs t_last − t_first < duration");
       } else if (std::string why = closing_problem(t0, keys_.back().t, L); !why.empty()) {
-        error("/wrap", why);
+        error(ErrorKind::range, "/wrap", why);
       }
     }
   }
@@ -455,19 +461,21 @@ class ChannelBuilder {
   // --- validation --------------------------------------------------------------------------
 
   void validate_options() {
-    if (spec_.points.empty()) error("/points", "needs at least one point [t, θ]");
+    if (spec_.points.empty())
+      error(ErrorKind::missing, "/points", "needs at least one point [t, θ]");
     for (std::size_t i = 0; i < spec_.points.size(); ++i) {
       for (int k = 0; k < 2; ++k) {
         const double x = spec_.points[i][k];
         if (!std::isfinite(x)) {
-          error(pointer("points", i) + "/" + std::to_string(k),
+          error(ErrorKind::range, pointer("points", i) + "/" + std::to_string(k),
                 std::string(k == 0 ? "t" : "θ") + " = " + number(x) + " is not a finite number");
         }
       }
     }
     if (spec_.wrap && !(std::isfinite(spec_.period) && spec_.period > 0.0)) {
-      error("/wrap", "wrapping needs a finite period (the animation length) > 0, got " +
-                         number(spec_.period));
+      error(
+          ErrorKind::range, "/wrap",
+          "wrapping needs a finite period (the animation length) > 0, got " + number(spec_.period));
     }
     for (std::size_t i = 0; i < spec_.points.size(); ++i) {
       for (int k = 0; k < 2; ++k) {
@@ -477,19 +485,22 @@ class ChannelBuilder {
     }
     period_in_domain();
     if (spec_.curve == CurveType::catmull_rom && !(spec_.tension >= 0.0 && spec_.tension <= 1.0)) {
-      error("/tension", "tension = " + number(spec_.tension) + " is outside 0..1");
+      error(ErrorKind::range, "/tension",
+            "tension = " + number(spec_.tension) + " is outside 0..1");
     }
     if (spec_.curve == CurveType::hermite && spec_.slope_rule == SlopeRule::given) {
       if (spec_.slopes.size() != spec_.points.size()) {
-        error("/slopes", "has " + std::to_string(spec_.slopes.size()) +
-                             " entries; hermite needs one slope per point (" +
-                             std::to_string(spec_.points.size()) + ")");
+        error(ErrorKind::mismatch, "/slopes",
+              "has " + std::to_string(spec_.slopes.size()) +
+                  " entries; hermite needs one slope per point (" +
+                  std::to_string(spec_.points.size()) + ")");
       }
       for (std::size_t i = 0; i < spec_.slopes.size(); ++i) {
         const KeySlope& s = spec_.slopes[i];
         if (!std::isfinite(s.in) || !std::isfinite(s.out)) {
-          error(pointer("slopes", i), "slope is not a finite number (in = " + number(s.in) +
-                                          ", out = " + number(s.out) + ")");
+          error(ErrorKind::range, pointer("slopes", i),
+                "slope is not a finite number (in = " + number(s.in) + ", out = " + number(s.out) +
+                    ")");
         }
       }
     }
@@ -505,7 +516,7 @@ class ChannelBuilder {
     const std::size_t n = pts_.size() - 1;
     const double vscale = std::max({1.0, std::abs(first.y), std::abs(last.y)});
     if (std::abs(last.y - first.y) > 1e-12 * vscale) {
-      error(pointer("points", n),
+      error(ErrorKind::mismatch, pointer("points", n),
             "the closing key at t = " + number(last.x) + " (first t + duration) has θ = " +
                 number(last.y) + " but the first key has θ = " + number(first.y) +
                 "; a wrapped channel's closing key must repeat the first value");
@@ -543,7 +554,7 @@ class ChannelBuilder {
     for (std::size_t k = 1; k < keys.size(); ++k) {
       const double prev = pts_[keys[k - 1]].x, t = pts_[keys[k]].x;
       if (!(t > prev)) {
-        error(pointer("points", keys[k]),
+        error(ErrorKind::order, pointer("points", keys[k]),
               "t = " + number(t) + " is not after the previous key's t = " + number(prev) +
                   "; keys must have strictly increasing t" + (t == prev ? resolution_note(t) : ""));
       }
@@ -553,12 +564,12 @@ class ChannelBuilder {
       // Handles of a bezier closing segment may lie anywhere; keys must fit in one period.
       const std::size_t last = keys.back();
       if (!(pts_[last].x - t0 < L)) {
-        error(pointer("points", last),
+        error(ErrorKind::order, pointer("points", last),
               "t = " + number(pts_[last].x) + " is not within one period of the first key (t0 = " +
                   number(t0) + ", duration = " + number(L) +
                   "); a wrapped channel needs t_last − t_first < duration");
       } else if (std::string why = closing_problem(t0, pts_[last].x, L); !why.empty()) {
-        error("/wrap", why);
+        error(ErrorKind::range, "/wrap", why);
       }
     }
   }
@@ -769,6 +780,7 @@ class ChannelBuilder {
         const bool backward = w.l1 < 0.0 || w.l2 < 0.0;
         const std::size_t at = source_[s] + (spec_.curve == CurveType::bezier ? 1 : 0);
         error(
+            ErrorKind::regression,
             spec_.key_form() ? pointer("keys", source_[s]) + "/out" : pointer("points", at),
             "segment " + std::to_string(s) + " (t = " + number(seg.t0()) + " to " +
                 number(seg.t1()) + ") " +

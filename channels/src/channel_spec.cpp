@@ -51,6 +51,10 @@ std::string_view closest_name(std::string_view name, std::span<const std::string
   return best;
 }
 
+static_assert(std::size(kErrorKindNames) == static_cast<std::size_t>(ErrorKind::io) + 1,
+              "one name per ErrorKind");
+std::string_view to_string(ErrorKind k) { return kErrorKindNames[static_cast<std::size_t>(k)]; }
+
 std::string_view to_string(CurveType c) { return kCurveNames[static_cast<std::size_t>(c)]; }
 std::string_view to_string(Extrapolation e) {
   return kExtrapolationNames[static_cast<std::size_t>(e)];

@@ -74,11 +74,11 @@ class TrackPreparer {
     const std::size_t n = component_count(track.type);
     if (track.type == ValueType::scalar) return;
     if (track.first >= specs_.size() || n > specs_.size() - track.first) {
-      error(pointer(track.first, ""), "the " + std::string(to_string(track.type)) + " track '" +
-                                          track.name + "' needs " + std::to_string(n) +
-                                          " component channels from channel " +
-                                          std::to_string(track.first) + ", but there are " +
-                                          std::to_string(specs_.size()) + " channels");
+      error(ErrorKind::missing, pointer(track.first, ""),
+            "the " + std::string(to_string(track.type)) + " track '" + track.name + "' needs " +
+                std::to_string(n) + " component channels from channel " +
+                std::to_string(track.first) + ", but there are " + std::to_string(specs_.size()) +
+                " channels");
       return;
     }
     const std::size_t before = errors_.size();
@@ -88,8 +88,8 @@ class TrackPreparer {
   }
 
  private:
-  void error(std::string where, std::string message) {
-    errors_.push_back({std::move(where), std::move(message)});
+  void error(ErrorKind kind, std::string where, std::string message) {
+    errors_.push_back({kind, std::move(where), std::move(message)});
   }
 
   void check_components(const Track& track, std::size_t n) {
@@ -97,9 +97,9 @@ class TrackPreparer {
     for (std::size_t c = 0; c < n; ++c) {
       const ChannelSpec& s = specs_[track.first + c];
       if (!s.key_form() || !s.points.empty()) {
-        error(pointer(track.first + c, ""), "component '" + s.name + "' of the track '" +
-                                                track.name +
-                                                "' must be a key-form channel (keys, not points)");
+        error(ErrorKind::conflict, pointer(track.first + c, ""),
+              "component '" + s.name + "' of the track '" + track.name +
+                  "' must be a key-form channel (keys, not points)");
         return;
       }
     }
@@ -108,22 +108,22 @@ class TrackPreparer {
       const std::size_t at = track.first + c;
       const std::string what = "component '" + s.name + "' of the track '" + track.name + "'";
       if (std::string d = spec_difference(first, s); !d.empty()) {
-        error(pointer(at, "/" + d), what + " differs from component '" + first.name + "' in \"" +
-                                        d +
-                                        "\"; every component of a track has "
-                                        "the same options");
+        error(ErrorKind::mismatch, pointer(at, "/" + d),
+              what + " differs from component '" + first.name + "' in \"" + d +
+                  "\"; every component of a track has "
+                  "the same options");
         return;
       }
       if (s.keys.size() != first.keys.size()) {
-        error(pointer(at, "/keys"), what + " has " + std::to_string(s.keys.size()) +
-                                        " keys but component '" + first.name + "' has " +
-                                        std::to_string(first.keys.size()) +
-                                        "; every component of a track has the same keys");
+        error(ErrorKind::mismatch, pointer(at, "/keys"),
+              what + " has " + std::to_string(s.keys.size()) + " keys but component '" +
+                  first.name + "' has " + std::to_string(first.keys.size()) +
+                  "; every component of a track has the same keys");
         return;
       }
       for (std::size_t k = 0; k < s.keys.size(); ++k) {
         if (std::string d = key_difference(first.keys[k], s.keys[k]); !d.empty()) {
-          error(key_pointer(at, k, d),
+          error(ErrorKind::mismatch, key_pointer(at, k, d),
                 what + " differs from component '" + first.name + "' in key " + std::to_string(k) +
                     "'s \"" + d +
                     "\"; the components of a track share "
@@ -159,7 +159,7 @@ class TrackPreparer {
                                                             {"post", first.post}};
       for (const auto& [side, mode] : ends) {
         if (mode == Extrapolation::linear || mode == Extrapolation::cycle_offset) {
-          error(pointer(track.first, std::string("/") + side),
+          error(ErrorKind::conflict, pointer(track.first, std::string("/") + side),
                 "the quaternion track '" + track.name + "' has " + side + " = \"" +
                     std::string(to_string(mode)) +
                     "\": a quaternion track cannot extrapolate linearly; use hold, cycle or "
@@ -179,7 +179,7 @@ class TrackPreparer {
         if (std::isnan(len)) {
           finite = false;
         } else if (len == 0.0) {
-          error(key_pointer(track.first, k, in ? "v_in" : "v"),
+          error(ErrorKind::range, key_pointer(track.first, k, in ? "v_in" : "v"),
                 "a quaternion key of zero length (track '" + track.name +
                     "'): a rotation needs a quaternion [x, y, z, w] other than [0, 0, 0, 0]");
           finite = false;

@@ -50,7 +50,7 @@ std::optional<LoadedScene> load_and_build(const std::string& path, const GltfOpt
   for (const SceneError& e : errors) std::cerr << e.format() << '\n';
   if (errors.empty()) {
     print_error(path + ": cannot load the scene");
-    errors.push_back(SceneError{file, 0, 0, "", "cannot load the scene"});
+    errors.push_back(SceneError{ErrorKind::io, file, 0, 0, "", "cannot load the scene"});
   }
   if (errors_out != nullptr) *errors_out = std::move(errors);
   return std::nullopt;

@@ -22,9 +22,9 @@ class ErrorSink {
       : errors_(errors), file_(file), max_errors_(max_errors == 0 ? 1 : max_errors) {}
 
   // An error at a JSON pointer ("" for the whole file).
-  void at(std::string_view pointer, std::string_view message);
-  // A JSON syntax error at a line and column.
-  void at_line(std::size_t line, std::size_t column, std::string_view message);
+  void at(ErrorKind kind, std::string_view pointer, std::string_view message);
+  // An error of the text at a line and column (a syntax error, the nesting limit).
+  void at_line(ErrorKind kind, std::size_t line, std::size_t column, std::string_view message);
   // True once max_errors were reported: callers stop looking for more.
   bool stopped() const { return stopped_; }
   // Errors reported through this sink, counting those dropped after the stop.

@@ -175,7 +175,7 @@ std::optional<Container> read_container(std::string_view bytes, ErrorSink& sink)
       ++i;
     }
     if (i >= bytes.size() || bytes[i] != '{') {
-      sink.at("", "not glTF: neither the glb magic \"glTF\" nor a JSON object");
+      sink.at(ErrorKind::syntax, "", "not glTF: neither the glb magic \"glTF\" nor a JSON object");
       return std::nullopt;
     }
     c.json = bytes.substr(i);
@@ -183,35 +183,39 @@ std::optional<Container> read_container(std::string_view bytes, ErrorSink& sink)
   }
   c.binary = true;
   if (bytes.size() < 12) {
-    sink.at("",
+    sink.at(ErrorKind::syntax, "",
             "truncated glb: " + std::to_string(bytes.size()) + " bytes, the header alone has 12");
     return std::nullopt;
   }
   const std::uint32_t version = read_u32(bytes, 4);
   const std::uint32_t length = read_u32(bytes, 8);
   if (version != 2) {
-    sink.at("", "glb version " + std::to_string(version) + ": only version 2 is read");
+    sink.at(ErrorKind::unsupported, "",
+            "glb version " + std::to_string(version) + ": only version 2 is read");
     return std::nullopt;
   }
   if (length > bytes.size()) {
-    sink.at("", "truncated glb: the header gives a length of " + std::to_string(length) +
-                    " bytes, the file has " + std::to_string(bytes.size()));
+    sink.at(ErrorKind::syntax, "",
+            "truncated glb: the header gives a length of " + std::to_string(length) +
+                " bytes, the file has " + std::to_string(bytes.size()));
     return std::nullopt;
   }
   if (length < bytes.size()) {
-    sink.at("", "wrong glb length: the header gives " + std::to_string(length) +
-                    " bytes, the file has " + std::to_string(bytes.size()));
+    sink.at(ErrorKind::syntax, "",
+            "wrong glb length: the header gives " + std::to_string(length) +
+                " bytes, the file has " + std::to_string(bytes.size()));
     return std::nullopt;
   }
   if (length < 20) {
-    sink.at("", "truncated glb: no JSON chunk after the 12-byte header");
+    sink.at(ErrorKind::syntax, "", "truncated glb: no JSON chunk after the 12-byte header");
     return std::nullopt;
   }
   const std::uint32_t json_length = read_u32(bytes, 12);
   const std::uint32_t json_type = read_u32(bytes, 16);
   if (json_type != kChunkJson) {
     sink.at(
-        "", "wrong glb chunk: the first chunk must be JSON (0x4E4F534A), got 0x" + [&] {
+        ErrorKind::syntax, "",
+        "wrong glb chunk: the first chunk must be JSON (0x4E4F534A), got 0x" + [&] {
           char b[16];
           std::snprintf(b, sizeof b, "%08X", json_type);
           return std::string(b);
@@ -219,33 +223,38 @@ std::optional<Container> read_container(std::string_view bytes, ErrorSink& sink)
     return std::nullopt;
   }
   if (json_length == 0 || json_length > length - 20) {
-    sink.at("", "wrong glb chunk length: the JSON chunk claims " + std::to_string(json_length) +
-                    " bytes, " + std::to_string(length - 20) + " follow its header");
+    sink.at(ErrorKind::syntax, "",
+            "wrong glb chunk length: the JSON chunk claims " + std::to_string(json_length) +
+                " bytes, " + std::to_string(length - 20) + " follow its header");
     return std::nullopt;
   }
   if (json_length % 4 != 0) {
-    sink.at("", "wrong glb chunk length: the JSON chunk's " + std::to_string(json_length) +
-                    " bytes are not a multiple of 4 (chunks end on a 4-byte boundary)");
+    sink.at(ErrorKind::syntax, "",
+            "wrong glb chunk length: the JSON chunk's " + std::to_string(json_length) +
+                " bytes are not a multiple of 4 (chunks end on a 4-byte boundary)");
     return std::nullopt;
   }
   c.json = bytes.substr(20, json_length);
   const std::size_t at = 20 + static_cast<std::size_t>(json_length);
   if (at < length) {
     if (length - at < 8) {
-      sink.at("", "truncated glb: " + std::to_string(length - at) +
-                      " bytes after the JSON chunk, a chunk header has 8");
+      sink.at(ErrorKind::syntax, "",
+              "truncated glb: " + std::to_string(length - at) +
+                  " bytes after the JSON chunk, a chunk header has 8");
       return std::nullopt;
     }
     const std::uint32_t bin_length = read_u32(bytes, at);
     const std::uint32_t bin_type = read_u32(bytes, at + 4);
     if (bin_type != kChunkBin) {
-      sink.at("", "wrong glb chunk: the chunk after the JSON chunk must be BIN (0x004E4942)");
+      sink.at(ErrorKind::syntax, "",
+              "wrong glb chunk: the chunk after the JSON chunk must be BIN (0x004E4942)");
       return std::nullopt;
     }
     if (bin_length > length - at - 8 || bin_length < 4 || bin_length % 4 != 0) {
-      sink.at("", "wrong glb chunk length: the BIN chunk claims " + std::to_string(bin_length) +
-                      " bytes, " + std::to_string(length - at - 8) +
-                      " follow its header (a multiple of 4, at least 4)");
+      sink.at(ErrorKind::syntax, "",
+              "wrong glb chunk length: the BIN chunk claims " + std::to_string(bin_length) +
+                  " bytes, " + std::to_string(length - at - 8) +
+                  " follow its header (a multiple of 4, at least 4)");
       return std::nullopt;
     }
     c.has_bin = true;
@@ -433,7 +442,7 @@ bool harmless_extension(std::string_view name) {
 bool check_json(const nlohmann::json& root, const Container& c, const std::string& base_dir,
                 const LoadLimits& limits, FileAccess& access, ErrorSink& sink) {
   if (!root.is_object()) {
-    sink.at("", "a glTF file is a JSON object");
+    sink.at(ErrorKind::type, "", "a glTF file is a JSON object");
     return false;
   }
   const std::size_t before = sink.count();
@@ -442,7 +451,7 @@ bool check_json(const nlohmann::json& root, const Container& c, const std::strin
     for (std::size_t i = 0; i < required->size(); ++i) {
       const nlohmann::json& name = (*required)[i];
       if (name.is_string() && !harmless_extension(name.get_ref<const std::string&>())) {
-        sink.at("/extensionsRequired/" + std::to_string(i),
+        sink.at(ErrorKind::unsupported, "/extensionsRequired/" + std::to_string(i),
                 "the file requires the extension " + in_quotes(name.get_ref<const std::string&>()) +
                     ", which this reader does not support");
       }
@@ -464,13 +473,15 @@ bool check_json(const nlohmann::json& root, const Container& c, const std::strin
       const auto uri_member = b.find("uri");
       if (uri_member == b.end() || !uri_member->is_string()) {
         if (!c.binary || i != 0) {
-          sink.at(at, "the buffer has no \"uri\" (only a glb's first buffer is its BIN chunk)");
+          sink.at(ErrorKind::missing, at,
+                  "the buffer has no \"uri\" (only a glb's first buffer is its BIN chunk)");
         } else if (!c.has_bin) {
-          sink.at(at, "the buffer has no \"uri\" and the glb has no BIN chunk");
+          sink.at(ErrorKind::missing, at, "the buffer has no \"uri\" and the glb has no BIN chunk");
         } else if (*length > c.bin_size) {
-          sink.at(at + "/byteLength", "byteLength " + std::to_string(*length) +
-                                          " is more than the glb's BIN chunk of " +
-                                          std::to_string(c.bin_size) + " bytes");
+          sink.at(ErrorKind::range, at + "/byteLength",
+                  "byteLength " + std::to_string(*length) +
+                      " is more than the glb's BIN chunk of " + std::to_string(c.bin_size) +
+                      " bytes");
         }
         continue;
       }
@@ -480,52 +491,53 @@ bool check_json(const nlohmann::json& root, const Container& c, const std::strin
         for (const std::string_view prefix : kBufferDataPrefixes) {
           if (std::string_view(uri).starts_with(prefix)) {
             size = base64_size(std::string_view(uri).substr(prefix.size()));
-            if (!size) sink.at(at + "/uri", "the data URI is not valid base64");
+            if (!size) sink.at(ErrorKind::syntax, at + "/uri", "the data URI is not valid base64");
             break;
           }
         }
         if (!size) {
           if (sink.count() == before) {
-            sink.at(at + "/uri",
+            sink.at(ErrorKind::unsupported, at + "/uri",
                     "a buffer's data URI must be \"data:application/octet-stream;base64,\" or "
                     "\"data:application/gltf-buffer;base64,\"");
           }
           continue;
         }
         if (*size < *length) {
-          sink.at(at + "/uri", "the data URI holds " + std::to_string(*size) +
-                                   " bytes, byteLength is " + std::to_string(*length));
+          sink.at(ErrorKind::mismatch, at + "/uri",
+                  "the data URI holds " + std::to_string(*size) + " bytes, byteLength is " +
+                      std::to_string(*length));
         }
         continue;
       }
       const std::string decoded = percent_decoded(uri);
       const std::string why = refused_uri(decoded);
       if (!why.empty()) {
-        sink.at(at + "/uri", "refused " + in_quotes(uri) + ": " + why);
+        sink.at(ErrorKind::unsupported, at + "/uri", "refused " + in_quotes(uri) + ": " + why);
         continue;
       }
       const std::string path = joined_path(base_dir, decoded);
       std::error_code ec;
       if (!std::filesystem::is_regular_file(path, ec)) {
-        sink.at(at + "/uri",
+        sink.at(ErrorKind::io, at + "/uri",
                 "cannot read the buffer file " + in_quotes(path) + ": " +
                     (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file"));
         continue;
       }
       const auto size = std::filesystem::file_size(path, ec);
       if (ec) {
-        sink.at(at + "/uri",
+        sink.at(ErrorKind::io, at + "/uri",
                 "cannot read the buffer file " + in_quotes(path) + ": " + ec.message());
         continue;
       }
       if (size < *length) {
-        sink.at(at + "/byteLength", "byteLength " + std::to_string(*length) + " but " +
-                                        in_quotes(path) + " has " + std::to_string(size) +
-                                        " bytes");
+        sink.at(ErrorKind::mismatch, at + "/byteLength",
+                "byteLength " + std::to_string(*length) + " but " + in_quotes(path) + " has " +
+                    std::to_string(size) + " bytes");
         continue;
       }
       if (*length > limits.max_file_bytes) {
-        sink.at(at + "/byteLength",
+        sink.at(ErrorKind::limit, at + "/byteLength",
                 "a buffer of " + std::to_string(*length) + " bytes is over the limit of " +
                     std::to_string(limits.max_file_bytes) + " (LoadLimits::max_file_bytes)");
         continue;
@@ -546,8 +558,9 @@ bool check_json(const nlohmann::json& root, const Container& c, const std::strin
       const auto n = json_index(*byte_length);
       if (!b || !n) continue;
       if (*b >= buffer_lengths.size()) {
-        sink.at(at + "/buffer", "buffer " + std::to_string(*b) + " does not exist (the file has " +
-                                    std::to_string(buffer_lengths.size()) + ")");
+        sink.at(ErrorKind::missing, at + "/buffer",
+                "buffer " + std::to_string(*b) + " does not exist (the file has " +
+                    std::to_string(buffer_lengths.size()) + ")");
         continue;
       }
       std::size_t offset = 0;
@@ -559,9 +572,10 @@ bool check_json(const nlohmann::json& root, const Container& c, const std::strin
       }
       const auto& length = buffer_lengths[*b];
       if (length && (offset > *length || *n > *length - offset)) {
-        sink.at(at, "bytes " + std::to_string(offset) + ".." + std::to_string(offset + *n) +
-                        " lie outside buffer " + std::to_string(*b) + " of " +
-                        std::to_string(*length) + " bytes");
+        sink.at(ErrorKind::range, at,
+                "bytes " + std::to_string(offset) + ".." + std::to_string(offset + *n) +
+                    " lie outside buffer " + std::to_string(*b) + " of " + std::to_string(*length) +
+                    " bytes");
       }
     }
   }
@@ -584,11 +598,11 @@ class Reader {
     const std::size_t n = type_components(a.type);
     const std::size_t size = component_size(a.componentType);
     if (n == 0 || size == 0) {
-      sink_.at(at, "unknown accessor type or component type");
+      sink_.at(ErrorKind::unsupported, at, "unknown accessor type or component type");
       return std::nullopt;
     }
     if (a.count == 0) {
-      sink_.at(at + "/count", "an accessor has at least one element");
+      sink_.at(ErrorKind::range, at + "/count", "an accessor has at least one element");
       return std::nullopt;
     }
     const std::size_t element = n * size;
@@ -601,7 +615,7 @@ class Reader {
       if (view.byteStride != 0) {
         stride = view.byteStride;
         if (stride < element) {
-          sink_.at("/bufferViews/" + std::to_string(a.bufferView) + "/byteStride",
+          sink_.at(ErrorKind::range, "/bufferViews/" + std::to_string(a.bufferView) + "/byteStride",
                    "byteStride " + std::to_string(stride) + " is less than the " +
                        std::to_string(element) + "-byte elements of accessor " +
                        std::to_string(index));
@@ -611,11 +625,12 @@ class Reader {
       // count ≥ 1; the product cannot overflow once count ≤ the view's bytes.
       if (a.byteOffset > bytes->size() || a.count > bytes->size() ||
           (a.count - 1) * stride + element > bytes->size() - a.byteOffset) {
-        sink_.at(at, std::to_string(a.count) + " elements of " + std::to_string(element) +
-                         " bytes from byteOffset " + std::to_string(a.byteOffset) + " (stride " +
-                         std::to_string(stride) + ") lie outside buffer view " +
-                         std::to_string(a.bufferView) + " of " + std::to_string(bytes->size()) +
-                         " bytes");
+        sink_.at(ErrorKind::range, at,
+                 std::to_string(a.count) + " elements of " + std::to_string(element) +
+                     " bytes from byteOffset " + std::to_string(a.byteOffset) + " (stride " +
+                     std::to_string(stride) + ") lie outside buffer view " +
+                     std::to_string(a.bufferView) + " of " + std::to_string(bytes->size()) +
+                     " bytes");
         return std::nullopt;
       }
       out.resize(a.count * n);
@@ -627,11 +642,12 @@ class Reader {
       }
     } else {
       if (!a.sparse.isSparse) {
-        sink_.at(at, "the accessor has neither a bufferView nor sparse values");
+        sink_.at(ErrorKind::missing, at, "the accessor has neither a bufferView nor sparse values");
         return std::nullopt;
       }
       if (a.count > max_values()) {
-        sink_.at(at + "/count", "count " + std::to_string(a.count) + " is over the limit");
+        sink_.at(ErrorKind::limit, at + "/count",
+                 "count " + std::to_string(a.count) + " is over the limit");
         return std::nullopt;
       }
       out.assign(a.count * n, 0.0);
@@ -647,24 +663,26 @@ class Reader {
   std::optional<std::span<const unsigned char>> view_bytes(std::size_t index,
                                                            const std::string& used_at) {
     if (index >= model_.bufferViews.size()) {
-      sink_.at(used_at, "buffer view " + std::to_string(index) + " does not exist (the file has " +
-                            std::to_string(model_.bufferViews.size()) + ")");
+      sink_.at(ErrorKind::missing, used_at,
+               "buffer view " + std::to_string(index) + " does not exist (the file has " +
+                   std::to_string(model_.bufferViews.size()) + ")");
       return std::nullopt;
     }
     const tinygltf::BufferView& v = model_.bufferViews[index];
     const std::string at = "/bufferViews/" + std::to_string(index);
     if (v.buffer < 0 || static_cast<std::size_t>(v.buffer) >= model_.buffers.size()) {
-      sink_.at(at + "/buffer", "buffer " + std::to_string(v.buffer) +
-                                   " does not exist (the file has " +
-                                   std::to_string(model_.buffers.size()) + ")");
+      sink_.at(ErrorKind::missing, at + "/buffer",
+               "buffer " + std::to_string(v.buffer) + " does not exist (the file has " +
+                   std::to_string(model_.buffers.size()) + ")");
       return std::nullopt;
     }
     const std::vector<unsigned char>& data =
         model_.buffers[static_cast<std::size_t>(v.buffer)].data;
     if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset) {
-      sink_.at(at, "bytes " + std::to_string(v.byteOffset) + ".." +
-                       std::to_string(v.byteOffset + v.byteLength) + " lie outside buffer " +
-                       std::to_string(v.buffer) + " of " + std::to_string(data.size()) + " bytes");
+      sink_.at(ErrorKind::range, at,
+               "bytes " + std::to_string(v.byteOffset) + ".." +
+                   std::to_string(v.byteOffset + v.byteLength) + " lie outside buffer " +
+                   std::to_string(v.buffer) + " of " + std::to_string(data.size()) + " bytes");
       return std::nullopt;
     }
     return std::span<const unsigned char>(data.data() + v.byteOffset, v.byteLength);
@@ -674,22 +692,22 @@ class Reader {
                   std::size_t size, std::vector<double>& out) {
     const auto& s = a.sparse;
     if (s.count < 1 || static_cast<std::size_t>(s.count) > a.count) {
-      sink_.at(at + "/sparse/count", "sparse count " + std::to_string(s.count) +
-                                         " must be between 1 and the accessor's count " +
-                                         std::to_string(a.count));
+      sink_.at(ErrorKind::range, at + "/sparse/count",
+               "sparse count " + std::to_string(s.count) +
+                   " must be between 1 and the accessor's count " + std::to_string(a.count));
       return false;
     }
     const std::size_t count = static_cast<std::size_t>(s.count);
     const int itype = s.indices.componentType;
     if (itype != kUnsignedByte && itype != kUnsignedShort && itype != kUnsignedInt) {
-      sink_.at(at + "/sparse/indices/componentType",
+      sink_.at(ErrorKind::unsupported, at + "/sparse/indices/componentType",
                "sparse indices must be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT, got " +
                    component_type_name(itype));
       return false;
     }
     if (s.indices.bufferView < 0 || s.values.bufferView < 0 || s.indices.byteOffset < 0 ||
         s.values.byteOffset < 0) {
-      sink_.at(at + "/sparse", "a sparse bufferView or byteOffset is negative");
+      sink_.at(ErrorKind::range, at + "/sparse", "a sparse bufferView or byteOffset is negative");
       return false;
     }
     const auto ibytes = view_bytes(static_cast<std::size_t>(s.indices.bufferView),
@@ -698,10 +716,10 @@ class Reader {
     const std::size_t isize = component_size(itype);
     const std::size_t ioffset = static_cast<std::size_t>(s.indices.byteOffset);
     if (ioffset > ibytes->size() || count * isize > ibytes->size() - ioffset) {
-      sink_.at(at + "/sparse/indices", std::to_string(count) + " indices from byteOffset " +
-                                           std::to_string(ioffset) + " lie outside buffer view " +
-                                           std::to_string(s.indices.bufferView) + " of " +
-                                           std::to_string(ibytes->size()) + " bytes");
+      sink_.at(ErrorKind::range, at + "/sparse/indices",
+               std::to_string(count) + " indices from byteOffset " + std::to_string(ioffset) +
+                   " lie outside buffer view " + std::to_string(s.indices.bufferView) + " of " +
+                   std::to_string(ibytes->size()) + " bytes");
       return false;
     }
     const auto vbytes =
@@ -710,10 +728,10 @@ class Reader {
     const std::size_t voffset = static_cast<std::size_t>(s.values.byteOffset);
     const std::size_t element = n * size;
     if (voffset > vbytes->size() || count * element > vbytes->size() - voffset) {
-      sink_.at(at + "/sparse/values", std::to_string(count) + " values from byteOffset " +
-                                          std::to_string(voffset) + " lie outside buffer view " +
-                                          std::to_string(s.values.bufferView) + " of " +
-                                          std::to_string(vbytes->size()) + " bytes");
+      sink_.at(ErrorKind::range, at + "/sparse/values",
+               std::to_string(count) + " values from byteOffset " + std::to_string(voffset) +
+                   " lie outside buffer view " + std::to_string(s.values.bufferView) + " of " +
+                   std::to_string(vbytes->size()) + " bytes");
       return false;
     }
     std::size_t previous = 0;
@@ -721,7 +739,7 @@ class Reader {
       const std::size_t index = read_index(ibytes->data() + ioffset + k * isize, itype);
       if (index >= a.count || (k > 0 && index <= previous)) {
         sink_.at(
-            at + "/sparse/indices",
+            index >= a.count ? ErrorKind::range : ErrorKind::order, at + "/sparse/indices",
             "index " + std::to_string(k) + " (" + std::to_string(index) + ") " +
                 (index >= a.count ? "is not below the accessor's count " + std::to_string(a.count)
                                   : "is not after the previous index " + std::to_string(previous)) +
@@ -799,7 +817,7 @@ std::optional<std::size_t> pick_animation(const tinygltf::Model& model, const st
                                           ErrorSink& sink) {
   const std::size_t count = model.animations.size();
   if (count == 0) {
-    sink.at("", "the file has no animation");
+    sink.at(ErrorKind::missing, "", "the file has no animation");
     return std::nullopt;
   }
   if (wanted.empty()) return 0;
@@ -817,12 +835,13 @@ std::optional<std::size_t> pick_animation(const tinygltf::Model& model, const st
     names += std::to_string(i) + " " +
              (model.animations[i].name.empty() ? "(unnamed)" : in_quotes(model.animations[i].name));
   }
-  sink.at("/animations",
+  sink.at(ErrorKind::unknown_name, "/animations",
           "no animation named or numbered " + in_quotes(wanted) + "; the file has " + names);
   return std::nullopt;
 }
 
-// tinygltf's messages, one located error per line.
+// tinygltf's messages, one located error per line: each says how the file fails to be glTF,
+// which is a syntax error of the format.
 void report_lines(const std::string& text, std::string_view prefix, ErrorSink& sink,
                   bool skip_images) {
   std::size_t start = 0;
@@ -836,7 +855,8 @@ void report_lines(const std::string& text, std::string_view prefix, ErrorSink& s
     const bool image = line.find("image") != std::string::npos ||
                        line.find("Image") != std::string::npos ||
                        line.starts_with("File not found");
-    if (!line.empty() && !(skip_images && image)) sink.at("", std::string(prefix) + line);
+    if (!line.empty() && !(skip_images && image))
+      sink.at(ErrorKind::syntax, "", std::string(prefix) + line);
     start = end + 1;
   }
 }
@@ -872,9 +892,9 @@ class Mapper {
       if (channel.target_node < 0) continue;  // no node: the specification ignores the channel
       const auto node = static_cast<std::size_t>(channel.target_node);
       if (node >= model_.nodes.size()) {
-        sink_.at(cat + "/target/node", "node " + std::to_string(node) +
-                                           " does not exist (the file has " +
-                                           std::to_string(model_.nodes.size()) + ")");
+        sink_.at(ErrorKind::missing, cat + "/target/node",
+                 "node " + std::to_string(node) + " does not exist (the file has " +
+                     std::to_string(model_.nodes.size()) + ")");
         continue;
       }
       std::optional<Path> path;
@@ -882,27 +902,30 @@ class Mapper {
         if (channel.target_path == kPaths[p].name) path = static_cast<Path>(p);
       }
       if (!path) {
-        sink_.at(cat + "/target/path", "unknown path " + in_quotes(channel.target_path) +
-                                           " (translation, rotation, scale or weights)");
+        sink_.at(ErrorKind::unknown_name, cat + "/target/path",
+                 "unknown path " + in_quotes(channel.target_path) +
+                     " (translation, rotation, scale or weights)");
         continue;
       }
       if (!targets.insert({node, channel.target_path}).second) {
-        sink_.at(cat + "/target", "node " + std::to_string(node) + "'s " + channel.target_path +
-                                      " is animated by an earlier channel already");
+        sink_.at(ErrorKind::duplicate, cat + "/target",
+                 "node " + std::to_string(node) + "'s " + channel.target_path +
+                     " is animated by an earlier channel already");
         continue;
       }
       if (channel.sampler < 0 ||
           static_cast<std::size_t>(channel.sampler) >= animation.samplers.size()) {
-        sink_.at(cat + "/sampler", "sampler " + std::to_string(channel.sampler) +
-                                       " does not exist (the animation has " +
-                                       std::to_string(animation.samplers.size()) + ")");
+        sink_.at(ErrorKind::missing, cat + "/sampler",
+                 "sampler " + std::to_string(channel.sampler) +
+                     " does not exist (the animation has " +
+                     std::to_string(animation.samplers.size()) + ")");
         continue;
       }
       std::size_t targets_count = 1;
       if (*path == Path::weights) {
         const auto n = morph_targets(model_, model_.nodes[node]);
         if (!n) {
-          sink_.at(cat + "/target/node",
+          sink_.at(ErrorKind::conflict, cat + "/target/node",
                    "weights animate a node whose mesh has morph targets; node " +
                        std::to_string(node) + " has none");
           continue;
@@ -918,7 +941,8 @@ class Mapper {
     }
     if (sink_.count() != before) return std::nullopt;
     if (scene.channels.empty()) {
-      sink_.at(at + "/channels", "the animation has no channel that targets a node");
+      sink_.at(ErrorKind::missing, at + "/channels",
+               "the animation has no channel that targets a node");
       return std::nullopt;
     }
     scene.duration = last > 0.0 ? last : 1.0 / scene.fps;
@@ -937,8 +961,9 @@ class Mapper {
       out.interp = Interp::hermite;
       out.cubic = true;
     } else {
-      sink_.at(at + "/interpolation", "unknown interpolation " + in_quotes(s.interpolation) +
-                                          " (LINEAR, STEP or CUBICSPLINE)");
+      sink_.at(
+          ErrorKind::unknown_name, at + "/interpolation",
+          "unknown interpolation " + in_quotes(s.interpolation) + " (LINEAR, STEP or CUBICSPLINE)");
       return std::nullopt;
     }
     // Input: SCALAR FLOAT times, finite, non-negative, strictly increasing.
@@ -946,14 +971,15 @@ class Mapper {
     if (!input) return std::nullopt;
     const tinygltf::Accessor& in = model_.accessors[*input];
     if (in.type != TINYGLTF_TYPE_SCALAR || in.componentType != kFloat) {
-      sink_.at(at + "/input", "key times are a SCALAR FLOAT accessor; accessor " +
-                                  std::to_string(*input) + " is " + type_name(in.type) + " " +
-                                  component_type_name(in.componentType));
+      sink_.at(ErrorKind::type, at + "/input",
+               "key times are a SCALAR FLOAT accessor; accessor " + std::to_string(*input) +
+                   " is " + type_name(in.type) + " " + component_type_name(in.componentType));
       return std::nullopt;
     }
     if (in.count > limits_.max_points) {
-      sink_.at(at + "/input", std::to_string(in.count) + " keys are over the limit of " +
-                                  std::to_string(limits_.max_points) + " (LoadLimits::max_points)");
+      sink_.at(ErrorKind::limit, at + "/input",
+               std::to_string(in.count) + " keys are over the limit of " +
+                   std::to_string(limits_.max_points) + " (LoadLimits::max_points)");
       return std::nullopt;
     }
     auto times = reader_.read(*input);
@@ -961,26 +987,28 @@ class Mapper {
     for (std::size_t k = 0; k < times->size(); ++k) {
       const double t = (*times)[k];
       if (!std::isfinite(t)) {
-        sink_.at(at + "/input",
+        sink_.at(ErrorKind::range, at + "/input",
                  "time " + std::to_string(k) + " is " + number(t) + ": key times must be finite");
         return std::nullopt;
       }
       if (t < 0.0) {
-        sink_.at(at + "/input", "time " + std::to_string(k) + " is " + number(t) +
-                                    ": key times must not be negative");
+        sink_.at(
+            ErrorKind::range, at + "/input",
+            "time " + std::to_string(k) + " is " + number(t) + ": key times must not be negative");
         return std::nullopt;
       }
       if (k > 0 && !(t > (*times)[k - 1])) {
-        sink_.at(at + "/input", "time " + std::to_string(k) + " (" + number(t) +
-                                    ") is not after time " + std::to_string(k - 1) + " (" +
-                                    number((*times)[k - 1]) +
-                                    "): key times must be strictly increasing");
+        sink_.at(ErrorKind::order, at + "/input",
+                 "time " + std::to_string(k) + " (" + number(t) + ") is not after time " +
+                     std::to_string(k - 1) + " (" + number((*times)[k - 1]) +
+                     "): key times must be strictly increasing");
         return std::nullopt;
       }
     }
     if (out.cubic && times->size() < 2) {
-      sink_.at(at + "/input", "CUBICSPLINE needs at least two keys, the sampler has " +
-                                  std::to_string(times->size()));
+      sink_.at(
+          ErrorKind::missing, at + "/input",
+          "CUBICSPLINE needs at least two keys, the sampler has " + std::to_string(times->size()));
       return std::nullopt;
     }
     out.times = std::move(*times);
@@ -991,34 +1019,34 @@ class Mapper {
     const PathInfo& info = kPaths[static_cast<std::size_t>(path)];
     if (o.type != info.accessor_type) {
       if (path == Path::rotation && o.type == TINYGLTF_TYPE_VEC3) {
-        sink_.at(at + "/output",
+        sink_.at(ErrorKind::type, at + "/output",
                  "a rotation has 4 components (a quaternion x, y, z, w), "
                  "accessor " +
                      std::to_string(*output) + " is VEC3");
       } else {
-        sink_.at(at + "/output", std::string(info.name) + " needs a " +
-                                     type_name(info.accessor_type) + " accessor, accessor " +
-                                     std::to_string(*output) + " is " + type_name(o.type));
+        sink_.at(ErrorKind::type, at + "/output",
+                 std::string(info.name) + " needs a " + type_name(info.accessor_type) +
+                     " accessor, accessor " + std::to_string(*output) + " is " + type_name(o.type));
       }
       return std::nullopt;
     }
     if (!allowed_component_type(path, o.componentType)) {
-      sink_.at(at + "/output", std::string(info.name) + " values are " + allowed_names(path) +
-                                   "; accessor " + std::to_string(*output) + " is " +
-                                   component_type_name(o.componentType));
+      sink_.at(ErrorKind::type, at + "/output",
+               std::string(info.name) + " values are " + allowed_names(path) + "; accessor " +
+                   std::to_string(*output) + " is " + component_type_name(o.componentType));
       return std::nullopt;
     }
     if (o.componentType != kFloat && !o.normalized) {
-      sink_.at(at + "/output", "accessor " + std::to_string(*output) + " holds " +
-                                   component_type_name(o.componentType) +
-                                   " without \"normalized\": true, which " +
-                                   std::string(info.name) + " values need");
+      sink_.at(ErrorKind::unsupported, at + "/output",
+               "accessor " + std::to_string(*output) + " holds " +
+                   component_type_name(o.componentType) + " without \"normalized\": true, which " +
+                   std::string(info.name) + " values need");
       return std::nullopt;
     }
     const std::size_t per_key = (out.cubic ? 3 : 1) * targets_count;
     const std::size_t expected = out.times.size() * per_key;
     if (o.count != expected) {
-      sink_.at(at + "/output",
+      sink_.at(ErrorKind::mismatch, at + "/output",
                std::to_string(o.count) + " output elements for " +
                    std::to_string(out.times.size()) + " key times; expected " +
                    std::to_string(expected) + " (" + std::to_string(out.times.size()) +
@@ -1030,7 +1058,7 @@ class Mapper {
       return std::nullopt;
     }
     if (expected * type_components(o.type) > reader_.max_values()) {
-      sink_.at(at + "/output", "too many output values");
+      sink_.at(ErrorKind::limit, at + "/output", "too many output values");
       return std::nullopt;
     }
     auto values = reader_.read(*output);
@@ -1038,9 +1066,9 @@ class Mapper {
     const std::size_t n = type_components(o.type);
     for (std::size_t k = 0; k < values->size(); ++k) {
       if (!std::isfinite((*values)[k])) {
-        sink_.at(at + "/output", "element " + std::to_string(k / n) + " component " +
-                                     std::to_string(k % n) + " is " + number((*values)[k]) +
-                                     ": values must be finite");
+        sink_.at(ErrorKind::range, at + "/output",
+                 "element " + std::to_string(k / n) + " component " + std::to_string(k % n) +
+                     " is " + number((*values)[k]) + ": values must be finite");
         return std::nullopt;
       }
     }
@@ -1050,8 +1078,9 @@ class Mapper {
         double sum = 0.0;
         for (std::size_t c = 0; c < 4; ++c) sum += (*values)[e * 4 + c] * (*values)[e * 4 + c];
         if (!(sum > 0.0)) {
-          sink_.at(at + "/output", "key " + std::to_string(k) + " (element " + std::to_string(e) +
-                                       ") is a quaternion of zero length");
+          sink_.at(ErrorKind::range, at + "/output",
+                   "key " + std::to_string(k) + " (element " + std::to_string(e) +
+                       ") is a quaternion of zero length");
           return std::nullopt;
         }
       }
@@ -1062,8 +1091,9 @@ class Mapper {
 
   std::optional<std::size_t> accessor_index(int index, const std::string& at) {
     if (index < 0 || static_cast<std::size_t>(index) >= model_.accessors.size()) {
-      sink_.at(at, "accessor " + std::to_string(index) + " does not exist (the file has " +
-                       std::to_string(model_.accessors.size()) + ")");
+      sink_.at(ErrorKind::missing, at,
+               "accessor " + std::to_string(index) + " does not exist (the file has " +
+                   std::to_string(model_.accessors.size()) + ")");
       return std::nullopt;
     }
     return static_cast<std::size_t>(index);
@@ -1079,8 +1109,9 @@ class Mapper {
     const std::size_t n = path == Path::weights ? 1 : channels;  // components per element
     const std::size_t element_stride = path == Path::weights ? targets_count : 1;
     if (scene.channels.size() + channels > limits_.max_channels) {
-      sink_.at(at, "more than " + std::to_string(limits_.max_channels) +
-                       " channels (LoadLimits::max_channels)");
+      sink_.at(ErrorKind::limit, at,
+               "more than " + std::to_string(limits_.max_channels) +
+                   " channels (LoadLimits::max_channels)");
       return;
     }
     const std::size_t first = scene.channels.size();
@@ -1089,7 +1120,8 @@ class Mapper {
       spec.name =
           path == Path::weights ? track + "." + std::to_string(j) : component_name(track, j);
       if (!used.insert(spec.name).second) {
-        sink_.at(at, "the channel name " + in_quotes(spec.name) + " is taken by another node's");
+        sink_.at(ErrorKind::duplicate, at,
+                 "the channel name " + in_quotes(spec.name) + " is taken by another node's");
         return;
       }
       spec.pre = Extrapolation::hold;
@@ -1147,15 +1179,17 @@ SceneLoad load(std::string_view bytes, const std::string& base_dir, const GltfOp
                const LoadLimits& limits, ErrorSink& sink) {
   SceneLoad out;
   if (bytes.size() > limits.max_file_bytes) {
-    sink.at("", "the file is over the limit of " + std::to_string(limits.max_file_bytes) +
-                    " bytes (LoadLimits::max_file_bytes)");
+    sink.at(ErrorKind::limit, "",
+            "the file is over the limit of " + std::to_string(limits.max_file_bytes) +
+                " bytes (LoadLimits::max_file_bytes)");
     return out;
   }
   const auto container = read_container(bytes, sink);
   if (!container) return out;
   if (json_depth(container->json) > limits.max_depth) {
-    sink.at("", "JSON nested deeper than " + std::to_string(limits.max_depth) +
-                    " levels (LoadLimits::max_depth)");
+    sink.at(ErrorKind::limit, "",
+            "JSON nested deeper than " + std::to_string(limits.max_depth) +
+                " levels (LoadLimits::max_depth)");
     return out;
   }
   nlohmann::json root;
@@ -1166,10 +1200,10 @@ SceneLoad load(std::string_view bytes, const std::string& base_dir, const GltfOp
     const std::size_t colon = message.find(": ", message.find("parse error"));
     if (colon != std::string::npos) message = message.substr(colon + 2);
     if (container->binary) {
-      sink.at("", "the glb's JSON chunk is not valid JSON: " + message);
+      sink.at(ErrorKind::syntax, "", "the glb's JSON chunk is not valid JSON: " + message);
     } else {
       const auto [line, column] = line_column(container->json, e.byte > 0 ? e.byte - 1 : 0);
-      sink.at_line(line, column, "not valid JSON: " + message);
+      sink.at_line(ErrorKind::syntax, line, column, "not valid JSON: " + message);
     }
     return out;
   }
@@ -1195,7 +1229,8 @@ SceneLoad load(std::string_view bytes, const std::string& base_dir, const GltfOp
   const std::size_t before = sink.count();
   report_lines(err, "glTF: ", sink, false);
   report_lines(warn, "glTF: ", sink, true);
-  if (!loaded && sink.count() == before) sink.at("", "glTF: the file could not be read");
+  if (!loaded && sink.count() == before)
+    sink.at(ErrorKind::syntax, "", "glTF: the file could not be read");
   if (!loaded || sink.count() != before) return out;
 
   for (const tinygltf::Animation& a : model.animations) out.animations.push_back(a.name);
@@ -1249,14 +1284,14 @@ SceneLoad load_gltf(std::string_view bytes, std::string_view file, const std::st
     SceneLoad loaded = load(bytes, base_dir, options, limits, sink);
     if (out.errors.empty()) out.scene = std::move(loaded.scene);
     out.animations = std::move(loaded.animations);
-    if (!out.scene && out.errors.empty()) sink.at("", "the file could not be read");
+    if (!out.scene && out.errors.empty()) sink.at(ErrorKind::io, "", "the file could not be read");
   } catch (const std::exception& e) {
     out.scene.reset();
-    out.errors.push_back(
-        {std::string(file), 0, 0, "", std::string("cannot read the glTF file: ") + e.what()});
+    out.errors.push_back({ErrorKind::limit, std::string(file), 0, 0, "",
+                          std::string("cannot read the glTF file: ") + e.what()});
   } catch (...) {
     out.scene.reset();
-    out.errors.push_back({std::string(file), 0, 0, "", "cannot read the glTF file"});
+    out.errors.push_back({ErrorKind::io, std::string(file), 0, 0, "", "cannot read the glTF file"});
   }
   return out;
 }

@@ -276,42 +276,44 @@ JsonTree::~JsonTree() {
 bool parse_json_tree(std::string_view text, const LoadLimits& limits, ErrorSink& sink,
                      JsonTree& tree) {
   if (text.size() > limits.max_file_bytes) {
-    sink.at("", file_too_large(limits.max_file_bytes));
+    sink.at(ErrorKind::limit, "", file_too_large(limits.max_file_bytes));
     return false;
   }
   if (const auto problem = encoding_problem(text)) {
-    sink.at_line(1, 1, *problem);
+    sink.at_line(ErrorKind::syntax, 1, 1, *problem);
     return false;
   }
   // nlohmann takes a NUL byte for the end of the input and would ignore what follows.
   if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos) {
     const TextPosition p = position_of(text, nul);
-    sink.at_line(p.line, p.column,
+    sink.at_line(ErrorKind::syntax, p.line, p.column,
                  "the file contains a NUL byte: it is binary data, not UTF-8 JSON text");
     return false;
   }
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
-    sink.at_line(1, 1, "the file is empty; expected a scene object {\"animcurve\": 1, ...}");
+    sink.at_line(ErrorKind::syntax, 1, 1,
+                 "the file is empty; expected a scene object {\"animcurve\": 1, ...}");
     return false;
   }
   TreeBuilder builder(tree.root, limits.max_depth);
   if (!json::sax_parse(text.begin(), text.end(), &builder)) {
     if (builder.syntax) {
       const TextPosition p = position_of(text, builder.syntax->offset);
-      sink.at_line(p.line, p.column, builder.syntax->message);
+      sink.at_line(ErrorKind::syntax, p.line, p.column, builder.syntax->message);
     } else if (builder.too_deep) {
       const TextPosition p = position_of(text, first_too_deep(text, limits.max_depth));
-      sink.at_line(p.line, p.column,
+      sink.at_line(ErrorKind::limit, p.line, p.column,
                    "nesting deeper than " + std::to_string(limits.max_depth) +
                        " levels (LoadLimits::max_depth)");
     } else {
-      sink.at("", "the JSON parser stopped without saying why");
+      sink.at(ErrorKind::syntax, "", "the JSON parser stopped without saying why");
     }
     return false;
   }
   for (const Duplicate& d : builder.duplicates) {
-    sink.at(d.pointer, "duplicate member " + describe(json(d.key)) +
-                           "; each member may appear only once in an object");
+    sink.at(ErrorKind::duplicate, d.pointer,
+            "duplicate member " + describe(json(d.key)) +
+                "; each member may appear only once in an object");
   }
   return true;
 }

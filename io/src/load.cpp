@@ -67,7 +67,7 @@ class Validator {
   std::optional<Scene> scene(const json& root) {
     const std::size_t before = sink_.count();
     if (!root.is_object()) {
-      sink_.at("",
+      sink_.at(ErrorKind::type, "",
                "a scene must be a JSON object {\"animcurve\": 1, \"duration\": ..., "
                "\"channels\": [...]}, got " +
                    describe(root));
@@ -80,7 +80,7 @@ class Validator {
       if (v->is_number() && (v->get<double>() == 1.0 || v->get<double>() == 2.0)) {
         scene.version = static_cast<int>(v->get<double>());
       } else {
-        sink_.at("/animcurve",
+        sink_.at(v->is_number() ? ErrorKind::unsupported : ErrorKind::type, "/animcurve",
                  "\"animcurve\" must be the format version 1 or 2 (the "
                  "versions this loader reads), got " +
                      describe(*v));
@@ -91,7 +91,7 @@ class Validator {
       if (v->is_string()) {
         scene.name = v->get<std::string>();
       } else {
-        sink_.at("/name", "\"name\" must be a string, got " + describe(*v));
+        sink_.at(ErrorKind::type, "/name", "\"name\" must be a string, got " + describe(*v));
       }
     }
     if (const json* v =
@@ -110,7 +110,7 @@ class Validator {
         if (v->is_string() && (*v == "seconds" || *v == "frames")) {
           frames_ = *v == "frames";
         } else {
-          sink_.at("/time",
+          sink_.at(v->is_string() ? ErrorKind::unknown_name : ErrorKind::type, "/time",
                    "\"time\" must be one of seconds, frames (the unit of key times "
                    "and tangent widths), got " +
                        describe(*v));
@@ -139,7 +139,7 @@ class Validator {
                        std::string_view what) {
     const json* v = member(object, name);
     if (v == nullptr) {
-      sink_.at(child(pointer, name),
+      sink_.at(ErrorKind::missing, child(pointer, name),
                "missing required member \"" + std::string(name) + "\" (" + std::string(what) + ")");
     }
     return v;
@@ -155,21 +155,23 @@ class Validator {
       const std::string_view guess = closest_name(key, allowed);
       if (!guess.empty()) message += "; did you mean \"" + std::string(guess) + "\"?";
       message += " (its members are " + joined(allowed) + ")";
-      sink_.at(child(pointer, key), message);
+      sink_.at(ErrorKind::unknown_name, child(pointer, key), message);
     }
   }
 
   std::optional<double> positive(const json& v, const std::string& pointer, std::string_view name,
                                  std::string_view what) {
     if (v.is_number() && v.get<double>() > 0.0) return v.get<double>();
-    sink_.at(pointer, std::string(name) + " must be a number > 0 (" + std::string(what) +
-                          "), got " + describe(v));
+    sink_.at(v.is_number() ? ErrorKind::range : ErrorKind::type, pointer,
+             std::string(name) + " must be a number > 0 (" + std::string(what) + "), got " +
+                 describe(v));
     return std::nullopt;
   }
 
   std::optional<bool> boolean(const json& v, const std::string& pointer, std::string_view name) {
     if (v.is_boolean()) return v.get<bool>();
-    sink_.at(pointer, std::string(name) + " must be true or false, got " + describe(v));
+    sink_.at(ErrorKind::type, pointer,
+             std::string(name) + " must be true or false, got " + describe(v));
     return std::nullopt;
   }
 
@@ -187,19 +189,20 @@ class Validator {
       const std::string_view guess = closest_name(v.get_ref<const std::string&>(), names);
       if (!guess.empty()) message += "; did you mean \"" + std::string(guess) + "\"?";
     }
-    sink_.at(pointer, message);
+    sink_.at(v.is_string() ? ErrorKind::unknown_name : ErrorKind::type, pointer, message);
     return std::nullopt;
   }
 
   void channels(const json& v, Scene& scene) {
     if (!v.is_array()) {
-      sink_.at("/channels", "\"channels\" must be an array of channel objects, got " + describe(v));
+      sink_.at(ErrorKind::type, "/channels",
+               "\"channels\" must be an array of channel objects, got " + describe(v));
       return;
     }
     if (v.size() > limits_.max_channels) {
-      sink_.at("/channels", std::to_string(v.size()) + " channels exceed the limit of " +
-                                std::to_string(limits_.max_channels) +
-                                " (LoadLimits::max_channels)");
+      sink_.at(ErrorKind::limit, "/channels",
+               std::to_string(v.size()) + " channels exceed the limit of " +
+                   std::to_string(limits_.max_channels) + " (LoadLimits::max_channels)");
       return;
     }
     std::map<std::string, NameOwner, std::less<>> owners;
@@ -214,10 +217,11 @@ class Validator {
       components += n;
       if (components > limits_.max_channels) {
         if (!over) {
-          sink_.at("/channels", "the channels and track components exceed the limit of " +
-                                    std::to_string(limits_.max_channels) +
-                                    " (LoadLimits::max_channels; a track counts each "
-                                    "component)");
+          sink_.at(ErrorKind::limit, "/channels",
+                   "the channels and track components exceed the limit of " +
+                       std::to_string(limits_.max_channels) +
+                       " (LoadLimits::max_channels; a track counts each "
+                       "component)");
         }
         over = true;
         continue;
@@ -262,14 +266,17 @@ class Validator {
         return "the " + std::string(to_string(o.type)) + " track " + describe(json(o.track));
       };
       if (!held.track.empty()) {
-        sink_.at(pointer, describe(json(claimed)) + " is also a component of " + track_text(held) +
-                              " (" + there + ")");
+        sink_.at(ErrorKind::duplicate, pointer,
+                 describe(json(claimed)) + " is also a component of " + track_text(held) + " (" +
+                     there + ")");
       } else if (!owner.track.empty()) {
-        sink_.at(pointer, describe(json(claimed)) + ", a component of " + track_text(owner) +
-                              ", is also the name of " + there);
+        sink_.at(ErrorKind::duplicate, pointer,
+                 describe(json(claimed)) + ", a component of " + track_text(owner) +
+                     ", is also the name of " + there);
       } else {
-        sink_.at(pointer, "duplicate channel name " + describe(json(claimed)) + ": " + there +
-                              " has it already; channel names must be unique in a scene");
+        sink_.at(ErrorKind::duplicate, pointer,
+                 "duplicate channel name " + describe(json(claimed)) + ": " + there +
+                     " has it already; channel names must be unique in a scene");
       }
       return false;
     }
@@ -280,7 +287,7 @@ class Validator {
   std::optional<ParsedChannel> channel(const json& v, const std::string& pointer,
                                        const Scene& scene) {
     if (!v.is_object()) {
-      sink_.at(pointer,
+      sink_.at(ErrorKind::type, pointer,
                "a channel must be an object {\"name\": ..., \"curve\": ..., "
                "\"points\": [...]}, got " +
                    describe(v));
@@ -296,7 +303,7 @@ class Validator {
       if (name->is_string() && !name->get_ref<const std::string&>().empty()) {
         spec.name = name->get<std::string>();
       } else {
-        sink_.at(child(pointer, "name"),
+        sink_.at(name->is_string() ? ErrorKind::missing : ErrorKind::type, child(pointer, "name"),
                  "a channel's \"name\" must be a non-empty string, got " + describe(*name));
       }
     }
@@ -305,7 +312,7 @@ class Validator {
     bool keys_known = true;
     if (const json* t = member(v, "type")) {
       if (keys_member == nullptr) {
-        sink_.at(child(pointer, "type"),
+        sink_.at(ErrorKind::conflict, child(pointer, "type"),
                  "\"type\" applies only to key-form channels "
                  "(\"keys\"); a curve channel is a float; remove it");
       } else {
@@ -318,7 +325,8 @@ class Validator {
     }
     if (keys_member != nullptr) {
       if (member(v, "curve") != nullptr || member(v, "points") != nullptr) {
-        sink_.at(child(pointer, member(v, "curve") != nullptr ? "curve" : "points"),
+        sink_.at(ErrorKind::conflict,
+                 child(pointer, member(v, "curve") != nullptr ? "curve" : "points"),
                  "a channel has either \"curve\" + \"points\" or \"keys\", never both; "
                  "remove one");
       }
@@ -337,7 +345,7 @@ class Validator {
     }
     if (const json* s = member(v, "smoothing")) {
       if (keys_member == nullptr) {
-        sink_.at(child(pointer, "smoothing"),
+        sink_.at(ErrorKind::conflict, child(pointer, "smoothing"),
                  "\"smoothing\" applies only to key-form "
                  "channels (\"keys\"); remove it");
       } else {
@@ -355,7 +363,7 @@ class Validator {
       const std::optional<bool> w = boolean(*wrap, child(pointer, "wrap"), "\"wrap\"");
       spec.wrap = w.value_or(false);
       if (spec.wrap && (pre != nullptr || post != nullptr)) {
-        sink_.at(child(pointer, "wrap"),
+        sink_.at(ErrorKind::conflict, child(pointer, "wrap"),
                  "\"wrap\": true cannot be combined with \"pre\" or \"post\": a wrapped "
                  "channel repeats with the scene's period and is never extrapolated");
       }
@@ -373,17 +381,18 @@ class Validator {
     if (parsed.type == ValueType::quat) {
       for (const auto& [side, mode] : {std::pair{"pre", spec.pre}, std::pair{"post", spec.post}}) {
         if (mode != Extrapolation::linear && mode != Extrapolation::cycle_offset) continue;
-        sink_.at(child(pointer, side), "\"" + std::string(side) +
-                                           "\" of a quat track must be hold, cycle or "
-                                           "oscillate, got \"" +
-                                           std::string(to_string(mode)) +
-                                           "\" (a rotation has no linear continuation or offset)");
+        sink_.at(ErrorKind::conflict, child(pointer, side),
+                 "\"" + std::string(side) +
+                     "\" of a quat track must be hold, cycle or "
+                     "oscillate, got \"" +
+                     std::string(to_string(mode)) +
+                     "\" (a rotation has no linear continuation or offset)");
       }
     }
 
     if (const json* t = member(v, "tension")) {
       if (keys_member != nullptr) {
-        sink_.at(child(pointer, "tension"),
+        sink_.at(ErrorKind::conflict, child(pointer, "tension"),
                  "\"tension\" applies only to catmull-rom "
                  "channels, not to key-form channels; remove it");
       } else if (curve && *curve != CurveType::catmull_rom) {
@@ -391,13 +400,13 @@ class Validator {
       } else if (t->is_number() && t->get<double>() >= 0.0 && t->get<double>() <= 1.0) {
         spec.tension = t->get<double>();
       } else {
-        sink_.at(child(pointer, "tension"),
+        sink_.at(t->is_number() ? ErrorKind::range : ErrorKind::type, child(pointer, "tension"),
                  "\"tension\" must be a number from 0 to 1, got " + describe(*t));
       }
     }
     if (const json* s = member(v, "slopes")) {
       if (keys_member != nullptr) {
-        sink_.at(child(pointer, "slopes"),
+        sink_.at(ErrorKind::conflict, child(pointer, "slopes"),
                  "\"slopes\" applies only to hermite channels; a "
                  "key-form channel gives each key's \"in\" and "
                  "\"out\" tangents instead");
@@ -419,7 +428,8 @@ class Validator {
   // Members that only format 2 has: an error in a file that declares version 1.
   bool needs_version_2(const std::string& pointer, std::string_view what) {
     if (version_ >= 2) return true;
-    sink_.at(pointer, std::string(what) + " needs format version 2: declare \"animcurve\": 2");
+    sink_.at(ErrorKind::unsupported, pointer,
+             std::string(what) + " needs format version 2: declare \"animcurve\": 2");
     return false;
   }
 
@@ -428,8 +438,9 @@ class Validator {
     const json* v = needed ? required(object, pointer, name, what) : member(object, name);
     if (v == nullptr) return std::nullopt;
     if (v->is_number()) return v->get<double>();
-    sink_.at(child(pointer, name), "\"" + std::string(name) + "\" must be a number (" +
-                                       std::string(what) + "), got " + describe(*v));
+    sink_.at(ErrorKind::type, child(pointer, name),
+             "\"" + std::string(name) + "\" must be a number (" + std::string(what) + "), got " +
+                 describe(*v));
     return std::nullopt;
   }
 
@@ -439,12 +450,12 @@ class Validator {
     const std::size_t n = component_count(type);
     const std::string head = "a " + std::string(to_string(type)) + " " + std::string(what);
     if (!v.is_array()) {
-      sink_.at(pointer,
+      sink_.at(ErrorKind::type, pointer,
                head + " needs an array of " + std::to_string(n) + " numbers, got " + describe(v));
       return std::nullopt;
     }
     if (v.size() != n) {
-      sink_.at(pointer,
+      sink_.at(ErrorKind::type, pointer,
                head + " needs " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
       return std::nullopt;
     }
@@ -454,8 +465,9 @@ class Validator {
       if (v[c].is_number()) {
         out[c] = v[c].get<double>();
       } else {
-        sink_.at(child(pointer, c), head + "'s " + std::string(kComponentNames[c]) +
-                                        " must be a number, got " + describe(v[c]));
+        sink_.at(ErrorKind::type, child(pointer, c),
+                 head + "'s " + std::string(kComponentNames[c]) + " must be a number, got " +
+                     describe(v[c]));
         ok = false;
       }
     }
@@ -467,16 +479,16 @@ class Validator {
     ChannelSpec& spec = parsed.spec;
     const bool track = parsed.type != ValueType::scalar;
     if (!v.is_array() || v.empty()) {
-      sink_.at(pointer,
+      sink_.at(v.is_array() ? ErrorKind::missing : ErrorKind::type, pointer,
                "\"keys\" must be an array of at least one key {\"t\": ..., \"v\": "
                "...}, got " +
                    describe(v));
       return;
     }
     if (v.size() > limits_.max_points) {
-      sink_.at(pointer, std::to_string(v.size()) + " keys exceed the limit of " +
-                            std::to_string(limits_.max_points) +
-                            " per channel (LoadLimits::max_points)");
+      sink_.at(ErrorKind::limit, pointer,
+               std::to_string(v.size()) + " keys exceed the limit of " +
+                   std::to_string(limits_.max_points) + " per channel (LoadLimits::max_points)");
       return;
     }
     spec.keys.reserve(v.size());
@@ -484,7 +496,8 @@ class Validator {
       const json& k = v[i];
       const std::string at = child(pointer, i);
       if (!k.is_object()) {
-        sink_.at(at, "a key must be an object {\"t\": ..., \"v\": ...}, got " + describe(k));
+        sink_.at(ErrorKind::type, at,
+                 "a key must be an object {\"t\": ..., \"v\": ...}, got " + describe(k));
         continue;
       }
       unknown_members(k, at, kKeyMembers, "a key");
@@ -514,9 +527,10 @@ class Validator {
       const bool easing = is_easing(key.interp);
       const auto only = [&](std::string_view name, bool applies, std::string_view to) {
         if (member(k, name) == nullptr || applies) return true;
-        sink_.at(child(at, name), "\"" + std::string(name) + "\" applies only to keys whose " +
-                                      "\"interp\" is " + std::string(to) + ", not " +
-                                      std::string(to_string(key.interp)) + "; remove it");
+        sink_.at(ErrorKind::conflict, child(at, name),
+                 "\"" + std::string(name) + "\" applies only to keys whose " + "\"interp\" is " +
+                     std::string(to) + ", not " + std::string(to_string(key.interp)) +
+                     "; remove it");
         return false;
       };
       if (only("ease", easing, "an easing (sine … elastic)")) {
@@ -543,7 +557,7 @@ class Validator {
       const json* in = member(k, "in");
       const json* out = member(k, "out");
       if (both != nullptr && (in != nullptr || out != nullptr)) {
-        sink_.at(child(at, "tangent"),
+        sink_.at(ErrorKind::conflict, child(at, "tangent"),
                  "\"tangent\" sets both sides; it cannot be combined "
                  "with \"in\" or \"out\"");
       } else if (both != nullptr) {
@@ -565,8 +579,9 @@ class Validator {
     if (!frames_) return x;
     const double s = x / fps_;
     if (!std::isfinite(s)) {
-      sink_.at(pointer, describe(json(x)) + " frames at " + describe(json(fps_)) +
-                            " fps overflows to infinity in seconds; numbers must be finite");
+      sink_.at(ErrorKind::range, pointer,
+               describe(json(x)) + " frames at " + describe(json(fps_)) +
+                   " fps overflows to infinity in seconds; numbers must be finite");
     }
     return s;
   }
@@ -589,12 +604,13 @@ class Validator {
                             describe(v);
       const std::string_view guess = closest_name(v.get_ref<const std::string&>(), kRules);
       if (!guess.empty()) message += "; did you mean \"" + std::string(guess) + "\"?";
-      sink_.at(pointer, message);
+      sink_.at(ErrorKind::unknown_name, pointer, message);
       return t;
     }
     if (!v.is_object()) {
-      sink_.at(pointer, "a tangent must be a rule name (" + joined(kRules) +
-                            ") or an object {\"slope\": S, \"width\": W}, got " + describe(v));
+      sink_.at(ErrorKind::type, pointer,
+               "a tangent must be a rule name (" + joined(kRules) +
+                   ") or an object {\"slope\": S, \"width\": W}, got " + describe(v));
       return t;
     }
     unknown_members(v, pointer, kTangentMembers, "a tangent");
@@ -615,7 +631,7 @@ class Validator {
       if (*w >= 0.0) {
         t.width = seconds(*w, child(pointer, "width"));
       } else {
-        sink_.at(child(pointer, "width"),
+        sink_.at(ErrorKind::range, child(pointer, "width"),
                  "\"width\" must be a number ≥ 0 (the handle width), "
                  "got " +
                      describe(json(*w)));
@@ -626,20 +642,21 @@ class Validator {
 
   void not_applicable(const std::string& pointer, std::string_view name,
                       std::string_view applies_to, CurveType curve) {
-    sink_.at(pointer, "\"" + std::string(name) + "\" applies only to " + std::string(applies_to) +
-                          " channels, not to " + std::string(to_string(curve)) + "; remove it");
+    sink_.at(ErrorKind::conflict, pointer,
+             "\"" + std::string(name) + "\" applies only to " + std::string(applies_to) +
+                 " channels, not to " + std::string(to_string(curve)) + "; remove it");
   }
 
   void points(const json& v, const std::string& pointer, ChannelSpec& spec) {
     if (!v.is_array() || v.empty()) {
-      sink_.at(pointer,
+      sink_.at(v.is_array() ? ErrorKind::missing : ErrorKind::type, pointer,
                "\"points\" must be an array of at least one point [t, θ], got " + describe(v));
       return;
     }
     if (v.size() > limits_.max_points) {
-      sink_.at(pointer, std::to_string(v.size()) + " points exceed the limit of " +
-                            std::to_string(limits_.max_points) +
-                            " per channel (LoadLimits::max_points)");
+      sink_.at(ErrorKind::limit, pointer,
+               std::to_string(v.size()) + " points exceed the limit of " +
+                   std::to_string(limits_.max_points) + " per channel (LoadLimits::max_points)");
       return;
     }
     spec.points.reserve(v.size());
@@ -647,16 +664,19 @@ class Validator {
       const json& p = v[i];
       const std::string at = child(pointer, i);
       if (!p.is_array() || p.size() != 2) {
-        sink_.at(at, "a point must be an array [t, θ] of two numbers, got " + describe(p));
+        sink_.at(ErrorKind::type, at,
+                 "a point must be an array [t, θ] of two numbers, got " + describe(p));
         continue;
       }
       bool ok = true;
       if (!p[0].is_number()) {
-        sink_.at(child(at, 0), "t must be a number (the time in seconds), got " + describe(p[0]));
+        sink_.at(ErrorKind::type, child(at, 0),
+                 "t must be a number (the time in seconds), got " + describe(p[0]));
         ok = false;
       }
       if (!p[1].is_number()) {
-        sink_.at(child(at, 1), "θ must be a number (the value), got " + describe(p[1]));
+        sink_.at(ErrorKind::type, child(at, 1),
+                 "θ must be a number (the value), got " + describe(p[1]));
         ok = false;
       }
       if (ok) spec.points.emplace_back(p[0].get<double>(), p[1].get<double>());
@@ -676,16 +696,16 @@ class Validator {
       }
     }
     if (!v.is_array()) {
-      sink_.at(pointer,
+      sink_.at(v.is_string() ? ErrorKind::unknown_name : ErrorKind::type, pointer,
                "\"slopes\" must be \"auto\", \"monotone\" or an array with one slope "
                "per point, got " +
                    describe(v));
       return;
     }
     if (v.size() > limits_.max_points) {
-      sink_.at(pointer, std::to_string(v.size()) + " slopes exceed the limit of " +
-                            std::to_string(limits_.max_points) +
-                            " per channel (LoadLimits::max_points)");
+      sink_.at(ErrorKind::limit, pointer,
+               std::to_string(v.size()) + " slopes exceed the limit of " +
+                   std::to_string(limits_.max_points) + " per channel (LoadLimits::max_points)");
       return;
     }
     spec.slope_rule = SlopeRule::given;
@@ -697,7 +717,7 @@ class Validator {
       } else if (s.is_array() && s.size() == 2 && s[0].is_number() && s[1].is_number()) {
         spec.slopes.push_back({s[0].get<double>(), s[1].get<double>()});
       } else {
-        sink_.at(child(pointer, i),
+        sink_.at(ErrorKind::type, child(pointer, i),
                  "a slope must be a number (dθ/dt on both sides of the "
                  "key) or an [in, out] pair of numbers, got " +
                      describe(s));
@@ -726,8 +746,8 @@ SceneLoad load_scene_text(std::string_view text, std::string_view file, const Lo
   } catch (const std::exception& e) {
     // Only resource exhaustion can get here; the scene is refused, not half loaded.
     out.scene.reset();
-    out.errors.push_back(
-        {std::string(file), 0, 0, "", std::string("cannot load the scene: ") + e.what()});
+    out.errors.push_back({ErrorKind::limit, std::string(file), 0, 0, "",
+                          std::string("cannot load the scene: ") + e.what()});
   }
   return out;
 }
@@ -741,17 +761,17 @@ SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits,
   const bool standard_input = path == "-";
   const std::string name = file_label(path);
   SceneLoad out;
-  const auto fail = [&](const std::string& message) {
-    out.errors.push_back({name, 0, 0, "", message});
+  const auto fail = [&](ErrorKind kind, const std::string& message) {
+    out.errors.push_back({kind, name, 0, 0, "", message});
     return out;
   };
   std::error_code ec;
   if (!standard_input && std::filesystem::is_directory(path, ec)) {
-    return fail("is a directory, not a scene file");
+    return fail(ErrorKind::io, "is a directory, not a scene file");
   }
   std::FILE* f = standard_input ? stdin : std::fopen(path.c_str(), "rb");
   if (f == nullptr) {
-    return fail("cannot open the file: " + std::generic_category().message(errno));
+    return fail(ErrorKind::io, "cannot open the file: " + std::generic_category().message(errno));
   }
   std::string text;
   std::array<char, 1 << 16> buffer{};
@@ -768,8 +788,9 @@ SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits,
   const bool failed = std::ferror(f) != 0;
   const int error = errno;
   if (!standard_input) std::fclose(f);
-  if (over) return fail(detail::file_too_large(limits.max_file_bytes));
-  if (failed) return fail("cannot read the file: " + std::generic_category().message(error));
+  if (over) return fail(ErrorKind::limit, detail::file_too_large(limits.max_file_bytes));
+  if (failed)
+    return fail(ErrorKind::io, "cannot read the file: " + std::generic_category().message(error));
   if (detail::looks_like_gltf(text)) {
     const std::string base_dir =
         standard_input ? std::string() : std::filesystem::path(path).parent_path().string();
@@ -778,8 +799,9 @@ SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits,
   // An animation asked for by name or index where there is none to choose is a mistake (the
   // wrong file, say), not something to ignore.
   if (!gltf.animation.empty()) {
-    return fail("is an animcurve scene, not a glTF file: it has no animation '" + gltf.animation +
-                "' to choose (--animation is for .gltf and .glb files)");
+    return fail(ErrorKind::conflict,
+                "is an animcurve scene, not a glTF file: it has no animation '" + gltf.animation +
+                    "' to choose (--animation is for .gltf and .glb files)");
   }
   return load_scene_text(text, name, limits);
 }

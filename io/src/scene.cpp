@@ -82,7 +82,7 @@ bool ErrorSink::admit() {
   ++count_;
   if (stopped_) return false;
   if (errors_.size() >= max_errors_) {
-    errors_.push_back({file_, 0, 0, "",
+    errors_.push_back({ErrorKind::limit, file_, 0, 0, "",
                        "stopping after " + std::to_string(max_errors_) +
                            " errors (LoadLimits::max_errors); fix these and load again"});
     stopped_ = true;
@@ -91,12 +91,13 @@ bool ErrorSink::admit() {
   return true;
 }
 
-void ErrorSink::at(std::string_view pointer, std::string_view message) {
-  if (admit()) errors_.push_back({file_, 0, 0, printable(pointer), printable(message)});
+void ErrorSink::at(ErrorKind kind, std::string_view pointer, std::string_view message) {
+  if (admit()) errors_.push_back({kind, file_, 0, 0, printable(pointer), printable(message)});
 }
 
-void ErrorSink::at_line(std::size_t line, std::size_t column, std::string_view message) {
-  if (admit()) errors_.push_back({file_, line, column, "", printable(message)});
+void ErrorSink::at_line(ErrorKind kind, std::size_t line, std::size_t column,
+                        std::string_view message) {
+  if (admit()) errors_.push_back({kind, file_, line, column, "", printable(message)});
 }
 
 }  // namespace detail
@@ -171,7 +172,9 @@ SceneChannels build_channels(const Scene& scene, std::string_view file, const Lo
     for (ChannelSpec& spec : specs) apply_scene_timing(scene, spec);
     const std::vector<FilePlace> places = file_places(scene);
     const std::vector<SpecError> track_errors = prepare_tracks(specs, scene.tracks);
-    for (const SpecError& e : track_errors) sink.at(track_pointer(places, e.where), e.message);
+    for (const SpecError& e : track_errors) {
+      sink.at(e.kind, track_pointer(places, e.where), e.message);
+    }
     std::vector<Channel> built;
     built.reserve(specs.size());
     // A track's components often fail alike (a key time out of order): each message once.
@@ -182,7 +185,7 @@ SceneChannels build_channels(const Scene& scene, std::string_view file, const Lo
       for (const SpecError& e : build.errors) {
         std::pair<std::string, std::string> error{file_pointer(places[i], e.where), e.message};
         if (std::find(reported.begin(), reported.end(), error) != reported.end()) continue;
-        sink.at(error.first, error.second);
+        sink.at(e.kind, error.first, error.second);
         reported.push_back(std::move(error));
       }
       if (build.ok()) built.push_back(std::move(*build.channel));
@@ -191,8 +194,8 @@ SceneChannels build_channels(const Scene& scene, std::string_view file, const Lo
   } catch (const std::exception& e) {
     // Only resource exhaustion can get here; the scene is refused rather than half built.
     out.channels.clear();
-    out.errors.push_back(
-        {std::string(file), 0, 0, "", std::string("cannot build the channels: ") + e.what()});
+    out.errors.push_back({ErrorKind::limit, std::string(file), 0, 0, "",
+                          std::string("cannot build the channels: ") + e.what()});
   }
   return out;
 }

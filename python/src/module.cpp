@@ -146,7 +146,8 @@ ojson to_json(py::handle h, const std::string& pointer, const std::string& file,
     const double d = PyLong_AsDouble(o);
     if (d == -1.0 && PyErr_Occurred()) {
       PyErr_Clear();
-      errors.push_back({file, 0, 0, pointer, "the integer is too large for a number"});
+      errors.push_back(
+          {ErrorKind::range, file, 0, 0, pointer, "the integer is too large for a number"});
       return nullptr;
     }
     return d;
@@ -154,7 +155,8 @@ ojson to_json(py::handle h, const std::string& pointer, const std::string& file,
   if (PyFloat_Check(o)) {
     const double d = PyFloat_AsDouble(o);
     if (!std::isfinite(d)) {
-      errors.push_back({file, 0, 0, pointer, "numbers must be finite, got " + format_number(d)});
+      errors.push_back({ErrorKind::range, file, 0, 0, pointer,
+                        "numbers must be finite, got " + format_number(d)});
       return nullptr;
     }
     return d;
@@ -230,7 +232,7 @@ PyChannel build_in_code(ojson channel, const py::kwargs& options, const std::str
     }
     if (!value.is_number() || !(value.get<double>() > 0.0)) {
       errors.push_back(
-          {file, 0, 0, "/" + key,
+          {value.is_number() ? ErrorKind::range : ErrorKind::type, file, 0, 0, "/" + key,
            "\"" + key + "\" must be a number > 0 (" +
                (key == "period" ? std::string("the period of a wrapped channel: a scene's "
                                               "duration")

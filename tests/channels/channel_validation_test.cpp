@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,18 +35,25 @@ ChannelBuild build(const ChannelSpec& s) {
 
 std::string wheres(const ChannelBuild& b) {
   std::string out;
-  for (const SpecError& e : b.errors) out += "[" + e.where + ": " + e.message + "] ";
+  for (const SpecError& e : b.errors) {
+    out += "[" + std::string(to_string(e.kind)) + " " + e.where + ": " + e.message + "] ";
+  }
   return out;
 }
 
-// Refused, with an error at exactly `where` that says something.
-void expect_error_at(const ChannelSpec& s, const std::string& where) {
+// Refused, with an error at exactly `where` that says something (and is of `kind`, when
+// given).
+void expect_error_at(const ChannelSpec& s, const std::string& where,
+                     std::optional<ErrorKind> kind = std::nullopt) {
   const ChannelBuild b = build(s);
   EXPECT_FALSE(b.ok()) << "expected an error at " << where;
   EXPECT_FALSE(b.channel.has_value());
   bool found = false;
-  for (const SpecError& e : b.errors) found |= e.where == where && !e.message.empty();
-  EXPECT_TRUE(found) << "expected " << where << ", got " << wheres(b);
+  for (const SpecError& e : b.errors) {
+    found |= e.where == where && !e.message.empty() && (!kind || e.kind == *kind);
+  }
+  EXPECT_TRUE(found) << "expected " << (kind ? to_string(*kind) : "an error") << " at " << where
+                     << ", got " << wheres(b);
 }
 
 // Refused, with an error whose pointer starts with `prefix`.
@@ -61,9 +69,10 @@ TEST(ChannelValidation, UnsortedAndDuplicateKeyTimesPointAtTheKey) {
   for (CurveType c : {CurveType::linear, CurveType::step, CurveType::b_spline,
                       CurveType::catmull_rom, CurveType::c2_interpolating, CurveType::hermite}) {
     SCOPED_TRACE(std::string(to_string(c)));
-    expect_error_at(spec_of(c, {{0, 0}, {2, 1}, {1, 0}, {3, 1}}), "/points/2");
-    expect_error_at(spec_of(c, {{0, 0}, {1, 1}, {1, 0}}), "/points/2");
-    expect_error_at(spec_of(c, {{0, 0}, {1, 1}, {2, 0}, {3, 1}, {3, 2}}), "/points/4");
+    expect_error_at(spec_of(c, {{0, 0}, {2, 1}, {1, 0}, {3, 1}}), "/points/2", ErrorKind::order);
+    expect_error_at(spec_of(c, {{0, 0}, {1, 1}, {1, 0}}), "/points/2", ErrorKind::order);
+    expect_error_at(spec_of(c, {{0, 0}, {1, 1}, {2, 0}, {3, 1}, {3, 2}}), "/points/4",
+                    ErrorKind::order);
   }
 }
 
@@ -105,7 +114,7 @@ TEST(ChannelValidation, WrapPeriodMustBeFiniteAndPositive) {
     s.wrap = true;
     s.period = p;
     SCOPED_TRACE(p);
-    expect_error_at(s, "/wrap");
+    expect_error_at(s, "/wrap", ErrorKind::range);
   }
 }
 
@@ -113,7 +122,27 @@ TEST(ChannelValidation, ClosingKeyWithADifferentValueIsAnError) {
   ChannelSpec s = spec_of(CurveType::catmull_rom, {{0, 0}, {1, 1}, {2, 0.5}, {3, 0.25}});
   s.wrap = true;
   s.period = 3.0;
-  expect_error_at(s, "/points/3");
+  expect_error_at(s, "/points/3", ErrorKind::mismatch);
+}
+
+TEST(ChannelValidation, EachProblemOfASpecReportsWhatFailedAsItsKind) {
+  expect_error_at(spec_of(CurveType::linear, {}), "/points", ErrorKind::missing);
+  ChannelSpec tension = spec_of(CurveType::catmull_rom, {{0, 0}, {1, 1}});
+  tension.tension = 1.5;
+  expect_error_at(tension, "/tension", ErrorKind::range);
+  expect_error_at(spec_of(CurveType::linear, {{0, 0}, {1, kInf}}), "/points/1/1", ErrorKind::range);
+  ChannelSpec both = spec_of(CurveType::linear, {{0, 0}, {1, 1}});
+  both.keys.resize(2);
+  both.keys[1].t = 1.0;
+  expect_error_at(both, "", ErrorKind::conflict);
+  ChannelSpec slopes = spec_of(CurveType::hermite, {{0, 0}, {1, 1}});
+  slopes.slope_rule = SlopeRule::given;
+  slopes.slopes = {{1.0, 1.0}};
+  expect_error_at(slopes, "/slopes", ErrorKind::mismatch);
+  // A handle behind its key in time: θ(t) would be multi-valued.
+  ChannelSpec regression = spec_of(CurveType::bezier, {{0, 0}, {2, 1}, {-1, 1}, {1, 0}});
+  regression.regression = RegressionMode::error;
+  expect_error_at(regression, "/points/1", ErrorKind::regression);
 }
 
 TEST(ChannelValidation, ClosingKeyWithTheSameValueIsDroppedAndReported) {

@@ -1,10 +1,14 @@
 // The bad-input suite: every scene of tests/data/bad/expected.json (committed or generated
-// from its recipe) is refused with the message and the place the manifest names, through the
-// same path a program takes: load_scene_file / load_scene_text, then build_channels.
+// from its recipe) is refused with the message, the place and the kind the manifest names,
+// through the same path a program takes: load_scene_file / load_scene_text, then
+// build_channels.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -63,6 +67,10 @@ TEST(BadInput, ManifestHasAtLeastFortyCasesAndEveryCommittedFileIsListed) {
   for (const auto& [name, entry] : m.items()) {
     EXPECT_EQ(entry.at("exit").get<int>(), 2) << name;
     EXPECT_FALSE(entry.at("message").get<std::string>().empty()) << name;
+    const std::string kind = entry.at("kind").get<std::string>();
+    EXPECT_NE(std::find(std::begin(kErrorKindNames), std::end(kErrorKindNames), kind),
+              std::end(kErrorKindNames))
+        << name << ": no ErrorKind is named " << kind;
     if (!entry.contains("generate")) {
       std::ifstream probe(kBad + name, std::ios::binary);
       EXPECT_TRUE(probe.good()) << name << " is listed but not committed";
@@ -70,12 +78,13 @@ TEST(BadInput, ManifestHasAtLeastFortyCasesAndEveryCommittedFileIsListed) {
   }
 }
 
-TEST(BadInput, EveryCaseIsRefusedWithItsMessageAtItsPlace) {
+TEST(BadInput, EveryCaseIsRefusedWithItsMessageAtItsPlaceAndOfItsKind) {
   const nlohmann::json m = manifest();
   for (const auto& [name, entry] : m.items()) {
     SCOPED_TRACE(name);
     const std::string message = entry.at("message").get<std::string>();
     const std::string where = entry.at("where").get<std::string>();
+    const std::string kind = entry.at("kind").get<std::string>();
     const std::string file = kBad + name;
     const SceneLoad load = entry.contains("generate")
                                ? load_scene_text(text_of_recipe(entry.at("generate")), file)
@@ -94,12 +103,48 @@ TEST(BadInput, EveryCaseIsRefusedWithItsMessageAtItsPlace) {
       EXPECT_TRUE(valid_utf8(e.message)) << e.message;
       const bool place =
           by_line ? (e.line == line && e.column == column) : (e.line == 0 && e.pointer == where);
-      if (place && e.message.find(message) != std::string::npos) found = true;
+      if (place && e.message.find(message) != std::string::npos && to_string(e.kind) == kind) {
+        found = true;
+      }
     }
     std::string all;
-    for (const SceneError& e : errors) all += "\n  " + e.format().substr(kBad.size());
-    EXPECT_TRUE(found) << "expected \"" << message << "\" at \"" << where << "\", got:" << all;
+    for (const SceneError& e : errors) {
+      all += "\n  [" + std::string(to_string(e.kind)) + "] " + e.format().substr(kBad.size());
+    }
+    EXPECT_TRUE(found) << "expected " << kind << " \"" << message << "\" at \"" << where
+                       << "\", got:" << all;
   }
+}
+
+// Each kind names what failed for a program to act on: the corpus and an unreadable file
+// between them produce every one, so none is declared and never used.
+TEST(BadInput, EveryErrorKindIsProducedByAtLeastOneBadInput) {
+  const nlohmann::json m = manifest();
+  std::set<std::string> produced;
+  for (const auto& [name, entry] : m.items()) produced.insert(entry.at("kind").get<std::string>());
+  const SceneLoad absent = load_scene_file(kBad + "no_such_file.json");
+  ASSERT_EQ(absent.errors.size(), 1u);
+  EXPECT_EQ(absent.errors[0].kind, ErrorKind::io);
+  EXPECT_NE(absent.errors[0].message.find("cannot open the file"), std::string::npos);
+  const SceneLoad directory = load_scene_file(kBad);
+  ASSERT_EQ(directory.errors.size(), 1u);
+  EXPECT_EQ(directory.errors[0].kind, ErrorKind::io);
+  produced.insert(std::string(to_string(absent.errors[0].kind)));
+  for (const std::string_view name : kErrorKindNames) {
+    EXPECT_TRUE(produced.count(std::string(name))) << "no bad input produces " << name;
+  }
+}
+
+TEST(BadInput, ErrorKindNamesAreTheEnumeratorsInOrder) {
+  // The names Python and reports show are the enumerators' own (spelled out here, not read
+  // from the table they test).
+  EXPECT_EQ(to_string(ErrorKind::syntax), "syntax");
+  EXPECT_EQ(to_string(ErrorKind::unknown_name), "unknown_name");
+  EXPECT_EQ(to_string(ErrorKind::regression), "regression");
+  EXPECT_EQ(to_string(ErrorKind::unsupported), "unsupported");
+  EXPECT_EQ(to_string(ErrorKind::limit), "limit");
+  EXPECT_EQ(to_string(ErrorKind::io), "io");
+  EXPECT_EQ(std::size(kErrorKindNames), 13u);
 }
 
 TEST(BadInput, ErrorsAreCappedAtMaxErrorsWithOneNoteThatItStopped) {
@@ -112,6 +157,8 @@ TEST(BadInput, ErrorsAreCappedAtMaxErrorsWithOneNoteThatItStopped) {
     EXPECT_EQ(load.errors[i].pointer, "/channels/" + std::to_string(i) + "/curve");
   }
   EXPECT_NE(load.errors.back().message.find("stopping after 50 errors"), std::string::npos);
+  EXPECT_EQ(load.errors.back().kind, ErrorKind::limit);
+  for (std::size_t i = 0; i < 50; ++i) EXPECT_EQ(load.errors[i].kind, ErrorKind::unknown_name);
 
   LoadLimits few;
   few.max_errors = 3;

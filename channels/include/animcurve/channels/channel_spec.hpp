@@ -187,10 +187,35 @@ struct ChannelSpec {
   bool key_form() const { return !keys.empty(); }
 };
 
+// What an error is about, so that a program can act on it without reading the message. The
+// same codes classify channels' SpecError and io's SceneError; channels/ never produces
+// syntax or io, which are problems of a file.
+enum class ErrorKind : std::uint8_t {
+  syntax,        // not JSON text: a syntax error, a NUL byte, invalid UTF-8, a byte order mark
+  type,          // a value of the wrong JSON type: a string where a number goes
+  missing,       // a required member or value is absent: no "name", no points
+  unknown_name,  // a member, option or channel name that is not one of the known names
+  duplicate,     // given twice: a member of an object, a channel name
+  range,         // a number outside its domain: ≤ 0, not finite, beyond the numeric domain
+  order,         // key times that do not strictly increase or do not fit in one period
+  conflict,      // members or options that do not go together: "back" on a bezier key
+  mismatch,      // values that must agree and do not: a closing key, a track's components
+  regression,    // a Bézier segment making θ(t) multi-valued under regression mode "error"
+  unsupported,   // a format version or a glTF feature this library does not read or write
+  limit,         // a LoadLimits limit was exceeded (or the error count reached its cap)
+  io,            // the file cannot be opened, read or written
+};
+// The enumerators' names ("unknown_name", …), in the order of the enum.
+inline constexpr std::string_view kErrorKindNames[] = {
+    "syntax",   "type",     "missing",    "unknown_name", "duplicate", "range", "order",
+    "conflict", "mismatch", "regression", "unsupported",  "limit",     "io"};
+std::string_view to_string(ErrorKind k);
+
 // A located problem in a ChannelSpec. `where` is a JSON pointer relative to the channel
 // ("/points/7", "/tension", "/slopes/2/1", "" for the channel as a whole), so io/ can prefix
 // it with "/channels/3".
 struct SpecError {
+  ErrorKind kind = ErrorKind::range;
   std::string where;
   std::string message;
 };

@@ -64,10 +64,12 @@ std::string channel_unit(const Scene& scene, std::string_view channel_name);
 // How errors name a file: "<stdin>" for "-", the path otherwise.
 std::string file_label(std::string_view path);
 
-// A located error. `line`/`column` are set for JSON syntax errors (1-based, 0 = unknown; the
-// column counts UTF-8 code points); `pointer` (a JSON pointer such as "/channels/3/points/7",
-// "" for the whole file) for everything else.
+// A located error of a file. `kind` says what failed (for an error of a channel, the kind
+// its SpecError had); `line`/`column` are set for errors of the text itself (1-based, 0 =
+// unknown; the column counts UTF-8 code points); `pointer` (a JSON pointer such as
+// "/channels/3/points/7", "" for the whole file) for everything else.
 struct SceneError {
+  ErrorKind kind = ErrorKind::syntax;
   std::string file;
   std::size_t line = 0;
   std::size_t column = 0;
