@@ -14,26 +14,41 @@ class LocatedError:
     """One located problem of a scene or channel."""
 
     @property
+    def kind(self) -> str:
+        """What failed: 'syntax', 'type', 'missing', 'unknown_name', 'duplicate', 'range',
+        'order', 'conflict', 'mismatch', 'regression', 'unsupported', 'limit' or 'io'."""
+    @property
     def file(self) -> str: ...
     @property
     def line(self) -> int:
-        """1-based line of a JSON syntax error, 0 otherwise."""
+        """1-based line of an error of the JSON text (a syntax error), 0 otherwise."""
     @property
     def column(self) -> int:
-        """1-based column (UTF-8 code points) of a JSON syntax error, 0 otherwise."""
+        """1-based column (UTF-8 code points) of an error of the JSON text, 0 otherwise."""
+    @property
+    def where(self) -> str:
+        """JSON pointer such as '/channels/3/points/7' ('' for the whole file or a line)."""
     @property
     def pointer(self) -> str:
-        """JSON pointer such as '/channels/3/points/7' ('' for the whole file)."""
+        """The same as where."""
     @property
     def message(self) -> str: ...
     def format(self) -> str:
         """'FILE:LINE:COLUMN: message', 'FILE: /pointer: message' or 'FILE: message'."""
-    def as_dict(self) -> dict[str, str | int]: ...
+    def as_dict(self) -> dict[str, str | int]:
+        """kind, file, line, column, where, pointer and message."""
 
 class SceneError(ValueError):
-    """An invalid scene or channel; str() is the formatted messages, one per line."""
+    """An invalid scene or channel; str() is the formatted messages, one per line. The
+    attributes other than errors are those of errors[0]."""
 
     errors: list[LocatedError]
+    kind: str
+    file: str
+    line: int
+    column: int
+    where: str
+    message: str
 
 class Channel:
     """One animated value θ(t), evaluated exactly in double precision."""

@@ -455,6 +455,19 @@ py::object json_to_python(const nlohmann::json& v) {
   return py::module_::import("json").attr("loads")(v.dump());
 }
 
+// An error's fields by their Python names.
+py::dict error_dict(const SceneError& e) {
+  py::dict d;
+  d["kind"] = std::string(to_string(e.kind));
+  d["file"] = e.file;
+  d["line"] = e.line;
+  d["column"] = e.column;
+  d["where"] = e.pointer;
+  d["pointer"] = e.pointer;
+  d["message"] = e.message;
+  return d;
+}
+
 std::string error_repr(const SceneError& e) {
   return "LocatedError(" + py::repr(py::str(e.format())).cast<std::string>() + ")";
 }
@@ -476,33 +489,29 @@ PYBIND11_MODULE(_animcurve, m) {
   m.attr("__version__") = ANIMCURVE_VERSION;
 
   py::class_<SceneError>(m, "LocatedError",
-                         "One located problem of a scene: file, line and column (JSON syntax "
-                         "errors, 1-based, 0 when unknown) or a JSON pointer such as "
-                         "'/channels/3/points/7', and the message.")
+                         "One located problem of a scene: what failed (kind, e.g. 'range'), "
+                         "file, line and column (errors of the JSON text, 1-based, 0 when "
+                         "unknown) or a JSON pointer such as '/channels/3/points/7' (where), "
+                         "and the message.")
+      .def_property_readonly("kind",
+                             [](const SceneError& e) { return std::string(to_string(e.kind)); })
       .def_readonly("file", &SceneError::file)
       .def_readonly("line", &SceneError::line)
       .def_readonly("column", &SceneError::column)
-      .def_readonly("pointer", &SceneError::pointer)
+      .def_readonly("where", &SceneError::pointer)
+      .def_readonly("pointer", &SceneError::pointer, "The same as where.")
       .def_readonly("message", &SceneError::message)
       .def("format", &SceneError::format,
            "'FILE:LINE:COLUMN: message', 'FILE: /pointer: message' or 'FILE: message'.")
-      .def("as_dict",
-           [](const SceneError& e) {
-             py::dict d;
-             d["file"] = e.file;
-             d["line"] = e.line;
-             d["column"] = e.column;
-             d["pointer"] = e.pointer;
-             d["message"] = e.message;
-             return d;
-           })
+      .def("as_dict", &ap::error_dict)
       .def("__str__", &SceneError::format)
       .def("__repr__", &ap::error_repr);
 
   static py::handle scene_error_type = PyErr_NewExceptionWithDoc(
       "animcurve.SceneError",
-      "An invalid scene or channel. `errors` lists every problem as a LocatedError; str() is "
-      "their formatted messages, one per line.",
+      "An invalid scene or channel. `errors` lists every problem as a LocatedError; kind, "
+      "where, line, column, file and message are the first one's; str() is their formatted "
+      "messages, one per line.",
       PyExc_ValueError, nullptr);
   m.add_object("SceneError", scene_error_type);
   py::register_exception_translator([](std::exception_ptr p) {
@@ -518,6 +527,11 @@ PYBIND11_MODULE(_animcurve, m) {
       if (text.empty()) text = "invalid scene";
       py::object exc = scene_error_type(text);
       exc.attr("errors") = items;
+      if (!e.errors.empty()) {
+        for (const auto& [name, value] : ap::error_dict(e.errors.front())) {
+          if (name.cast<std::string>() != "pointer") py::setattr(exc, name, value);
+        }
+      }
       PyErr_SetObject(scene_error_type.ptr(), exc.ptr());
     }
   });

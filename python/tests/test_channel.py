@@ -140,7 +140,7 @@ def _loader_errors(channel):
     text = json.dumps({"animcurve": 2, "duration": 1, "fps": 30, "channels": [channel]})
     with pytest.raises(animcurve.SceneError) as info:
         animcurve.loads(text)
-    return [(e.pointer.removeprefix("/channels/0"), e.message) for e in info.value.errors]
+    return [(e.kind, e.where.removeprefix("/channels/0"), e.message) for e in info.value.errors]
 
 
 BAD_KEYS = [
@@ -158,7 +158,7 @@ BAD_KEYS = [
 def test_from_keys_errors_are_the_loaders(keys):
     with pytest.raises(animcurve.SceneError) as info:
         animcurve.Channel.from_keys(keys)
-    got = [(e.pointer, e.message) for e in info.value.errors]
+    got = [(e.kind, e.where, e.message) for e in info.value.errors]
     assert got == _loader_errors({"keys": keys, "name": "channel"})
     assert all(e.file == "<from_keys>" for e in info.value.errors)
     assert str(info.value).startswith("<from_keys>: ")
@@ -183,7 +183,7 @@ BAD_POINTS = [
 def test_from_points_errors_are_the_loaders(curve, points, options):
     with pytest.raises(animcurve.SceneError) as info:
         animcurve.Channel.from_points(curve, points, **options)
-    got = [(e.pointer, e.message) for e in info.value.errors]
+    got = [(e.kind, e.where, e.message) for e in info.value.errors]
     channel = {"curve": curve, "points": points, **options}
     channel.setdefault("name", "channel")
     assert got == _loader_errors(channel)
@@ -192,12 +192,36 @@ def test_from_points_errors_are_the_loaders(curve, points, options):
 def test_from_points_non_finite_and_bad_options():
     with pytest.raises(animcurve.SceneError) as info:
         animcurve.Channel.from_points("linear", [[0, 0], [1, float("nan")]])
-    assert [e.pointer for e in info.value.errors] == ["/points/1/1"]
+    assert [(e.kind, e.where) for e in info.value.errors] == [("range", "/points/1/1")]
     with pytest.raises(animcurve.SceneError) as info:
         animcurve.Channel.from_points("linear", [[0, 0], [1, 1]], period=0)
-    assert [e.pointer for e in info.value.errors] == ["/period"]
-    with pytest.raises(animcurve.SceneError):
+    assert [(e.kind, e.where) for e in info.value.errors] == [("range", "/period")]
+    with pytest.raises(animcurve.SceneError) as info:
         animcurve.Channel.from_points("linear", [[0, 0], [1, 1]], fps="fast")
+    assert [(e.kind, e.where) for e in info.value.errors] == [("type", "/fps")]
+
+
+# One bad option per kind a channel built in code can meet, with the kind it must report.
+KIND_OF_BAD_POINTS = [
+    ("type", "/points/1", "linear", [[0, 0], 1], {}),
+    ("missing", "/points", "step", [], {}),
+    ("unknown_name", "/curve", "linaer", [[0, 0], [1, 1]], {}),
+    ("range", "/tension", "catmull-rom", [[0, 0], [1, 1]], {"tension": 2}),
+    ("order", "/points/1", "linear", [[0, 0], [0, 1]], {}),
+    ("conflict", "/tension", "linear", [[0, 0], [1, 1]], {"tension": 0.5}),
+    ("mismatch", "/slopes", "hermite", [[0, 0], [1, 1]], {"slopes": [1]}),
+    ("regression", "/points/1", "bezier", [[0, 0], [2, 1], [-1, 1], [1, 0]],
+     {"regression": "error"}),
+]
+
+
+@pytest.mark.parametrize("kind,where,curve,points,options", KIND_OF_BAD_POINTS,
+                         ids=[c[0] for c in KIND_OF_BAD_POINTS])
+def test_from_points_error_kinds(kind, where, curve, points, options):
+    with pytest.raises(animcurve.SceneError) as info:
+        animcurve.Channel.from_points(curve, points, **options)
+    assert (kind, where) in [(e.kind, e.where) for e in info.value.errors], \
+        [(e.kind, e.format()) for e in info.value.errors]
     with pytest.raises(TypeError):
         animcurve.Channel.from_points("linear", [[0, 0], [1, object()]])
     with pytest.raises(TypeError):

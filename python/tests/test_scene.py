@@ -70,6 +70,8 @@ def test_load_missing_file_is_scene_error(tmp_path):
         animcurve.load(tmp_path / "absent.json")
     assert len(info.value.errors) == 1
     assert info.value.errors[0].file == str(tmp_path / "absent.json")
+    assert info.value.errors[0].kind == "io"
+    assert info.value.kind == "io"
 
 
 def test_scene_error_is_value_error_with_located_errors():
@@ -79,12 +81,27 @@ def test_scene_error_is_value_error_with_located_errors():
     assert isinstance(e, animcurve.SceneError)
     (err,) = e.errors
     assert isinstance(err, animcurve.LocatedError)
-    assert (err.file, err.line, err.pointer) == ("x.json", 3, "")
+    assert (err.kind, err.file, err.line, err.where) == ("syntax", "x.json", 3, "")
     assert err.column > 0
     assert str(e) == err.format() == f"x.json:3:{err.column}: {err.message}"
     d = err.as_dict()
-    assert d == {"file": "x.json", "line": 3, "column": err.column, "pointer": "",
-                 "message": err.message}
+    assert d == {"kind": "syntax", "file": "x.json", "line": 3, "column": err.column,
+                 "where": "", "pointer": "", "message": err.message}
+
+
+def test_scene_error_carries_its_first_errors_shape():
+    text = json.dumps({"animcurve": 1, "duration": 1, "channels": [
+        {"name": "a", "curve": "linear", "points": [[0, 0], [1, 1], [0.5, 2]]}]})
+    with pytest.raises(animcurve.SceneError) as info:
+        animcurve.loads(text, file="o.json")
+    e = info.value
+    (err,) = e.errors
+    # Building refuses the key order; the kind is the channel's, the place the file's.
+    assert (err.kind, err.where, err.line, err.column) == ("order", "/channels/0/points/2", 0, 0)
+    assert err.pointer == err.where
+    assert (e.kind, e.file, e.line, e.column, e.where, e.message) == (
+        err.kind, err.file, err.line, err.column, err.where, err.message)
+    assert "strictly increasing t" in e.message
 
 
 def test_scene_error_pointer_and_several_messages():
@@ -117,10 +134,11 @@ def test_every_bad_input_raises_located_scene_error(name, case, tmp_path):
     assert errors
 
     def place(e):
-        return f"{e.line}:{e.column}" if e.line else e.pointer
+        return f"{e.line}:{e.column}" if e.line else e.where
 
-    assert any(case["message"] in e.message and place(e) == case["where"] for e in errors), \
-        [e.format() for e in errors]
+    assert any(case["message"] in e.message and place(e) == case["where"]
+               and e.kind == case["kind"] for e in errors), \
+        [(e.kind, e.format()) for e in errors]
     # The same lines the command prints on standard error.
     done = subprocess.run([cli_path(), "check", str(path)], capture_output=True, text=True,
                           check=False)
