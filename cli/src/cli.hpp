@@ -79,9 +79,6 @@ struct LoadedScene {
 // A glTF file is read as the animation `gltf` names (docs/interop.md).
 std::optional<LoadedScene> load_and_build(const std::string& path, const GltfOptions& gltf = {},
                                           std::vector<SceneError>* errors = nullptr);
-// Throws std::bad_alloc when the loader or the builder refused the scene for lack of memory
-// (their "cannot load the scene: std::bad_alloc"), for the command's out-of-memory message.
-void rethrow_out_of_memory(const std::vector<SceneError>& errors);
 
 // Prints "animcurve: error: message" on stderr.
 void print_error(std::string_view message);

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
-#include <new>
 #include <set>
 
 namespace animcurve::cli {
@@ -15,29 +14,17 @@ void print_warning(std::string_view message) {
   std::cerr << "animcurve: warning: " << message << '\n';
 }
 
-// The loader and the builder report running out of memory as an error of the scene
-// ("cannot load the scene: std::bad_alloc"); the command reports it as what it is.
-void rethrow_out_of_memory(const std::vector<SceneError>& errors) {
-  const std::string_view what = std::bad_alloc().what();
-  for (const SceneError& e : errors) {
-    const std::string_view m = e.message;
-    if (e.line == 0 && m.size() >= what.size() && m.substr(m.size() - what.size()) == what) {
-      throw std::bad_alloc();
-    }
-  }
-}
-
 std::optional<LoadedScene> load_and_build(const std::string& path, const GltfOptions& gltf,
                                           std::vector<SceneError>* errors_out) {
   const std::string file = file_label(path);
   set_stage("loading ", file);
   std::vector<SceneError> errors;
+  // Out of memory while loading or building is std::bad_alloc, which run_command reports with
+  // the stage set here.
   SceneLoad load = load_scene_file(path, LoadLimits{}, gltf);
-  rethrow_out_of_memory(load.errors);
   if (load.ok()) {
     set_stage("building channels");
     SceneChannels built = build_channels(*load.scene, file);
-    rethrow_out_of_memory(built.errors);
     if (built.ok()) {
       set_stage("evaluating");
       return LoadedScene{std::move(*load.scene), std::move(built.channels),

@@ -15,7 +15,6 @@ int run_import(const ImportCommandOptions& o) {
   GltfOptions gltf;
   gltf.animation = o.animation;
   SceneLoad load = load_scene_file(o.file, LoadLimits{}, gltf);
-  rethrow_out_of_memory(load.errors);
   if (!load.ok()) {
     for (const SceneError& e : load.errors) std::cerr << e.format() << '\n';
     if (load.errors.empty()) print_error(file + ": cannot load the file");
@@ -30,7 +29,6 @@ int run_import(const ImportCommandOptions& o) {
   }
   set_stage("building channels");
   SceneChannels built = build_channels(*load.scene, file);
-  rethrow_out_of_memory(built.errors);
   if (!built.ok()) {
     for (const SceneError& e : built.errors) std::cerr << e.format() << '\n';
     return kExitInvalid;

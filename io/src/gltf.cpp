@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <new>
 #include <optional>
 #include <set>
 #include <span>
@@ -1285,6 +1286,8 @@ SceneLoad load_gltf(std::string_view bytes, std::string_view file, const std::st
     if (out.errors.empty()) out.scene = std::move(loaded.scene);
     out.animations = std::move(loaded.animations);
     if (!out.scene && out.errors.empty()) sink.at(ErrorKind::io, "", "the file could not be read");
+  } catch (const std::bad_alloc&) {
+    throw;  // out of memory is the caller's to report, as what it is
   } catch (const std::exception& e) {
     out.scene.reset();
     out.errors.push_back({ErrorKind::limit, std::string(file), 0, 0, "",

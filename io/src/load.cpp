@@ -12,6 +12,7 @@
 #include <exception>
 #include <filesystem>
 #include <map>
+#include <new>
 #include <span>
 #include <system_error>
 #include <utility>
@@ -743,8 +744,11 @@ SceneLoad load_scene_text(std::string_view text, std::string_view file, const Lo
     Validator validator(sink, limits);
     std::optional<Scene> scene = validator.scene(tree.root);
     if (scene && sink.count() == 0) out.scene = std::move(scene);
+  } catch (const std::bad_alloc&) {
+    throw;  // out of memory is the caller's to report, as what it is
   } catch (const std::exception& e) {
-    // Only resource exhaustion can get here; the scene is refused, not half loaded.
+    // Only a size beyond what a container can hold (std::length_error) can get here; the
+    // scene is refused, not half loaded.
     out.scene.reset();
     out.errors.push_back({ErrorKind::limit, std::string(file), 0, 0, "",
                           std::string("cannot load the scene: ") + e.what()});

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <exception>
+#include <new>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -191,8 +192,11 @@ SceneChannels build_channels(const Scene& scene, std::string_view file, const Lo
       if (build.ok()) built.push_back(std::move(*build.channel));
     }
     if (sink.count() == 0) out.channels = std::move(built);
+  } catch (const std::bad_alloc&) {
+    throw;  // out of memory is the caller's to report, as what it is
   } catch (const std::exception& e) {
-    // Only resource exhaustion can get here; the scene is refused rather than half built.
+    // Only a size beyond what a container can hold (std::length_error) can get here; the
+    // scene is refused rather than half built.
     out.channels.clear();
     out.errors.push_back({ErrorKind::limit, std::string(file), 0, 0, "",
                           std::string("cannot build the channels: ") + e.what()});

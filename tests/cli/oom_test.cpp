@@ -1,7 +1,7 @@
 // Out of memory anywhere (loading, building, evaluating, writing) ends the command with exit 2
-// and "animcurve: error: out of memory while <stage>", never an abort, and leaves no partial
-// output file. The command runs under `ulimit -v` at several limits on a legal scene of a few
-// MB made here; each limit either lets the command finish or runs it out of memory somewhere.
+// and one line "animcurve: error: out of memory while <stage>", never an abort, and leaves no
+// partial output file. The command runs under `ulimit -v` at several limits on a legal scene of a
+// few MB made here; each limit either lets the command finish or runs it out of memory somewhere.
 #include <sys/wait.h>
 
 #include "cli_run.hpp"
@@ -70,7 +70,7 @@ TEST(CliOutOfMemory, EveryLimitGivesACompleteResultOrExit2WithAMessage) {
       "check " + shell_quote(scene) + " --format json",
       "plot " + shell_quote(scene) + " --channels " + fifty + " -o " + shell_quote(out),
   };
-  int out_of_memory = 0, finished = 0;
+  int out_of_memory = 0, finished = 0, loading = 0;
   for (const std::string& args : commands) {
     // The complete result, without a limit.
     const LimitedRun unlimited = run_limited(8 << 20, args, dir);
@@ -84,10 +84,21 @@ TEST(CliOutOfMemory, EveryLimitGivesACompleteResultOrExit2WithAMessage) {
       const LimitedRun r = run_limited(kib, args, dir);
       ASSERT_TRUE(r.exit == 0 || r.exit == 2) << "exit " << r.exit << "\n" << r.err;
       if (r.exit == 2) {
-        // Every command names the stage that ran out of memory.
-        EXPECT_NE(r.err.find("animcurve: error: out of memory while "), std::string::npos) << r.err;
+        // Every command names the stage that ran out of memory, in one line of its own: the
+        // loader and the builder pass std::bad_alloc on instead of reporting it as an error of
+        // the scene, so no "FILE: cannot load the scene: ..." comes before it.
+        const std::string head = "animcurve: error: out of memory while ";
+        const std::size_t at = r.err.rfind(head);
+        ASSERT_NE(at, std::string::npos) << r.err;
+        EXPECT_TRUE(at == 0 || r.err[at - 1] == '\n') << r.err;
+        EXPECT_EQ(r.err.find('\n', at), r.err.size() - 1) << r.err;
+        EXPECT_EQ(r.err.find(scene + ":"), std::string::npos) << r.err;
+        EXPECT_EQ(r.err.find("cannot load"), std::string::npos) << r.err;
+        EXPECT_EQ(r.err.find("cannot build"), std::string::npos) << r.err;
         EXPECT_EQ(r.err.find("std::bad_alloc"), std::string::npos) << r.err;
         EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+        loading += r.err.find(head + "loading " + scene) != std::string::npos ||
+                   r.err.find(head + "building channels") != std::string::npos;
         EXPECT_FALSE(std::filesystem::exists(out)) << "a partial output file";
         out_of_memory += r.err.find("out of memory while ") != std::string::npos;
       } else {
@@ -104,6 +115,8 @@ TEST(CliOutOfMemory, EveryLimitGivesACompleteResultOrExit2WithAMessage) {
   // The limits span both outcomes: the out-of-memory path really ran.
   EXPECT_GT(out_of_memory, 0);
   EXPECT_GT(finished, 0);
+  // Among them, running out while loading or building the scene (the loader's own bad_alloc).
+  EXPECT_GT(loading, 0);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Scenes: the JSON file format (versions 1 and 2) read into channel specs and written back.
-// See docs/scene-format.md and docs/scene.schema.json. Loading never throws: every problem
-// comes back as a SceneError with its place in the file (line and column, or a JSON pointer).
+// See docs/scene-format.md and docs/scene.schema.json. Loading reports every problem of the
+// input as a SceneError with its kind and its place in the file (line and column, or a JSON
+// pointer); the one thing it throws is std::bad_alloc, when memory runs out.
 #pragma once
 
 #include <cstddef>
