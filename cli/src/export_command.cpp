@@ -63,7 +63,7 @@ int run_export(const ExportCommandOptions& o) {
   const GltfExport result = export_gltf(loaded->scene, loaded->channels, options);
   const std::string file = file_label(o.scene);
   if (!result.ok()) {
-    for (const std::string& e : result.errors) print_error(file + ": " + e);
+    for (const SceneError& e : result.errors) print_error(file + ": " + e.message);
     return kExitInvalid;
   }
   if (!result.unmapped.empty()) {

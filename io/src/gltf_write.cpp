@@ -649,7 +649,9 @@ class PropertyWriter {
     GltfPropertyReport report;
   };
 
-  std::optional<Written> write(std::string& error) const {
+  // On failure `error` says why and `kind` is limit (too many keys) or range (beyond float).
+  std::optional<Written> write(std::string& error, ErrorKind& kind) const {
+    kind = ErrorKind::limit;
     Written w;
     std::vector<double> joints;
     if (!collect_joints(joints, error)) return std::nullopt;
@@ -675,6 +677,7 @@ class PropertyWriter {
     for (const GKey& k : w.keys) {
       for (std::size_t i = 0; i < 4; ++i) {
         if (!std::isfinite(k.v[i]) || !std::isfinite(k.in[i]) || !std::isfinite(k.out[i])) {
+          kind = ErrorKind::range;
           error = "values or slopes beyond float's range (near t = " + format_number(k.t) +
                   "), which glTF accessors cannot hold";
           return std::nullopt;
@@ -726,18 +729,22 @@ struct NodeSources {
 GltfExport export_gltf(const Scene& scene, std::span<const Channel> channels,
                        const GltfExportOptions& options) {
   GltfExport result;
+  const auto fail = [&](ErrorKind kind, std::string pointer, std::string message) {
+    result.errors.push_back({kind, "", 0, 0, std::move(pointer), std::move(message)});
+  };
   if (channels.size() != scene.channels.size()) {
-    result.errors.push_back("the channels are not the scene's built channels");
+    fail(ErrorKind::mismatch, "", "the channels are not the scene's built channels");
     return result;
   }
   if (!(std::isfinite(scene.duration) && scene.duration > 0 &&
         std::isfinite(detail::ceil_to_float(scene.duration)))) {
-    result.errors.push_back("the scene's duration " + format_number(scene.duration) +
-                            " is not a positive time glTF's float key times can hold");
+    fail(ErrorKind::range, "/duration",
+         "the scene's duration " + format_number(scene.duration) +
+             " is not a positive time glTF's float key times can hold");
     return result;
   }
   if (!(std::isfinite(options.tolerance) && options.tolerance > 0)) {
-    result.errors.push_back("the tolerance must be a positive number");
+    fail(ErrorKind::range, "", "the tolerance must be a positive number");
     return result;
   }
 
@@ -751,9 +758,9 @@ GltfExport export_gltf(const Scene& scene, std::span<const Channel> channels,
   const auto claim = [&](NodeSources& node, Property p, const std::string& what) -> Source* {
     std::optional<Source>& slot = node.property[static_cast<int>(p)];
     if (slot) {
-      result.errors.push_back(what + " and " + slot->names.front() + " both animate the " +
-                              std::string(kPropertyNames[static_cast<int>(p)]) + " of node " +
-                              node.name);
+      fail(ErrorKind::duplicate, "",
+           what + " and " + slot->names.front() + " both animate the " +
+               std::string(kPropertyNames[static_cast<int>(p)]) + " of node " + node.name);
       return nullptr;
     }
     slot.emplace();
@@ -764,7 +771,7 @@ GltfExport export_gltf(const Scene& scene, std::span<const Channel> channels,
   for (const Track& track : scene.tracks) {
     const std::size_t count = component_count(track.type);
     if (track.first + count > channels.size()) {
-      result.errors.push_back("track " + track.name + " has components past the channels");
+      fail(ErrorKind::mismatch, "", "track " + track.name + " has components past the channels");
       return result;
     }
     for (std::size_t i = 0; i < count; ++i) in_track[track.first + i] = true;
@@ -827,9 +834,9 @@ GltfExport export_gltf(const Scene& scene, std::span<const Channel> channels,
     NodeSources& node = node_of(node_name);
     std::optional<Source>& slot = node.property[static_cast<int>(*p)];
     if (slot && (slot->from_track || slot->channel[static_cast<std::size_t>(axis)])) {
-      result.errors.push_back(name + " and " + slot->names.front() + " both animate the " +
-                              std::string(kPropertyNames[static_cast<int>(*p)]) + " of node " +
-                              node.name);
+      fail(ErrorKind::duplicate, "",
+           name + " and " + slot->names.front() + " both animate the " +
+               std::string(kPropertyNames[static_cast<int>(*p)]) + " of node " + node.name);
       continue;
     }
     if (!slot) {
@@ -848,9 +855,10 @@ GltfExport export_gltf(const Scene& scene, std::span<const Channel> channels,
       } else if (unit == "radians" || unit == "radian" || unit == "rad") {
         slot->factor[static_cast<std::size_t>(axis)] = 1.0;
       } else {
-        result.errors.push_back(name + ": an Euler angle in '" + unit +
-                                "'; glTF rotations are written from degrees or radians "
-                                "(extras.units)");
+        fail(ErrorKind::unsupported, "",
+             name + ": an Euler angle in '" + unit +
+                 "'; glTF rotations are written from degrees or radians "
+                 "(extras.units)");
       }
     }
   }
@@ -862,10 +870,10 @@ GltfExport export_gltf(const Scene& scene, std::span<const Channel> channels,
                         [](const std::optional<Source>& s) { return s.has_value(); });
   });
   if (nodes.empty()) {
-    result.errors.push_back(
-        "no channel maps to a node's translation, rotation or scale (NODE.translation, "
-        "NODE.rotation, NODE.scale tracks or NODE.translate_x, NODE.rotate_x, NODE.scale_x "
-        "channels)");
+    fail(ErrorKind::missing, "",
+         "no channel maps to a node's translation, rotation or scale (NODE.translation, "
+         "NODE.rotation, NODE.scale tracks or NODE.translate_x, NODE.rotate_x, NODE.scale_x "
+         "channels)");
     return result;
   }
 
@@ -905,10 +913,10 @@ GltfExport export_gltf(const Scene& scene, std::span<const Channel> channels,
       PropertyWriter writer(*source, channels, scene.channels, scene.duration, scene.loop,
                             options.tolerance);
       std::string error;
-      std::optional<PropertyWriter::Written> w = writer.write(error);
+      ErrorKind kind{};
+      std::optional<PropertyWriter::Written> w = writer.write(error, kind);
       if (!w) {
-        result.errors.push_back(nodes[n].name + "." + std::string(kPropertyNames[p]) + ": " +
-                                error);
+        fail(kind, "", nodes[n].name + "." + std::string(kPropertyNames[p]) + ": " + error);
         return result;
       }
       w->report.node = nodes[n].name;

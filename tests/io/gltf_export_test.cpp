@@ -71,7 +71,7 @@ GltfExport export_ok(const Built& b, bool binary, double tolerance = 1e-5) {
   options.tolerance = tolerance;
   options.generator = "animcurve test";
   GltfExport out = export_gltf(b.scene, b.channels, options);
-  EXPECT_TRUE(out.ok()) << (out.errors.empty() ? "" : out.errors.front());
+  EXPECT_TRUE(out.ok()) << (out.errors.empty() ? "" : out.errors.front().message);
   return out;
 }
 
@@ -362,7 +362,9 @@ TEST(GltfExport, EulerUnitsComeFromTheScenesExtras) {
       "extras": {"units": {"rotate": "turns"}}})");
   const GltfExport out = export_gltf(bad.scene, bad.channels, {});
   ASSERT_FALSE(out.ok());
-  EXPECT_NE(out.errors.front().find("turns"), std::string::npos) << out.errors.front();
+  EXPECT_NE(out.errors.front().message.find("turns"), std::string::npos)
+      << out.errors.front().message;
+  EXPECT_EQ(out.errors.front().kind, ErrorKind::unsupported);
   EXPECT_TRUE(out.bytes.empty());
 }
 
@@ -588,13 +590,53 @@ TEST(GltfExport, ChannelsWithoutANodePropertyAreListed) {
   EXPECT_FALSE(nothing.ok());
 }
 
+// What export_gltf refuses comes back as located errors of io's one type, each of its kind.
+TEST(GltfExport, EachRefusalIsASceneErrorOfItsKind) {
+  const auto only_error = [](const GltfExport& out) {
+    EXPECT_FALSE(out.ok());
+    EXPECT_TRUE(out.bytes.empty());
+    EXPECT_EQ(out.errors.size(), 1u);
+    return out.errors.empty() ? SceneError{} : out.errors.front();
+  };
+  const Built twice = build(R"({"animcurve": 2, "duration": 1, "channels": [
+      {"name": "n.translation", "type": "vec3", "keys": [{"t": 0, "v": [0, 0, 0]}]},
+      {"name": "n.translate_x", "keys": [{"t": 0, "v": 1}]}]})");
+  SceneError e = only_error(export_gltf(twice.scene, twice.channels, {}));
+  EXPECT_EQ(e.kind, ErrorKind::duplicate);
+  EXPECT_NE(e.message.find("both animate the translation of node n"), std::string::npos)
+      << e.message;
+
+  const Built none = build(R"({"animcurve": 2, "duration": 1, "channels": [
+      {"name": "loose", "keys": [{"t": 0, "v": 1}]}]})");
+  e = only_error(export_gltf(none.scene, none.channels, {}));
+  EXPECT_EQ(e.kind, ErrorKind::missing);
+  EXPECT_EQ(none.channels.size(), 1u);
+
+  e = only_error(export_gltf(none.scene, {}, {}));
+  EXPECT_EQ(e.kind, ErrorKind::mismatch);
+
+  GltfExportOptions negative;
+  negative.tolerance = -1;
+  e = only_error(export_gltf(none.scene, none.channels, negative));
+  EXPECT_EQ(e.kind, ErrorKind::range);
+
+  Built long_scene = none;
+  long_scene.scene.duration = 1e39;  // beyond float: no key time can hold it
+  e = only_error(export_gltf(long_scene.scene, long_scene.channels, {}));
+  EXPECT_EQ(e.kind, ErrorKind::range);
+  EXPECT_EQ(e.pointer, "/duration");
+  EXPECT_EQ(e.file, "");
+}
+
 TEST(GltfExport, ValuesBeyondFloatsRangeAreRefusedNotWrittenAsInfinity) {
   const Built b = build(R"({"animcurve": 2, "duration": 1, "channels": [
     {"name": "far.translation", "type": "vec3", "keys": [
       {"t": 0, "v": [0, 0, 0], "interp": "linear"}, {"t": 1, "v": [1e39, 0, 0]}]}]})");
   const GltfExport out = export_gltf(b.scene, b.channels, {});
   ASSERT_FALSE(out.ok());
-  EXPECT_NE(out.errors.front().find("float's range"), std::string::npos) << out.errors.front();
+  EXPECT_NE(out.errors.front().message.find("float's range"), std::string::npos)
+      << out.errors.front().message;
+  EXPECT_EQ(out.errors.front().kind, ErrorKind::range);
   EXPECT_TRUE(out.bytes.empty());
 }
 

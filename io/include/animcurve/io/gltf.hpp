@@ -71,7 +71,9 @@ struct GltfExport {
   std::vector<GltfPropertyReport> properties;
   std::vector<std::string> unmapped;  // channels that map to no node property (skipped)
   std::vector<std::string> weights;   // morph-target weights channels (skipped)
-  std::vector<std::string> errors;    // nothing written when not empty
+  // Nothing is written when there are errors. Their `file` is empty (the scene's file is the
+  // caller's to name) and `pointer` is "/duration" for a duration glTF cannot hold, else "".
+  std::vector<SceneError> errors;
   std::size_t nodes = 0;
   bool ok() const { return errors.empty(); }
 };
