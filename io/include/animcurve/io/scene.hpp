@@ -1,6 +1,7 @@
 // Scenes: the JSON file format (versions 1 and 2) read into channel specs and written back.
-// See docs/scene-format.md and docs/scene.schema.json. Loading never throws: every problem
-// comes back as a SceneError with its place in the file (line and column, or a JSON pointer).
+// See docs/scene-format.md and docs/scene.schema.json. Loading reports every problem of the
+// input as a SceneError with its kind and its place in the file (line and column, or a JSON
+// pointer); the one thing it throws is std::bad_alloc, when memory runs out.
 #pragma once
 
 #include <cstddef>
@@ -64,10 +65,12 @@ std::string channel_unit(const Scene& scene, std::string_view channel_name);
 // How errors name a file: "<stdin>" for "-", the path otherwise.
 std::string file_label(std::string_view path);
 
-// A located error. `line`/`column` are set for JSON syntax errors (1-based, 0 = unknown; the
-// column counts UTF-8 code points); `pointer` (a JSON pointer such as "/channels/3/points/7",
-// "" for the whole file) for everything else.
+// A located error of a file. `kind` says what failed (for an error of a channel, the kind
+// its SpecError had); `line`/`column` are set for errors of the text itself (1-based, 0 =
+// unknown; the column counts UTF-8 code points); `pointer` (a JSON pointer such as
+// "/channels/3/points/7", "" for the whole file) for everything else.
 struct SceneError {
+  ErrorKind kind = ErrorKind::syntax;
   std::string file;
   std::size_t line = 0;
   std::size_t column = 0;
