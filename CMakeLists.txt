@@ -28,6 +28,7 @@ find_package(CLI11 CONFIG REQUIRED)
 # installed package that does not ask for the "parallel" component.
 find_package(TBB CONFIG REQUIRED)
 
+add_subdirectory(runtime)
 add_subdirectory(engine)
 add_subdirectory(channels)
 add_subdirectory(io)
@@ -84,13 +85,22 @@ else()
   message(STATUS "python: the module is off (ANIMCURVE_PYTHON; needs Python 3 and pybind11)")
 endif()
 
-# Installation and the CMake package config.
+# Installation and the CMake package config. The component "runtime" (animcurve::runtime: the
+# Sampler, its blob reader and kernels, on the standard library alone) has an export of its own,
+# which the package config loads without finding any other dependency.
+install(TARGETS animcurve_runtime
+  EXPORT animcurveRuntimeTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT animcurveRuntimeTargets NAMESPACE animcurve::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/animcurve)
 install(TARGETS animcurve_engine animcurve_channels animcurve_io animcurve_plot animcurve
   EXPORT animcurveTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/ engine/include/ channels/include/ io/include/ plot/include/
+install(DIRECTORY include/ runtime/include/ engine/include/ channels/include/ io/include/ plot/include/
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT animcurveTargets NAMESPACE animcurve::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/animcurve)

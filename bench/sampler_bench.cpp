@@ -36,6 +36,7 @@
 
 #include <animcurve/channels/channel.hpp>
 #include <animcurve/channels/sampler.hpp>
+#include <animcurve/runtime/parallel.hpp>
 
 #ifdef ANIMCURVE_HAVE_GSL
 #include <gsl/gsl_errno.h>
@@ -133,7 +134,7 @@ std::unique_ptr<Setup> make_setup(std::size_t channels, int points) {
     g->channels.push_back(std::move(*b.channel));
   }
   const auto t_compile = std::chrono::steady_clock::now();
-  g->sampler = Sampler(g->channels, {}, g_settings);
+  g->sampler = SamplerBuilder::build(g->channels, {}, g_settings);
   const auto t_done = std::chrono::steady_clock::now();
   g->build_ms = ms(t_compile - t_build).count();
   g->compile_ms = ms(t_done - t_compile).count();
@@ -171,7 +172,7 @@ void playback_benchmark(benchmark::State& state, const std::vector<double>& time
   for (auto _ : state) {
     for (double t : times) {
       if (parallel)
-        s.sample_parallel(t, cursor, out);
+        sample_parallel(s, t, cursor, out);
       else
         s.sample(t, cursor, out);
       benchmark::DoNotOptimize(out.data());

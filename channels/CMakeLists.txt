@@ -1,19 +1,8 @@
-# animcurve_channels: θ(t) channels (authoring side, double) and the runtime Sampler
-# (src/sampler/: compiling, the hot loops, sampling). No TBB: Sampler::sample_parallel is
-# animcurve_parallel's, below.
-animcurve_library(animcurve_channels DEPS animcurve_engine)
+# animcurve_channels: θ(t) channels (authoring side, double) and the offline half of the Sampler
+# (src/sampler/: compiling channels into pieces, the accuracy bound). The Sampler itself — its data,
+# hot loops and sampling — is animcurve_runtime (runtime/), whose detail headers the compiler fills.
+animcurve_library(animcurve_channels DEPS animcurve_engine animcurve_runtime)
 target_sources(animcurve_channels PRIVATE
   src/sampler/accuracy.cpp
-  src/sampler/compile.cpp
-  src/sampler/kernels.cpp
-  src/sampler/runtime.cpp)
-
-# animcurve_parallel (animcurve::parallel): Sampler::sample_parallel, the channels of a frame
-# split across threads with TBB; the installed package's optional component "parallel".
-add_library(animcurve_parallel src/sampler/parallel.cpp)
-add_library(animcurve::parallel ALIAS animcurve_parallel)
-target_link_libraries(animcurve_parallel PUBLIC animcurve_channels TBB::tbb
-                      PRIVATE $<BUILD_INTERFACE:animcurve_warnings>)
-target_compile_features(animcurve_parallel PUBLIC cxx_std_20)
-# Installed as animcurve::parallel too (the export's namespace plus this name).
-set_target_properties(animcurve_parallel PROPERTIES EXPORT_NAME parallel)
+  src/sampler/compile.cpp)
+target_include_directories(animcurve_channels PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)

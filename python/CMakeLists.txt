@@ -5,7 +5,7 @@
 
 # The extension is a shared object linking the static libraries: they must be position
 # independent.
-set_target_properties(animcurve_engine animcurve_channels animcurve_io PROPERTIES
+set_target_properties(animcurve_runtime animcurve_engine animcurve_channels animcurve_io PROPERTIES
   POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)

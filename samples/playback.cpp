@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   }
 
   // Runtime side: compiled once, read-only; the cursor is this playback's own state.
-  const animcurve::Sampler sampler(scene.channels);
+  const animcurve::Sampler sampler = animcurve::SamplerBuilder::build(scene.channels);
   animcurve::SamplerCursor cursor = sampler.make_cursor();
   std::vector<float> pose(sampler.channel_count());
 

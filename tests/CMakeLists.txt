@@ -22,8 +22,9 @@ endfunction()
 animcurve_test_suite(engine)
 # channels: the concurrency tests call Sampler::sample_parallel.
 animcurve_test_suite(channels animcurve::parallel)
-# …and the sampler's hot loops through its detail headers (channels/src/sampler/kernels.hpp).
-target_include_directories(test_channels PRIVATE ${PROJECT_SOURCE_DIR}/channels/src)
+# …and the sampler's hot loops through its detail headers (runtime/src/kernels.hpp).
+target_include_directories(test_channels PRIVATE ${PROJECT_SOURCE_DIR}/channels/src
+                           ${PROJECT_SOURCE_DIR}/runtime/src)
 animcurve_test_suite(io)
 animcurve_test_suite(plot)
 animcurve_test_suite(cli)

@@ -177,7 +177,7 @@ int run_eval(const EvalOptions& o) {
                       : o.kernel == "portable" ? SamplerKernel::portable
                                                : SamplerKernel::automatic;
     try {
-      sampler = Sampler(chosen, chosen_tracks, settings);
+      sampler = SamplerBuilder::build(chosen, chosen_tracks, settings);
     } catch (const SamplerRangeError& e) {
       for (const SamplerRefusal& r : e.refused()) {
         print_error("--runtime: the float runtime cannot represent channel '" + r.name +
@@ -192,7 +192,7 @@ int run_eval(const EvalOptions& o) {
       return kExitInvalid;
     }
     // Outside the domain where the bound holds the values are still printed, never silently.
-    if (sampler.fit_error() > Sampler::kAccuracyBound) {
+    if (sampler.fit_error() > Sampler::kDefaultTolerance) {
       std::cerr << "animcurve: warning: --runtime: the float runtime misses the exact values by "
                    "up to "
                 << format_readable(sampler.fit_error())

@@ -442,7 +442,7 @@ py::array_t<double> eval_scene(PyScene& s, py::handle times_arg, py::handle name
       {static_cast<py::ssize_t>(count), static_cast<py::ssize_t>(picked.size())});
   if (runtime && !s.sampler) {
     py::gil_scoped_release release;
-    s.sampler = std::make_shared<const Sampler>(*s.channels, s.scene.tracks);
+    s.sampler = std::make_shared<const Sampler>(SamplerBuilder::build(*s.channels, s.scene.tracks));
   }
   fill_values(s, t, count, picked, runtime, out.mutable_data());
   return out;

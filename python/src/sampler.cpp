@@ -160,7 +160,8 @@ std::unique_ptr<PySampler> make_sampler(py::handle source, double tolerance,
   {
     py::gil_scoped_release release;
     try {
-      out->sampler = std::make_shared<const Sampler>(*channels, tracks, settings);
+      out->sampler =
+          std::make_shared<const Sampler>(SamplerBuilder::build(*channels, tracks, settings));
     } catch (const SamplerRangeError& e) {
       refused = e.what();  // raised once the GIL is held again
     } catch (const std::invalid_argument& e) {

@@ -5,7 +5,7 @@
 // every piece fitted, because the end piece adds −1000 (a float term with a rounding of 6e-5)
 // to a slope term of +1000. The bound now includes float's resolution of the terms,
 // 4 ε_f (|θ| + 2M), M the largest magnitude of the control values and keys; these channels
-// stay within it everywhere, and Sampler::accuracy_bound states it.
+// stay within it everywhere, and SamplerBuilder::accuracy_bound states it.
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -27,9 +27,9 @@ constexpr double kFloatEpsilon = 0x1p-23;
 // Every sample of `c` at times lo, lo + step, … ≤ hi within the documented bound, through
 // sample() with one cursor (forward).
 void expect_within_documented_bound(const Channel& c, double lo, double hi, double step) {
-  const Sampler sampler(std::span(&c, 1));
-  ASSERT_LE(sampler.fit_error(), Sampler::kAccuracyBound);
-  const Sampler::Bound bound = Sampler::accuracy_bound(c);
+  const Sampler sampler = SamplerBuilder::build(std::span(&c, 1));
+  ASSERT_LE(sampler.fit_error(), Sampler::kDefaultTolerance);
+  const SamplerBuilder::Bound bound = SamplerBuilder::accuracy_bound(c);
   SamplerCursor cursor = sampler.make_cursor();
   float out[1];
   int failures = 0;
@@ -46,7 +46,7 @@ void expect_within_documented_bound(const Channel& c, double lo, double hi, doub
 
 TEST(SamplerCancellation, BoundStatesRangeAndMagnitudeOfTheKeys) {
   const Channel c = build(points_spec(CurveType::linear, {{0, 1000.3}, {1, 1000.5}}));
-  const Sampler::Bound bound = Sampler::accuracy_bound(c);
+  const SamplerBuilder::Bound bound = SamplerBuilder::accuracy_bound(c);
   EXPECT_NEAR(bound.range, 0.2, 1e-12);
   EXPECT_EQ(bound.magnitude, 1000.5);
   // 1e-5 · (1 + R) + 4 ε_f (|θ| + 2M), written out.
@@ -54,8 +54,8 @@ TEST(SamplerCancellation, BoundStatesRangeAndMagnitudeOfTheKeys) {
   EXPECT_DOUBLE_EQ(bound.at(-3.0), 1e-5 * (1 + bound.range) + 4 * kFloatEpsilon * 2004.0);
   // A one-point channel: no range, its value's magnitude.
   const Channel flat = build(points_spec(CurveType::linear, {{2, -7.5}}));
-  EXPECT_EQ(Sampler::accuracy_bound(flat).range, 0.0);
-  EXPECT_EQ(Sampler::accuracy_bound(flat).magnitude, 7.5);
+  EXPECT_EQ(SamplerBuilder::accuracy_bound(flat).range, 0.0);
+  EXPECT_EQ(SamplerBuilder::accuracy_bound(flat).magnitude, 7.5);
 }
 
 TEST(SamplerCancellation, HermiteFlatKeysExtrapolatedThroughZero) {

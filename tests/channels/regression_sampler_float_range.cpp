@@ -43,7 +43,7 @@ ChannelSpec linear(std::vector<glm::dvec2> points, Extrapolation ends = Extrapol
 void expect_refused(const std::vector<Channel>& channels, std::vector<std::size_t> indices,
                     const std::string& why) {
   try {
-    const Sampler sampler(channels);
+    const Sampler sampler = SamplerBuilder::build(channels);
     ADD_FAILURE() << "the Sampler compiled channels it cannot represent";
   } catch (const SamplerRangeError& e) {
     ASSERT_EQ(e.refused().size(), indices.size()) << e.what();
@@ -55,7 +55,7 @@ void expect_refused(const std::vector<Channel>& channels, std::vector<std::size_
                 std::string::npos);
     }
   }
-  EXPECT_EQ(Sampler::refusals(channels).size(), indices.size());
+  EXPECT_EQ(SamplerBuilder::refusals(channels).size(), indices.size());
 }
 
 float sample_one(const Sampler& s, double t) {
@@ -82,7 +82,7 @@ TEST(RegressionSamplerFloatRange, SameChannelHeldAtItsEndsCompilesAndAgrees) {
   // Without linear ends the channel is inside the domain (values ≤ 1e32, keys 1e-10 apart).
   const double t0 = 0.37, t1 = t0 + 1e-10;
   const std::vector<Channel> channels{build(linear({{t0, 6e28}, {t1, -5.9e28}}))};
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   const double range = 6e28 + 5.9e28;
   for (double t : {t0 - 1.0, t0, t0 + 0.25 * (t1 - t0), t0 + 0.5 * (t1 - t0), t1, t1 + 1.0}) {
     const double exact = channels[0].value(t);
@@ -108,7 +108,7 @@ TEST(RegressionSamplerFloatRange, ValuesBeyondFloatAreRefused) {
   EXPECT_EQ(channels[0].value(0.5), 0.0);
   EXPECT_EQ(channels[2].value(1.0), 0.0);
   // The one channel in range compiles alone.
-  const Sampler sampler(std::span(&channels[1], 1));
+  const Sampler sampler = SamplerBuilder::build(std::span(&channels[1], 1));
   EXPECT_EQ(sample_one(sampler, 0.5), 0.5f);
 }
 
@@ -119,10 +119,10 @@ TEST(RegressionSamplerFloatRange, KeysTooCloseForFloatAreRefused) {
 }
 
 TEST(RegressionSamplerFloatRange, KeysJustInsideTheSpacingLimitSampleCorrectly) {
-  for (double h : {Sampler::kMinSpacing, 1e-20, 1e-9}) {
+  for (double h : {SamplerBuilder::kMinSpacing, 1e-20, 1e-9}) {
     const std::vector<Channel> channels{build(linear({{0, 0}, {h, 1}}))};
-    ASSERT_TRUE(Sampler::refusals(channels).empty()) << h;
-    const Sampler sampler(channels);
+    ASSERT_TRUE(SamplerBuilder::refusals(channels).empty()) << h;
+    const Sampler sampler = SamplerBuilder::build(channels);
     EXPECT_NEAR(sample_one(sampler, 0.5 * h), 0.5, 1e-5 * 2) << h;
     EXPECT_NEAR(sample_one(sampler, 0.25 * h), 0.25, 1e-5 * 2) << h;
     EXPECT_EQ(sample_one(sampler, h), 1.0f) << h;
@@ -162,8 +162,9 @@ TEST(RegressionSamplerFloatRange, NeverInfOrNaNAtAnyFiniteTime) {
   vertical.points = {{1, 0}, {1, 1e20}, {2, 1e20}, {3, 1e20}};
   vertical.pre = vertical.post = Extrapolation::linear;
   channels.push_back(build(vertical));
-  ASSERT_TRUE(Sampler::refusals(channels).empty()) << Sampler::refusals(channels)[0].reason;
-  const Sampler sampler(channels);
+  ASSERT_TRUE(SamplerBuilder::refusals(channels).empty())
+      << SamplerBuilder::refusals(channels)[0].reason;
+  const Sampler sampler = SamplerBuilder::build(channels);
   SamplerCursor cursor = sampler.make_cursor();
   std::vector<float> out(channels.size());
   const double max = std::numeric_limits<double>::max();
@@ -201,7 +202,7 @@ TEST(RegressionSamplerFloatRange, StepCycleOffsetIsWithinTheBoundOfItsKeyRange) 
   s.pre = Extrapolation::cycle;
   s.post = Extrapolation::cycle_offset;
   const std::vector<Channel> channels{build(s)};
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   const double range = 9.9999999999999996e+27 - 5.3310376994601505e+27;
   for (double t : {9.7938393006095268, 7.0, 12.5, -3.0}) {
     EXPECT_NEAR(sample_one(sampler, t), channels[0].value(t), 1e-5 * (1 + range)) << t;

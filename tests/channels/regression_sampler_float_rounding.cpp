@@ -29,7 +29,7 @@ TEST(RegressionSamplerFloatRounding, FlatLargeValueCompilesToFewPieces) {
   const double theta = 851728.16789771267;
   spec.points = {{1.0, theta}, {1.0 + 1e-11, theta}, {1.0 + 2e-11, theta}};
   const std::vector<Channel> channels{build(spec)};
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   EXPECT_LE(sampler.segment_count(), 16u);
   SamplerCursor cursor = sampler.make_cursor();
   float out[1];

@@ -27,7 +27,7 @@ TEST(RegressionSamplerUnfittableSegment, CompileEndsWithBoundedPiecesAndFiniteSa
   ChannelBuild built = Channel::build(spec);
   ASSERT_TRUE(built.ok());
   const std::vector<Channel> channels{*built.channel};
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   EXPECT_LE(sampler.segment_count(), 1024u * built.channel->segments().size() + 2u);
   SamplerCursor cursor = sampler.make_cursor();
   float out = 0.0f;

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sampler/kernels.hpp"
+#include "kernels.hpp"
 
 namespace {
 

@@ -139,13 +139,14 @@ Samples sample_all(const Sampler& sampler, std::size_t n) {
 
 TEST(SamplerKernel, AutomaticPicksTheWidestTheCpuHas) {
   const std::vector<Channel> channels = channels_of_every_type();
-  const Sampler s(channels);
+  const Sampler s = SamplerBuilder::build(channels);
   const char* best = cpu_has(SamplerKernel::avx512) ? "avx512"
                      : cpu_has(SamplerKernel::avx2) ? "avx2"
                                                     : "portable";
   EXPECT_STREQ(s.kernel(), best);
-  EXPECT_EQ(s.tolerance(), Sampler::kAccuracyBound);
-  const Sampler automatic(channels, {}, {.kernel = SamplerKernel::automatic});
+  EXPECT_EQ(s.tolerance(), Sampler::kDefaultTolerance);
+  const Sampler automatic =
+      SamplerBuilder::build(channels, {}, {.kernel = SamplerKernel::automatic});
   EXPECT_STREQ(automatic.kernel(), best);
 }
 
@@ -153,12 +154,12 @@ TEST(SamplerKernel, AKernelTheCpuLacksIsRefusedByName) {
   const std::vector<Channel> channels = channels_of_every_type();
   for (SamplerKernel k : kNamed) {
     if (cpu_has(k)) {
-      const Sampler s(channels, {}, {.kernel = k});
+      const Sampler s = SamplerBuilder::build(channels, {}, {.kernel = k});
       EXPECT_STREQ(s.kernel(), to_string(k));
       continue;
     }
     try {
-      const Sampler s(channels, {}, {.kernel = k});
+      const Sampler s = SamplerBuilder::build(channels, {}, {.kernel = k});
       ADD_FAILURE() << to_string(k) << " was built on a CPU without it";
     } catch (const std::invalid_argument& e) {
       const std::string what = e.what();
@@ -170,13 +171,13 @@ TEST(SamplerKernel, AKernelTheCpuLacksIsRefusedByName) {
 
 TEST(SamplerKernel, EveryKernelMeetsTheBoundAndTheFmaKernelsAgreeBitForBit) {
   const std::vector<Channel> channels = channels_of_every_type();
-  std::vector<Sampler::Bound> bounds;
-  for (const Channel& c : channels) bounds.push_back(Sampler::accuracy_bound(c));
+  std::vector<SamplerBuilder::Bound> bounds;
+  for (const Channel& c : channels) bounds.push_back(SamplerBuilder::accuracy_bound(c));
   std::vector<Samples> runs;
   std::vector<SamplerKernel> kinds;
   for (SamplerKernel k : kNamed) {
     if (!cpu_has(k)) continue;
-    const Sampler s(channels, {}, {.kernel = k});
+    const Sampler s = SamplerBuilder::build(channels, {}, {.kernel = k});
     ASSERT_STREQ(s.kernel(), to_string(k));
     runs.push_back(sample_all(s, channels.size()));
     kinds.push_back(k);
@@ -213,7 +214,7 @@ TEST(SamplerKernel, EveryKernelIsExactAtTheKeys) {
   const std::vector<Channel> channels = channels_of_every_type();
   for (SamplerKernel k : kNamed) {
     if (!cpu_has(k)) continue;
-    const Sampler s(channels, {}, {.kernel = k});
+    const Sampler s = SamplerBuilder::build(channels, {}, {.kernel = k});
     SamplerCursor cursor = s.make_cursor();
     std::vector<float> out(channels.size());
     for (std::uint32_t c = 0; c < channels.size(); ++c) {
@@ -262,9 +263,9 @@ std::vector<Channel> curved_channels() {
 
 TEST(SamplerTolerance, ACoarserToleranceFitsFewerPiecesAndMeetsItsOwnBound) {
   const std::vector<Channel> channels = curved_channels();
-  const Sampler fine(channels, {}, {.tolerance = 1e-7});
-  const Sampler normal(channels);
-  const Sampler coarse(channels, {}, {.tolerance = 1e-3});
+  const Sampler fine = SamplerBuilder::build(channels, {}, {.tolerance = 1e-7});
+  const Sampler normal = SamplerBuilder::build(channels);
+  const Sampler coarse = SamplerBuilder::build(channels, {}, {.tolerance = 1e-3});
   EXPECT_EQ(fine.tolerance(), 1e-7);
   EXPECT_EQ(coarse.tolerance(), 1e-3);
   EXPECT_GT(fine.segment_count(), normal.segment_count());
@@ -279,7 +280,7 @@ TEST(SamplerTolerance, ACoarserToleranceFitsFewerPiecesAndMeetsItsOwnBound) {
       s->sample(t, cursor, out);
       for (std::size_t c = 0; c < channels.size(); ++c) {
         const double exact = channels[c].value(t);
-        const Sampler::Bound b = Sampler::accuracy_bound(channels[c], s->tolerance());
+        const SamplerBuilder::Bound b = SamplerBuilder::accuracy_bound(channels[c], s->tolerance());
         worst = std::max(worst, std::abs(out[c] - exact) / b.at(exact));
       }
     }
@@ -296,14 +297,14 @@ TEST(SamplerTolerance, AToleranceOutsideItsRangeIsRefused) {
   for (double bad : {0.0, -1e-5, 1e-8, 0.05, 1.0, std::numeric_limits<double>::infinity(),
                      std::numeric_limits<double>::quiet_NaN()}) {
     try {
-      const Sampler s(channels, {}, {.tolerance = bad});
+      const Sampler s = SamplerBuilder::build(channels, {}, {.tolerance = bad});
       ADD_FAILURE() << "tolerance " << bad << " was accepted";
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find("tolerance"), std::string::npos) << e.what();
     }
   }
   for (double good : {SamplerSettings::kMinTolerance, SamplerSettings::kMaxTolerance}) {
-    EXPECT_NO_THROW(Sampler(channels, {}, {.tolerance = good})) << good;
+    EXPECT_NO_THROW(SamplerBuilder::build(channels, {}, {.tolerance = good})) << good;
   }
 }
 

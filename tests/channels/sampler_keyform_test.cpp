@@ -202,7 +202,7 @@ std::vector<double> key_times(const std::vector<Channel>& channels) {
 // Samples `times` through one cursor and checks every channel against the bound.
 void expect_within_bound(const std::vector<Channel>& channels, const std::vector<double>& times,
                          const char* what) {
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   ASSERT_EQ(sampler.channel_count(), channels.size());
   EXPECT_LE(sampler.fit_error(), 1e-5) << what;
   const std::size_t n = channels.size();
@@ -273,7 +273,7 @@ TEST(SamplerKeyForm, KeysOfExactKindsAreTheirValueRoundedToFloat) {
   // Each channel alone (subset sampling takes the same path), at the start of each segment
   // whose piece is exact there: the reference value rounded to float, bit for bit.
   const std::vector<Channel> channels = key_form_channels(6);
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   SamplerCursor cursor = sampler.make_cursor();
   std::vector<float> out(channels.size());
   int checked = 0;
@@ -307,7 +307,7 @@ TEST(SamplerKeyForm, DualValuedKeysAreTheirValueAndArriveAtVIn) {
       ChannelSpec s = spec_of(std::string(to_string(interp)) + (wrap ? " wrapped" : ""), keys);
       s.wrap = wrap;
       const Channel ch = build(s);
-      const Sampler sampler(std::span<const Channel>(&ch, 1));
+      const Sampler sampler = SamplerBuilder::build(std::span<const Channel>(&ch, 1));
       SamplerCursor cursor = sampler.make_cursor();
       float v = 0.0f;
       auto at = [&](double t) {
@@ -345,7 +345,7 @@ TEST(SamplerKeyForm, HeldNextJumpsRightAfterItsKey) {
       s.wrap = wrap;
       if (wrap) s.period = t0 + 3.0;
       const Channel ch = build(s);
-      const Sampler sampler(std::span<const Channel>(&ch, 1));
+      const Sampler sampler = SamplerBuilder::build(std::span<const Channel>(&ch, 1));
       SamplerCursor cursor = sampler.make_cursor();
       float v = 0.0f;
       auto at = [&](double t) {
@@ -399,10 +399,10 @@ TEST(SamplerKeyForm, EasingPiecesAreFewAndExactAtTheirEnds) {
       Key a = key(0.0, 0.0, interp);
       a.ease = ease;
       const Channel ch = build(spec_of("easing", {a, key(1.0, 1.0)}));
-      const Sampler sampler(std::span<const Channel>(&ch, 1));
+      const Sampler sampler = SamplerBuilder::build(std::span<const Channel>(&ch, 1));
       // Two pieces for the open ends.
       EXPECT_LE(sampler.segment_count(), 2u + 40u) << to_string(interp) << " " << to_string(ease);
-      EXPECT_LE(sampler.fit_error(), Sampler::kFitTolerance) << to_string(interp);
+      EXPECT_LE(sampler.fit_error(), SamplerBuilder::kFitTolerance) << to_string(interp);
       SamplerCursor cursor = sampler.make_cursor();
       float v = 0.0f;
       sampler.sample(0.0, cursor, std::span<float>(&v, 1));

@@ -27,7 +27,7 @@ std::vector<double> joints(const Channel& c) {
 }
 
 void expect_keys_exact(const std::vector<Channel>& channels, const std::string& what) {
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   SamplerCursor cursor = sampler.make_cursor();
   std::vector<float> out(channels.size());
   for (std::size_t i = 0; i < channels.size(); ++i) {
@@ -90,7 +90,7 @@ std::vector<SamplerKernel> kernels_here(const std::vector<Channel>& channels) {
   std::vector<SamplerKernel> out;
   for (SamplerKernel k : {SamplerKernel::avx512, SamplerKernel::avx2, SamplerKernel::portable}) {
     try {
-      const Sampler s(channels, {}, {.kernel = k});
+      const Sampler s = SamplerBuilder::build(channels, {}, {.kernel = k});
       out.push_back(k);
     } catch (const std::invalid_argument&) {
     }
@@ -105,7 +105,7 @@ void expect_repetitions_exact(const std::vector<Channel>& channels, const std::s
   const std::vector<SamplerKernel> kernels = kernels_here(channels);
   ASSERT_FALSE(kernels.empty());
   for (SamplerKernel kernel : kernels) {
-    const Sampler sampler(channels, {}, {.kernel = kernel});
+    const Sampler sampler = SamplerBuilder::build(channels, {}, {.kernel = kernel});
     SamplerCursor cursor = sampler.make_cursor(), single = sampler.make_cursor();
     std::vector<float> out(channels.size());
     int failures = 0;
@@ -205,7 +205,7 @@ TEST(SamplerKeysExact, DualValuedKeysEndTheirSegmentOnTheLeftValue) {
     }
   }
   for (SamplerKernel kernel : kernels_here(channels)) {
-    const Sampler sampler(channels, {}, {.kernel = kernel});
+    const Sampler sampler = SamplerBuilder::build(channels, {}, {.kernel = kernel});
     SamplerCursor cursor = sampler.make_cursor();
     std::vector<float> out(channels.size());
     for (std::size_t i = 0; i < channels.size(); ++i) {

@@ -23,6 +23,7 @@
 
 #include <animcurve/channels/channel.hpp>
 #include <animcurve/channels/sampler.hpp>
+#include <animcurve/runtime/parallel.hpp>
 
 #include "channel_builders.hpp"
 
@@ -88,7 +89,7 @@ std::vector<Channel> every_kind_of_channel(int points, std::uint32_t seed) {
 // Plays `times` through one cursor and checks every channel at every time against the bound.
 void expect_within_bound(const std::vector<Channel>& channels, const std::vector<double>& times,
                          const char* what) {
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   ASSERT_EQ(sampler.channel_count(), channels.size());
   const std::size_t n = channels.size();
   std::vector<double> ref(times.size() * n);
@@ -145,8 +146,9 @@ void expect_each_as_alone(const Sampler& sampler, const std::vector<Channel>& ch
                    std::span<float>(&alone, 1));
     ASSERT_EQ(std::bit_cast<std::uint32_t>(got[c]), std::bit_cast<std::uint32_t>(alone))
         << channels[c].name() << " at t = " << t << ": " << got[c] << " against " << alone;
-    ASSERT_LE(std::abs(got[c] - channels[c].value(t)),
-              Sampler::accuracy_bound(channels[c], sampler.tolerance()).at(channels[c].value(t)))
+    ASSERT_LE(
+        std::abs(got[c] - channels[c].value(t)),
+        SamplerBuilder::accuracy_bound(channels[c], sampler.tolerance()).at(channels[c].value(t)))
         << channels[c].name() << " at t = " << t;
   }
 }
@@ -199,7 +201,7 @@ TEST(SamplerAccuracy, JumpsAmongOneKeyAndLongChannels) {
     s.name += " " + std::to_string(j);
     channels.push_back(build(s));
   }
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   SamplerCursor full = sampler.make_cursor();
   std::uniform_real_distribution<double> when(-2 * kLength, 3 * kLength);
   for (int f = 0; f < 400 && !HasFatalFailure(); ++f) {
@@ -332,16 +334,16 @@ TEST(SamplerCompile, StraightStepAndHermiteSegmentsNeedOnePieceEach) {
   std::mt19937 rng(9);
   for (CurveType c : {CurveType::linear, CurveType::step, CurveType::hermite}) {
     const Channel ch = build(random_spec(c, 20, rng));
-    const Sampler sampler(std::span<const Channel>(&ch, 1));
+    const Sampler sampler = SamplerBuilder::build(std::span<const Channel>(&ch, 1));
     EXPECT_EQ(sampler.segment_count(), ch.segments().size() + 2) << to_string(c);
-    EXPECT_LE(sampler.fit_error(), Sampler::kFitTolerance) << to_string(c);
+    EXPECT_LE(sampler.fit_error(), SamplerBuilder::kFitTolerance) << to_string(c);
   }
 }
 
 TEST(SamplerCursor, NeverStaleAfterJumpsBackwardAndLoops) {
   // One cursor through an adversarial order; every answer equal to a fresh cursor's.
   const std::vector<Channel> channels = every_kind_of_channel(14, 10);
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   SamplerCursor cursor = sampler.make_cursor();
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> jump(-3 * kLength, 4 * kLength);
@@ -374,7 +376,7 @@ TEST(SamplerCursor, SteadyPlaybackOfManyChannelsEqualsAFreshCursor) {
   }
   const std::size_t n = channels.size();
   ASSERT_EQ(n % 64, 48u);
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   SamplerCursor playing = sampler.make_cursor();
   std::vector<float> a(n), b(n);
   int frames = 0;
@@ -390,7 +392,7 @@ TEST(SamplerCursor, SteadyPlaybackOfManyChannelsEqualsAFreshCursor) {
       if (f % 25 != 0) continue;
       const double exact = channels[c].value(t);
       ASSERT_LE(std::abs(a[c] - exact),
-                Sampler::accuracy_bound(channels[c], sampler.tolerance()).at(exact))
+                SamplerBuilder::accuracy_bound(channels[c], sampler.tolerance()).at(exact))
           << channels[c].name() << " (channel " << c << ") at t = " << t;
     }
     ++frames;
@@ -406,7 +408,7 @@ TEST(SamplerCursor, PlayingThroughRepetitionsEqualsAFreshCursorAtTheirEdges) {
   // jump at the keys; wrapped ones map their own time outside the keyed range), in repetitions
   // near and far.
   const std::vector<Channel> channels = every_kind_of_channel(8, 17);
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   const std::size_t n = channels.size();
   std::vector<double> edges;
   for (const Channel& c : channels) {
@@ -438,7 +440,7 @@ TEST(SamplerCursor, PlayingThroughRepetitionsEqualsAFreshCursorAtTheirEdges) {
             << ", fresh " << b[c];
         const double exact = channels[c].value(t);
         ASSERT_LE(std::abs(a[c] - exact),
-                  Sampler::accuracy_bound(channels[c], sampler.tolerance()).at(exact))
+                  SamplerBuilder::accuracy_bound(channels[c], sampler.tolerance()).at(exact))
             << channels[c].name() << " at t = " << t;
         ++compared;
       }
@@ -450,7 +452,8 @@ TEST(SamplerCursor, PlayingThroughRepetitionsEqualsAFreshCursorAtTheirEdges) {
 TEST(SamplerCursor, DefaultAndForeignCursorsAreRebuiltOrIgnored) {
   const std::vector<Channel> channels = every_kind_of_channel(6, 12);
   const std::vector<Channel> others = every_kind_of_channel(30, 13);  // same count, more pieces
-  const Sampler sampler(channels), other(others);
+  const Sampler sampler = SamplerBuilder::build(channels);
+  const Sampler other = SamplerBuilder::build(others);
   std::vector<float> expect(channels.size()), got(channels.size());
   SamplerCursor mine = sampler.make_cursor();
   sampler.sample(1.7, mine, expect);
@@ -498,7 +501,7 @@ TEST(SamplerApi, RunsOfChannelsSharingATimeMapGiveWhatEachGivesAlone) {
   add(90, false, Extrapolation::hold);
   add(70, false, Extrapolation::cycle);
   add(40, true, Extrapolation::hold);
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   SamplerCursor full = sampler.make_cursor(), one = sampler.make_cursor();
   for (double t : forward_times(-kLength, 2 * kLength, 1 / 30.0)) {
     expect_each_as_alone(sampler, channels, t, full, &one);
@@ -525,7 +528,7 @@ TEST(SamplerApi, ManyPeriodsMixedInEveryBlockGiveWhatEachGivesAlone) {
     s.name += " " + std::to_string(j);
     channels.push_back(build(s));
   }
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   SamplerCursor full = sampler.make_cursor(), one = sampler.make_cursor();
   std::vector<double> times = forward_times(-kLength, 2 * kLength, 1 / 24.0);
   for (double far : {4e9, -4e9, 1e12, -3.3e13, 5e15}) times.push_back(far);
@@ -537,7 +540,7 @@ TEST(SamplerApi, ManyPeriodsMixedInEveryBlockGiveWhatEachGivesAlone) {
 
 TEST(SamplerApi, SubsetEqualsTheChosenChannelsOfAFullSample) {
   const std::vector<Channel> channels = every_kind_of_channel(10, 14);
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   std::mt19937 rng(15);
   std::uniform_int_distribution<std::uint32_t> pick(
       0, static_cast<std::uint32_t>(channels.size() - 1));
@@ -557,7 +560,7 @@ TEST(SamplerApi, SubsetEqualsTheChosenChannelsOfAFullSample) {
 
 TEST(SamplerApi, FramesEqualPerTimeSampling) {
   const std::vector<Channel> channels = every_kind_of_channel(10, 16);
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   std::vector<double> times = forward_times(-1, 9, 1 / 30.0);
   times.push_back(-7.5);  // and a jump
   times.push_back(2.25);
@@ -578,12 +581,12 @@ TEST(SamplerApi, ParallelEqualsSerial) {
     std::vector<Channel> more = every_kind_of_channel(8, 100 + seed);
     channels.insert(channels.end(), more.begin(), more.end());
   }
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   SamplerCursor a = sampler.make_cursor(), b = sampler.make_cursor();
   std::vector<float> serial(channels.size()), parallel(channels.size());
   for (double t = -3; t < 9; t += 0.71) {
     sampler.sample(t, a, serial);
-    sampler.sample_parallel(t, b, parallel);
+    sample_parallel(sampler, t, b, parallel);
     ASSERT_EQ(serial, parallel) << "at t = " << t;
   }
 }
@@ -592,7 +595,7 @@ TEST(SamplerApi, ParallelEqualsSerial) {
 // thrown before anything is written.
 TEST(SamplerApi, WrongSizesThrowAndWriteNothing) {
   const std::vector<Channel> channels = every_kind_of_channel(5, 17);
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   SamplerCursor cursor = sampler.make_cursor();
   auto expect_refused = [](auto call, std::span<const float> out, const std::string& message) {
     const std::vector<float> before(out.begin(), out.end());
@@ -611,8 +614,8 @@ TEST(SamplerApi, WrongSizesThrowAndWriteNothing) {
   expect_refused([&] { sampler.sample(1.0, cursor, long_out); }, long_out,
                  "Sampler::sample: out has " + std::to_string(long_out.size()) +
                      " floats, the sampler has " + n + " channels");
-  expect_refused([&] { sampler.sample_parallel(1.0, cursor, short_out); }, short_out,
-                 "Sampler::sample_parallel: out has 3 floats, the sampler has " + n + " channels");
+  expect_refused([&] { sample_parallel(sampler, 1.0, cursor, short_out); }, short_out,
+                 "sample_parallel: out has 3 floats, the sampler has " + n + " channels");
   // Subsets: an index beyond the channels, out longer or shorter than the subset.
   const std::vector<std::uint32_t> bad_index = {0, 99999, 1};
   std::vector<float> part(3, 1.0f);
@@ -634,7 +637,7 @@ TEST(SamplerApi, WrongSizesThrowAndWriteNothing) {
   sampler.sample(1.0, cursor, out);
   for (std::size_t c = 0; c < channels.size(); ++c) {
     EXPECT_LE(std::abs(out[c] - channels[c].value(1.0)),
-              Sampler::accuracy_bound(channels[c]).at(channels[c].value(1.0)));
+              SamplerBuilder::accuracy_bound(channels[c]).at(channels[c].value(1.0)));
   }
   std::vector<float> pair(2);
   sampler.sample(1.0, cursor, subset, pair);
@@ -651,7 +654,7 @@ TEST(SamplerApi, WrongSizesThrowAndWriteNothing) {
 TEST(SamplerApi, FiniteTimesGiveFiniteValues) {
   // Far beyond float's range of local time: hold must stay the held value (never 0 · ∞).
   std::vector<Channel> channels = museum();
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   SamplerCursor cursor = sampler.make_cursor();
   std::vector<float> out(channels.size());
   for (double t : {-1e300, -1e40, 1e40, 1e300}) {
@@ -671,7 +674,7 @@ TEST(SamplerApi, FiniteTimesGiveFiniteValues) {
 // --gtest_filter='SamplerThreads.*'.
 TEST(SamplerThreads, EightThreadsShareOneSamplerExactly) {
   const std::vector<Channel> channels = every_kind_of_channel(12, 18);
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   const std::size_t n = channels.size();
   constexpr int kThreads = 8, kFrames = 400;
   auto pattern = [](int thread, int frame) {
@@ -689,7 +692,7 @@ TEST(SamplerThreads, EightThreadsShareOneSamplerExactly) {
     for (int f = 0; f < kFrames; ++f) {
       const double t = pattern(thread, f) + 0.013 * thread;
       if (thread >= 4 && f % 7 == 0)
-        sampler.sample_parallel(t, cursor, row);
+        sample_parallel(sampler, t, cursor, row);
       else
         sampler.sample(t, cursor, row);
       std::copy(row.begin(), row.end(), result.begin() + static_cast<std::ptrdiff_t>(f * n));

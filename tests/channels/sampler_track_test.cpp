@@ -17,6 +17,7 @@
 
 #include <animcurve/channels/channel.hpp>
 #include <animcurve/channels/sampler.hpp>
+#include <animcurve/runtime/parallel.hpp>
 #include <animcurve/channels/track.hpp>
 
 #include "channel_builders.hpp"
@@ -179,13 +180,13 @@ TEST(SamplerTrack, WithinTheBoundAndNormalised) {
   for (const std::uint32_t seed : {1u, 2u, 3u, 4u}) {
     const Scene s = random_scene(seed);
     ASSERT_FALSE(s.channels.empty());
-    const Sampler sampler(s.channels, s.tracks);
-    const Sampler plain(s.channels);
-    EXPECT_LE(sampler.fit_error(), Sampler::kFitTolerance) << "seed " << seed;
+    const Sampler sampler = SamplerBuilder::build(s.channels, s.tracks);
+    const Sampler plain = SamplerBuilder::build(s.channels);
+    EXPECT_LE(sampler.fit_error(), SamplerBuilder::kFitTolerance) << "seed " << seed;
     std::mt19937 rng(seed);
     const std::vector<double> times = playback_times(rng);
-    std::vector<Sampler::Bound> bounds;
-    for (const Channel& c : s.channels) bounds.push_back(Sampler::accuracy_bound(c));
+    std::vector<SamplerBuilder::Bound> bounds;
+    for (const Channel& c : s.channels) bounds.push_back(SamplerBuilder::accuracy_bound(c));
     SamplerCursor cursor = sampler.make_cursor(), plain_cursor = plain.make_cursor();
     const std::size_t n = s.channels.size();
     std::vector<float> out(n), raw(n);
@@ -221,7 +222,7 @@ TEST(SamplerTrack, WithinTheBoundAndNormalised) {
 
 TEST(SamplerTrack, EveryFullEntryPointNormalises) {
   const Scene s = random_scene(9);
-  const Sampler sampler(s.channels, s.tracks);
+  const Sampler sampler = SamplerBuilder::build(s.channels, s.tracks);
   const std::size_t n = s.channels.size();
   std::mt19937 rng(9);
   std::vector<double> times = playback_times(rng);
@@ -233,7 +234,7 @@ TEST(SamplerTrack, EveryFullEntryPointNormalises) {
   std::vector<float> out(n), par(n);
   for (std::size_t f = 0; f < times.size(); ++f) {
     sampler.sample(times[f], one, out);
-    sampler.sample_parallel(times[f], parallel, par);
+    sample_parallel(sampler, times[f], parallel, par);
     for (std::size_t i = 0; i < n; ++i) {
       EXPECT_EQ(frames[f * n + i], out[i]) << "frame " << f << " channel " << i;
       EXPECT_EQ(par[i], out[i]) << "frame " << f << " channel " << i;
@@ -250,8 +251,8 @@ TEST(SamplerTrack, EveryFullEntryPointNormalises) {
 // duplicates allowed); with fewer it returns the component channels' own samples.
 TEST(SamplerTrack, SubsetNormalisesCompleteQuaternionsOnly) {
   const Scene s = random_scene(12);
-  const Sampler sampler(s.channels, s.tracks);
-  const Sampler plain(s.channels);
+  const Sampler sampler = SamplerBuilder::build(s.channels, s.tracks);
+  const Sampler plain = SamplerBuilder::build(s.channels);
   const Track& q = s.tracks[0];
   ASSERT_EQ(q.type, ValueType::quat);
   const auto f = static_cast<std::uint32_t>(q.first);
@@ -288,7 +289,7 @@ TEST(SamplerTrack, ZeroQuaternionNeverNaNAndBadTables) {
   s.build();
   const glm::dvec4 mid = evaluate_track(s.channels, s.tracks[0], 1.0);
   for (int c = 0; c < 4; ++c) EXPECT_EQ(mid[c], 0.0);
-  const Sampler sampler(s.channels, s.tracks);
+  const Sampler sampler = SamplerBuilder::build(s.channels, s.tracks);
   SamplerCursor cursor = sampler.make_cursor();
   std::vector<float> out(4);
   for (double t = 0.9; t < 1.1; t += 1e-4) {
@@ -296,9 +297,9 @@ TEST(SamplerTrack, ZeroQuaternionNeverNaNAndBadTables) {
     for (const float v : out) EXPECT_FALSE(std::isnan(v)) << "t = " << t;
   }
   const std::vector<Track> beyond{{"q", ValueType::quat, 1}};
-  EXPECT_THROW(Sampler(s.channels, beyond), std::invalid_argument);
+  EXPECT_THROW(SamplerBuilder::build(s.channels, beyond), std::invalid_argument);
   const std::vector<Track> twice{{"a", ValueType::quat, 0}, {"b", ValueType::quat, 0}};
-  EXPECT_THROW(Sampler(s.channels, twice), std::invalid_argument);
+  EXPECT_THROW(SamplerBuilder::build(s.channels, twice), std::invalid_argument);
 }
 
 }  // namespace

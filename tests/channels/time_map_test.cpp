@@ -5,9 +5,9 @@
 // oscillate, hold and linear ends and wrapped channels, with a step curve for a jump at the
 // seam.
 //
-// The Sampler is within its documented bound (Sampler::accuracy_bound) of float(θ) everywhere,
-// and equal to it where t maps onto a key time (the piece starting at a key starts at its value
-// rounded once to float). Channel::map_time's wrapping and repetition are checked against
+// The Sampler is within its documented bound (SamplerBuilder::accuracy_bound) of float(θ)
+// everywhere, and equal to it where t maps onto a key time (the piece starting at a key starts at
+// its value rounded once to float). Channel::map_time's wrapping and repetition are checked against
 // std::fmod and std::floor written out here.
 #include <algorithm>
 #include <cmath>
@@ -107,13 +107,13 @@ bool maps_onto_key(const Channel& ch, double t) {
 
 TEST(TimeMap, SamplerAgreesWithChannelAtTheEdges) {
   const std::vector<Channel> channels = edge_channels();
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   SamplerCursor cursor = sampler.make_cursor();
   std::vector<float> out(channels.size());
   std::size_t exact_checked = 0;
   for (std::size_t c = 0; c < channels.size(); ++c) {
     const Channel& ch = channels[c];
-    const Sampler::Bound bound = Sampler::accuracy_bound(ch);
+    const SamplerBuilder::Bound bound = SamplerBuilder::accuracy_bound(ch);
     const std::uint32_t index[1] = {static_cast<std::uint32_t>(c)};
     for (const double t : edge_times(ch)) {
       const double exact = ch.value(t);
@@ -139,7 +139,7 @@ TEST(TimeMap, SamplerAgreesWithChannelAtTheEdges) {
 
 TEST(TimeMap, PlusAndMinusZeroAreTheSameTime) {
   const std::vector<Channel> channels = edge_channels();
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   SamplerCursor a = sampler.make_cursor(), b = sampler.make_cursor();
   std::vector<float> plus(channels.size()), minus(channels.size());
   sampler.sample(0.0, a, plus);
@@ -159,7 +159,7 @@ TEST(TimeMap, StepSeamTakesTheNextRepetitionsFirstValue) {
   ChannelSpec s = points_spec("step", CurveType::step, {{0.5, 1.0}, {1.25, 3.0}, {2.0, 2.0}});
   s.pre = s.post = Extrapolation::cycle;
   const Channel ch = build(s);
-  const Sampler sampler(std::span(&ch, 1));
+  const Sampler sampler = SamplerBuilder::build(std::span(&ch, 1));
   SamplerCursor cursor = sampler.make_cursor();
   float out[1];
   // (k = 1 is the end itself, the last key of the closed keyed range: its own value, 2.)

@@ -129,13 +129,13 @@ TEST(TortureExtremes, ExactlyVerticalTangentsGiveInfiniteSlopeNeverNaN) {
 TEST(TortureExtremes, NearVerticalTangents) {
   for (double w : {1e-6, 1e-9, 1e-12, 1e-15, 1e-300}) {
     ChannelSpec s = bezier({{0, 0}, {w, 1}, {1 - w, -1}, {1, 0}});
-    if (1.0 / w <= Sampler::kMaxSlope) {
+    if (1.0 / w <= SamplerBuilder::kMaxSlope) {
       expect_sound_with_sampler(s);
     } else {
       // Linear extrapolation with slope 1/w: beyond float, so the Sampler refuses the channel.
       expect_sound(s, name_of(s));
       const std::vector<Channel> channels{build_ok(s)};
-      EXPECT_THROW(Sampler{channels}, SamplerRangeError);
+      EXPECT_THROW(SamplerBuilder::build(channels), SamplerRangeError);
     }
     s.wrap = true;
     s.period = 1.5;

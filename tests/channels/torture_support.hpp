@@ -137,7 +137,7 @@ inline void expect_periodic(const Channel& c, const std::string& what, int count
 // forward, backward and shuffled order through one cursor.
 inline void expect_sampler_agrees(std::span<const Channel> channels, std::span<const double> times,
                                   const std::string& what) {
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   ASSERT_EQ(sampler.channel_count(), channels.size());
   std::vector<double> ranges;
   for (const Channel& c : channels) ranges.push_back(value_range(c));

@@ -61,7 +61,7 @@ std::vector<float> sampler_values(const Reference& ref, const std::vector<std::s
     EXPECT_NE(c, nullptr) << name;
     if (c) subset.push_back(static_cast<std::uint32_t>(c - ref.channels.data()));
   }
-  const Sampler sampler(ref.channels);
+  const Sampler sampler = SamplerBuilder::build(ref.channels);
   SamplerCursor cursor = sampler.make_cursor();
   std::vector<float> values(times.size() * subset.size());
   for (std::size_t f = 0; f < times.size(); ++f) {

@@ -3,7 +3,8 @@
 # The fuzzers need the library code itself instrumented for coverage and checked by ASan and
 # UBSan, but the project's own libraries must stay as configured (the suite may be built in the
 # same tree). So the sources of engine/, channels/ and io/ are compiled a second time here into
-# one static library with the fuzzing flags; nothing outside this folder changes.
+# one static library with the fuzzing flags (runtime/ too, the Sampler's data and sampling, with
+# sample_parallel's file: TBB is linked below); nothing outside this folder changes.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "ANIMCURVE_FUZZ needs clang (libFuzzer): configure with "
                       "-DCMAKE_CXX_COMPILER=clang++")
@@ -13,16 +14,17 @@ set(animcurve_fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover
                               -fno-omit-frame-pointer)
 
 set(runtime_sources)
-foreach(folder engine channels io)
+foreach(folder runtime engine channels io)
   file(GLOB folder_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${folder}/src/*.cpp)
   list(APPEND runtime_sources ${folder_sources})
 endforeach()
-# The Sampler's own folder (sample_parallel's file included: TBB is linked below).
+# The offline half of the Sampler (compiling channels into pieces).
 file(GLOB sampler_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/channels/src/sampler/*.cpp)
 list(APPEND runtime_sources ${sampler_sources})
 
 add_library(animcurve_fuzz_runtime STATIC ${runtime_sources})
 target_include_directories(animcurve_fuzz_runtime PUBLIC
+  ${PROJECT_SOURCE_DIR}/runtime/include
   ${PROJECT_SOURCE_DIR}/engine/include
   ${PROJECT_SOURCE_DIR}/channels/include
   ${PROJECT_SOURCE_DIR}/io/include)
@@ -33,6 +35,8 @@ target_include_directories(animcurve_fuzz_runtime PUBLIC
 target_sources(animcurve_fuzz_runtime PRIVATE tinygltf_implementation.cpp)
 target_compile_definitions(animcurve_fuzz_runtime PUBLIC TINYGLTF_NO_STB_IMAGE
                            TINYGLTF_NO_STB_IMAGE_WRITE)
+# The runtime's and the sampler compiler's detail headers (data.hpp, kernels.hpp, time_map.hpp).
+target_include_directories(animcurve_fuzz_runtime PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
 target_link_libraries(animcurve_fuzz_runtime
   PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
   PRIVATE animcurve_warnings)

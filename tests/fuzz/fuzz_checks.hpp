@@ -13,6 +13,7 @@
 
 #include <animcurve/channels/channel.hpp>
 #include <animcurve/channels/sampler.hpp>
+#include <animcurve/runtime/parallel.hpp>
 
 namespace animcurve::fuzz {
 
@@ -27,8 +28,8 @@ namespace animcurve::fuzz {
 }
 
 // The range the fuzz targets report alongside a violation: the one in the Sampler's documented
-// bound (Sampler::accuracy_bound).
-inline double value_range(const Channel& c) { return Sampler::accuracy_bound(c).range; }
+// bound (SamplerBuilder::accuracy_bound).
+inline double value_range(const Channel& c) { return SamplerBuilder::accuracy_bound(c).range; }
 
 // Times worth evaluating a channel at: its joints and their neighbouring doubles, the middle
 // of each segment, the ends shifted by whole periods, and the caller's extra times, capped so
@@ -69,10 +70,11 @@ inline double check_reference(const Channel& c, double t) {
 }
 
 // Whether a float sample agrees with the double reference within the documented bound
-// (Sampler::Bound: the relative bound plus float's resolution of the value and of the keys),
+// (SamplerBuilder::Bound: the relative bound plus float's resolution of the value and of the keys),
 // or with the reference's own spread over t ± a few ulps of the time scale (a steep curve is
 // only as exact as its time).
-inline bool sample_agrees(const Channel& c, const Sampler::Bound& bound, double t, float sample) {
+inline bool sample_agrees(const Channel& c, const SamplerBuilder::Bound& bound, double t,
+                          float sample) {
   const double expected = c.value(t);
   const double tol = bound.at(expected);
   if (std::abs(double(sample) - expected) <= tol) return true;
@@ -105,8 +107,8 @@ inline bool sampler_bound_applies(const Channel& c, double t, double range) {
 inline void check_sampler(std::span<const Channel> channels, std::vector<double> times);
 
 // Everything about a set of built channels: the reference at every probe time; the Sampler
-// refuses exactly the channels Sampler::refusals names (with SamplerRangeError, each with its
-// index and name), and compiles the others, which are then checked against the reference.
+// refuses exactly the channels SamplerBuilder::refusals names (with SamplerRangeError, each with
+// its index and name), and compiles the others, which are then checked against the reference.
 inline void check_channels(std::span<const Channel> channels, std::span<const double> extra) {
   std::vector<double> times;
   for (const Channel& c : channels) {
@@ -117,13 +119,13 @@ inline void check_channels(std::span<const Channel> channels, std::span<const do
   }
   // Exploring the reference path alone is a local debugging aid; scripts/fuzz never sets it.
   if (std::getenv("ANIMCURVE_FUZZ_SKIP_SAMPLER") != nullptr) return;
-  const std::vector<SamplerRefusal> refused = Sampler::refusals(channels);
+  const std::vector<SamplerRefusal> refused = SamplerBuilder::refusals(channels);
   if (refused.empty()) {
     check_sampler(channels, std::move(times));
     return;
   }
   try {
-    const Sampler sampler(channels);
+    const Sampler sampler = SamplerBuilder::build(channels);
     std::fprintf(stderr, "fuzz violation: the Sampler compiled %zu channel(s) it refuses\n",
                  refused.size());
     std::abort();
@@ -155,8 +157,8 @@ inline void check_channels(std::span<const Channel> channels, std::span<const do
 }
 
 inline void check_sampler(std::span<const Channel> channels, std::vector<double> times) {
-  std::vector<Sampler::Bound> bounds;
-  for (const Channel& c : channels) bounds.push_back(Sampler::accuracy_bound(c));
+  std::vector<SamplerBuilder::Bound> bounds;
+  for (const Channel& c : channels) bounds.push_back(SamplerBuilder::accuracy_bound(c));
   // Across channels the probes are shared, so cap them for inputs with many channels.
   if (times.size() > 256) {
     const std::size_t stride = times.size() / 256 + 1;
@@ -165,7 +167,7 @@ inline void check_sampler(std::span<const Channel> channels, std::vector<double>
     times.swap(kept);
   }
 
-  const Sampler sampler(channels);
+  const Sampler sampler = SamplerBuilder::build(channels);
   if (sampler.channel_count() != channels.size()) {
     std::fprintf(stderr, "fuzz violation: Sampler has %zu channels, built from %zu\n",
                  sampler.channel_count(), channels.size());
@@ -176,7 +178,7 @@ inline void check_sampler(std::span<const Channel> channels, std::vector<double>
   // by more than the bound within a time rounding step, or float evaluation of a steep piece
   // no better than the bound). Then only soundness is asserted, not agreement — a documented
   // limit (docs/performance.md), not a silent one.
-  const bool fitted_within_bound = sampler.fit_error() <= Sampler::kAccuracyBound;
+  const bool fitted_within_bound = sampler.fit_error() <= Sampler::kDefaultTolerance;
   auto compare = [&](double t, std::size_t c, float got) {
     const Channel& ch = channels[c];
     if (std::isnan(got)) fail("Sampler value is NaN", ch, t, got, ch.value(t));
@@ -219,7 +221,7 @@ inline void check_sampler(std::span<const Channel> channels, std::vector<double>
     for (std::size_t c = 0; c < channels.size(); ++c)
       compare(sorted[f], c, batch[f * channels.size() + c]);
   SamplerCursor parallel_cursor = sampler.make_cursor();
-  sampler.sample_parallel(times.front(), parallel_cursor, out);
+  sample_parallel(sampler, times.front(), parallel_cursor, out);
   for (std::size_t c = 0; c < channels.size(); ++c) compare(times.front(), c, out[c]);
 }
 

@@ -8,12 +8,12 @@
 
 namespace animcurve {
 
-double Sampler::Bound::at(double exact) const {
+double SamplerBuilder::Bound::at(double exact) const {
   constexpr double kFloatEpsilon = std::numeric_limits<float>::epsilon();
   return tolerance * (1.0 + range) + 4.0 * kFloatEpsilon * (std::abs(exact) + 2.0 * magnitude);
 }
 
-Sampler::Bound Sampler::accuracy_bound(const Channel& channel, double tolerance) {
+SamplerBuilder::Bound SamplerBuilder::accuracy_bound(const Channel& channel, double tolerance) {
   const auto keys = channel.keys();
   const auto segments = channel.segments();
   if (keys.empty() && segments.empty()) {

@@ -24,7 +24,6 @@
 // time_map.hpp, as Channel does (data.hpp).
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -38,9 +37,9 @@
 #include <animcurve/engine/number.hpp>
 
 #include "../slerp.hpp"
-#include "../time_map.hpp"
 #include "data.hpp"
 #include "kernels.hpp"
+#include "time_map.hpp"
 
 namespace animcurve {
 namespace {
@@ -58,7 +57,7 @@ constexpr float kNoEnd = std::numeric_limits<float>::quiet_NaN();
 // as many coefficients per piece as the channel's largest piece needs.
 struct PieceArrays {
   std::vector<double> starts;
-  std::vector<std::array<float, Sampler::kDegree + 1>> coefs;
+  std::vector<std::array<float, detail::kCoefs>> coefs;
   std::vector<float> ends;
   int count = 1;
 
@@ -591,7 +590,7 @@ SamplerRangeError::SamplerRangeError(std::vector<SamplerRefusal> refused)
       }()),
       refused_(std::move(refused)) {}
 
-std::string Sampler::range_problem(const Channel& ch) {
+std::string SamplerBuilder::range_problem(const Channel& ch) {
   const auto segs = ch.segments();
   double magnitude = segs.empty() ? std::abs(ch.value(ch.start())) : 0.0;
   double at = ch.start();
@@ -634,7 +633,7 @@ std::string Sampler::range_problem(const Channel& ch) {
   return {};
 }
 
-std::vector<SamplerRefusal> Sampler::refusals(std::span<const Channel> channels) {
+std::vector<SamplerRefusal> SamplerBuilder::refusals(std::span<const Channel> channels) {
   std::vector<SamplerRefusal> out;
   for (std::size_t i = 0; i < channels.size(); ++i) {
     std::string reason = range_problem(channels[i]);
@@ -643,8 +642,8 @@ std::vector<SamplerRefusal> Sampler::refusals(std::span<const Channel> channels)
   return out;
 }
 
-Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> tracks,
-                 const SamplerSettings& settings) {
+Sampler SamplerBuilder::build(std::span<const Channel> channels, std::span<const Track> tracks,
+                              const SamplerSettings& settings) {
   const double tolerance = settings.tolerance;
   if (!(tolerance >= SamplerSettings::kMinTolerance &&
         tolerance <= SamplerSettings::kMaxTolerance)) {
@@ -679,8 +678,7 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
     }
     d.quats.push_back(static_cast<std::uint32_t>(track.first));
   }
-  static std::atomic<std::uint64_t> serial{0};
-  d.id = ++serial;
+  d.id = detail::next_sampler_id();
   d.kernels = &kernels;
   d.tolerance = tolerance;
   const std::size_t n = channels.size();
@@ -783,7 +781,7 @@ Sampler::Sampler(std::span<const Channel> channels, std::span<const Track> track
   d.start.shrink_to_fit();
   d.coef.shrink_to_fit();
   d.coef_shape.shrink_to_fit();
-  data_ = std::move(data);
+  return detail::SamplerAccess::make(std::move(data));
 }
 
 }  // namespace animcurve

@@ -11,6 +11,9 @@
 
 #include <glm/vec2.hpp>
 
+// Extrapolation outside the keyed range of a channel that does not wrap (shared with the runtime).
+#include <animcurve/runtime/extrapolation.hpp>
+
 namespace animcurve {
 
 enum class CurveType : std::uint8_t {
@@ -22,9 +25,6 @@ enum class CurveType : std::uint8_t {
   c2_interpolating,  // natural (or periodic) C2 interpolating spline
   hermite,           // keys with slopes dθ/dt, cubic Hermite in t
 };
-
-// Extrapolation outside the keyed range of a channel that does not wrap.
-enum class Extrapolation : std::uint8_t { hold, linear, cycle, cycle_offset, oscillate };
 
 // What to do with a Bézier segment whose t(u) is not monotonic.
 enum class RegressionMode : std::uint8_t { keep_ratio, contain, keep_start, error };

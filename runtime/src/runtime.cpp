@@ -20,13 +20,16 @@
 #include "runtime.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
-#include "../time_map.hpp"
+#include "cursor.hpp"
 #include "data.hpp"
+#include "time_map.hpp"
 #include "kernels.hpp"
 
 namespace animcurve {
@@ -76,35 +79,42 @@ const SamplerData& empty_data() {
 
 }  // namespace
 
+std::uint64_t next_sampler_id() {
+  static std::atomic<std::uint64_t> serial{0};
+  return ++serial;
+}
+
 void SamplerRuntime::check_channels(const char* function, std::size_t out, std::size_t channels) {
   if (out == channels) return;
-  throw std::invalid_argument(std::string("Sampler::") + function + ": out has " +
-                              std::to_string(out) + (out == 1 ? " float" : " floats") +
-                              ", the sampler has " + std::to_string(channels) +
+  throw std::invalid_argument(std::string(function) + ": out has " + std::to_string(out) +
+                              (out == 1 ? " float" : " floats") + ", the sampler has " +
+                              std::to_string(channels) +
                               (channels == 1 ? " channel" : " channels"));
 }
 
-void SamplerRuntime::prepare(const SamplerData& d, SamplerCursor& cursor) {
+CursorState& SamplerRuntime::prepare(const SamplerData& d, SamplerCursor& public_cursor) {
+  if (!public_cursor.state_) public_cursor.state_ = std::make_unique<CursorState>();
+  CursorState& cursor = *public_cursor.state_;
   const std::size_t n = d.channel_count();
-  // Its arrays are checked as well: a moved-from cursor keeps its owner but not its arrays.
-  if (cursor.owner_ == d.id && cursor.count_ == n && cursor.lo_.size() == n) return;
-  cursor.owner_ = d.id;
-  cursor.count_ = n;
-  cursor.last_t_ = 0.0;
-  cursor.step_ = 0.0;
+  if (cursor.owner == d.id && cursor.count == n && cursor.lo.size() == n) return cursor;
+  cursor.owner = d.id;
+  cursor.count = n;
+  cursor.last_t = 0.0;
+  cursor.step = 0.0;
   // An empty range: the first sample of each channel refills it.
-  cursor.lo_.assign(n, 0.0);
-  cursor.hi_.assign(n, 0.0);
-  cursor.scale_.assign(n, 1.0f);
-  cursor.end_.assign(n, std::numeric_limits<float>::quiet_NaN());
-  cursor.c_.assign(n * kCoefs, 0.0f);  // past each channel's coefficient count, zero for good
-  cursor.piece_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) cursor.piece_[i] = d.first[i];
+  cursor.lo.assign(n, 0.0);
+  cursor.hi.assign(n, 0.0);
+  cursor.scale.assign(n, 1.0f);
+  cursor.end.assign(n, std::numeric_limits<float>::quiet_NaN());
+  cursor.c.assign(n * kCoefs, 0.0f);  // past each channel's coefficient count, zero for good
+  cursor.piece.resize(n);
+  for (std::size_t i = 0; i < n; ++i) cursor.piece[i] = d.first[i];
   const std::size_t blocks = d.cycles.empty() ? 0 : (n + kBlock - 1) / kBlock;
-  cursor.windowed_.assign(blocks, 0);
-  cursor.offset_on_.assign(blocks, 0);
-  cursor.offset_.assign(d.cycles.size(), 0.0);
-  cursor.norm_.assign(d.quat_first.empty() ? 0 : n, 0.0f);
+  cursor.windowed.assign(blocks, 0);
+  cursor.offset_on.assign(blocks, 0);
+  cursor.offset.assign(d.cycles.size(), 0.0);
+  cursor.norm.assign(d.quat_first.empty() ? 0 : n, 0.0f);
+  return cursor;
 }
 
 namespace {
@@ -125,7 +135,7 @@ void SamplerRuntime::normalise_all(const SamplerData& d, float* out) {
 }
 
 void SamplerRuntime::normalise_subset(const SamplerData& d, std::span<const std::uint32_t> subset,
-                                      std::span<float> out, SamplerCursor& cursor) {
+                                      std::span<float> out, CursorState& cursor) {
   const std::size_t n = std::min(subset.size(), out.size());
   const std::size_t count = d.channel_count();
   // First every requested quaternion component's normalised value (per channel, from the raw
@@ -150,36 +160,36 @@ void SamplerRuntime::normalise_subset(const SamplerData& d, std::span<const std:
       if (complete) q[m] = out[at];
     }
     if (!complete) {
-      cursor.norm_[ch] = kNaNf;
+      cursor.norm[ch] = kNaNf;
       continue;
     }
     normalise_quaternion(q);
-    cursor.norm_[ch] = q[c];
+    cursor.norm[ch] = q[c];
     any = true;
   }
   if (!any) return;
   for (std::size_t j = 0; j < n; ++j) {
     const std::uint32_t ch = subset[j];
-    if (ch >= count || d.quat_first[ch] < 0 || std::isnan(cursor.norm_[ch])) continue;
-    out[j] = cursor.norm_[ch];
+    if (ch >= count || d.quat_first[ch] < 0 || std::isnan(cursor.norm[ch])) continue;
+    out[j] = cursor.norm[ch];
   }
 }
 
-Block SamplerRuntime::block(const SamplerCursor& cursor) {
-  return Block{cursor.lo_.data(),
-               cursor.hi_.data(),
-               cursor.scale_.data(),
-               cursor.end_.data(),
-               cursor.c_.data(),
-               cursor.count_,
+Block SamplerRuntime::block(const CursorState& cursor) {
+  return Block{cursor.lo.data(),
+               cursor.hi.data(),
+               cursor.scale.data(),
+               cursor.end.data(),
+               cursor.c.data(),
+               cursor.count,
                0,
                0};
 }
 
 void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i,
-                          SamplerCursor& cursor) {
+                          CursorState& cursor) {
   const std::uint32_t last = d.first[i + 1] - 2;  // the entry after it is the channel's end
-  cursor.piece_[i] = p;
+  cursor.piece[i] = p;
   double lo = d.start[p], hi = p == last ? kInf : d.start[p + 1];
   if (is_mapped(d, i)) [[unlikely]] {
     // Clipped to the times that map to themselves: a time outside them then misses the piece in
@@ -188,16 +198,16 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
     lo = std::max(lo, r.lo);
     hi = std::min(hi, r.hi);
   }
-  cursor.lo_[i] = lo;
-  cursor.hi_[i] = hi;
-  cursor.scale_[i] = piece_scale(d.start[p], d.start[p + 1]);
+  cursor.lo[i] = lo;
+  cursor.hi[i] = hi;
+  cursor.scale[i] = piece_scale(d.start[p], d.start[p + 1]);
   const std::uint32_t m = coef_count(d, i);
   const float* c = piece_coefs(d, p, i);
-  cursor.end_[i] = piece_end(d, p, i, c);
+  cursor.end[i] = piece_end(d, p, i, c);
   // Only the channel's own m: its coefficients past m are zero in the cursor from prepare on (the
   // Horner loop reads all kCoefs).
-  const std::size_t n = cursor.count_;
-  float* to = cursor.c_.data() + i;
+  const std::size_t n = cursor.count;
+  float* to = cursor.c.data() + i;
   switch (m) {  // from the last one down, unrolled
     case 8: to[7 * n] = c[7]; [[fallthrough]];
     case 7: to[6 * n] = c[6]; [[fallthrough]];
@@ -217,9 +227,8 @@ void SamplerRuntime::prefetch(const SamplerData& d, std::uint32_t p, std::uint32
   __builtin_prefetch(c + piece_stride(d, i));  // the end value (or the next piece's first)
 }
 
-void SamplerRuntime::refill(const SamplerData& d, double t, std::uint32_t i,
-                            SamplerCursor& cursor) {
-  load(d, find(d, t, i, cursor.piece_[i]), i, cursor);
+void SamplerRuntime::refill(const SamplerData& d, double t, std::uint32_t i, CursorState& cursor) {
+  load(d, find(d, t, i, cursor.piece[i]), i, cursor);
 }
 
 std::uint32_t SamplerRuntime::find(const SamplerData& d, double t, std::uint32_t i,
@@ -256,7 +265,7 @@ std::uint32_t SamplerRuntime::search(const SamplerData& d, double t, std::uint32
 }
 
 void SamplerRuntime::refill_jump(const SamplerData& d, const double* u, std::uint32_t begin,
-                                 std::uint64_t miss, SamplerCursor& cursor) {
+                                 std::uint64_t miss, CursorState& cursor) {
   // Fewer than four (three lowest bits cleared leave none): one at a time, the cursor's piece
   // first.
   std::uint64_t m = miss & (miss - 1);
@@ -285,7 +294,7 @@ void SamplerRuntime::refill_jump(const SamplerData& d, const double* u, std::uin
 }
 
 void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, std::uint32_t begin,
-                                  std::uint32_t end, SamplerCursor& cursor, std::span<float> out) {
+                                  std::uint32_t end, CursorState& cursor, std::span<float> out) {
   const Kernels& k = *d.kernels;
   // The call's time per slot: t, then t mod each period (NaN beyond the slot's shared_below).
   alignas(64) double slot_time[SamplerData::kMaxSlots + 1];
@@ -299,7 +308,7 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
   const std::uint8_t* slot = d.slot.data();
   const double step = next - t;
   const bool steady = step > 0.0;
-  const bool repeats = !cursor.windowed_.empty();
+  const bool repeats = !cursor.windowed.empty();
   Block b = block(cursor);
   alignas(64) double times[kGroup * kBlock];
 
@@ -321,7 +330,7 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
         const std::uint32_t i = bb + j;
         if (i >= b.end || !std::isnan(u[j])) return;
         u[j] = wrapped_local(d, i, t);
-        if (u[j] < cursor.lo_[i] || u[j] >= cursor.hi_[i]) refill(d, u[j], i, cursor);
+        if (u[j] < cursor.lo[i] || u[j] >= cursor.hi[i]) refill(d, u[j], i, cursor);
       });
     }
     return k.check_each(b, u, step);
@@ -340,8 +349,8 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
   auto unwindow = [&](std::uint32_t bb, std::uint64_t own) {
     if (!repeats) return;
     const std::uint64_t mapped = own & d.blocks[bb / kBlock].mapped;
-    cursor.windowed_[bb / kBlock] &= ~mapped;
-    cursor.offset_on_[bb / kBlock] &= ~mapped;
+    cursor.windowed[bb / kBlock] &= ~mapped;
+    cursor.offset_on[bb / kBlock] &= ~mapped;
   };
   // Horner into the caller's output (at each channel's own time where the block has wrapped or
   // remapped channels), then the repetitions of cycle-offset channels add their offsets: those
@@ -358,9 +367,9 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
     }
     if (!repeats) return;
     const std::uint64_t on =
-        cursor.offset_on_[bb / kBlock] & (cursor.windowed_[bb / kBlock] | remapped);
+        cursor.offset_on[bb / kBlock] & (cursor.windowed[bb / kBlock] | remapped);
     for_each_bit(on, [&](std::uint32_t j) {
-      const double offset = cursor.offset_[d.aux[bb + j]];
+      const double offset = cursor.offset[d.aux[bb + j]];
       values[j] = saturate(static_cast<double>(values[j]) + offset);
     });
   };
@@ -424,32 +433,32 @@ void SamplerRuntime::sample_range(const SamplerData& d, double t, double next, s
 }
 
 void SamplerRuntime::predict(const SamplerData& d, double local, double step, std::uint32_t i,
-                             SamplerCursor& cursor) {
+                             CursorState& cursor) {
   // The next frame's local time runs forward, or backwards in a mirrored repetition; either way the
   // piece it enters is prefetched (a repetition boundary is a jump this cannot predict, and costs
   // one refill).
   if (!(step > 0.0)) return;
-  const std::uint32_t p = cursor.piece_[i];
-  if (local + step >= cursor.hi_[i]) {
+  const std::uint32_t p = cursor.piece[i];
+  if (local + step >= cursor.hi[i]) {
     // A mirrored repetition's window (x counts from its end) runs backwards through the pieces.
-    const bool backwards = cursor.scale_[i] < 0.0f && is_mapped(d, i) && windowed(cursor, i);
+    const bool backwards = cursor.scale[i] < 0.0f && is_mapped(d, i) && windowed(cursor, i);
     if (backwards) {
       if (p > d.first[i] + 1) prefetch(d, p - 1, i);
     } else if (p + 2 < d.first[i + 1]) {
       prefetch(d, p + 1, i);
     }
-  } else if (local - step < cursor.lo_[i] && p > d.first[i]) {
+  } else if (local - step < cursor.lo[i] && p > d.first[i]) {
     prefetch(d, p - 1, i);
   }
 }
 
 // Remembers the time; returns the predicted time of the next frame (t itself unless playback runs
 // forward at a steady step, so jumps and random access prefetch nothing).
-double SamplerRuntime::advance(double t, SamplerCursor& cursor) {
-  const double step = t - cursor.last_t_;
-  const bool steady = step > 0.0 && std::abs(step - cursor.step_) <= 1e-3 * step;
-  cursor.step_ = step;
-  cursor.last_t_ = t;
+double SamplerRuntime::advance(double t, CursorState& cursor) {
+  const double step = t - cursor.last_t;
+  const bool steady = step > 0.0 && std::abs(step - cursor.step) <= 1e-3 * step;
+  cursor.step = step;
+  cursor.last_t = t;
   return steady ? t + step : t;
 }
 
@@ -458,26 +467,26 @@ double SamplerRuntime::advance(double t, SamplerCursor& cursor) {
 // offset of a cycle-offset repetition; in a repetition, the piece on its window of t where that is
 // fine enough (enter_window). Which of the two the cursor holds follows from t alone, never from
 // the cursor's past, so that every sample at t is the same.
-double SamplerRuntime::map_one(const SamplerData& d, double t, std::uint32_t i,
-                               SamplerCursor& cursor, bool playing) {
+double SamplerRuntime::map_one(const SamplerData& d, double t, std::uint32_t i, CursorState& cursor,
+                               bool playing) {
   const SamplerCycle& c = cycle_of(d, i);
   const MappedTime m = map_time(c.span, t);
-  const std::uint32_t p = mapped_piece(d, i, m, cursor.piece_[i]);
+  const std::uint32_t p = mapped_piece(d, i, m, cursor.piece[i]);
   const std::uint64_t bit = std::uint64_t{1} << (i % kBlock);
   // Loaded already: the cursor's piece, on its own times (an empty range in a fresh cursor).
-  const double lo = cursor.lo_[i], hi = cursor.hi_[i];
+  const double lo = cursor.lo[i], hi = cursor.hi[i];
   const bool loaded =
-      cursor.piece_[i] == p && !windowed(cursor, i) && lo < hi && lo <= m.local && m.local <= hi;
+      cursor.piece[i] == p && !windowed(cursor, i) && lo < hi && lo <= m.local && m.local <= hi;
   if (!loaded) {
     load(d, p, i, cursor);
-    cursor.windowed_[i / kBlock] &= ~bit;
+    cursor.windowed[i / kBlock] &= ~bit;
   }
   const double offset = m.offset && c.offset != 0.0 ? m.cycles * c.offset : 0.0;
-  cursor.offset_[d.aux[i]] = offset;
+  cursor.offset[d.aux[i]] = offset;
   if (offset != 0.0)
-    cursor.offset_on_[i / kBlock] |= bit;
+    cursor.offset_on[i / kBlock] |= bit;
   else
-    cursor.offset_on_[i / kBlock] &= ~bit;
+    cursor.offset_on[i / kBlock] &= ~bit;
   return enter_window(d, c.span, m, t, i, p, playing, cursor) ? t : m.local;
 }
 
@@ -492,7 +501,7 @@ std::uint32_t SamplerRuntime::mapped_piece(const SamplerData& d, std::uint32_t i
 
 bool SamplerRuntime::enter_window(const SamplerData& d, const TimeSpan& span, const MappedTime& m,
                                   double t, std::uint32_t i, std::uint32_t p, bool playing,
-                                  SamplerCursor& cursor) {
+                                  CursorState& cursor) {
   // A repetition of a piece between two keys (of an open channel; of any piece of a wrapped one):
   // t − start = k·T + r, the local time start + r (end − r mirrored) in [t0, t1) of the piece
   // ((t0, t1] mirrored).
@@ -555,16 +564,16 @@ bool SamplerRuntime::enter_window(const SamplerData& d, const TimeSpan& span, co
   }
   if (!(a <= t && t < b)) return false;  // the end x counts from is beyond t
   // x counts from the window's side where the local time is the piece's start: a, or b mirrored.
-  cursor.lo_[i] = a;
-  cursor.hi_[i] = b;
-  if (m.mirrored) cursor.scale_[i] = -cursor.scale_[i];
-  cursor.windowed_[i / kBlock] |= std::uint64_t{1} << (i % kBlock);
+  cursor.lo[i] = a;
+  cursor.hi[i] = b;
+  if (m.mirrored) cursor.scale[i] = -cursor.scale[i];
+  cursor.windowed[i / kBlock] |= std::uint64_t{1} << (i % kBlock);
   return true;
 }
 
-void SamplerRuntime::sample_subset(const SamplerData& d, double t, SamplerCursor& cursor,
+void SamplerRuntime::sample_subset(const SamplerData& d, double t, SamplerCursor& public_cursor,
                                    std::span<const std::uint32_t> subset, std::span<float> out) {
-  prepare(d, cursor);
+  CursorState& cursor = prepare(d, public_cursor);
   const Kernels& k = *d.kernels;
   Block b = block(cursor);
   for (std::size_t j = 0; j < subset.size(); ++j) {
@@ -574,7 +583,7 @@ void SamplerRuntime::sample_subset(const SamplerData& d, double t, SamplerCursor
     double u = t, offset = 0.0;
     if (is_mapped(d, i)) {
       u = map_one(d, t, i, cursor, false);
-      offset = cursor.offset_[d.aux[i]];
+      offset = cursor.offset[d.aux[i]];
     } else {
       if (d.slot[i] != 0) {
         u = slot_phase(d.slots[d.slot[i] - 1u], t);
@@ -630,6 +639,21 @@ const char* Sampler::kernel() const { return data().kernels->name; }
 
 double Sampler::tolerance() const { return data().tolerance; }
 
+const BakeInfo& Sampler::info() const { return data().info; }
+
+SamplerCursor::SamplerCursor() = default;
+SamplerCursor::~SamplerCursor() = default;
+SamplerCursor::SamplerCursor(SamplerCursor&&) noexcept = default;
+SamplerCursor& SamplerCursor::operator=(SamplerCursor&&) noexcept = default;
+SamplerCursor::SamplerCursor(const SamplerCursor& other)
+    : state_(other.state_ ? std::make_unique<detail::CursorState>(*other.state_) : nullptr) {}
+SamplerCursor& SamplerCursor::operator=(const SamplerCursor& other) {
+  if (this != &other) {
+    state_ = other.state_ ? std::make_unique<detail::CursorState>(*other.state_) : nullptr;
+  }
+  return *this;
+}
+
 SamplerCursor Sampler::make_cursor() const {
   SamplerCursor c;
   SamplerRuntime::prepare(data(), c);
@@ -638,10 +662,10 @@ SamplerCursor Sampler::make_cursor() const {
 
 void Sampler::sample(double t, SamplerCursor& cursor, std::span<float> out) const {
   const detail::SamplerData& d = data();
-  SamplerRuntime::check_channels("sample", out.size(), d.channel_count());
-  SamplerRuntime::prepare(d, cursor);
-  const double next = SamplerRuntime::advance(t, cursor);
-  SamplerRuntime::sample_range(d, t, next, 0, static_cast<std::uint32_t>(d.channel_count()), cursor,
+  SamplerRuntime::check_channels("Sampler::sample", out.size(), d.channel_count());
+  detail::CursorState& state = SamplerRuntime::prepare(d, cursor);
+  const double next = SamplerRuntime::advance(t, state);
+  SamplerRuntime::sample_range(d, t, next, 0, static_cast<std::uint32_t>(d.channel_count()), state,
                                out);
   SamplerRuntime::normalise_all(d, out.data());
 }
@@ -675,10 +699,10 @@ void Sampler::sample_frames(std::span<const double> times, SamplerCursor& cursor
                                 std::to_string(times.size()) + " times × " + std::to_string(n) +
                                 " channels need " + std::to_string(times.size() * n));
   }
-  SamplerRuntime::prepare(d, cursor);
+  detail::CursorState& state = SamplerRuntime::prepare(d, cursor);
   for (std::size_t f = 0; f < times.size(); ++f) {
-    const double next = SamplerRuntime::advance(times[f], cursor);
-    SamplerRuntime::sample_range(d, times[f], next, 0, static_cast<std::uint32_t>(n), cursor,
+    const double next = SamplerRuntime::advance(times[f], state);
+    SamplerRuntime::sample_range(d, times[f], next, 0, static_cast<std::uint32_t>(n), state,
                                  out.subspan(f * n, n));
     SamplerRuntime::normalise_all(d, out.data() + f * n);
   }

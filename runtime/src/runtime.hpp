@@ -7,8 +7,9 @@
 #include <cstdint>
 #include <span>
 
-#include <animcurve/channels/sampler.hpp>
+#include <animcurve/runtime/sampler.hpp>
 
+#include "cursor.hpp"
 #include "data.hpp"
 
 namespace animcurve::detail {
@@ -25,19 +26,19 @@ class SamplerRuntime {
   static void check_channels(const char* function, std::size_t out, std::size_t channels);
   // Makes the cursor one of this sampler's (a fresh one the first time, or after another sampler's
   // use).
-  static void prepare(const SamplerData& d, SamplerCursor& cursor);
+  static CursorState& prepare(const SamplerData& d, SamplerCursor& cursor);
   // Remembers t in the cursor and returns the predicted time of the next frame.
-  static double advance(double t, SamplerCursor& cursor);
+  static double advance(double t, CursorState& cursor);
   // Channels [begin, end) at time t (next: the predicted next time) into out; begin is a multiple
   // of kBlock (sample_parallel's shares are whole blocks, so that two threads never write one
   // cache line of out but at the edges of their shares).
   static void sample_range(const SamplerData& d, double t, double next, std::uint32_t begin,
-                           std::uint32_t end, SamplerCursor& cursor, std::span<float> out);
+                           std::uint32_t end, CursorState& cursor, std::span<float> out);
   // Normalises the quaternion tracks in a full sample (caller's channel order) …
   static void normalise_all(const SamplerData& d, float* out);
   // … and in a subset sample, those whose four components are all requested.
   static void normalise_subset(const SamplerData& d, std::span<const std::uint32_t> subset,
-                               std::span<float> out, SamplerCursor& cursor);
+                               std::span<float> out, CursorState& cursor);
   // The chosen channels at t (Sampler::sample with a subset; sizes already checked).
   static void sample_subset(const SamplerData& d, double t, SamplerCursor& cursor,
                             std::span<const std::uint32_t> subset, std::span<float> out);
@@ -47,7 +48,7 @@ class SamplerRuntime {
   // the time to evaluate it at — t itself when t lies in the piece's window of the repetition
   // (enter_window), else the local time. playing: steady playback, which stays in the window for
   // a while (else the window ends at t, saving the search for its far end).
-  static double map_one(const SamplerData& d, double t, std::uint32_t i, SamplerCursor& cursor,
+  static double map_one(const SamplerData& d, double t, std::uint32_t i, CursorState& cursor,
                         bool playing);
   // The piece a mapped channel takes its value from at m.local (the one ending there at a joint,
   // in a mirrored repetition); hint: a piece to try first.
@@ -59,13 +60,13 @@ class SamplerRuntime {
   // only, on the side away from x's origin) and returns true.
   static bool enter_window(const SamplerData& d, const TimeSpan& span, const MappedTime& m,
                            double t, std::uint32_t i, std::uint32_t p, bool playing,
-                           SamplerCursor& cursor);
+                           CursorState& cursor);
   // Prefetches the piece channel i enters next frame, if it leaves its piece by then.
   static void predict(const SamplerData& d, double local, double step, std::uint32_t i,
-                      SamplerCursor& cursor);
+                      CursorState& cursor);
   // Finds channel i's piece holding t (the cursor's piece and the next two first, then a search of
   // the channel's start times) and copies it into the cursor.
-  static void refill(const SamplerData& d, double t, std::uint32_t i, SamplerCursor& cursor);
+  static void refill(const SamplerData& d, double t, std::uint32_t i, CursorState& cursor);
   // The piece of channel i holding t (the search of refill, without the copy), trying the piece
   // hint and the next two first.
   static std::uint32_t find(const SamplerData& d, double t, std::uint32_t i, std::uint32_t hint);
@@ -75,17 +76,17 @@ class SamplerRuntime {
   // After a jump, refills the channels begin + j whose bit j of miss is set, at their times u[j]:
   // a few one at a time, many in three passes whose cache misses overlap.
   static void refill_jump(const SamplerData& d, const double* u, std::uint32_t begin,
-                          std::uint64_t miss, SamplerCursor& cursor);
+                          std::uint64_t miss, CursorState& cursor);
   // Copies piece p of channel i into the cursor (a mapped channel's clipped to the times that map
   // to themselves; the caller clears its window and offset bits).
   [[gnu::always_inline]] static inline void load(const SamplerData& d, std::uint32_t p,
-                                                 std::uint32_t i, SamplerCursor& cursor);
+                                                 std::uint32_t i, CursorState& cursor);
   // Whether mapped channel i holds its piece on a repetition's window (enter_window).
-  static bool windowed(const SamplerCursor& cursor, std::uint32_t i) {
-    return ((cursor.windowed_[i / kBlock] >> (i % kBlock)) & 1u) != 0;
+  static bool windowed(const CursorState& cursor, std::uint32_t i) {
+    return ((cursor.windowed[i / kBlock] >> (i % kBlock)) & 1u) != 0;
   }
   // The hot loops' view of the cursor's pieces (begin = end = 0: set per block).
-  static Block block(const SamplerCursor& cursor);
+  static Block block(const CursorState& cursor);
   // Asks the memory system for channel i's piece p (its end time and coefficients).
   static void prefetch(const SamplerData& d, std::uint32_t p, std::uint32_t i);
 };

@@ -1,6 +1,7 @@
-// The Sampler's compiled data (a detail header, not installed): what compile.cpp builds from the
-// channels and runtime.cpp reads, immutable once built and shared by every copy of a Sampler (so
-// copies are cheap and any number of threads may sample one at once).
+// The Sampler's compiled data (a detail header of animcurve_runtime, not installed): what the
+// offline compiler (channels/src/sampler/compile.cpp) builds from the channels or blob.cpp loads
+// from a baked blob, and runtime.cpp reads; immutable once built and shared by every copy of a
+// Sampler (so copies are cheap and any number of threads may sample one at once).
 //
 // Layout. Channels stay in the caller's order, in blocks of kBlock (64); each channel takes its
 // local time in one of three ways:
@@ -24,11 +25,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
-#include <animcurve/channels/sampler.hpp>
+#include <animcurve/runtime/sampler.hpp>
 
-#include "../time_map.hpp"
+#include "time_map.hpp"
 #include "kernels.hpp"
 
 namespace animcurve::detail {
@@ -105,14 +107,25 @@ struct SamplerData {
   std::vector<std::int64_t> quat_first;
   double fit_error = 0.0;
   // SamplerSettings::tolerance: the relative bound the pieces were fitted to.
-  double tolerance = Sampler::kAccuracyBound;
+  double tolerance = Sampler::kDefaultTolerance;
   // The hot loops this sampler runs (kernels.cpp picks them for the CPU).
   const Kernels* kernels = &portable_kernels();
   // The serial number cursors are checked against (0: the empty sampler).
   std::uint64_t id = 0;
+  // What a loaded blob said of the channels (Sampler::info; empty for a compiled sampler).
+  BakeInfo info;
 
   std::size_t channel_count() const { return slot.size(); }
 };
+
+// How the offline compiler (channels/src/sampler/compile.cpp) and the blob reader (blob.cpp) make a
+// Sampler of their data, and the blob writer reads it.
+struct SamplerAccess {
+  static Sampler make(std::shared_ptr<const SamplerData> d) { return Sampler(std::move(d)); }
+  static const SamplerData& data(const Sampler& s) { return s.data(); }
+};
+// A serial number for a new sampler's data (SamplerData::id): never 0, never reused.
+std::uint64_t next_sampler_id();
 
 // Mapped channel i's time map, and wrapped channel i's.
 inline const SamplerCycle& cycle_of(const SamplerData& d, std::uint32_t i) {

@@ -11,11 +11,14 @@
 #include <cstdint>
 #include <limits>
 
-#include <animcurve/channels/sampler.hpp>
+#include <animcurve/runtime/sampler.hpp>
 
 namespace animcurve::detail {
 
-constexpr int kCoefs = Sampler::kDegree + 1;
+// The highest polynomial degree of a piece. Degree 7 against 5: 20 % fewer pieces and less memory
+// for two more multiply-adds per sample (docs/performance.md).
+constexpr int kDegree = 7;
+constexpr int kCoefs = kDegree + 1;
 // Channels per block of the hot loop: the cursor's arrays for one block stay in L1 between the
 // check and the Horner pass.
 constexpr std::uint32_t kBlock = 64;

@@ -1,7 +1,7 @@
-// Sampler::sample_parallel: a frame's channels split across threads with TBB. The one file of the
-// Sampler that includes TBB, in its own library (animcurve_parallel, CMake target
-// animcurve::parallel; the installed package's optional component "parallel"), so that a program
-// that never samples in parallel needs no TBB to build or link.
+// sample_parallel (<animcurve/runtime/parallel.hpp>): a frame's channels split across threads with
+// TBB. The one file of the Sampler that includes TBB, in its own library (animcurve_parallel, CMake
+// target animcurve::parallel; the installed package's optional component "parallel"), so that a
+// program that never samples in parallel needs no TBB to build or link.
 #include <algorithm>
 #include <cstdint>
 
@@ -9,7 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
-#include <animcurve/channels/sampler.hpp>
+#include <animcurve/runtime/parallel.hpp>
 
 #include "data.hpp"
 #include "kernels.hpp"
@@ -17,11 +17,12 @@
 
 namespace animcurve {
 
-void Sampler::sample_parallel(double t, SamplerCursor& cursor, std::span<float> out) const {
+void sample_parallel(const Sampler& sampler, double t, SamplerCursor& public_cursor,
+                     std::span<float> out) {
   using detail::SamplerRuntime;
-  const detail::SamplerData& d = SamplerRuntime::data(*this);
+  const detail::SamplerData& d = SamplerRuntime::data(sampler);
   SamplerRuntime::check_channels("sample_parallel", out.size(), d.channel_count());
-  SamplerRuntime::prepare(d, cursor);
+  detail::CursorState& cursor = SamplerRuntime::prepare(d, public_cursor);
   const double next = SamplerRuntime::advance(t, cursor);
   const auto n = static_cast<std::uint32_t>(d.channel_count());
   // Each thread takes a share of the caller's channels, in units of 64 (so that shares meet at

@@ -19,7 +19,7 @@
 #include <cstdint>
 #include <limits>
 
-#include <animcurve/channels/channel_spec.hpp>
+#include <animcurve/runtime/extrapolation.hpp>
 
 namespace animcurve::detail {
 
