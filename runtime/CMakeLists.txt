@@ -3,6 +3,7 @@
 # package's component "runtime". The compiler that builds a Sampler from channels is offline
 # (animcurve_channels, which links this library).
 add_library(animcurve_runtime
+  src/blob.cpp
   src/kernels.cpp
   src/runtime.cpp)
 add_library(animcurve::runtime ALIAS animcurve_runtime)

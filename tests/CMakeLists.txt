@@ -25,6 +25,8 @@ animcurve_test_suite(channels animcurve::parallel)
 # …and the sampler's hot loops through its detail headers (runtime/src/kernels.hpp).
 target_include_directories(test_channels PRIVATE ${PROJECT_SOURCE_DIR}/channels/src
                            ${PROJECT_SOURCE_DIR}/runtime/src)
+# runtime: the baked blob (save, load, refusals) against freshly compiled samplers.
+animcurve_test_suite(runtime)
 animcurve_test_suite(io)
 animcurve_test_suite(plot)
 animcurve_test_suite(cli)

@@ -61,6 +61,13 @@ enum class SamplerKernel : std::uint8_t { automatic, avx512, avx2, portable };
 // "automatic", "avx512", "avx2" or "portable".
 const char* to_string(SamplerKernel kernel);
 
+// A blob Sampler::load refuses; what() says why ("truncated: …", "checksum mismatch", "version 3,
+// this library reads 1", "piece index out of range in channel 7").
+class SamplerBlobError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // What a baked blob says of its channels beside the compiled data: their names (one per channel,
 // or none) and the scene's duration and frame rate (0 when unknown).
 struct BakeInfo {
@@ -78,6 +85,20 @@ class Sampler {
   // The default relative accuracy bound the pieces are fitted to (SamplerSettings::tolerance).
   static constexpr double kDefaultTolerance = 1e-5;
 
+  // A sampler from a blob that save wrote (docs/baked-format.md), for the kernel asked for
+  // (automatic: the best this CPU runs). Every size, index, offset and value the sampling code
+  // follows is checked first, so that no blob makes a sample read out of bounds, loop or return
+  // NaN; a blob that fails a check throws SamplerBlobError, a kernel the CPU lacks
+  // std::invalid_argument. The sampler gives the same floats as the one that was saved, bit for
+  // bit, in the same kernel. The bytes are copied: the blob may be freed after the call.
+  static Sampler load(std::span<const std::byte> blob,
+                      SamplerKernel kernel = SamplerKernel::automatic);
+  // The compiled data as a blob load reads, with info's names (none, or one per channel: else
+  // std::invalid_argument), duration and fps.
+  std::vector<std::byte> save(const BakeInfo& info = {}) const;
+  // Whether bytes begin as a blob save wrote (its magic): a loader's way to tell a baked file from
+  // a scene before load checks the rest.
+  static bool is_blob(std::span<const std::byte> bytes);
   // What the blob this sampler was loaded from says (empty names, 0 duration and fps for a
   // compiled one).
   const BakeInfo& info() const;
