@@ -52,7 +52,8 @@ CLI::Option* add_number(CLI::App* cmd, const std::string& name, std::optional<do
       name, [&target](const double& v) { target = v; }, help);
 }
 
-constexpr std::string_view kSubcommands[] = {"eval", "check", "plot", "view", "export", "import"};
+constexpr std::string_view kSubcommands[] = {"eval",   "check",  "plot", "view",
+                                             "export", "import", "bake"};
 
 // The first argument names the subcommand unless it is an option (--help, --version): an
 // unknown name is refused here with a suggestion, before CLI11 would only say that a
@@ -60,8 +61,8 @@ constexpr std::string_view kSubcommands[] = {"eval", "check", "plot", "view", "e
 bool check_subcommand_name(int argc, char** argv) {
   if (argc < 2) {
     print_error(
-        "a subcommand is required: eval, check, plot, view, export or import (see 'animcurve "
-        "--help')");
+        "a subcommand is required: eval, check, plot, view, export, import or bake (see "
+        "'animcurve --help')");
     return false;
   }
   const std::string_view name = argv[1];
@@ -80,8 +81,8 @@ bool check_subcommand_name(int argc, char** argv) {
     message += "; did you mean '" + std::string(best) + "'?";
   } else {
     message +=
-        " (the subcommands are eval, check, plot, view, export and import; see 'animcurve "
-        "--help')";
+        " (the subcommands are eval, check, plot, view, export, import and bake; see "
+        "'animcurve --help')";
   }
   print_error(message);
   return false;
@@ -141,6 +142,7 @@ int run(int argc, char** argv) {
       "  animcurve plot samples/curve_gallery.json -o gallery.svg\n"
       "  animcurve view samples/walk_cycle.json -o walk_cycle.html\n"
       "  animcurve export samples/robot_arm.glb -o robot_arm.gltf\n"
+      "  animcurve bake samples/walk_cycle.json -o walk_cycle.acb\n"
       "Run 'animcurve SUBCOMMAND --help' for the options of each.");
 
   EvalOptions eval;
@@ -149,7 +151,9 @@ int run(int argc, char** argv) {
       "Evaluate channels at frames k/fps from --start to --end (both included) or at the given "
       "--times; print CSV (time,<channels...>) or JSON. Values are the exact double-precision "
       "ones, each the shortest decimal that reads back to the same double; --runtime prints "
-      "the float runtime Sampler's instead (what a game gets).");
+      "the float runtime Sampler's instead (what a game gets). With --runtime SCENE may be a "
+      "baked Sampler (animcurve bake; recognised by its content): its channel names, duration "
+      "and fps come from the file.");
   add_scene(eval_cmd, eval.scene, eval.gltf);
   add_number(eval_cmd, "--fps", eval.fps, "Frames per second [default: the scene's \"fps\"]");
   add_number(eval_cmd, "--start", eval.start, "First frame time in seconds [default: 0]");
@@ -186,6 +190,8 @@ int run(int argc, char** argv) {
       "hips.rotate_z,hips.translate_y\n"
       "  animcurve eval samples/pendulum.json --times 0,0.25,0.5 --format json\n"
       "  animcurve eval samples/walk_cycle.json --fps 60 --runtime   # the game's float values\n"
+      "  animcurve bake samples/walk_cycle.json -o walk.acb && animcurve eval walk.acb --runtime "
+      "--fps 60\n"
       "  cat samples/pendulum.json | animcurve eval - -o values.csv");
 
   CheckOptions check;
@@ -311,6 +317,27 @@ int run(int argc, char** argv) {
       "  animcurve export samples/tracks.json -o tracks.glb --strict   # exit status 2: "
       "light.intensity maps to no node property");
 
+  BakeOptions bake;
+  CLI::App* bake_cmd = app.add_subcommand(
+      "bake",
+      "Compile a scene's channels into the float runtime Sampler once and write it as a baked "
+      "file (docs/baked-format.md: versioned, checksummed, with the channel names, duration "
+      "and fps) that a game loads with Sampler::load instead of compiling at start; 'animcurve "
+      "eval --runtime FILE' samples it.");
+  add_scene(bake_cmd, bake.scene, bake.gltf);
+  bake_cmd->add_option("-o,--output", bake.output, "Baked file to write (complete or not at all)")
+      ->required();
+  add_force(bake_cmd, bake.force);
+  add_number(bake_cmd, "--tolerance", bake.tolerance,
+             "The relative accuracy bound the pieces are fitted to, 1e-07 to 0.01 [default: "
+             "1e-05]");
+  bake_cmd->footer(
+      "Examples:\n"
+      "  animcurve bake samples/walk_cycle.json -o walk_cycle.acb\n"
+      "  animcurve bake samples/robot_arm.glb -o robot_arm.acb --tolerance 1e-6\n"
+      "  animcurve bake samples/pendulum.json -o pendulum.acb && animcurve eval pendulum.acb "
+      "--runtime --times 0,0.5");
+
   ImportCommandOptions import_options;
   CLI::App* import_cmd = app.add_subcommand(
       "import",
@@ -351,6 +378,7 @@ int run(int argc, char** argv) {
   if (view_cmd->parsed()) return run_view(view);
   if (export_cmd->parsed()) return run_export(export_options);
   if (import_cmd->parsed()) return run_import(import_options);
+  if (bake_cmd->parsed()) return run_bake(bake);
   return run_plot(plot);
 }
 

@@ -5,6 +5,7 @@
 // (animcurve/engine/number.hpp).
 #pragma once
 
+#include <cstddef>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -38,6 +39,14 @@ struct EvalOptions {
   std::string kernel = "auto";  // --runtime's hot loop: auto, avx512, avx2, portable
 };
 
+struct BakeOptions {
+  std::string scene;
+  GltfOptions gltf;
+  std::string output;  // -o: the blob
+  bool force = false;
+  std::optional<double> tolerance;  // SamplerSettings::tolerance [default: the Sampler's]
+};
+
 struct CheckOptions {
   std::string scene;
   GltfOptions gltf;
@@ -66,6 +75,7 @@ int run_command(int argc, char** argv);
 int run_eval(const EvalOptions& options);
 int run_check(const CheckOptions& options);
 int run_plot(const PlotCommandOptions& options);
+int run_bake(const BakeOptions& options);
 
 // A scene with its channels built, or nothing after its errors went to stderr. The scene's
 // tracks (scene.tracks) index `channels`.
@@ -79,6 +89,12 @@ struct LoadedScene {
 // A glTF file is read as the animation `gltf` names (docs/interop.md).
 std::optional<LoadedScene> load_and_build(const std::string& path, const GltfOptions& gltf = {},
                                           std::vector<SceneError>* errors = nullptr);
+// Whether the file (not standard input) begins with a baked Sampler's magic (animcurve bake):
+// load_and_build refuses it, eval --runtime samples it.
+bool is_baked_file(const std::string& path);
+// The whole file, or nothing after the error went to stderr.
+std::optional<std::vector<std::byte>> read_baked_file(const std::string& path);
+
 // Throws std::bad_alloc when the loader or the builder refused the scene for lack of memory
 // (their "cannot load the scene: std::bad_alloc"), for the command's out-of-memory message.
 void rethrow_out_of_memory(const std::vector<SceneError>& errors);

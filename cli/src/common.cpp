@@ -3,9 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <new>
 #include <set>
+
+#include <animcurve/runtime/sampler.hpp>
 
 namespace animcurve::cli {
 
@@ -27,11 +31,40 @@ void rethrow_out_of_memory(const std::vector<SceneError>& errors) {
   }
 }
 
+bool is_baked_file(const std::string& path) {
+  if (path == "-") return false;
+  std::ifstream in(path, std::ios::binary);
+  char head[8] = {};
+  in.read(head, sizeof head);
+  return Sampler::is_blob(
+      std::as_bytes(std::span<const char>(head, static_cast<std::size_t>(in.gcount()))));
+}
+
+std::optional<std::vector<std::byte>> read_baked_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    print_error(path + ": cannot read the file");
+    return std::nullopt;
+  }
+  const auto view = std::as_bytes(std::span<const char>(bytes));
+  return std::vector<std::byte>(view.begin(), view.end());
+}
+
 std::optional<LoadedScene> load_and_build(const std::string& path, const GltfOptions& gltf,
                                           std::vector<SceneError>* errors_out) {
   const std::string file = file_label(path);
   set_stage("loading ", file);
   std::vector<SceneError> errors;
+  if (is_baked_file(path)) {
+    const std::string message = file +
+                                ": a baked Sampler (animcurve bake) holds only runtime data, "
+                                "no scene: 'animcurve eval --runtime " +
+                                path + "' samples it";
+    print_error(message);
+    if (errors_out != nullptr) errors_out->push_back(SceneError{file, 0, 0, "", message});
+    return std::nullopt;
+  }
   SceneLoad load = load_scene_file(path, LoadLimits{}, gltf);
   rethrow_out_of_memory(load.errors);
   if (load.ok()) {

@@ -1,6 +1,7 @@
 // `animcurve eval`: the channels of a scene at frames or given times, as CSV or JSON: their exact
 // double-precision values (Channel::value), or with --runtime what the float runtime Sampler
-// returns. Every number is the shortest text that reads back to the same double (or float).
+// returns (compiled from the scene, or loaded from a baked file). Every number is the shortest text
+// that reads back to the same double (or float).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -66,6 +67,122 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
+// The times to evaluate at: --times, or the frames from --start (0) to --end (the duration) at
+// --fps (the scene's); nothing after saying why.
+std::optional<std::vector<double>> eval_times(const EvalOptions& o, double duration, double fps) {
+  if (o.times_given) return o.times;
+  const double start = o.start.value_or(0.0);
+  const double end = o.end.value_or(duration);
+  if (end < start) {
+    print_error("--end " + format_number(end) + " is before --start " + format_number(start));
+    return std::nullopt;
+  }
+  return frame_times(start, end, o.fps.value_or(fps));
+}
+
+SamplerKernel kernel_of(const std::string& name) {
+  return name == "avx512"     ? SamplerKernel::avx512
+         : name == "avx2"     ? SamplerKernel::avx2
+         : name == "portable" ? SamplerKernel::portable
+                              : SamplerKernel::automatic;
+}
+
+// eval --runtime of a baked Sampler: its channels (or --channels, by the names it holds) at the
+// times, as the loaded Sampler gives them.
+int eval_baked(const EvalOptions& o, Output& out) {
+  const std::string file = file_label(o.scene);
+  std::optional<std::vector<std::byte>> bytes = read_baked_file(o.scene);
+  if (!bytes) return kExitInvalid;
+  Sampler sampler;
+  try {
+    sampler = Sampler::load(*bytes, kernel_of(o.kernel));
+  } catch (const SamplerBlobError& e) {
+    print_error(file + ": " + e.what());
+    return kExitInvalid;
+  } catch (const std::invalid_argument& e) {
+    print_error(std::string("--kernel ") + o.kernel + ": " + e.what() +
+                " (on the command line: --kernel auto)");
+    return kExitInvalid;
+  }
+  const BakeInfo& info = sampler.info();
+  const std::size_t n = sampler.channel_count();
+  std::vector<std::string> names = info.channel_names;
+  if (names.empty()) {
+    for (std::size_t c = 0; c < n; ++c) names.push_back("channel " + std::to_string(c));
+  }
+  std::vector<std::size_t> picked;
+  for (const std::string& name : o.channels) {
+    const auto at = std::find(names.begin(), names.end(), name);
+    if (at == names.end()) {
+      std::vector<std::string_view> all(names.begin(), names.end());
+      const std::string_view best = closest_name(name, all);
+      print_error(file + ": the baked file has no channel '" + name + "'" +
+                  (best.empty() ? std::string() : "; did you mean '" + std::string(best) + "'?"));
+      return kExitInvalid;
+    }
+    picked.push_back(static_cast<std::size_t>(at - names.begin()));
+  }
+  if (o.channels.empty()) {
+    for (std::size_t c = 0; c < n; ++c) picked.push_back(c);
+  }
+  if (!o.times_given && !o.fps && !(info.fps > 0.0)) {
+    print_error(file + ": the baked file gives no fps: choose --fps or --times");
+    return kExitInvalid;
+  }
+  std::optional<std::vector<double>> times = eval_times(o, info.duration, info.fps);
+  if (!times) return kExitInvalid;
+  if (static_cast<double>(times->size()) * static_cast<double>(picked.size()) > kMaxValues) {
+    print_error(std::to_string(times->size()) + " times × " + std::to_string(picked.size()) +
+                " channels is more than " + format_number(kMaxValues) +
+                " values; narrow the range or choose channels with --channels");
+    return kExitInvalid;
+  }
+  // Every channel of a frame at once (so that quaternion tracks come normalised), then the
+  // picked ones: values[f * width + k] is channel picked[k] at times[f].
+  const std::size_t width = picked.size();
+  std::vector<float> values(times->size() * width), row(n);
+  SamplerCursor cursor = sampler.make_cursor();
+  for (std::size_t f = 0; f < times->size(); ++f) {
+    sampler.sample((*times)[f], cursor, row);
+    for (std::size_t k = 0; k < width; ++k) values[f * width + k] = row[picked[k]];
+  }
+  std::string text;
+  if (o.format == "json") {
+    text = "{\"times\": [";
+    for (std::size_t f = 0; f < times->size(); ++f) {
+      if (f) text += ", ";
+      text += format_number((*times)[f]);
+    }
+    text += "],\n \"channels\": [";
+    for (std::size_t k = 0; k < picked.size(); ++k) {
+      text += k ? ",\n  " : "\n  ";
+      text += "{\"name\": " + json_string(names[picked[k]]) + ", \"values\": [";
+      for (std::size_t f = 0; f < times->size(); ++f) {
+        if (f) text += ", ";
+        text += format_number(values[f * width + k]);
+      }
+      text += "]}";
+      out.write(text);
+      text.clear();
+    }
+    out.write(text + "]}\n");
+  } else {
+    text = "time";
+    for (const std::size_t c : picked) text += ',' + csv_field(names[c]);
+    out.write(text + '\n');
+    for (std::size_t f = 0; f < times->size(); ++f) {
+      text = format_number((*times)[f]);
+      for (std::size_t k = 0; k < width; ++k) {
+        text += ',';
+        text += format_number(values[f * width + k]);
+      }
+      text += '\n';
+      out.write(text);
+    }
+  }
+  return out.commit() ? kExitOk : kExitInvalid;
+}
+
 }  // namespace
 
 int run_eval(const EvalOptions& o) {
@@ -96,25 +213,18 @@ int run_eval(const EvalOptions& o) {
   // refused at once.
   Output out;
   if (!out.open(o.output, o.force)) return kExitInvalid;
+  // A baked Sampler holds runtime data only: without --runtime load_selected refuses it.
+  if (o.runtime && is_baked_file(o.scene)) return eval_baked(o, out);
   std::optional<SelectedScene> selected = load_selected(o.scene, o.gltf, o.channels);
   if (!selected) return kExitInvalid;
   const LoadedScene* loaded = &selected->scene;
   const std::vector<std::size_t>* picked = &selected->picked;
   const std::vector<Track>& tracks = loaded->scene.tracks;
 
-  std::vector<double> times = o.times;
-  if (!o.times_given) {
-    const double start = o.start.value_or(0.0);
-    const double end = o.end.value_or(loaded->scene.duration);
-    if (end < start) {
-      print_error("--end " + format_number(end) + " is before --start " + format_number(start));
-      return kExitInvalid;
-    }
-    std::optional<std::vector<double>> frames =
-        frame_times(start, end, o.fps.value_or(loaded->scene.fps));
-    if (!frames) return kExitInvalid;
-    times = std::move(*frames);
-  }
+  std::optional<std::vector<double>> resolved =
+      eval_times(o, loaded->scene.duration, loaded->scene.fps);
+  if (!resolved) return kExitInvalid;
+  const std::vector<double> times = std::move(*resolved);
   const std::size_t width = picked->size();
   if (static_cast<double>(times.size()) * static_cast<double>(width) > kMaxValues) {
     print_error(std::to_string(times.size()) + " times × " + std::to_string(width) +
@@ -172,10 +282,7 @@ int run_eval(const EvalOptions& o) {
     stride = chosen.size();
     Sampler sampler;
     SamplerSettings settings;
-    settings.kernel = o.kernel == "avx512"     ? SamplerKernel::avx512
-                      : o.kernel == "avx2"     ? SamplerKernel::avx2
-                      : o.kernel == "portable" ? SamplerKernel::portable
-                                               : SamplerKernel::automatic;
+    settings.kernel = kernel_of(o.kernel);
     try {
       sampler = SamplerBuilder::build(chosen, chosen_tracks, settings);
     } catch (const SamplerRangeError& e) {

@@ -53,8 +53,8 @@ std::vector<Example> examples_in(const std::string& help_name, const std::string
 std::vector<Example> all_examples() {
   std::vector<Example> all;
   const std::vector<std::vector<std::string>> helps = {
-      {"--help"},         {"eval", "--help"},   {"check", "--help"}, {"plot", "--help"},
-      {"view", "--help"}, {"export", "--help"}, {"import", "--help"}};
+      {"--help"},         {"eval", "--help"},   {"check", "--help"},  {"plot", "--help"},
+      {"view", "--help"}, {"export", "--help"}, {"import", "--help"}, {"bake", "--help"}};
   for (const auto& args : helps) {
     const CliRun r = run_cli(args);
     EXPECT_EQ(r.exit, 0) << ::testing::PrintToString(args);
@@ -69,7 +69,7 @@ std::vector<Example> all_examples() {
 
 TEST(CliHelpExamples, TheHelpTextsHoldExamplesForEverySubcommand) {
   const std::vector<Example> examples = all_examples();
-  for (const char* sub : {"eval", "check", "plot", "view", "export", "import"}) {
+  for (const char* sub : {"eval", "check", "plot", "view", "export", "import", "bake"}) {
     const std::string needle = std::string("animcurve ") + sub + " ";
     EXPECT_TRUE(std::any_of(examples.begin(), examples.end(), [&](const Example& e) {
       return e.help == needle + "--help" && e.command.find(needle) != std::string::npos;
