@@ -86,6 +86,7 @@ animcurve_fuzz_target(fuzz_evaluate)
 animcurve_fuzz_target(fuzz_channel)
 animcurve_fuzz_target(fuzz_cli)
 animcurve_fuzz_target(fuzz_gltf)
+animcurve_fuzz_target(fuzz_blob)
 target_link_libraries(fuzz_cli PRIVATE animcurve_fuzz_command)
 
 # `cmake --build build-fuzz --target fuzz` builds every fuzz target and nothing else.
