@@ -841,7 +841,8 @@ void report_lines(const std::string& text, std::string_view prefix, ErrorSink& s
   }
 }
 
-struct SamplerData {
+// A glTF animation sampler's keys as read (input times, output values, interpolation).
+struct AnimationSamplerKeys {
   std::vector<double> times;
   std::vector<double> values;  // elements × components
   Interp interp = Interp::linear;
@@ -926,9 +927,10 @@ class Mapper {
   }
 
  private:
-  std::optional<SamplerData> sampler(const tinygltf::AnimationSampler& s, const std::string& at,
-                                     Path path, std::size_t targets_count) {
-    SamplerData out;
+  std::optional<AnimationSamplerKeys> sampler(const tinygltf::AnimationSampler& s,
+                                              const std::string& at, Path path,
+                                              std::size_t targets_count) {
+    AnimationSamplerKeys out;
     if (s.interpolation.empty() || s.interpolation == "LINEAR") {
       out.interp = Interp::linear;
     } else if (s.interpolation == "STEP") {
@@ -1070,7 +1072,8 @@ class Mapper {
   }
 
   void add_channels(Scene& scene, const std::string& node, Path path, std::size_t targets_count,
-                    const SamplerData& data, std::set<std::string>& used, const std::string& at) {
+                    const AnimationSamplerKeys& data, std::set<std::string>& used,
+                    const std::string& at) {
     const PathInfo& info = kPaths[static_cast<std::size_t>(path)];
     const std::string track = node + "." + std::string(info.name);
     // Weights: one float channel per target; others: the track's components.
