@@ -17,3 +17,5 @@ foreach(sample playback build_in_code)
       ANIMCURVE_SAMPLES_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endif()
 endforeach()
+# A game's view: a baked Sampler loaded and sampled with the runtime component alone.
+add_subdirectory(runtime_only)

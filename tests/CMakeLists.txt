@@ -27,6 +27,17 @@ target_include_directories(test_channels PRIVATE ${PROJECT_SOURCE_DIR}/channels/
                            ${PROJECT_SOURCE_DIR}/runtime/src)
 # runtime: the baked blob (save, load, refusals) against freshly compiled samplers.
 animcurve_test_suite(runtime)
+# The runtime component from an installed package, built by a consumer that finds nothing else
+# (not under the sanitizers: the installed libraries would need their runtimes).
+if(NOT ANIMCURVE_SANITIZE AND NOT ANIMCURVE_TSAN)
+  add_test(NAME runtime_only_install
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DCLI=$<TARGET_FILE:animcurve_cli>
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/runtime_only_install
+                   -DCXX=${CMAKE_CXX_COMPILER} -DGENERATOR=${CMAKE_GENERATOR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/runtime/runtime_only_install.cmake)
+  set_tests_properties(runtime_only_install PROPERTIES LABELS runtime TIMEOUT 600)
+endif()
 animcurve_test_suite(io)
 animcurve_test_suite(plot)
 animcurve_test_suite(cli)
