@@ -125,6 +125,17 @@ class Sampler:
 
     def __init__(self, source: Scene | Iterable[Channel], *, tolerance: float = 1e-05,
                  kernel: Literal["auto", "avx512", "avx2", "portable"] = "auto") -> None: ...
+    @staticmethod
+    def load(source: str | PathLike[str] | bytes | bytearray | memoryview, *,
+             kernel: Literal["auto", "avx512", "avx2", "portable"] = "auto") -> Sampler:
+        """A Sampler from a baked blob (animcurve bake, Sampler.save), from a path or bytes;
+        ValueError with the reason for a damaged one. Samples equal the saved Sampler's."""
+    def save(self) -> bytes:
+        """The compiled data as a baked blob that Sampler.load reads."""
+    @property
+    def duration(self) -> float: ...
+    @property
+    def fps(self) -> float: ...
     @property
     def channel_count(self) -> int: ...
     @property

@@ -19,6 +19,7 @@ namespace {
 struct PySampler {
   std::shared_ptr<const Sampler> sampler;
   std::vector<std::string> names;
+  double duration = 0.0, fps = 0.0;  // the scene's, for save (and what a loaded blob says)
 };
 
 // A playback's state. `busy` is set, under the GIL, while a sample call that released the GIL
@@ -142,6 +143,8 @@ std::unique_ptr<PySampler> make_sampler(py::handle source, double tolerance,
     keep = scene.channels;
     channels = keep.get();
     tracks = scene.scene.tracks;
+    out->duration = scene.scene.duration;
+    out->fps = scene.scene.fps;
   } else {
     if (!py::isinstance<py::iterable>(source) || PyUnicode_Check(source.ptr())) {
       throw py::type_error("Sampler() takes a Scene or a list of Channels, got a " +
@@ -208,6 +211,44 @@ py::object sample_frames(const PySampler& s, py::handle times_arg, PyCursor& cur
   return target;
 }
 
+// Sampler.load: a baked blob (animcurve bake, Sampler.save) from bytes or a file path. A refused
+// blob raises ValueError with load's reason.
+std::unique_ptr<PySampler> load_sampler(py::handle source, const std::string& kernel) {
+  std::vector<std::byte> bytes;
+  std::string label = "<bytes>";
+  if (py::isinstance<py::bytes>(source) || py::isinstance<py::bytearray>(source) ||
+      PyMemoryView_Check(source.ptr())) {
+    const std::string data = py::bytes(py::reinterpret_borrow<py::object>(source));
+    const auto view = std::as_bytes(std::span<const char>(data));
+    bytes.assign(view.begin(), view.end());
+  } else {
+    const std::string path = py::str(py::module_::import("os").attr("fspath")(source));
+    label = path;
+    const py::bytes data = py::module_::import("pathlib").attr("Path")(path).attr("read_bytes")();
+    const std::string text = data;
+    const auto view = std::as_bytes(std::span<const char>(text));
+    bytes.assign(view.begin(), view.end());
+  }
+  auto out = std::make_unique<PySampler>();
+  try {
+    out->sampler = std::make_shared<const Sampler>(Sampler::load(bytes, kernel_named(kernel)));
+  } catch (const SamplerBlobError& e) {
+    throw py::value_error(label + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+  const BakeInfo& info = out->sampler->info();
+  out->names = info.channel_names;
+  if (out->names.empty()) {
+    for (std::size_t c = 0; c < out->sampler->channel_count(); ++c) {
+      out->names.push_back("channel " + std::to_string(c));
+    }
+  }
+  out->duration = info.duration;
+  out->fps = info.fps;
+  return out;
+}
+
 }  // namespace
 
 void bind_sampler(py::module_& m) {
@@ -227,6 +268,27 @@ void bind_sampler(py::module_& m) {
            "Compiles the channels. tolerance: the relative accuracy bound the pieces are fitted "
            "to (1e-7 to 1e-2); kernel: the hot loop's instruction set, 'auto' (the best the CPU "
            "has), 'avx512', 'avx2' or 'portable' (ValueError for one the CPU lacks).")
+      .def_static("load", &load_sampler, py::arg("source"), py::kw_only(),
+                  py::arg("kernel") = "auto",
+                  "A Sampler from a baked blob (animcurve bake, Sampler.save): source is a path "
+                  "(str or os.PathLike) or bytes. Every index and value is checked first: a "
+                  "damaged or hostile blob raises ValueError with the reason ('checksum "
+                  "mismatch', 'truncated: …'). Samples equal the saved Sampler's bit for bit.")
+      .def(
+          "save",
+          [](const PySampler& s) {
+            const std::vector<std::byte> blob =
+                s.sampler->save(BakeInfo{s.names, s.duration, s.fps});
+            return py::bytes(reinterpret_cast<const char*>(blob.data()), blob.size());
+          },
+          "The compiled data as a baked blob (bytes) that Sampler.load reads, with the channel "
+          "names and, for a Sampler of a Scene, its duration and fps.")
+      .def_property_readonly(
+          "duration", [](const PySampler& s) { return s.duration; },
+          "The scene's duration (a loaded blob's; 0 when unknown).")
+      .def_property_readonly(
+          "fps", [](const PySampler& s) { return s.fps; },
+          "The scene's frames per second (a loaded blob's; 0 when unknown).")
       .def_property_readonly("channel_count",
                              [](const PySampler& s) { return s.sampler->channel_count(); })
       .def_property_readonly(
