@@ -2,9 +2,9 @@
 // refuses with SamplerBlobError or builds a sampler whose every sample is finite, at ordinary,
 // huge and negative times, and the same bit for bit from a cursor reused across the times as from
 // a fresh cursor each time (and from a subset of all channels, and from sample_frames). The seed
-// corpus holds baked sample scenes; the checksum makes most mutations a quick refusal, so the
-// corpus also has blobs whose checksum libFuzzer's CRC-aware mutations keep right only by chance:
-// the bad-blob corpus (tests/data/bad-blob/) covers the checks behind the checksum.
+// corpus holds baked sample scenes. A mutation rarely keeps the checksum right, so each input is
+// also tried resealed — its header's payload size and CRC-32 made to match the bytes after it —
+// which takes every mutation past the checksum to the checks behind it and to the sampling.
 #include <bit>
 #include <cmath>
 #include <cstddef>
@@ -23,6 +23,28 @@ using namespace animcurve;
 [[noreturn]] void fail(const char* what, double t, std::size_t channel) {
   std::fprintf(stderr, "fuzz violation: %s (t = %.17g, channel %zu)\n", what, t, channel);
   std::abort();
+}
+
+// CRC-32 (IEEE, reflected) bit by bit, apart from the library's table.
+std::uint32_t crc32(const std::byte* p, std::size_t n) {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < n; ++i) {
+    c ^= static_cast<std::uint32_t>(p[i]);
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+  }
+  return ~c;
+}
+
+// The input with the header's payload size (offset 16, u64) and checksum (offset 24, u32) made
+// right for the bytes after the 32-byte header.
+std::vector<std::byte> resealed(std::span<const std::byte> bytes) {
+  std::vector<std::byte> b(bytes.begin(), bytes.end());
+  if (b.size() < 32) return b;
+  const std::uint64_t payload = b.size() - 32;
+  for (int k = 0; k < 8; ++k) b[16 + k] = static_cast<std::byte>(payload >> (8 * k));
+  const std::uint32_t crc = crc32(b.data() + 32, b.size() - 32);
+  for (int k = 0; k < 4; ++k) b[24 + k] = static_cast<std::byte>(crc >> (8 * k));
+  return b;
 }
 
 void run(std::span<const std::byte> bytes) {
@@ -64,6 +86,8 @@ void run(std::span<const std::byte> bytes) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  run(std::as_bytes(std::span<const std::uint8_t>(data, size)));
+  const auto bytes = std::as_bytes(std::span<const std::uint8_t>(data, size));
+  run(bytes);
+  run(resealed(bytes));
   return 0;
 }
