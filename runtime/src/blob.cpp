@@ -14,6 +14,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <animcurve/runtime/sampler.hpp>
@@ -39,21 +40,34 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // a repetition (runtime.cpp, enter_window) moves by units of it.
 constexpr double kMinSpan = 1e-30;
 
-// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320), as zlib's crc32.
+// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320), as zlib's crc32, eight bytes a step
+// ("slicing by 8": table k gives the CRC of a byte followed by k zero bytes), so that checking a
+// large blob costs a small part of loading it.
 std::uint32_t crc32(const std::byte* data, std::size_t size) {
-  static const auto table = [] {
-    std::array<std::uint32_t, 256> t{};
+  static const auto tables = [] {
+    std::array<std::array<std::uint32_t, 256>, 8> t{};
     for (std::uint32_t i = 0; i < 256; ++i) {
       std::uint32_t c = i;
       for (int k = 0; k < 8; ++k) c = (c & 1u) != 0 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
+      t[0][i] = c;
+    }
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      for (std::size_t k = 1; k < 8; ++k) t[k][i] = (t[k - 1][i] >> 8) ^ t[0][t[k - 1][i] & 0xFFu];
     }
     return t;
   }();
+  const auto byte = [&](std::size_t i) { return static_cast<std::uint32_t>(data[i]); };
   std::uint32_t c = 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < size; ++i) {
-    c = table[(c ^ static_cast<std::uint32_t>(data[i])) & 0xFFu] ^ (c >> 8);
+  std::size_t i = 0;
+  for (; i + 8 <= size; i += 8) {
+    const std::uint32_t lo =
+        c ^ (byte(i) | byte(i + 1) << 8 | byte(i + 2) << 16 | byte(i + 3) << 24);
+    const std::uint32_t hi = byte(i + 4) | byte(i + 5) << 8 | byte(i + 6) << 16 | byte(i + 7) << 24;
+    c = tables[7][lo & 0xFFu] ^ tables[6][(lo >> 8) & 0xFFu] ^ tables[5][(lo >> 16) & 0xFFu] ^
+        tables[4][lo >> 24] ^ tables[3][hi & 0xFFu] ^ tables[2][(hi >> 8) & 0xFFu] ^
+        tables[1][(hi >> 16) & 0xFFu] ^ tables[0][hi >> 24];
   }
+  for (; i < size; ++i) c = tables[0][(c ^ byte(i)) & 0xFFu] ^ (c >> 8);
   return c ^ 0xFFFFFFFFu;
 }
 
@@ -131,6 +145,16 @@ class Reader {
     std::string s(reinterpret_cast<const char*>(data_ + pos_), n);
     pos_ += n;
     return s;
+  }
+  // n values of a plain number type, little-endian in the blob: one copy on a little-endian host.
+  template <class T>
+  bool copy_native(std::vector<T>& v, std::size_t n, const char* what) {
+    if constexpr (std::endian::native != std::endian::little) return false;
+    need(n * sizeof(T), what);
+    v.resize(n);
+    if (n != 0) std::memcpy(v.data(), data_ + pos_, n * sizeof(T));
+    pos_ += n * sizeof(T);
+    return true;
   }
   TimeSpan span(const char* what) {
     TimeSpan s;
@@ -315,6 +339,10 @@ void check(SamplerData& d) {
 template <class T, class Read>
 void read_array(Reader& r, std::vector<T>& v, std::size_t n, std::size_t size, const char* what,
                 Read read) {
+  if constexpr (std::is_arithmetic_v<T>) {
+    static_assert(sizeof(T) == 1 || sizeof(T) == 4 || sizeof(T) == 8);
+    if (sizeof(T) == size && r.copy_native(v, n, what)) return;
+  }
   r.need(n * size, what);  // n · size ≤ the bytes left (the counts were checked) — no overflow
   v.resize(n);
   for (std::size_t k = 0; k < n; ++k) v[k] = read(what);
