@@ -16,6 +16,7 @@
 // loop: SamplerSettings::kernel). Prints Markdown, or with --json
 // one JSON object and nothing else on stdout (diagnostics and the load average: stderr).
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -97,6 +98,10 @@ struct Setup {
   std::vector<double> playback, random, still;
   std::size_t source_segments = 0;
   double build_ms = 0.0, compile_ms = 0.0;
+  // The sampler saved as a baked blob, and the fastest of kLoads loads of it (Sampler::load: the
+  // checks and copies a game pays at start instead of compile_ms).
+  std::size_t blob_bytes = 0;
+  double load_ms = 0.0;
 #ifdef ANIMCURVE_HAVE_GSL
   std::vector<gsl_spline*> splines;
   std::vector<gsl_interp_accel*> accels;
@@ -138,6 +143,19 @@ std::unique_ptr<Setup> make_setup(std::size_t channels, int points) {
   const auto t_done = std::chrono::steady_clock::now();
   g->build_ms = ms(t_compile - t_build).count();
   g->compile_ms = ms(t_done - t_compile).count();
+  {
+    const std::vector<std::byte> blob = g->sampler.save();
+    g->blob_bytes = blob.size();
+    constexpr int kLoads = 5;
+    g->load_ms = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < kLoads; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const Sampler loaded = Sampler::load(blob, g_settings.kernel);
+      const auto t1 = std::chrono::steady_clock::now();
+      if (loaded.segment_count() != g->sampler.segment_count()) return nullptr;
+      g->load_ms = std::min(g->load_ms, ms(t1 - t0).count());
+    }
+  }
   for (int f = 0; f < kFrames; ++f) g->playback.push_back(f / kFps);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> when(0.0, kLength);
@@ -647,6 +665,9 @@ int main(int argc, char** argv) {
   };
   const std::string kernel = g.sampler.kernel();
   const bool avx512 = avx512_available();
+  // Per channel: compiling the workload, and loading its baked blob.
+  const double compile_ns = g.compile_ms * 1e6 / static_cast<double>(channels);
+  const double load_ns = g.load_ms * 1e6 / static_cast<double>(channels);
 
   if (json) {
     // stdout is the JSON object alone; the load beside it goes to stderr.
@@ -660,6 +681,7 @@ int main(int argc, char** argv) {
         "\"bytes_per_segment\": %s, "
         "\"channels_large\": %zu, \"sampler_playback_100k_ns\": %s, "
         "\"sampler_playback_2t_100k_ns\": %s, \"gsl_playback_100k_ns\": %s, "
+        "\"compile_ns\": %s, \"bake_load_ns\": %s, \"blob_bytes\": %zu, "
         "\"kernel\": \"%s\", \"avx512_available\": %s}\n",
         channels, points, kFrames, number(ns("sampler_playback")).c_str(),
         number(ns("sampler_random")).c_str(), number(ns("sampler_playback_2t")).c_str(),
@@ -668,7 +690,8 @@ int main(int argc, char** argv) {
         number(ns("roofline")).c_str(), number(err_rel).c_str(), number(key_err).c_str(),
         number(bytes_per_segment).c_str(), large ? channels_large : 0,
         number(ns("sampler_playback_100k")).c_str(), number(ns("sampler_playback_2t_100k")).c_str(),
-        number(ns("gsl_playback_100k")).c_str(), kernel.c_str(), avx512 ? "true" : "false");
+        number(ns("gsl_playback_100k")).c_str(), number(compile_ns).c_str(),
+        number(load_ns).c_str(), g.blob_bytes, kernel.c_str(), avx512 ? "true" : "false");
     return 0;
   }
   // Markdown, so that docs/performance.md takes it as it is.
@@ -689,6 +712,10 @@ int main(int argc, char** argv) {
       static_cast<double>(g.sampler.memory_bytes()) /
           static_cast<double>(g.sampler.segment_count()),
       kernel.c_str());
+  std::printf(
+      "- baked: a %zu-byte blob loads in %.3g ms: %.3g ns per channel against %.3g ns to "
+      "compile one (%.0f× faster)\n",
+      g.blob_bytes, g.load_ms, load_ns, compile_ns, compile_ns / load_ns);
   if (large) {
     std::printf(
         "- large workload, playback only: %zu channels × %d points, build %.0f ms, "
