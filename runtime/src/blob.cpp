@@ -307,7 +307,14 @@ void check(SamplerData& d) {
         refuse("time map out of range" + in_channel(i));
       }
     }
-    if (!(d.start[first] <= earliest)) refuse("first piece starts too late" + in_channel(i));
+    // Before its first piece a channel takes that piece at a negative x: the compiler leaves at
+    // most a rounding's gap there (a wrapped layout's first piece at a few ulps past 0), and the
+    // gap in units of x must keep x finite, so that Horner never meets 0 · ∞.
+    const double gap = d.start[first] - earliest;
+    const float scale = piece_scale(d.start[first], d.start[first + 1]);
+    if (!(d.start[first] <= earliest || gap * std::abs(scale) <= 0x1p100)) {
+      refuse("first piece starts too late" + in_channel(i));
+    }
   }
   // Every time map belongs to one channel.
   if (std::count(used_span.begin(), used_span.end(), 0) != 0 ||

@@ -214,6 +214,20 @@ TEST(BakedBlob, EveryCurveTypeAndKeyFormKindLoadsBitForBit) {
   }
 }
 
+// A wrapped B-spline whose layout on [0, period) starts its first piece a rounding past 0 (the
+// fuzzer's find): load must take the compiler's own gap, however small the piece after it.
+TEST(BakedBlob, WrappedLayoutStartingARoundingPastZeroLoads) {
+  ChannelSpec s =
+      points_spec(CurveType::b_spline, {{0.0, 0.0}, {0.3, 2.0}, {0.6, -1.0}, {0.9, 0.5}});
+  s.name = "w";
+  s.wrap = true;
+  s.period = 1.2;
+  const std::vector<Channel> channels = {build(s)};
+  const Sampler compiled = SamplerBuilder::build(channels);
+  const Sampler loaded = Sampler::load(compiled.save());
+  expect_identical(compiled, loaded, probe_times(channels), "wrapped b-spline");
+}
+
 TEST(BakedBlob, EmptySamplerRoundTrips) {
   const Sampler loaded = Sampler::load(Sampler().save());
   EXPECT_EQ(loaded.channel_count(), 0u);
