@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <limits>
 #include <span>
@@ -103,7 +104,8 @@ inline bool sampler_bound_applies(const Channel& c, double t, double range) {
 }
 
 // The Sampler of the channels in its domain, in forward, backward and given order through one
-// cursor, the subset, batch and parallel entry points, all against the reference.
+// cursor, the subset, batch and parallel entry points, all against the reference; then saved
+// and loaded back (Sampler::load accepts it and gives the same floats).
 inline void check_sampler(std::span<const Channel> channels, std::vector<double> times);
 
 // Everything about a set of built channels: the reference at every probe time; the Sampler
@@ -223,6 +225,30 @@ inline void check_sampler(std::span<const Channel> channels, std::vector<double>
   SamplerCursor parallel_cursor = sampler.make_cursor();
   sample_parallel(sampler, times.front(), parallel_cursor, out);
   for (std::size_t c = 0; c < channels.size(); ++c) compare(times.front(), c, out[c]);
+
+  // Baked and loaded back, every compiled sampler passes load's checks and samples the same
+  // floats: the checks refuse nothing the compiler builds, at any edge of its domain.
+  Sampler loaded;
+  try {
+    loaded = Sampler::load(sampler.save());
+  } catch (const SamplerBlobError& e) {
+    std::fprintf(stderr, "fuzz violation: load refuses a compiled sampler's blob: %s\n", e.what());
+    std::abort();
+  }
+  std::vector<float> again(channels.size());
+  SamplerCursor loaded_cursor = loaded.make_cursor();
+  SamplerCursor compiled_cursor = sampler.make_cursor();
+  for (const double t : order) {
+    sampler.sample(t, compiled_cursor, out);
+    loaded.sample(t, loaded_cursor, again);
+    if (std::memcmp(out.data(), again.data(), out.size() * sizeof(float)) != 0) {
+      std::fprintf(stderr,
+                   "fuzz violation: a loaded sampler differs from the compiled one at "
+                   "t = %.17g\n",
+                   t);
+      std::abort();
+    }
+  }
 }
 
 }  // namespace animcurve::fuzz
