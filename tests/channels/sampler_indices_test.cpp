@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "cpu_kernels.hpp"
-#include "sampler/kernels.hpp"
+#include "kernels.hpp"
 
 namespace {
 

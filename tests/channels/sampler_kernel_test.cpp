@@ -122,13 +122,14 @@ Samples sample_all(const Sampler& sampler, std::size_t n) {
 
 TEST(SamplerKernel, AutomaticPicksTheWidestTheCpuHas) {
   const std::vector<Channel> channels = channels_of_every_type();
-  const Sampler s(channels);
+  const Sampler s = SamplerBuilder::build(channels);
   const char* best = cpu_has(SamplerKernel::avx512) ? "avx512"
                      : cpu_has(SamplerKernel::avx2) ? "avx2"
                                                     : "portable";
   EXPECT_STREQ(s.kernel(), best);
-  EXPECT_EQ(s.tolerance(), Sampler::kAccuracyBound);
-  const Sampler automatic(channels, {}, {.kernel = SamplerKernel::automatic});
+  EXPECT_EQ(s.tolerance(), Sampler::kDefaultTolerance);
+  const Sampler automatic =
+      SamplerBuilder::build(channels, {}, {.kernel = SamplerKernel::automatic});
   EXPECT_STREQ(automatic.kernel(), best);
 }
 
@@ -136,12 +137,12 @@ TEST(SamplerKernel, AKernelTheCpuLacksIsRefusedByName) {
   const std::vector<Channel> channels = channels_of_every_type();
   for (SamplerKernel k : kNamed) {
     if (cpu_has(k)) {
-      const Sampler s(channels, {}, {.kernel = k});
+      const Sampler s = SamplerBuilder::build(channels, {}, {.kernel = k});
       EXPECT_STREQ(s.kernel(), to_string(k));
       continue;
     }
     try {
-      const Sampler s(channels, {}, {.kernel = k});
+      const Sampler s = SamplerBuilder::build(channels, {}, {.kernel = k});
       ADD_FAILURE() << to_string(k) << " was built on a CPU without it";
     } catch (const std::invalid_argument& e) {
       const std::string what = e.what();
@@ -158,7 +159,7 @@ class SamplerEveryKernel : public testing_support::PerKernel {};
 TEST_P(SamplerEveryKernel, MeetsTheBoundThroughEveryEntryPoint) {
   const SamplerKernel k = GetParam();
   const std::vector<Channel> channels = channels_of_every_type();
-  const Sampler s(channels, {}, {.kernel = k});
+  const Sampler s = SamplerBuilder::build(channels, {}, {.kernel = k});
   ASSERT_STREQ(s.kernel(), to_string(k));
   const Samples run = sample_all(s, channels.size());
   int failures = 0;
@@ -167,7 +168,7 @@ TEST_P(SamplerEveryKernel, MeetsTheBoundThroughEveryEntryPoint) {
     const double t = run.times[j];
     const double exact = channels[c].value(t);
     const double got = run.values[j];
-    if (!(std::abs(got - exact) <= Sampler::accuracy_bound(channels[c]).at(exact))) {
+    if (!(std::abs(got - exact) <= SamplerBuilder::accuracy_bound(channels[c]).at(exact))) {
       ++failures;
       ADD_FAILURE() << to_string(k) << " " << channels[c].name() << " at t = " << t << ": " << got
                     << ", exact " << exact;
@@ -178,7 +179,7 @@ TEST_P(SamplerEveryKernel, MeetsTheBoundThroughEveryEntryPoint) {
 TEST_P(SamplerEveryKernel, IsExactAtTheKeys) {
   const SamplerKernel k = GetParam();
   const std::vector<Channel> channels = channels_of_every_type();
-  const Sampler s(channels, {}, {.kernel = k});
+  const Sampler s = SamplerBuilder::build(channels, {}, {.kernel = k});
   SamplerCursor cursor = s.make_cursor();
   std::vector<float> out(channels.size());
   for (std::uint32_t c = 0; c < channels.size(); ++c) {
@@ -207,9 +208,9 @@ TEST(SamplerKernel, TheFmaKernelsAgreeBitForBit) {
   }
   const std::vector<Channel> channels = channels_of_every_type();
   const Samples avx512 =
-      sample_all(Sampler(channels, {}, {.kernel = SamplerKernel::avx512}), channels.size());
+      sample_all(SamplerBuilder::build(channels, {}, {.kernel = SamplerKernel::avx512}), channels.size());
   const Samples avx2 =
-      sample_all(Sampler(channels, {}, {.kernel = SamplerKernel::avx2}), channels.size());
+      sample_all(SamplerBuilder::build(channels, {}, {.kernel = SamplerKernel::avx2}), channels.size());
   ASSERT_EQ(avx2.values.size(), avx512.values.size());
   int failures = 0;
   for (std::size_t j = 0; j < avx512.values.size() && failures < 10; ++j) {
@@ -229,16 +230,16 @@ TEST(SamplerKernel, ThePortableKernelAgreesWithTheFmaOnesWithinTheBound) {
   if (!cpu_has(SamplerKernel::avx2)) GTEST_SKIP() << "needs the AVX2 (FMA) kernel on this CPU";
   const std::vector<Channel> channels = channels_of_every_type();
   const Samples fma =
-      sample_all(Sampler(channels, {}, {.kernel = SamplerKernel::avx2}), channels.size());
+      sample_all(SamplerBuilder::build(channels, {}, {.kernel = SamplerKernel::avx2}), channels.size());
   const Samples portable =
-      sample_all(Sampler(channels, {}, {.kernel = SamplerKernel::portable}), channels.size());
+      sample_all(SamplerBuilder::build(channels, {}, {.kernel = SamplerKernel::portable}), channels.size());
   ASSERT_EQ(portable.values.size(), fma.values.size());
   int failures = 0;
   for (std::size_t j = 0; j < fma.values.size() && failures < 10; ++j) {
     const std::uint32_t c = fma.which[j];
     const double exact = channels[c].value(fma.times[j]);
     if (!(std::abs(static_cast<double>(portable.values[j]) - fma.values[j]) <=
-          Sampler::accuracy_bound(channels[c]).at(exact))) {
+          SamplerBuilder::accuracy_bound(channels[c]).at(exact))) {
       ++failures;
       ADD_FAILURE() << "portable against avx2, " << channels[c].name() << " at t = " << fma.times[j]
                     << ": " << portable.values[j] << " and " << fma.values[j];
@@ -275,9 +276,9 @@ std::vector<Channel> curved_channels() {
 
 TEST(SamplerTolerance, ACoarserToleranceFitsFewerPiecesAndMeetsItsOwnBound) {
   const std::vector<Channel> channels = curved_channels();
-  const Sampler fine(channels, {}, {.tolerance = 1e-7});
-  const Sampler normal(channels);
-  const Sampler coarse(channels, {}, {.tolerance = 1e-3});
+  const Sampler fine = SamplerBuilder::build(channels, {}, {.tolerance = 1e-7});
+  const Sampler normal = SamplerBuilder::build(channels);
+  const Sampler coarse = SamplerBuilder::build(channels, {}, {.tolerance = 1e-3});
   EXPECT_EQ(fine.tolerance(), 1e-7);
   EXPECT_EQ(coarse.tolerance(), 1e-3);
   EXPECT_GT(fine.segment_count(), normal.segment_count());
@@ -292,7 +293,7 @@ TEST(SamplerTolerance, ACoarserToleranceFitsFewerPiecesAndMeetsItsOwnBound) {
       s->sample(t, cursor, out);
       for (std::size_t c = 0; c < channels.size(); ++c) {
         const double exact = channels[c].value(t);
-        const Sampler::Bound b = Sampler::accuracy_bound(channels[c], s->tolerance());
+        const SamplerBuilder::Bound b = SamplerBuilder::accuracy_bound(channels[c], s->tolerance());
         worst = std::max(worst, std::abs(out[c] - exact) / b.at(exact));
       }
     }
@@ -309,14 +310,14 @@ TEST(SamplerTolerance, AToleranceOutsideItsRangeIsRefused) {
   for (double bad : {0.0, -1e-5, 1e-8, 0.05, 1.0, std::numeric_limits<double>::infinity(),
                      std::numeric_limits<double>::quiet_NaN()}) {
     try {
-      const Sampler s(channels, {}, {.tolerance = bad});
+      const Sampler s = SamplerBuilder::build(channels, {}, {.tolerance = bad});
       ADD_FAILURE() << "tolerance " << bad << " was accepted";
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find("tolerance"), std::string::npos) << e.what();
     }
   }
   for (double good : {SamplerSettings::kMinTolerance, SamplerSettings::kMaxTolerance}) {
-    EXPECT_NO_THROW(Sampler(channels, {}, {.tolerance = good})) << good;
+    EXPECT_NO_THROW(SamplerBuilder::build(channels, {}, {.tolerance = good})) << good;
   }
 }
 

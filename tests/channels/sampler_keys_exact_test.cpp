@@ -29,7 +29,7 @@ std::vector<double> joints(const Channel& c) {
 
 void expect_keys_exact(const std::vector<Channel>& channels, SamplerKernel kernel,
                        const std::string& what) {
-  const Sampler sampler(channels, {}, {.kernel = kernel});
+  const Sampler sampler = SamplerBuilder::build(channels, {}, {.kernel = kernel});
   SamplerCursor cursor = sampler.make_cursor();
   std::vector<float> out(channels.size());
   for (std::size_t i = 0; i < channels.size(); ++i) {
@@ -97,7 +97,7 @@ TEST_P(SamplerKeysExact, KeyFormChannels) {
 void expect_repetitions_exact(const std::vector<Channel>& channels, SamplerKernel kernel,
                               const std::string& what) {
   {
-    const Sampler sampler(channels, {}, {.kernel = kernel});
+    const Sampler sampler = SamplerBuilder::build(channels, {}, {.kernel = kernel});
     SamplerCursor cursor = sampler.make_cursor(), single = sampler.make_cursor();
     std::vector<float> out(channels.size());
     int failures = 0;
@@ -198,7 +198,7 @@ TEST_P(SamplerKeysExact, DualValuedKeysEndTheirSegmentOnTheLeftValue) {
   }
   {
     const SamplerKernel kernel = GetParam();
-    const Sampler sampler(channels, {}, {.kernel = kernel});
+    const Sampler sampler = SamplerBuilder::build(channels, {}, {.kernel = kernel});
     SamplerCursor cursor = sampler.make_cursor();
     std::vector<float> out(channels.size());
     for (std::size_t i = 0; i < channels.size(); ++i) {
