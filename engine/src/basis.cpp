@@ -1,4 +1,4 @@
-#include <animcurve/engine/basis.hpp>
+#include <animcurve/engine/lecture.hpp>
 
 namespace animcurve {
 

@@ -1,4 +1,5 @@
 #include <animcurve/engine/bezier.hpp>
+#include <animcurve/engine/lecture.hpp>
 
 #include <cmath>
 

@@ -1,4 +1,5 @@
 #include <animcurve/engine/continuity.hpp>
+#include <animcurve/engine/lecture.hpp>
 
 #include <algorithm>
 #include <cmath>

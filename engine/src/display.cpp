@@ -1,4 +1,4 @@
-#include <animcurve/engine/display.hpp>
+#include <animcurve/engine/lecture.hpp>
 
 #include <algorithm>
 

@@ -1,10 +1,11 @@
-// animcurve: keyframe-animation curves — the whole public API in one include.
+// animcurve: keyframe-animation curves — the public API in one include: what a program calls
+// to load, build, evaluate, sample and export curves. The seed lecture's helpers that only
+// engine/ uses (basis matrices, power and Hermite forms, joint classification, display) are
+// in <animcurve/engine/lecture.hpp>, included by name.
 #pragma once
 
-#include <animcurve/engine/basis.hpp>
 #include <animcurve/engine/bezier.hpp>
 #include <animcurve/engine/continuity.hpp>
-#include <animcurve/engine/display.hpp>
 #include <animcurve/engine/tridiagonal.hpp>
 
 #include <animcurve/channels/channel.hpp>

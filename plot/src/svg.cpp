@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include <glm/common.hpp>
+
 #include <animcurve/engine/bezier.hpp>
 #include <animcurve/plot/pieces.hpp>
 

@@ -1,5 +1,5 @@
 // Basis matrices against the lecture's printed entries and the relations between them.
-#include <animcurve/engine/basis.hpp>
+#include <animcurve/engine/lecture.hpp>
 
 #include <gtest/gtest.h>
 

@@ -3,6 +3,7 @@
 // flat stretches, the inversion of a monotonic t(u) agrees with a plain bisection written out
 // here, and the regression test agrees with t'(u) sampled densely.
 #include <animcurve/engine/bezier.hpp>
+#include <animcurve/engine/lecture.hpp>
 
 #include <cmath>
 #include <limits>

@@ -1,6 +1,6 @@
 // C2 interpolating splines: the derivatives satisfy the lecture's system, and the Bézier
 // segments built from them join with C2 continuity (natural ends; periodic across the seam).
-#include <animcurve/engine/continuity.hpp>
+#include <animcurve/engine/lecture.hpp>
 #include <animcurve/engine/tridiagonal.hpp>
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // The joint classifier on constructed joints of each class, with the reported jumps.
-#include <animcurve/engine/continuity.hpp>
+#include <animcurve/engine/lecture.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Adaptive display (DisplayBezier) against dense sampling, and its termination on degenerate
 // input; fixed-density sampling.
-#include <animcurve/engine/display.hpp>
+#include <animcurve/engine/lecture.hpp>
 
 #include <gtest/gtest.h>
 

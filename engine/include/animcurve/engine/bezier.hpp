@@ -1,8 +1,9 @@
 // The cubic Bézier segment — the one curve representation every channel is reduced to —
 // with de Casteljau and Bernstein evaluation, derivatives, subdivision, and the conversions
-// between it and the power basis, the Hermite form, B-spline and Catmull-Rom windows; and, for
-// a segment in the (t, θ) plane, the one coordinate evaluation, the one inversion of t(u) and
-// the monotonic-time test that channels, the Sampler's fitter and the plot all use.
+// to it from B-spline and Catmull-Rom windows; and, for a segment in the (t, θ) plane, the one
+// coordinate evaluation, the one inversion of t(u) and the monotonic-time test that channels,
+// the Sampler's fitter and the plot all use. The power basis and Hermite forms are the
+// lecture's (engine/lecture.hpp).
 #pragma once
 
 #include <array>
@@ -10,9 +11,10 @@
 
 #include <glm/vec2.hpp>
 
-#include <animcurve/engine/basis.hpp>
-
 namespace animcurve {
+
+// The geometry vector G: four 2D points (or point/tangent rows for Hermite) in (t, θ).
+using Geometry = std::array<glm::dvec2, 4>;
 
 // (1 − u)·a + u·b, and exactly a when a == b: a flat stretch of control values stays bit-exact
 // (even at 1e30), and u = 0, u = 1 give the ends bit for bit. Inline, with the coordinate
@@ -39,17 +41,6 @@ struct CubicBezier {
   CubicBezier sub(double u0, double u1) const;
   // The Bézier geometry vector G_b.
   Geometry geometry() const { return v; }
-};
-
-// Power basis Q(u) = a u³ + b u² + c u + d (the rows of C = M · G).
-struct PowerCubic {
-  glm::dvec2 a{}, b{}, c{}, d{};
-  glm::dvec2 operator()(double u) const { return ((a * u + b) * u + c) * u + d; }
-};
-
-// Hermite form: endpoints P1, P4 and endpoint tangents R1, R4 (derivatives with respect to u).
-struct HermiteForm {
-  glm::dvec2 p1{}, p4{}, r1{}, r4{};
 };
 
 // One coordinate of a cubic Bézier with control values p0..p3 at u, by de Casteljau with `mix`:
@@ -84,11 +75,6 @@ HandleWidths handle_widths(const CubicBezier& b);
 // True when t(u) of a segment with these (non-negative) widths is not monotonic: outside
 // {L1 ≤ 1 and L2 ≤ 1} ∪ {L1² + L2² + L1·L2 − 2L1 − 2L2 + 1 ≤ 0}.
 bool is_regressive(HandleWidths w);
-
-PowerCubic to_power(const CubicBezier& b);
-CubicBezier from_power(const PowerCubic& p);
-HermiteForm to_hermite(const CubicBezier& b);
-CubicBezier from_hermite(const HermiteForm& h);
 
 // The Bézier segment of a window of four uniform B-spline de Boor points (the A-frames).
 CubicBezier from_bspline(const Geometry& de_boor);
