@@ -438,7 +438,7 @@ TEST(Track, SlerpArcOutsideItsRangeIsRefused) {
   }
 }
 
-// prepare_tracks' errors, located as "/channels/K/…" with K the spec index.
+// prepare_tracks' errors, located as "/channels/K/…" with K the spec index, each of its kind.
 TEST(Track, PrepareErrorsAreLocated) {
   const Quat q = {0.0, 0.0, 0.0, 1.0};
   std::vector<ChannelSpec> specs;
@@ -456,6 +456,7 @@ TEST(Track, PrepareErrorsAreLocated) {
     const std::vector<SpecError> e = prepare_tracks(copy, tracks);
     ASSERT_EQ(e.size(), 1u);
     EXPECT_EQ(e[0].where, "/channels/1/keys/1/v");
+    EXPECT_EQ(e[0].kind, ErrorKind::range);
     EXPECT_NE(e[0].message.find("a quaternion key of zero length"), std::string::npos);
   }
   {
@@ -465,6 +466,7 @@ TEST(Track, PrepareErrorsAreLocated) {
     const std::vector<SpecError> e = prepare_tracks(copy, tracks);
     ASSERT_EQ(e.size(), 1u);
     EXPECT_EQ(e[0].where, "/channels/3/keys/2/t");
+    EXPECT_EQ(e[0].kind, ErrorKind::mismatch);
     EXPECT_NE(e[0].message.find("q.z"), std::string::npos);
   }
   {
@@ -479,6 +481,7 @@ TEST(Track, PrepareErrorsAreLocated) {
     EXPECT_EQ(e[0].where, "/channels/1/pre");
     EXPECT_EQ(e[1].where, "/channels/1/post");
     for (const SpecError& x : e) {
+      EXPECT_EQ(x.kind, ErrorKind::conflict);
       EXPECT_NE(x.message.find("a quaternion track cannot extrapolate linearly; use hold, "
                                "cycle or oscillate"),
                 std::string::npos);
@@ -491,6 +494,7 @@ TEST(Track, PrepareErrorsAreLocated) {
     const std::vector<SpecError> e = prepare_tracks(copy, tracks);
     ASSERT_EQ(e.size(), 1u);
     EXPECT_EQ(e[0].where, "/channels/4/keys/0/v_in");
+    EXPECT_EQ(e[0].kind, ErrorKind::mismatch);
   }
   {
     std::vector<ChannelSpec> copy = specs;
@@ -498,6 +502,7 @@ TEST(Track, PrepareErrorsAreLocated) {
     const std::vector<SpecError> e = prepare_tracks(copy, beyond);
     ASSERT_EQ(e.size(), 1u);
     EXPECT_EQ(e[0].where, "/channels/3");
+    EXPECT_EQ(e[0].kind, ErrorKind::missing);
   }
 }
 
