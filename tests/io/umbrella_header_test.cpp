@@ -59,7 +59,10 @@ TEST(UmbrellaHeader, GivesTheErrorsKindsAndTheCurveMathsAProgramCalls) {
   EXPECT_EQ(solve_time(b, 1.5), 0.5);
   EXPECT_EQ(to_string(Continuity::C1), "C1");
   // The lecture's names defined above are this file's own.
-  EXPECT_EQ(bezier_basis, "lecture.hpp");
+  for (const std::string_view name :
+       {bezier_basis, blending, to_power, classify_joint, display_bezier}) {
+    EXPECT_EQ(name, "lecture.hpp");
+  }
   EXPECT_EQ(DisplayOptions{}.not_from_the_umbrella, 0);
 }
 
