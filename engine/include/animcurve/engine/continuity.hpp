@@ -1,5 +1,7 @@
 // Continuity at the joint of two segments: C0 (points coincide), G1 (velocities have the same
-// direction), C1 (velocities coincide), C2 (second derivatives coincide too), with the jumps.
+// direction), C1 (velocities coincide), C2 (second derivatives coincide too), with the jumps; the
+// one near-equality rule of joints and seams (a channel's loop seam is a joint of the channel
+// with itself).
 #pragma once
 
 #include <string_view>
