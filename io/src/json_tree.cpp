@@ -199,18 +199,43 @@ class TreeBuilder final : public nlohmann::json_sax<json> {
   std::vector<Level> stack_;
 };
 
-// Byte order marks: nlohmann skips a UTF-8 one silently, but the format is strict UTF-8
-// without one, and a UTF-16 file would otherwise get a puzzling "invalid literal".
+// A UTF-16 byte order mark: the file would otherwise get a puzzling "invalid literal". (A
+// UTF-8 one, which editors write, is skipped before this.)
 std::optional<std::string> encoding_problem(std::string_view text) {
-  if (text.starts_with("\xEF\xBB\xBF")) {
-    return "the file starts with a UTF-8 byte order mark (EF BB BF); scenes are UTF-8 "
-           "without one: save the file without a BOM";
-  }
   if (text.starts_with("\xFF\xFE") || text.starts_with("\xFE\xFF")) {
     return "the file starts with a UTF-16 byte order mark; scenes must be UTF-8";
   }
   return std::nullopt;
 }
+
+// What people write in JSON-like files that JSON has not, named instead of nlohmann's
+// "invalid literal" / "unexpected '}'": a comment at the byte the parser stopped at, or a
+// comma right before the closing bracket it stopped at. The text before `offset` parsed, so
+// the last non-blank byte before it is a token, never inside a string. `offset` moves to
+// the start of the comment or to the comma.
+std::optional<std::string> json_extension(std::string_view text, std::size_t& offset) {
+  if (offset >= text.size()) return std::nullopt;
+  const char c = text[offset];
+  if (c == '/' && offset + 1 < text.size() &&
+      (text[offset + 1] == '/' || text[offset + 1] == '*')) {
+    return "a comment: JSON has no comments (the scene format is JSON)";
+  }
+  if (c == '/' && offset > 0 && text[offset - 1] == '/') {
+    --offset;
+    return "a comment: JSON has no comments (the scene format is JSON)";
+  }
+  if (c == '}' || c == ']') {
+    const std::size_t before = text.find_last_not_of(" \t\r\n", offset == 0 ? 0 : offset - 1);
+    if (offset > 0 && before != std::string_view::npos && text[before] == ',') {
+      offset = before;
+      return std::string("a trailing comma before '") + c + "': JSON allows none";
+    }
+  }
+  return std::nullopt;
+}
+
+// The length of a UTF-8 byte order mark at the start of `text`, skipped: editors write one.
+std::size_t bom_length(std::string_view text) { return text.starts_with("\xEF\xBB\xBF") ? 3 : 0; }
 
 }  // namespace
 
@@ -279,6 +304,7 @@ bool parse_json_tree(std::string_view text, const LoadLimits& limits, ErrorSink&
     sink.at(ErrorKind::limit, "", file_too_large(limits.max_file_bytes));
     return false;
   }
+  text.remove_prefix(bom_length(text));
   if (const auto problem = encoding_problem(text)) {
     sink.at_line(ErrorKind::syntax, 1, 1, *problem);
     return false;
@@ -298,8 +324,11 @@ bool parse_json_tree(std::string_view text, const LoadLimits& limits, ErrorSink&
   TreeBuilder builder(tree.root, limits.max_depth);
   if (!json::sax_parse(text.begin(), text.end(), &builder)) {
     if (builder.syntax) {
-      const TextPosition p = position_of(text, builder.syntax->offset);
-      sink.at_line(ErrorKind::syntax, p.line, p.column, builder.syntax->message);
+      std::size_t offset = builder.syntax->offset;
+      const auto extension = json_extension(text, offset);
+      const TextPosition p = position_of(text, offset);
+      sink.at_line(ErrorKind::syntax, p.line, p.column,
+                   extension ? *extension : builder.syntax->message);
     } else if (builder.too_deep) {
       const TextPosition p = position_of(text, first_too_deep(text, limits.max_depth));
       sink.at_line(ErrorKind::limit, p.line, p.column,

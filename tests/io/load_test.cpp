@@ -295,6 +295,71 @@ TEST(LoadScene, SyntaxErrorsGiveLineAndColumnCountingCodePoints) {
   EXPECT_NE(overflow[0].message.find("-1E+400 overflows to infinity"), std::string::npos);
 }
 
+// JSON has no comments and no trailing commas; a file that has them is refused with a message
+// naming them, at the place of the comment's first '/' or of the comma.
+TEST(LoadScene, CommentsAndTrailingCommasAreNamedWhereTheyAre) {
+  const std::string valid =
+      "{\n  \"animcurve\": 1,\n  \"duration\": 2,\n  \"channels\": [\n"
+      "    {\"name\": \"a\", \"curve\": \"linear\", \"points\": [[0, 0], "
+      "[1, 1]]}\n  ]\n}\n";
+  ASSERT_TRUE(load_scene_text(valid, "t.json").ok());
+  // Each case inserts `what` into the valid text before the `n`-th occurrence of `before`;
+  // the expected place is where `what` starts, counted independently from the text.
+  struct Case {
+    std::string what, before, message;
+  };
+  const std::vector<Case> cases = {
+      {"// a walk\n", "{", "a comment: JSON has no comments (the scene format is JSON)"},
+      {"/* a walk */ ", "\"duration\"",
+       "a comment: JSON has no comments (the scene format is JSON)"},
+      {"// end\n", "]\n}", "a comment: JSON has no comments (the scene format is JSON)"},
+      {",", "\n  ]", "a trailing comma before ']': JSON allows none"},
+      {", ", "\n}\n", "a trailing comma before '}': JSON allows none"},
+      {",\n  ", "]}", "a trailing comma before ']': JSON allows none"},
+  };
+  for (const Case& c : cases) {
+    std::string text = valid;
+    const std::size_t at = c.before == "{" ? 0 : text.find(c.before);
+    ASSERT_NE(at, std::string::npos) << c.before;
+    text.insert(at, c.what);
+    const std::size_t line = 1 + std::count(text.begin(), text.begin() + at, '\n');
+    const std::size_t column = at - (at == 0 ? 0 : text.rfind('\n', at - 1) + 1) + 1;
+    const auto errors = errors_of(text);
+    ASSERT_EQ(errors.size(), 1u) << text;
+    EXPECT_EQ(errors[0].kind, ErrorKind::syntax);
+    EXPECT_EQ(errors[0].message, c.message) << text;
+    EXPECT_EQ(errors[0].line, line) << text;
+    EXPECT_EQ(errors[0].column, column) << text;
+  }
+  // A '/' that starts no comment keeps the parser's own message.
+  const auto slash = errors_of("{\"animcurve\": 1/2}");
+  ASSERT_EQ(slash.size(), 1u);
+  EXPECT_EQ(slash[0].message.find("comment"), std::string::npos) << slash[0].message;
+}
+
+// Editors write a UTF-8 byte order mark: it is skipped, and places count from the character
+// after it.
+TEST(LoadScene, AUtf8ByteOrderMarkIsSkipped) {
+  const std::string bom = "\xEF\xBB\xBF";
+  const std::string path = std::string(ANIMCURVE_SOURCE_DIR) + "/tests/data/good/bom.json";
+  const std::string text = read_file(path);
+  ASSERT_EQ(text.rfind(bom, 0), 0u);
+  const SceneLoad with = load_scene_file(path);
+  ASSERT_TRUE(with.ok()) << (with.errors.empty() ? "" : with.errors[0].format());
+  const SceneLoad without = load_scene_text(text.substr(bom.size()), "t.json");
+  ASSERT_TRUE(without.ok());
+  EXPECT_EQ(save_scene(*with.scene), save_scene(*without.scene));
+
+  const auto errors = errors_of(bom + "{\"animcurve\": 1,, }");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].line, 1u);
+  EXPECT_EQ(errors[0].column, 17u);  // the second ',' is the 17th character after the BOM
+  // A UTF-16 byte order mark is still refused.
+  const auto utf16 = errors_of("\xFF\xFE{\0}");
+  ASSERT_EQ(utf16.size(), 1u);
+  EXPECT_NE(utf16[0].message.find("UTF-16"), std::string::npos);
+}
+
 TEST(LoadScene, HugeButFiniteAndTinyNumbersAreAccepted) {
   const ChannelSpec c = one_channel(
       R"({"name": "a", "curve": "linear", "points": [[0, 1.7976931348623157e308], [1, 4.9e-324], [2, 1e-400]]})");
