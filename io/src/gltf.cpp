@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -190,9 +191,16 @@ std::optional<Container> read_container(std::string_view bytes, ErrorSink& sink)
   }
   const std::uint32_t version = read_u32(bytes, 4);
   const std::uint32_t length = read_u32(bytes, 8);
+  // Version 1 glb files exist (KHR_binary_glTF); any other number after the magic means the
+  // four letters were a coincidence, or the rest of the file is damaged.
+  if (version == 1) {
+    sink.at(ErrorKind::unsupported, "", "glb version 1: only version 2 is read");
+    return std::nullopt;
+  }
   if (version != 2) {
-    sink.at(ErrorKind::unsupported, "",
-            "glb version " + std::to_string(version) + ": only version 2 is read");
+    sink.at(ErrorKind::syntax, "",
+            "not a glTF file: it starts with the glb magic \"glTF\" but its header gives version " +
+                std::to_string(version) + " (a glb is version 2)");
     return std::nullopt;
   }
   if (length > bytes.size()) {
@@ -833,11 +841,11 @@ std::optional<std::size_t> pick_animation(const tinygltf::Model& model, const st
   std::string names;
   for (std::size_t i = 0; i < count; ++i) {
     if (!names.empty()) names += ", ";
-    names += std::to_string(i) + " " +
-             (model.animations[i].name.empty() ? "(unnamed)" : in_quotes(model.animations[i].name));
+    names += (model.animations[i].name.empty() ? "unnamed" : in_quotes(model.animations[i].name)) +
+             " (" + std::to_string(i) + ")";
   }
   sink.at(ErrorKind::unknown_name, "/animations",
-          "no animation named or numbered " + in_quotes(wanted) + "; the file has " + names);
+          "the file has no animation " + in_quotes(wanted) + "; it has " + names);
   return std::nullopt;
 }
 
@@ -1278,6 +1286,36 @@ bool looks_like_gltf(std::string_view bytes) {
     }
   }
   return false;
+}
+
+std::optional<std::string> not_gltf(std::string_view bytes, std::string_view path) {
+  const auto named = [&](std::string_view ext) {
+    if (path.size() < ext.size()) return false;
+    const std::string_view end = path.substr(path.size() - ext.size());
+    return std::equal(end.begin(), end.end(), ext.begin(), [](char a, char b) {
+      return std::tolower(static_cast<unsigned char>(a)) == b;
+    });
+  };
+  if (looks_like_gltf(bytes)) return std::nullopt;  // whatever its name
+  if (named(".glb")) {
+    std::string start;
+    for (std::size_t i = 0; i < std::min<std::size_t>(bytes.size(), 4); ++i) {
+      char hex[4];
+      std::snprintf(hex, sizeof hex, "%s%02X", i ? " " : "", static_cast<unsigned char>(bytes[i]));
+      start += hex;
+    }
+    return "not a glTF file: a .glb starts with the magic \"glTF\" (67 6C 54 46), this file " +
+           (bytes.empty() ? std::string("is empty") : "starts with " + start);
+  }
+  if (named(".gltf")) {
+    std::size_t i = bytes.starts_with("\xEF\xBB\xBF") ? 3 : 0;
+    while (i < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[i]))) ++i;
+    if (i >= bytes.size() || bytes[i] != '{') {
+      return std::string("not a glTF file: a .gltf is a JSON object with an \"asset\" member, ") +
+             (i >= bytes.size() ? "this file is empty" : "this file does not start with '{'");
+    }
+  }
+  return std::nullopt;
 }
 
 SceneLoad load_gltf(std::string_view bytes, std::string_view file, const std::string& base_dir,

@@ -795,6 +795,7 @@ SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits,
   if (over) return fail(ErrorKind::limit, detail::file_too_large(limits.max_file_bytes));
   if (failed)
     return fail(ErrorKind::io, "cannot read the file: " + std::generic_category().message(error));
+  if (const auto wrong = detail::not_gltf(text, path)) return fail(ErrorKind::syntax, *wrong);
   if (detail::looks_like_gltf(text)) {
     const std::string base_dir =
         standard_input ? std::string() : std::filesystem::path(path).parent_path().string();

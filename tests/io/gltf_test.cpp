@@ -5,6 +5,8 @@
 // is refused at its glTF JSON pointer, and the values evaluated from the built channels are
 // the specification's STEP, LINEAR, slerp and CUBICSPLINE formulas computed here.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -262,6 +264,64 @@ TEST(Gltf, NodeNamesWeightsAndAnimationChoice) {
       << missing.errors[0].message;
   const SceneLoad out_of_range = load_scene_file(kData + "names_weights.gltf", {}, {"2"});
   EXPECT_FALSE(out_of_range.ok());
+}
+
+// An animation the file does not have: the message lists the ones it has, by name and number,
+// as the file's JSON holds them.
+TEST(Gltf, AMissingAnimationListsTheFilesAnimations) {
+  const nlohmann::json file = nlohmann::json::parse(read_file(kData + "names_weights.gltf"));
+  std::string listed;
+  for (std::size_t i = 0; i < file.at("animations").size(); ++i) {
+    listed += (i ? ", '" : "'") + file["animations"][i].at("name").get<std::string>() + "' (" +
+              std::to_string(i) + ")";
+  }
+  ASSERT_GE(file.at("animations").size(), 2u);
+  for (const std::string wanted : {"nope", "2", "wave"}) {
+    const SceneLoad missing = load_scene_file(kData + "names_weights.gltf", {}, {wanted});
+    ASSERT_EQ(missing.errors.size(), 1u) << wanted;
+    EXPECT_EQ(missing.errors[0].pointer, "/animations");
+    EXPECT_EQ(missing.errors[0].message,
+              "the file has no animation '" + wanted + "'; it has " + listed);
+  }
+}
+
+// A file named .glb (or .gltf) that is not one is refused as "not a glTF file", not with the
+// scene parser's complaint about its first byte; the glb magic followed by junk likewise.
+TEST(Gltf, AFileThatIsNotGltfSaysSo) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("animcurve-gltf-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::string random(256, '\0');
+  unsigned state = 12345;
+  for (char& c : random) {
+    state = state * 1103515245u + 12345u;
+    c = static_cast<char>((state >> 16) | 1);  // odd: never NUL
+  }
+  random[0] = '\x89';  // neither the magic's 'g' nor a JSON object's '{'
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"junk.glb", "glTFjunkjunkjunkjunk"},
+      {"g.glb", "gxyz"},
+      {"random.glb", random},
+      {"empty.glb", ""},
+      {"text.gltf", "glb? no"},
+  };
+  for (const auto& [name, bytes] : files) {
+    const std::string path = (dir / name).string();
+    {
+      std::ofstream out(path, std::ios::binary);
+      out << bytes;
+    }
+    const SceneLoad load = load_scene_file(path);
+    ASSERT_FALSE(load.ok()) << name;
+    ASSERT_FALSE(load.errors.empty()) << name;
+    EXPECT_EQ(load.errors[0].message.rfind("not a glTF file: ", 0), 0u)
+        << name << ": " << all_errors(load.errors);
+    EXPECT_EQ(load.errors[0].kind, ErrorKind::syntax) << name;
+  }
+  // The message quotes the first bytes of a .glb that lacks the magic.
+  const SceneLoad g = load_scene_file((dir / "g.glb").string());
+  EXPECT_NE(g.errors[0].message.find("67 78 79 7A"), std::string::npos) << g.errors[0].message;
+  std::filesystem::remove_all(dir);
 }
 
 struct BadCase {
