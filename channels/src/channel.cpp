@@ -232,8 +232,10 @@ Evaluation Channel::evaluate_sided(double t, bool left) const {
 
 namespace {
 
-double jump(double left, double right) {
-  if (left == right) return 0.0;
+// right − left, or 0 where the two agree within the seam's tolerance (the rule that classifies
+// the seam): a C2 seam then reports no jump instead of rounding noise such as -9.09495e-13.
+double jump(double left, double right, double tol) {
+  if (left == right || nearly_equal(left, right, tol)) return 0.0;
   const double d = right - left;
   return std::isnan(d) ? 0.0 : d;
 }
@@ -246,9 +248,9 @@ SeamReport analyze_loop_seam(const Channel& channel, double length, double tol) 
 
 SeamReport classify_seam(const Evaluation& l, const Evaluation& r, double tol) {
   SeamReport s;
-  s.value_jump = jump(l.value, r.value);
-  s.slope_jump = jump(l.slope, r.slope);
-  s.curvature_jump = jump(l.curvature, r.curvature);
+  s.value_jump = jump(l.value, r.value, tol);
+  s.slope_jump = jump(l.slope, r.slope, tol);
+  s.curvature_jump = jump(l.curvature, r.curvature, tol);
   // The seam is a joint of the curve (t, θ(t)) with itself, each side in its own local time:
   // position (0, θ), velocity (1, θ'), acceleration (0, θ''). The joint's rule then compares
   // θ, θ' and θ'' each relative to max(1, |l|, |r|). A graph of θ(t) that turns the same way on

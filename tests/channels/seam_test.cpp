@@ -78,5 +78,24 @@ TEST(Seam, ATurnWithinTheDirectionToleranceIsAKink) {
   EXPECT_EQ(s.slope_jump, 0.5);
 }
 
+// A jump within the seam's tolerance is rounding, reported as 0; one past it is r − l exactly.
+TEST(Seam, JumpsWithinTheToleranceAreZero) {
+  const double tol = 1e-6;
+  const Evaluation l{2.0, -1e3, 0.25};
+  // Below: 0.5 tol relative to max(1, |l|, |r|); above: 2 tol.
+  const Evaluation below{2.0 + 0.5 * tol * 2.0, -1e3 - 0.5 * tol * 1e3, 0.25 + 0.5 * tol};
+  const Evaluation above{2.0 + 4.0 * tol * 2.0, -1e3 - 4.0 * tol * 1e3, 0.25 + 2.0 * tol};
+  const SeamReport quiet = classify_seam(l, below, tol);
+  EXPECT_EQ(quiet.continuity, Continuity::C2);
+  EXPECT_EQ(quiet.value_jump, 0.0);
+  EXPECT_EQ(quiet.slope_jump, 0.0);
+  EXPECT_EQ(quiet.curvature_jump, 0.0);
+  const SeamReport loud = classify_seam(l, above, tol);
+  EXPECT_EQ(loud.continuity, Continuity::discontinuous);
+  EXPECT_EQ(loud.value_jump, above.value - l.value);
+  EXPECT_EQ(loud.slope_jump, above.slope - l.slope);
+  EXPECT_EQ(loud.curvature_jump, above.curvature - l.curvature);
+}
+
 }  // namespace
 }  // namespace animcurve

@@ -194,7 +194,8 @@ struct SeamReport {
 };
 SeamReport analyze_loop_seam(const Channel& channel, double length, double tol = 1e-6);
 // The seam between a left side `l` (θ, θ', θ'' arriving) and a right side `r` (leaving): the
-// jumps r − l and the continuity class, which is classify_joint's (engine/continuity.hpp) for
+// jumps r − l (0 where the two agree within `tol`, so rounding noise is no jump) and the
+// continuity class, which is classify_joint's (engine/continuity.hpp) for
 // the curve (t, θ(t)) joined to itself — θ, θ' and θ'' each agreeing by nearly_equal within
 // `tol` — with its G1 reported as C0 (a graph cannot turn without a slope jump).
 // analyze_loop_seam is this at t = length (left) and t = 0 (right).
