@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <iostream>
 #include <new>
@@ -247,11 +248,16 @@ int run(int argc, char** argv) {
       "check",
       "Validate a scene and report per channel its curve type, keys, time range, monotonic-time "
       "repairs, a dropped closing key and, for a loop, the continuity of the seam (discontinuous "
-      "| C0 | C1 | C2) with the jumps in θ, θ′ and θ″. Exit 0 fine, 1 a pop at the seam (with "
+      "| C0 | C1 | C2) with the jumps in θ, θ′ and θ″ (a jump within the seam's tolerance, "
+      "1e-6 of max(1, |left|, |right|), is printed as 0). Exit 0 fine, 1 a pop at the seam (with "
       "--strict also a kink or any repair), 2 invalid scene.");
   add_scene(check_cmd, check.scene, check.gltf);
-  check_cmd->add_flag("--loop", check.loop,
-                      "Check the seam as if played as a loop [default: the scene's \"loop\"]");
+  // A flag function runs only when a flag is given, so that the scene's "loop" stays the
+  // default; each --loop counts +1, each --no-loop (or --loop=false) −1.
+  check_cmd->add_flag_function(
+      "--loop,!--no-loop", [&check](std::int64_t count) { check.loop = count > 0; },
+      "Check the seam as if played as a loop (--loop, --loop=true) or not (--no-loop, "
+      "--loop=false) [default: the scene's \"loop\"]");
   check_cmd->add_flag("--strict", check.strict,
                       "Also fail (exit 1) on a C0 seam (a kink) or any repair");
   check_cmd->add_option("--format", check.format, "Report format")

@@ -47,12 +47,17 @@ std::string point_text(glm::dvec2 p) {
   return "(" + format_readable(p.x) + ", " + format_readable(p.y) + ")";
 }
 
-void print_text(const CheckReport& report) {
+// `loop` is the command's --loop / --no-loop: a loop turned off is said, so that the reader
+// knows the seam was not checked on purpose.
+void print_text(const CheckReport& report, std::optional<bool> loop) {
   const std::size_t count = report.channels.size();
   std::cout << (report.name.empty() ? std::string("scene") : '"' + report.name + '"') << ": "
             << count << " channel" << (count == 1 ? "" : "s") << ", duration "
             << format_readable(report.duration) << " s, " << format_readable(report.fps) << " fps"
-            << (report.loop ? ", played as a loop" : "") << '\n';
+            << (report.loop     ? ", played as a loop"
+                : loop == false ? ", not played as a loop (--no-loop)"
+                                : "")
+            << '\n';
   for (const ChannelCheck& verdict : report.channels) {
     const Channel& c = *verdict.channel;
     const PointCount n = point_count(c);
@@ -217,8 +222,7 @@ struct Checked {
 std::unique_ptr<Checked> check_loaded(LoadedScene scene, const CheckOptions& o) {
   auto out = std::make_unique<Checked>();
   out->scene = std::move(scene);
-  out->report = check_scene(out->scene.scene, out->scene.channels,
-                            o.loop ? std::optional<bool>(true) : std::nullopt, o.strict);
+  out->report = check_scene(out->scene.scene, out->scene.channels, o.loop, o.strict);
   return out;
 }
 
@@ -272,7 +276,7 @@ int run_check(const CheckOptions& o) {
       if (every) {
         std::cout << (k ? "\n" : "") << "animation " << k << " of " << animations << ":\n";
       }
-      print_text(checked[k]->report);
+      print_text(checked[k]->report, o.loop);
     }
   }
   std::cout.flush();

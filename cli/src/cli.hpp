@@ -51,7 +51,7 @@ struct BakeOptions {
 struct CheckOptions {
   std::string scene;
   GltfOptions gltf;
-  bool loop = false;
+  std::optional<bool> loop;  // --loop / --no-loop [default: the scene's "loop"]
   bool strict = false;
   std::string format = "text";
 };

@@ -1,6 +1,8 @@
 // `animcurve check` end to end: exit statuses on scenes built to be seamless, kinked and popping,
 // --loop and --strict, and the JSON report against what the library computes for the same file.
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "cli_run.hpp"
 
@@ -33,6 +35,83 @@ TEST(CliCheck, PoppingLoopExitsOne) {
 TEST(CliCheck, LoopFlagChecksTheSeamOfAClipThatDoesNotLoop) {
   EXPECT_EQ(check_exit({"check", kData + "open_ramp.json"}), 0);
   EXPECT_EQ(check_exit({"check", kData + "open_ramp.json", "--loop"}), 1);
+}
+
+// --loop and --no-loop both work, --loop=false is --no-loop and --loop=true is --loop; the
+// text report's first line and the JSON's "loop" say which.
+TEST(CliCheck, LoopAndNoLoopChooseWhetherTheSeamIsChecked) {
+  const std::string looping = kSamples + "walk_cycle.json";  // "loop": true
+  const std::string open = kData + "open_ramp.json";         // no loop; pops as one
+  ASSERT_TRUE(load_reference(looping).scene.loop);
+  ASSERT_FALSE(load_reference(open).scene.loop);
+  const auto first_line = [](const std::string& text) { return text.substr(0, text.find('\n')); };
+  for (const std::string off : {"--no-loop", "--loop=false"}) {
+    SCOPED_TRACE(off);
+    const CliRun text = run_cli({"check", looping, off});
+    EXPECT_EQ(text.exit, 0) << text.err;
+    EXPECT_NE(first_line(text.out).find(", not played as a loop"), std::string::npos) << text.out;
+    EXPECT_EQ(text.out.find("seam:"), std::string::npos) << text.out;
+    const CliRun json = run_cli({"check", looping, off, "--format", "json"});
+    EXPECT_FALSE(nlohmann::json::parse(json.out).at("loop").get<bool>());
+    // A scene that loops and pops there passes when not looped.
+    EXPECT_EQ(check_exit({"check", kData + "popping.json"}), 1);
+    EXPECT_EQ(check_exit({"check", kData + "popping.json", off}), 0);
+  }
+  for (const std::string on : {"--loop", "--loop=true"}) {
+    SCOPED_TRACE(on);
+    const CliRun text = run_cli({"check", open, on});
+    EXPECT_EQ(text.exit, 1);
+    EXPECT_NE(first_line(text.out).find(", played as a loop"), std::string::npos) << text.out;
+    const CliRun json = run_cli({"check", open, on, "--format", "json"});
+    EXPECT_TRUE(nlohmann::json::parse(json.out).at("loop").get<bool>());
+  }
+  const std::string help = run_cli({"check", "--help"}).out;
+  EXPECT_NE(help.find("--no-loop"), std::string::npos) << help;
+  EXPECT_NE(help.find("--loop=false"), std::string::npos) << help;
+}
+
+// A seam jump within the seam's tolerance (the rule that classifies it: |r − l| ≤ 1e-6 ·
+// max(1, |l|, |r|)) is rounding noise and is reported as 0; any other is r − l. Checked on
+// every channel of every looping sample against θ, θ′, θ″ evaluated here.
+TEST(CliCheck, SeamJumpsWithinTheToleranceAreZero) {
+  constexpr double kTol = 1e-6;
+  std::size_t zeroed = 0;  // jumps that are noise, not exactly 0
+  for (const char* name : {"walk_cycle", "pendulum", "bouncing_ball", "curve_gallery"}) {
+    const std::string path = kSamples + std::string(name) + ".json";
+    SCOPED_TRACE(path);
+    const Reference ref = load_reference(path);
+    const CliRun r = run_cli({"check", path, "--loop", "--format", "json"});
+    ASSERT_NE(r.exit, 2) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j.at("channels").size(), ref.channels.size());
+    for (std::size_t i = 0; i < ref.channels.size(); ++i) {
+      const Channel& c = ref.channels[i];
+      const Evaluation l = c.evaluate_left(ref.scene.duration);
+      const Evaluation r0 = c.evaluate(0.0);
+      const nlohmann::json& seam = j["channels"][i].at("seam");
+      const std::pair<const char*, std::pair<double, double>> sides[] = {
+          {"value_jump", {l.value, r0.value}},
+          {"slope_jump", {l.slope, r0.slope}},
+          {"curvature_jump", {l.curvature, r0.curvature}}};
+      for (const auto& [member, lr] : sides) {
+        const auto [left, right] = lr;
+        if (!std::isfinite(left) || !std::isfinite(right)) continue;
+        const double d = right - left;
+        const bool noise = std::abs(d) <= kTol * std::max({1.0, std::abs(left), std::abs(right)});
+        const double reported = seam.at(member).get<double>();
+        SCOPED_TRACE(c.name() + " " + member);
+        if (noise) {
+          EXPECT_EQ(reported, 0.0);
+          zeroed += d != 0.0;
+        } else {
+          EXPECT_EQ(reported, d);
+        }
+      }
+    }
+  }
+  EXPECT_GT(zeroed, 0u) << "no sample has a below-tolerance jump: the test shows nothing";
+  const std::string help = run_cli({"check", "--help"}).out;
+  EXPECT_NE(help.find("1e-6"), std::string::npos) << help;
 }
 
 TEST(CliCheck, RepairsFailOnlyWhenStrict) {
