@@ -136,8 +136,56 @@ class ChannelBuilder {
     return out;
   }
   ChannelBuild& finish(ChannelBuild& out) {
+    if (!spec_.key_form()) edge_extrapolation_slopes();
+    derive_knots();
     out.channel = std::move(c_);
     return out;
+  }
+
+  // The slopes of linear extrapolation of a point-form curve: its tangent at the end keys, as
+  // the end segments give it (flat for step, whose segments are constant; 0 where vertical).
+  void edge_extrapolation_slopes() {
+    const auto& segs = c_.segments_;
+    if (segs.empty()) return;
+    const auto finite = [](double slope) { return std::isfinite(slope) ? slope : 0.0; };
+    c_.pre_slope_ = finite(evaluate_segment(segs.front(), c_.start_).slope);
+    c_.post_slope_ = finite(evaluate_segment(segs.back(), c_.end_).slope);
+  }
+
+  // The model's knots, derived from the built segments once for both authoring forms
+  // (docs/channels.md, "The channel model").
+  void derive_knots() {
+    const auto& segs = c_.segments_;
+    if (segs.empty()) {
+      c_.knots_.push_back({c_.start_, c_.constant_value_, c_.constant_value_, {}, {}, {}});
+      return;
+    }
+    // Tangent handles are authored where the form edits them: key-form Bézier and Hermite
+    // segments, bezier and hermite curves; other curves' inner control points are derived.
+    const bool authored =
+        spec_.key_form() || spec_.curve == CurveType::bezier || spec_.curve == CurveType::hermite;
+    const auto handles = [&](const Segment& seg) {
+      return authored && (seg.kind == SegmentKind::bezier || seg.kind == SegmentKind::hermite);
+    };
+    // θ arriving at a segment's end: a held segment arrives with its own value.
+    const auto arriving = [](const Segment& seg) {
+      return seg.kind == SegmentKind::constant ? seg.bezier.v[0].y : seg.bezier.v[3].y;
+    };
+    for (std::size_t i = 0; i <= segs.size(); ++i) {
+      Knot k;
+      if (i < segs.size()) {
+        k.t = segs[i].t0();
+        k.value = segs[i].bezier.v[0].y;
+        k.next = segs[i].kind;
+        if (handles(segs[i])) k.out_handle = segs[i].bezier.v[1];
+      } else {
+        k.t = c_.end_;
+        k.value = c_.end_value_;
+      }
+      k.value_in = i > 0 ? arriving(segs[i - 1]) : k.value;
+      if (i > 0 && handles(segs[i - 1])) k.in_handle = segs[i - 1].bezier.v[2];
+      c_.knots_.push_back(k);
+    }
   }
   void error(ErrorKind kind, std::string where, std::string message) {
     errors_.push_back({kind, std::move(where), std::move(message)});

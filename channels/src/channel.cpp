@@ -168,39 +168,26 @@ Evaluation Channel::evaluate_left(double t) const { return evaluate_sided(t, tru
 
 Evaluation Channel::evaluate_sided(double t, bool left) const {
   Evaluation e;
-  if (segments_.empty()) {
-    e.value = constant_value_;
-    // A single key of a key-form channel extrapolates linearly along its tangents.
-    const bool before = left ? t <= start_ : t < start_;
-    const bool after = t > end_;
+  // Outside the keyed range with linear extrapolation: the line along the model's slope.
+  const auto extrapolate = [&](bool before, double edge_value) {
+    e.value = edge_value;
     const double slope = before ? pre_slope_ : post_slope_;
-    if (key_form_ && (before || after) && (before ? pre_ : post_) == Extrapolation::linear &&
-        slope != 0.0) {
+    if ((before ? pre_ : post_) == Extrapolation::linear && slope != 0.0) {
       e.slope = slope;
-      e.value = saturate(constant_value_ + slope * (t - start_));
+      e.value = saturate(edge_value + slope * (t - (before ? start_ : end_)));
     }
+    return e;
+  };
+  if (segments_.empty()) {
+    const bool before = left ? t <= start_ : t < start_;
+    if (before || t > end_) return extrapolate(before, constant_value_);
+    e.value = constant_value_;
     return e;
   }
   const TimeMap m = map_time_sided(t, left);
   if (m.region != TimeMap::Region::inside) {
     const bool before = m.region == TimeMap::Region::before;
-    const Extrapolation mode = before ? pre_ : post_;
-    e.value = before ? segments_.front().bezier.v[0].y : end_value_;
-    if (mode == Extrapolation::linear && key_form_) {
-      const double slope = before ? pre_slope_ : post_slope_;
-      if (slope != 0.0) {
-        e.slope = slope;
-        e.value = saturate(e.value + slope * (t - (before ? start_ : end_)));
-      }
-    } else if (mode == Extrapolation::linear && curve_ != CurveType::step) {
-      const Evaluation edge =
-          before ? evaluate_segment(0, start_) : evaluate_segment(segments_.size() - 1, end_);
-      if (std::isfinite(edge.slope) && edge.slope != 0.0) {
-        e.slope = edge.slope;
-        e.value = saturate(e.value + edge.slope * (t - (before ? start_ : end_)));
-      }
-    }
-    return e;
+    return extrapolate(before, before ? segments_.front().bezier.v[0].y : end_value_);
   }
   const bool side_left = left != m.mirrored;
   const double lt = m.local_t;
@@ -208,7 +195,6 @@ Evaluation Channel::evaluate_sided(double t, bool left) const {
     // The last key: its own value (for step, θ_n rather than the last segment's θ_{n−1}).
     e = evaluate_segment(segments_.size() - 1, end_);
     e.value = end_value_;
-    if (curve_ == CurveType::step) e.slope = e.curvature = 0.0;
   } else {
     // Right limits: the segment starting at or before lt; left limits: the one ending at lt.
     const auto first_after =

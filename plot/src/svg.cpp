@@ -253,37 +253,13 @@ struct Handle {
   glm::dvec2 key, end;
 };
 
-// The tangent handles a graph editor shows: a key-form channel's Bézier and Hermite segments,
-// a bezier curve's handles ("every third point is a key, the two between are its handles;
-// leftovers are keys joined by lines"), a hermite curve's slopes as handles at a third of each
-// interval.
+// The tangent handles a graph editor shows: each knot's in and out handle, as the model holds
+// them (only where the authoring form edits tangents by handles).
 std::vector<Handle> channel_handles(const Channel& c) {
   std::vector<Handle> out;
-  auto both = [&](const CubicBezier& b) {
-    out.push_back({b.v[0], b.v[1]});
-    out.push_back({b.v[3], b.v[2]});
-  };
-  if (c.key_form()) {
-    for (const Segment& s : c.segments()) {
-      if (s.kind == SegmentKind::bezier || s.kind == SegmentKind::hermite) both(s.bezier);
-    }
-  } else if (c.curve() == CurveType::hermite) {
-    for (const Segment& s : c.segments()) both(s.bezier);
-  } else if (c.curve() == CurveType::bezier) {
-    const auto p = c.points();
-    const std::size_t n = p.size();
-    if (n >= 3) {
-      // A wrapped curve whose point count is a multiple of three closes with a Bézier segment
-      // whose end key is the phantom of the first key.
-      const bool closing = c.wraps() && n % 3 == 0;
-      const std::size_t groups = closing ? n / 3 : (n - 1) / 3;
-      const glm::dvec2 phantom_first = p[0] + glm::dvec2(c.period(), 0.0);
-      for (std::size_t g = 0; g < groups; ++g) {
-        const std::size_t k = 3 * g;
-        out.push_back({p[k], p[k + 1]});
-        out.push_back({k + 3 < n ? p[k + 3] : phantom_first, p[k + 2]});
-      }
-    }
+  for (const Knot& k : c.knots()) {
+    if (k.in_handle) out.push_back({{k.t, k.value_in}, *k.in_handle});
+    if (k.out_handle) out.push_back({k.position(), *k.out_handle});
   }
   // A handle collapsed onto its key (a repaired backward handle) shows nothing.
   std::erase_if(out, [](const Handle& h) { return h.key == h.end; });

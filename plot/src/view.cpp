@@ -165,14 +165,13 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
   out += ",\"phantoms\":";
   points(out, c.phantoms());
 
-  // Handles: the inner control points of the Bézier and Hermite segments of the curves that
-  // have handles (Bézier and Hermite curves, key-form channels).
+  // Handles: the control points of the segments whose inner control points are tangent
+  // handles (Channel::has_handles).
   out += ",\"handles\":[";
-  const bool has_handles =
-      c.key_form() || c.curve() == CurveType::bezier || c.curve() == CurveType::hermite;
   bool first = true;
-  for (const Segment& s : has_handles ? c.segments() : std::span<const Segment>()) {
-    if (s.kind != SegmentKind::bezier && s.kind != SegmentKind::hermite) continue;
+  for (std::size_t i = 0; i < c.segments().size(); ++i) {
+    if (!c.has_handles(i)) continue;
+    const Segment& s = c.segments()[i];
     for (glm::dvec2 p : s.bezier.v) {
       if (!first) out += ',';
       first = false;

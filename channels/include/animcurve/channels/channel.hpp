@@ -67,6 +67,25 @@ struct Evaluation {
   double curvature = 0.0;  // d²θ/dt² (±infinity at a vertical tangent, never NaN)
 };
 
+// One knot of the built channel model: a key with the interpolation of the segment it starts
+// and its tangent handles, whatever form the channel was authored in (docs/channels.md, "The
+// channel model"). The knots are the segments' joints: knot i starts segments()[i], the last
+// knot ends the last segment (for a wrapped channel it is the closing phantom of the first key,
+// one period later); a one-point channel has a single knot and no segment.
+struct Knot {
+  double t = 0.0;
+  double value = 0.0;     // θ at the knot and leaving it
+  double value_in = 0.0;  // θ arriving from the segment before: ≠ value for a dual-valued key
+  // The kind of the segment this knot starts; empty for the last knot.
+  std::optional<SegmentKind> next;
+  // The ends of the knot's tangent handles (the inner Bézier control points of the segments
+  // arriving and leaving, as built, after repairs), where the authoring form edits tangents
+  // by handles: the Bézier and Hermite segments of key-form channels and of bezier and hermite
+  // curves. Empty elsewhere: a catmull-rom's or B-spline's inner control points are derived.
+  std::optional<glm::dvec2> in_handle, out_handle;
+  glm::dvec2 position() const { return {t, value}; }
+};
+
 // θ, dθ/dt, d²θ/dt² of one segment at a time t in [t0(), t1()] (clamped), as Channel evaluates
 // it inside its keyed range: for drawing the segments that are no cubic in (t, θ) — easing,
 // slerp — point by point.
@@ -80,6 +99,9 @@ class Channel {
   static ChannelBuild build(const ChannelSpec& spec);
 
   const std::string& name() const { return name_; }
+  // The authoring form, kept for what is about authoring only (labels, which points a plot
+  // draws as control points): everything evaluated or drawn as the curve reads the model —
+  // knots(), segments(), the extrapolation slopes and the time map.
   // The curve type (bezier for a key-form channel, whose segments each have their own kind).
   CurveType curve() const { return curve_; }
   // Built from keys (ChannelSpec::keys) rather than curve + points.
@@ -93,6 +115,15 @@ class Channel {
   // Empty for a one-point (constant) channel. For a wrapped channel they cover exactly one
   // period [start(), start() + period()].
   std::span<const Segment> segments() const { return segments_; }
+  // The model's knots: the segments' joints with their values, kinds and handles (see Knot).
+  std::span<const Knot> knots() const { return knots_; }
+  // Whether segments()[i]'s inner control points are tangent handles (Knot::out_handle).
+  bool has_handles(std::size_t segment) const { return knots_[segment].out_handle.has_value(); }
+  // The slopes of linear extrapolation before start() and after end(), computed at build for
+  // every channel (the tangent at the first / last key, 0 where it is vertical or θ holds); used
+  // where pre() / post() is linear.
+  double pre_slope() const { return pre_slope_; }
+  double post_slope() const { return post_slope_; }
   // The time range the segments cover (start() == end() for a constant channel).
   double start() const { return start_; }
   double end() const { return end_; }
@@ -160,9 +191,10 @@ class Channel {
   double start_ = 0.0, end_ = 0.0;
   double constant_value_ = 0.0;  // the value of a one-point channel
   double end_value_ = 0.0;       // θ at end(): the last key's (for step, not the segment's)
-  bool key_form_ = false;        // built from keys: linear extrapolation uses the slopes below
+  bool key_form_ = false;
   double pre_slope_ = 0.0, post_slope_ = 0.0;
   std::vector<Segment> segments_;
+  std::vector<Knot> knots_;
   std::vector<glm::dvec2> points_;
   std::vector<glm::dvec2> keys_;
   std::vector<glm::dvec2> phantoms_;
