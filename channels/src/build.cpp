@@ -167,10 +167,6 @@ class ChannelBuilder {
     const auto handles = [&](const Segment& seg) {
       return authored && (seg.kind == SegmentKind::bezier || seg.kind == SegmentKind::hermite);
     };
-    // θ arriving at a segment's end: a held segment arrives with its own value.
-    const auto arriving = [](const Segment& seg) {
-      return seg.kind == SegmentKind::constant ? seg.bezier.v[0].y : seg.bezier.v[3].y;
-    };
     for (std::size_t i = 0; i <= segs.size(); ++i) {
       Knot k;
       if (i < segs.size()) {
@@ -182,7 +178,8 @@ class ChannelBuilder {
         k.t = c_.end_;
         k.value = c_.end_value_;
       }
-      k.value_in = i > 0 ? arriving(segs[i - 1]) : k.value;
+      // θ arriving is the segment's V3.θ (a held segment's own value: Segment).
+      k.value_in = i > 0 ? segs[i - 1].bezier.v[3].y : k.value;
       if (i > 0 && handles(segs[i - 1])) k.in_handle = segs[i - 1].bezier.v[2];
       c_.knots_.push_back(k);
     }
