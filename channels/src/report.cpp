@@ -76,7 +76,7 @@ std::array<SeamReport, 4> analyze_rotation_seam(std::span<const Channel> rotatio
 }
 
 PointCount point_count(const Channel& c) {
-  if (!c.key_form() && c.curve() == CurveType::b_spline) return {c.points().size(), true};
+  if (c.control_points()) return {c.points().size(), true};
   return {c.keys().size(), false};
 }
 

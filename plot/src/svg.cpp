@@ -303,7 +303,7 @@ std::vector<Handle> drawn_handles(const Channel& c, double t0, double t1, double
   return out;
 }
 
-bool is_bspline(const Channel& c) { return !c.key_form() && c.curve() == CurveType::b_spline; }
+bool is_bspline(const Channel& c) { return c.control_points(); }
 
 // The points a channel draws as keys: a B-spline's are its de Boor control points instead.
 std::span<const glm::dvec2> drawn_keys(const Channel& c) {

@@ -106,6 +106,9 @@ class Channel {
   CurveType curve() const { return curve_; }
   // Built from keys (ChannelSpec::keys) rather than curve + points.
   bool key_form() const { return key_form_; }
+  // The authoring points are de Boor control points the curve does not pass through (a
+  // B-spline): plots draw, and reports count, them instead of the keys.
+  bool control_points() const { return !key_form_ && curve_ == CurveType::b_spline; }
   bool wraps() const { return wrap_; }
   double period() const { return period_; }
   Extrapolation pre() const { return pre_; }
