@@ -5,13 +5,13 @@
 
 # The extension is a shared object linking the static libraries: they must be position
 # independent.
-set_target_properties(animcurve_runtime animcurve_engine animcurve_channels animcurve_io PROPERTIES
+set_target_properties(animcurve_runtime animcurve_engine animcurve_channels animcurve_io animcurve_plot PROPERTIES
   POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # pybind11's headers come in as SYSTEM includes, so our warning flags apply to our code only.
 pybind11_add_module(animcurve_python MODULE NO_EXTRAS ${python_sources})
-target_link_libraries(animcurve_python PRIVATE animcurve::animcurve nlohmann_json::nlohmann_json
+target_link_libraries(animcurve_python PRIVATE animcurve::animcurve animcurve_plot nlohmann_json::nlohmann_json
                       animcurve_warnings)
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/animcurve)
 set_target_properties(animcurve_python PROPERTIES

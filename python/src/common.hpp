@@ -69,5 +69,6 @@ std::string type_name(py::handle h);
 
 void bind_check(py::module_& m);
 void bind_sampler(py::module_& m);
+void bind_files(py::module_& m);
 
 }  // namespace animcurve::python

@@ -64,6 +64,21 @@ py::object as_float64_array(py::handle t) {
 Times array_times(py::handle t, const char* name) {
   Times out;
   out.scalar = false;
+  if (!py::isinstance<py::array>(t)) {
+    // np.asarray(["0.5"], dtype=float64) would parse the strings: a number is refused as a
+    // string everywhere, so the sequence's own dtype must be numeric.
+    py::object raw;
+    try {
+      raw = py::module_::import("numpy").attr("asarray")(t);
+    } catch (py::error_already_set&) {
+    }
+    const std::string kind =
+        raw ? py::str(raw.attr("dtype").attr("kind")).cast<std::string>() : std::string("O");
+    if (kind != "b" && kind != "i" && kind != "u" && kind != "f") {
+      throw py::type_error(std::string(name) + " must be a number or an array of numbers, got a " +
+                           type_name(t) + " that is not all numbers");
+    }
+  }
   py::object converted = as_float64_array(t);
   if (!converted) {
     throw py::type_error(std::string(name) + " must be a number or an array of numbers, got " +
@@ -286,15 +301,50 @@ py::array_t<double> points_array(std::span<const glm::dvec2> points) {
 
 // --- Scenes ---------------------------------------------------------------------------------
 
-std::shared_ptr<PyScene> make_scene(SceneLoad load, const std::string& file) {
+// Loads and builds into `s`, which is left as it was when the scene has errors.
+void assign_scene(PyScene& s, SceneLoad load, const std::string& file) {
   if (!load.ok()) throw SceneErrors(std::move(load.errors));
   SceneChannels built = build_channels(*load.scene, file);
   if (!built.ok()) throw SceneErrors(std::move(built.errors));
+  s.scene = std::move(*load.scene);
+  s.file = file;
+  s.channels = std::make_shared<const std::vector<Channel>>(std::move(built.channels));
+  s.mapping = py::object();
+  s.sampler.reset();
+}
+
+std::shared_ptr<PyScene> make_scene(SceneLoad load, const std::string& file) {
   auto s = std::make_shared<PyScene>();
-  s->scene = std::move(*load.scene);
-  s->file = file;
-  s->channels = std::make_shared<const std::vector<Channel>>(std::move(built.channels));
+  assign_scene(*s, std::move(load), file);
   return s;
+}
+
+// A new empty scene, validated by the loader like a file's header.
+std::shared_ptr<PyScene> new_scene(py::handle duration, py::handle fps, bool loop,
+                                   const std::string& name, py::handle extras) {
+  const std::string file = "<Scene>";
+  std::vector<SceneError> errors;
+  ojson scene = ojson::object();
+  scene["animcurve"] = 1;
+  scene["name"] = name;
+  scene["duration"] = to_json(duration, "/duration", file, errors);
+  scene["fps"] = to_json(fps, "/fps", file, errors);
+  scene["loop"] = loop;
+  if (!extras.is_none()) scene["extras"] = to_json(extras, "/extras", file, errors);
+  scene["channels"] = ojson::array();
+  if (!errors.empty()) throw SceneErrors(std::move(errors));
+  return make_scene(
+      load_scene_text(scene.dump(-1, ' ', false, ojson::error_handler_t::replace), file), file);
+}
+
+PyChannel scene_item(const PyScene& s, py::handle name) {
+  if (!PyUnicode_Check(name.ptr())) {
+    throw py::type_error("a scene's channels are named by str, got a " + type_name(name));
+  }
+  const std::string n = name.cast<std::string>();
+  const std::optional<std::size_t> i = find_channel(*s.channels, n);
+  if (!i) throw py::key_error(unknown_channel_message(*s.channels, n));
+  return s.channel(*i);
 }
 
 std::shared_ptr<PyScene> load_path(py::handle path) {
@@ -577,6 +627,12 @@ PYBIND11_MODULE(_animcurve, m) {
           arg("t"), arg("order") = 1,
           "dθ/dt (order=1) or d²θ/dt² (order=2) at t, right limits at joints; ±inf at a "
           "vertical tangent, never NaN.")
+      .def(
+          "__call__",
+          [](const ap::PyChannel& c, py::handle t) {
+            return ap::map_times(*c, t, [](const Channel& ch, double x) { return ch.value(x); });
+          },
+          arg("t"), "The same as value(t).")
       .def_static(
           "from_points",
           [](py::handle curve, py::handle points, const py::kwargs& options) {
@@ -617,7 +673,12 @@ PYBIND11_MODULE(_animcurve, m) {
       });
 
   py::class_<ap::PyScene, std::shared_ptr<ap::PyScene>>(
-      m, "Scene", "A scene loaded by load() or loads(), its channels built.")
+      m, "Scene",
+      "A scene: its timing and its channels, built. Loaded by load() or loads(), or made empty "
+      "by Scene(duration, fps, loop, name, extras) and filled by add_channel().")
+      .def(py::init(&ap::new_scene), arg("duration") = 1.0, arg("fps") = 30.0, arg("loop") = false,
+           arg("name") = "", arg("extras") = py::none(),
+           "An empty scene; raises SceneError for a duration or fps the format refuses.")
       .def_property_readonly("name", [](const ap::PyScene& s) { return s.scene.name; })
       .def_property_readonly("duration", [](const ap::PyScene& s) { return s.scene.duration; })
       .def_property_readonly("fps", [](const ap::PyScene& s) { return s.scene.fps; })
@@ -700,6 +761,43 @@ PYBIND11_MODULE(_animcurve, m) {
             f.attr("close")();
           },
           arg("path"), "Writes to_json() to a file.")
+      .def(
+          "_assign_json",
+          [](ap::PyScene& s, const std::string& text) {
+            ap::assign_scene(s, animcurve::load_scene_text(text, s.file), s.file);
+          },
+          arg("text"),
+          "Replaces the scene by the scene file text, validated by the loader and the channel "
+          "builder; raises SceneError and leaves the scene as it was when it is invalid.")
+      .def("__len__", [](const ap::PyScene& s) { return s.channels->size(); })
+      .def(
+          "__iter__",
+          [](const ap::PyScene& s) {
+            py::list names;
+            for (const Channel& c : *s.channels) names.append(c.name());
+            return py::iter(names);
+          },
+          "The channel names, in file order.")
+      .def("__contains__",
+           [](const ap::PyScene& s, py::handle name) {
+             return PyUnicode_Check(name.ptr()) &&
+                    animcurve::find_channel(*s.channels, name.cast<std::string>()).has_value();
+           })
+      .def("__getitem__", &ap::scene_item, arg("name"),
+           "The channel of that name; KeyError says which names come close.")
+      .def("__copy__", [](const ap::PyScene& s) { return std::make_shared<ap::PyScene>(s); })
+      .def("__deepcopy__",
+           [](const ap::PyScene& s, py::handle) { return std::make_shared<ap::PyScene>(s); })
+      .def(py::pickle(
+          [](const ap::PyScene& s) {
+            return py::make_tuple(animcurve::save_scene(s.scene), s.file);
+          },
+          [](const py::tuple& state) {
+            if (state.size() != 2) throw std::runtime_error("invalid Scene state");
+            const std::string file = state[1].cast<std::string>();
+            return ap::make_scene(animcurve::load_scene_text(state[0].cast<std::string>(), file),
+                                  file);
+          }))
       .def("__repr__", [](const ap::PyScene& s) {
         return "<animcurve.Scene " + py::repr(py::str(s.scene.name)).cast<std::string>() + ": " +
                std::to_string(s.channels->size()) + " channels, duration " +
@@ -712,6 +810,29 @@ PYBIND11_MODULE(_animcurve, m) {
         "Loads a scene file (str or os.PathLike; '-' is standard input) and builds its "
         "channels. Raises SceneError.");
   m.def(
+      "import_file",
+      [](py::handle path, const std::string& animation) {
+        const std::string p =
+            py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
+        animcurve::GltfOptions gltf;
+        gltf.animation = animation;
+        animcurve::SceneLoad load;
+        {
+          py::gil_scoped_release release;
+          load = animcurve::load_scene_file(p, animcurve::LoadLimits{}, gltf);
+        }
+        if (load.ok() && load.animations.empty()) {
+          throw py::value_error(animcurve::file_label(p) +
+                                ": is an animcurve scene, not a glTF file: import_file reads "
+                                ".gltf and .glb files (load() reads a scene file)");
+        }
+        return ap::make_scene(std::move(load), animcurve::file_label(p));
+      },
+      arg("path"), arg("animation") = "",
+      "One animation of a glTF 2.0 file (.gltf or .glb) as a scene of tracks NODE.PATH, as "
+      "`animcurve import` reads it; animation is its name or index ('' for the first). Raises "
+      "SceneError with the glTF file's JSON pointers.");
+  m.def(
       "loads", [](py::handle text, const std::string& file) { return ap::load_text(text, file); },
       arg("text"), arg("file") = "<string>",
       "Loads a scene from its JSON text (str or bytes); `file` names it in errors. Raises "
@@ -719,4 +840,5 @@ PYBIND11_MODULE(_animcurve, m) {
 
   ap::bind_sampler(m);
   ap::bind_check(m);
+  ap::bind_files(m);
 }
