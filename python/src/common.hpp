@@ -41,7 +41,7 @@ struct PyScene {
   Scene scene;
   std::string file;  // the name errors and reports use
   std::shared_ptr<const std::vector<Channel>> channels;
-  py::object mapping;                      // Scene.channels, made on first use
+  py::object mapping;                      // the Channel objects scene[name] gave, by name
   std::shared_ptr<const Sampler> sampler;  // Scene.eval(runtime=True), compiled on first use
 
   PyChannel channel(std::size_t i) const {

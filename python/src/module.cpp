@@ -337,14 +337,18 @@ std::shared_ptr<PyScene> new_scene(py::handle duration, py::handle fps, bool loo
       load_scene_text(scene.dump(-1, ' ', false, ojson::error_handler_t::replace), file), file);
 }
 
-PyChannel scene_item(const PyScene& s, py::handle name) {
+py::object scene_item(PyScene& s, py::handle name) {
   if (!PyUnicode_Check(name.ptr())) {
     throw py::type_error("a scene's channels are named by str, got a " + type_name(name));
   }
   const std::string n = name.cast<std::string>();
   const std::optional<std::size_t> i = find_channel(*s.channels, n);
   if (!i) throw py::key_error(unknown_channel_message(*s.channels, n));
-  return s.channel(*i);
+  // One Channel object per channel while the scene is unchanged: scene[n] is scene[n].
+  if (!s.mapping) s.mapping = py::dict();
+  py::dict cache = py::reinterpret_borrow<py::dict>(s.mapping);
+  if (!cache.contains(name)) cache[name] = py::cast(s.channel(*i));
+  return cache[name];
 }
 
 std::shared_ptr<PyScene> load_path(py::handle path) {
@@ -692,20 +696,6 @@ PYBIND11_MODULE(_animcurve, m) {
                                if (s.scene.extras.empty()) return py::object(py::none());
                                return ap::json_to_python(nlohmann::json::parse(s.scene.extras));
                              })
-      .def_property_readonly(
-          "channels",
-          [](ap::PyScene& s) {
-            if (!s.mapping) {
-              py::dict d;
-              for (std::size_t i = 0; i < s.channels->size(); ++i) {
-                d[py::str((*s.channels)[i].name())] = py::cast(s.channel(i));
-              }
-              s.mapping = py::module_::import("types").attr("MappingProxyType")(d);
-            }
-            return s.mapping;
-          },
-          "Channel name → Channel, read-only, in file order. A vector or quaternion track "
-          "appears as its component channels NAME.x, NAME.y, … (see tracks).")
       .def_property_readonly(
           "tracks",
           [](const ap::PyScene& s) {

@@ -131,8 +131,10 @@ def test_check_loop_false_overrides_the_scene():
 
 
 def test_check_argument_types():
-    with pytest.raises(TypeError):
-        animcurve.check("samples/walk_cycle.json")  # a Scene, not a path
+    with pytest.raises(TypeError, match="scene must be a Scene or a path"):
+        animcurve.check(42)
+    with pytest.raises(TypeError, match="scene must be a Scene or a path"):
+        animcurve.check(b"samples/walk_cycle.json")
 
 
 def test_check_warns_about_coarse_time_resolution_as_the_command_does(tmp_path):

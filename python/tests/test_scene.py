@@ -1,8 +1,8 @@
 """Scenes: load, loads, their properties, the channel mapping, errors, save and to_json."""
+import collections.abc
 import json
 import pathlib
 import subprocess
-import types
 from fractions import Fraction
 
 import numpy as np
@@ -43,7 +43,7 @@ def test_loads_rejects_other_types():
 
 def test_channels_mapping_in_file_order_and_read_only():
     s = animcurve.loads(SMALL)
-    assert isinstance(s.channels, types.MappingProxyType)
+    assert isinstance(s.channels, collections.abc.Mapping)
     assert list(s.channels) == ["b.ramp", "a.step"]  # file order, not sorted
     assert s.channels["b.ramp"] is s.channels["b.ramp"]
     with pytest.raises(TypeError):
