@@ -281,3 +281,13 @@ Scene.channels = property(ChannelMap, doc=ChannelMap.__doc__)
 for _member in ("name", "duration", "fps", "loop", "extras"):
     setattr(Scene, _member, _setter(_member))
 del _member
+
+
+def _scene_error_repr(self):
+    errors = getattr(self, "errors", [])
+    first = errors[0].format() if errors else str(self)
+    more = f" (+{len(errors) - 1} more)" if len(errors) > 1 else ""
+    return f"SceneError({first!r}{more})"
+
+
+SceneError.__repr__ = _scene_error_repr

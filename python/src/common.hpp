@@ -72,3 +72,34 @@ void bind_sampler(py::module_& m);
 void bind_files(py::module_& m);
 
 }  // namespace animcurve::python
+
+// Arguments and results the bindings check and convert themselves (with messages naming the
+// argument), shown in help() and the signatures as the Python types they take, not "handle".
+namespace animcurve::python {
+inline bool any_python_object(PyObject* /*unused*/) { return true; }
+}  // namespace animcurve::python
+#define ANIMCURVE_PY_TYPED(Name, text)                                 \
+  namespace animcurve::python {                                        \
+  struct Name : py::object {                                           \
+    PYBIND11_OBJECT_DEFAULT(Name, py::object, any_python_object)       \
+  };                                                                   \
+  }                                                                    \
+  template <>                                                          \
+  struct pybind11::detail::handle_type_name<animcurve::python::Name> { \
+    static constexpr auto name = pybind11::detail::const_name(text);   \
+  };
+ANIMCURVE_PY_TYPED(FloatOrArray, "float | numpy.ndarray")
+ANIMCURVE_PY_TYPED(TimeList, "Sequence[float] | numpy.ndarray")
+ANIMCURVE_PY_TYPED(Number, "float")
+ANIMCURVE_PY_TYPED(PathArg, "str | os.PathLike")
+ANIMCURVE_PY_TYPED(NamesArg, "str | Sequence[str]")
+ANIMCURVE_PY_TYPED(TextArg, "str | bytes")
+ANIMCURVE_PY_TYPED(NameArg, "str")
+ANIMCURVE_PY_TYPED(PointsArg, "Sequence[Sequence[float]] | numpy.ndarray")
+ANIMCURVE_PY_TYPED(KeysArg, "Sequence[dict]")
+ANIMCURVE_PY_TYPED(JsonArg, "dict")
+ANIMCURVE_PY_TYPED(SamplerSource, "Scene | Iterable[Channel]")
+ANIMCURVE_PY_TYPED(BlobSource, "str | os.PathLike | bytes")
+ANIMCURVE_PY_TYPED(OutArray, "numpy.ndarray")
+ANIMCURVE_PY_TYPED(ChannelObject, "Channel")
+#undef ANIMCURVE_PY_TYPED

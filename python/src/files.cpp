@@ -77,7 +77,8 @@ void bind_files(py::module_& m) {
   using py::arg;
   m.def(
       "export",
-      [](const PyScene& s, py::handle path, double tolerance, const std::string& rotation_order) {
+      [](const PyScene& s, const PathArg& path, double tolerance,
+         const std::string& rotation_order) {
         const std::string p = fspath(path);
         GltfExportOptions options;
         options.tolerance = tolerance;
@@ -114,8 +115,9 @@ void bind_files(py::module_& m) {
       "('NODE.translation', …). Raises SceneError for what glTF cannot hold.");
   m.def(
       "plot",
-      [](const PyScene& s, py::handle path, py::handle channels, std::optional<double> start,
-         std::optional<double> end, int width, int height, const std::string& title, bool overlay) {
+      [](const PyScene& s, const PathArg& path, const NamesArg& channels,
+         std::optional<double> start, std::optional<double> end, int width, int height,
+         const std::string& title, bool overlay) {
         const std::string p = fspath(path);
         const std::vector<Channel> picked = picked_channels(s, channels);
         PlotOptions options;
@@ -143,8 +145,8 @@ void bind_files(py::module_& m) {
       "SVG file over [start, end] (default [0, duration]), one panel each or overlaid.");
   m.def(
       "view",
-      [](const PyScene& s, py::handle path, py::handle channels, std::optional<double> start,
-         std::optional<double> end, const std::string& title) {
+      [](const PyScene& s, const PathArg& path, const NamesArg& channels,
+         std::optional<double> start, std::optional<double> end, const std::string& title) {
         const std::string p = fspath(path);
         const std::vector<Channel> picked = picked_channels(s, channels);
         ViewOptions options;

@@ -274,7 +274,7 @@ PyChannel build_in_code(ojson channel, const py::kwargs& options, const std::str
 
 // f(channel, t) over a float or an array of times: a float, or an array of their shape.
 template <class F>
-py::object map_times(const Channel& c, py::handle t, F f) {
+FloatOrArray map_times(const Channel& c, py::handle t, F f) {
   Times times = to_times(t, "t");
   if (times.scalar) return py::float_(f(c, times.value));
   std::vector<py::ssize_t> shape(times.array.shape(), times.array.shape() + times.array.ndim());
@@ -320,8 +320,8 @@ std::shared_ptr<PyScene> make_scene(SceneLoad load, const std::string& file) {
 }
 
 // A new empty scene, validated by the loader like a file's header.
-std::shared_ptr<PyScene> new_scene(py::handle duration, py::handle fps, bool loop,
-                                   const std::string& name, py::handle extras) {
+std::shared_ptr<PyScene> new_scene(const Number& duration, const Number& fps, bool loop,
+                                   const std::string& name, const JsonArg& extras) {
   const std::string file = "<Scene>";
   std::vector<SceneError> errors;
   ojson scene = ojson::object();
@@ -337,7 +337,7 @@ std::shared_ptr<PyScene> new_scene(py::handle duration, py::handle fps, bool loo
       load_scene_text(scene.dump(-1, ' ', false, ojson::error_handler_t::replace), file), file);
 }
 
-py::object scene_item(PyScene& s, py::handle name) {
+ChannelObject scene_item(PyScene& s, const NameArg& name) {
   if (!PyUnicode_Check(name.ptr())) {
     throw py::type_error("a scene's channels are named by str, got a " + type_name(name));
   }
@@ -351,7 +351,7 @@ py::object scene_item(PyScene& s, py::handle name) {
   return cache[name];
 }
 
-std::shared_ptr<PyScene> load_path(py::handle path) {
+std::shared_ptr<PyScene> load_path(const PathArg& path) {
   const std::string p = py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
   SceneLoad load;
   {
@@ -361,7 +361,7 @@ std::shared_ptr<PyScene> load_path(py::handle path) {
   return make_scene(std::move(load), file_label(p));
 }
 
-std::shared_ptr<PyScene> load_text(py::handle text, const std::string& file) {
+std::shared_ptr<PyScene> load_text(const TextArg& text, const std::string& file) {
   std::string t;
   if (PyBytes_Check(text.ptr())) {
     t = text.cast<std::string>();
@@ -475,7 +475,8 @@ void fill_values(const PyScene& s, const double* t, std::size_t count,
   }
 }
 
-py::array_t<double> eval_scene(PyScene& s, py::handle times_arg, py::handle names, bool runtime) {
+py::array_t<double> eval_scene(PyScene& s, const TimeList& times_arg, const NamesArg& names,
+                               bool runtime) {
   std::vector<double> frames;
   Times times;
   if (times_arg.is_none()) {
@@ -608,7 +609,7 @@ PYBIND11_MODULE(_animcurve, m) {
           "The control points as used (repaired handles, no dropped closing key), (n, 2).")
       .def(
           "value",
-          [](const ap::PyChannel& c, py::handle t) {
+          [](const ap::PyChannel& c, const ap::FloatOrArray& t) {
             return ap::map_times(*c, t, [](const Channel& ch, double x) { return ch.value(x); });
           },
           arg("t"),
@@ -616,7 +617,7 @@ PYBIND11_MODULE(_animcurve, m) {
           "NaN or infinite times raise ValueError.")
       .def(
           "derivative",
-          [](const ap::PyChannel& c, py::handle t, int order) {
+          [](const ap::PyChannel& c, const ap::FloatOrArray& t, int order) {
             if (order == 1) {
               return ap::map_times(
                   *c, t, [](const Channel& ch, double x) { return ch.evaluate(x).slope; });
@@ -633,13 +634,13 @@ PYBIND11_MODULE(_animcurve, m) {
           "vertical tangent, never NaN.")
       .def(
           "__call__",
-          [](const ap::PyChannel& c, py::handle t) {
+          [](const ap::PyChannel& c, const ap::FloatOrArray& t) {
             return ap::map_times(*c, t, [](const Channel& ch, double x) { return ch.value(x); });
           },
           arg("t"), "The same as value(t).")
       .def_static(
           "from_points",
-          [](py::handle curve, py::handle points, const py::kwargs& options) {
+          [](const ap::NameArg& curve, const ap::PointsArg& points, const py::kwargs& options) {
             const std::string file = "<from_points>";
             std::vector<SceneError> errors;
             ap::ojson channel = ap::ojson::object();
@@ -656,7 +657,7 @@ PYBIND11_MODULE(_animcurve, m) {
           "loader's messages, pointers relative to the channel ('/points/2').")
       .def_static(
           "from_keys",
-          [](py::handle keys, const py::kwargs& options) {
+          [](const ap::KeysArg& keys, const py::kwargs& options) {
             const std::string file = "<from_keys>";
             std::vector<SceneError> errors;
             ap::ojson channel = ap::ojson::object();
@@ -738,7 +739,7 @@ PYBIND11_MODULE(_animcurve, m) {
           "The scene as JSON text (save_scene): every member explicit; loads() gives it back.")
       .def(
           "save",
-          [](const ap::PyScene& s, py::handle path) {
+          [](const ap::PyScene& s, const ap::PathArg& path) {
             const std::string text = animcurve::save_scene(s.scene);
             py::object f = py::module_::import("builtins")
                                .attr("open")(path, "w", py::arg("encoding") = "utf-8");
@@ -768,16 +769,22 @@ PYBIND11_MODULE(_animcurve, m) {
             return py::iter(names);
           },
           "The channel names, in file order.")
-      .def("__contains__",
-           [](const ap::PyScene& s, py::handle name) {
-             return PyUnicode_Check(name.ptr()) &&
-                    animcurve::find_channel(*s.channels, name.cast<std::string>()).has_value();
-           })
+      .def(
+          "__contains__",
+          [](const ap::PyScene& s, const ap::NameArg& name) {
+            return PyUnicode_Check(name.ptr()) &&
+                   animcurve::find_channel(*s.channels, name.cast<std::string>()).has_value();
+          },
+          arg("name"))
       .def("__getitem__", &ap::scene_item, arg("name"),
            "The channel of that name; KeyError says which names come close.")
       .def("__copy__", [](const ap::PyScene& s) { return std::make_shared<ap::PyScene>(s); })
-      .def("__deepcopy__",
-           [](const ap::PyScene& s, py::handle) { return std::make_shared<ap::PyScene>(s); })
+      .def(
+          "__deepcopy__",
+          [](const ap::PyScene& s, const ap::JsonArg& /*memo*/) {
+            return std::make_shared<ap::PyScene>(s);
+          },
+          arg("memo"))
       .def(py::pickle(
           [](const ap::PyScene& s) {
             return py::make_tuple(animcurve::save_scene(s.scene), s.file);
@@ -801,7 +808,7 @@ PYBIND11_MODULE(_animcurve, m) {
         "channels. Raises SceneError.");
   m.def(
       "import_file",
-      [](py::handle path, const std::string& animation) {
+      [](const ap::PathArg& path, const std::string& animation) {
         const std::string p =
             py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
         animcurve::GltfOptions gltf;
@@ -823,7 +830,8 @@ PYBIND11_MODULE(_animcurve, m) {
       "`animcurve import` reads it; animation is its name or index ('' for the first). Raises "
       "SceneError with the glTF file's JSON pointers.");
   m.def(
-      "loads", [](py::handle text, const std::string& file) { return ap::load_text(text, file); },
+      "loads",
+      [](const ap::TextArg& text, const std::string& file) { return ap::load_text(text, file); },
       arg("text"), arg("file") = "<string>",
       "Loads a scene from its JSON text (str or bytes); `file` names it in errors. Raises "
       "SceneError.");

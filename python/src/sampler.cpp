@@ -27,6 +27,7 @@ struct PySampler {
 struct PyCursor {
   SamplerCursor cursor;
   bool busy = false;
+  std::size_t channels = 0;  // of the sampler that made it, for repr
 };
 
 class CursorUse {
@@ -130,7 +131,7 @@ SamplerKernel kernel_named(const std::string& name) {
                         "'");
 }
 
-std::unique_ptr<PySampler> make_sampler(py::handle source, double tolerance,
+std::unique_ptr<PySampler> make_sampler(const SamplerSource& source, double tolerance,
                                         const std::string& kernel) {
   const SamplerSettings settings{tolerance, kernel_named(kernel)};
   auto out = std::make_unique<PySampler>();
@@ -177,7 +178,8 @@ std::unique_ptr<PySampler> make_sampler(py::handle source, double tolerance,
   return out;
 }
 
-py::object sample(const PySampler& s, py::handle t_arg, PyCursor& cursor, py::handle out) {
+FloatOrArray sample(const PySampler& s, const FloatOrArray& t_arg, PyCursor& cursor,
+                    const OutArray& out) {
   const double t = finite_time(t_arg);
   const std::size_t count = s.sampler->channel_count();
   py::object target = out.is_none()
@@ -192,8 +194,8 @@ py::object sample(const PySampler& s, py::handle t_arg, PyCursor& cursor, py::ha
   return target;
 }
 
-py::object sample_frames(const PySampler& s, py::handle times_arg, PyCursor& cursor,
-                         py::handle out) {
+OutArray sample_frames(const PySampler& s, const TimeList& times_arg, PyCursor& cursor,
+                       const OutArray& out) {
   const Times times = to_time_list(times_arg, "times");
   const std::size_t count = s.sampler->channel_count();
   const std::size_t frames = times.size();
@@ -213,7 +215,7 @@ py::object sample_frames(const PySampler& s, py::handle times_arg, PyCursor& cur
 
 // Sampler.load: a baked blob (animcurve bake, Sampler.save) from bytes or a file path. A refused
 // blob raises ValueError with load's reason.
-std::unique_ptr<PySampler> load_sampler(py::handle source, const std::string& kernel) {
+std::unique_ptr<PySampler> load_sampler(const BlobSource& source, const std::string& kernel) {
   std::vector<std::byte> bytes;
   std::string label = "<bytes>";
   if (py::isinstance<py::bytes>(source) || py::isinstance<py::bytearray>(source) ||
@@ -256,7 +258,11 @@ void bind_sampler(py::module_& m) {
                        "A playback's state for a Sampler: one per playback and per thread. A "
                        "cursor made by another sampler is accepted and rebuilt on first use "
                        "(it can never make a sample wrong); sharing one cursor between threads "
-                       "at the same time raises RuntimeError.");
+                       "at the same time raises RuntimeError.")
+      .def("__repr__", [](const PyCursor& c) {
+        return "<animcurve.Cursor: playback state of a sampler of " + std::to_string(c.channels) +
+               " channels" + (c.busy ? ", in use" : "") + ">";
+      });
 
   py::class_<PySampler>(
       m, "Sampler",
@@ -312,6 +318,7 @@ void bind_sampler(py::module_& m) {
           [](const PySampler& s) {
             auto c = std::make_unique<PyCursor>();
             c->cursor = s.sampler->make_cursor();
+            c->channels = s.sampler->channel_count();
             return c;
           },
           "A new playback cursor.")
