@@ -49,30 +49,11 @@ int run_plot(const PlotCommandOptions& o) {
   shown.reserve(picked->size());
   for (std::size_t i : *picked) shown.push_back(loaded->channels[i]);
 
-  // By default the animation [0, L] and every key and control point (handles included, so
-  // that none is left out at the edges), with a margin that shows how each channel continues
-  // beyond its keys.
   const double duration = loaded->scene.duration;
-  double lo = 0.0, hi = duration;
-  auto take = [&](double t) {
-    if (std::isfinite(t)) {
-      lo = std::min(lo, t);
-      hi = std::max(hi, t);
-    }
-  };
-  for (const Channel& c : shown) {
-    take(c.start());
-    take(c.end());
-    for (glm::dvec2 p : c.points()) take(p.x);
-    for (const Segment& s : c.segments()) {
-      take(s.bezier.v[1].x);
-      take(s.bezier.v[2].x);
-    }
-  }
-  const double margin = 0.1 * (hi - lo);
+  const PlotRange range = default_plot_range(shown, duration);
   PlotOptions options;
-  options.start = o.start.value_or(lo - margin);
-  options.end = o.end.value_or(hi + margin);
+  options.start = o.start.value_or(range.start);
+  options.end = o.end.value_or(range.end);
   if (!(options.end > options.start)) {
     print_error("--end " + format_number(options.end) + " must be after --start " +
                 format_number(options.start));

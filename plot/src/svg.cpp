@@ -687,6 +687,27 @@ std::pair<double, double> value_range(std::span<const Channel* const> channels,
 
 }  // namespace
 
+PlotRange default_plot_range(std::span<const Channel> channels, double duration) {
+  double lo = 0.0, hi = duration;
+  auto take = [&](double t) {
+    if (std::isfinite(t)) {
+      lo = std::min(lo, t);
+      hi = std::max(hi, t);
+    }
+  };
+  for (const Channel& c : channels) {
+    take(c.start());
+    take(c.end());
+    for (glm::dvec2 p : c.points()) take(p.x);
+    for (const Segment& s : c.segments()) {
+      take(s.bezier.v[1].x);
+      take(s.bezier.v[2].x);
+    }
+  }
+  const double margin = 0.1 * (hi - lo);
+  return {lo - margin, hi + margin};
+}
+
 double plot_least_height(std::span<const Channel> channels, const PlotOptions& options) {
   return setup(channels, options).least_height;
 }

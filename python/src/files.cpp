@@ -1,10 +1,12 @@
 // The module's file writers: export() (glTF), plot() (SVG) and view() (HTML), calling the
 // library as the `animcurve` command does, on a scene's built channels.
+#include <cmath>
 #include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <animcurve/engine/number.hpp>
 #include <animcurve/io/gltf.hpp>
 #include <animcurve/plot/svg.hpp>
 #include <animcurve/plot/view.hpp>
@@ -121,10 +123,13 @@ void bind_files(py::module_& m) {
         const std::string p = fspath(path);
         const std::vector<Channel> picked = picked_channels(s, channels);
         PlotOptions options;
-        options.start = start.value_or(0.0);
-        options.end = end.value_or(s.scene.duration);
-        if (!(options.end > options.start)) {
-          throw py::value_error("plot(): end must be after start");
+        const PlotRange range = default_plot_range(picked, s.scene.duration);
+        options.start = start.value_or(range.start);
+        options.end = end.value_or(range.end);
+        if (!(options.end > options.start) || !std::isfinite(options.end - options.start)) {
+          throw py::value_error("plot(): end " + format_number(options.end) +
+                                " must be after start " + format_number(options.start) +
+                                ", both finite");
         }
         if (width <= 0 || height < 0) {
           throw py::value_error("plot(): width must be > 0 and height >= 0");
@@ -136,13 +141,22 @@ void bind_files(py::module_& m) {
         options.title = title.empty() ? s.scene.name : title;
         options.overlay = overlay;
         options.units = units_of(s, picked);
+        // The plot areas have a least height: a smaller height is refused, as the command
+        // refuses it.
+        if (const double least = std::ceil(plot_least_height(picked, options) - 1e-9);
+            height > 0 && least > height) {
+          throw py::value_error("plot(): height " + std::to_string(height) +
+                                " is too small: the panels need at least " + format_number(least) +
+                                " pixels (0 fits the picture to them)");
+        }
         write_file(p, plot_svg(picked, options));
       },
       arg("scene"), arg("path"), arg("channels") = py::none(), arg("start") = py::none(),
       arg("end") = py::none(), arg("width") = 900, arg("height") = 0, arg("title") = "",
       arg("overlay") = false,
       "Draws the channels (names, tracks standing for their components; default all) as an "
-      "SVG file over [start, end] (default [0, duration]), one panel each or overlaid.");
+      "SVG file over [start, end] (default: [0, duration] and every key, with a margin), one "
+      "panel each or overlaid, as `animcurve plot` draws them.");
   m.def(
       "view",
       [](const PyScene& s, const PathArg& path, const NamesArg& channels,

@@ -27,6 +27,15 @@ struct PlotOptions {
   std::vector<std::string> units;
 };
 
+// The time range a plot shows by default: the animation [0, duration] and every key and
+// control point of the channels (handles included, so that none is left out at the edges),
+// widened by a tenth on either side to show how each channel continues beyond its keys.
+struct PlotRange {
+  double start = 0.0;
+  double end = 1.0;
+};
+PlotRange default_plot_range(std::span<const Channel> channels, double duration);
+
 // The least height in pixels the picture needs for these channels and options (every plot
 // area at its least height); plot_svg draws max(options.height, this) when options.height > 0.
 double plot_least_height(std::span<const Channel> channels, const PlotOptions& options);
