@@ -3,7 +3,7 @@
 The implementation is the C++ library, compiled into ``animcurve._animcurve``; see
 ``__init__.pyi`` for the typed API. This file adds the Python side of scene editing: every edit
 is a change of the scene's file form (the dict ``Scene.to_dict()`` gives) written back through
-``Scene._assign_json``, so the C++ loader and channel builder validate it, an invalid edit
+``Scene._assign``, so the C++ loader and channel builder validate it, an invalid edit
 raises SceneError with the located errors, and the scene is left as it was.
 """
 import contextlib as _contextlib
@@ -95,10 +95,6 @@ def _to_dict(self):
     return _json.loads(self.to_json())
 
 
-def _assign(self, data):
-    self._assign_json(_json.dumps(data, allow_nan=False))
-
-
 def _entry_index(self, data, name):
     if not isinstance(name, str):
         raise TypeError(f"name must be a channel or track name (str), got a {type(name).__name__}")
@@ -136,7 +132,7 @@ def _set_channel(self, name, spec):
     entry = dict(_copy.deepcopy(spec))
     entry.setdefault("name", name)
     data["channels"][i] = entry
-    _assign(self, data)
+    self._assign(data)
 
 
 def _add_channel(self, name, spec=None, *, index=None, **fields):
@@ -163,7 +159,7 @@ def _add_channel(self, name, spec=None, *, index=None, **fields):
     channels.insert(len(channels) if index is None else index, entry)
     if any(key in entry for key in ("keys",)) and data.get("animcurve", 1) < 2:
         data["animcurve"] = 2  # keys are a format version 2 member
-    _assign(self, data)
+    self._assign(data)
     if name in self.tracks:
         return self[self.tracks[name]["channels"][0]]
     return self[name]
@@ -184,7 +180,7 @@ def _remove_channel(self, name):
     """Removes the channel or track `name` (KeyError with "did you mean" when there is none)."""
     data = _to_dict(self)
     del data["channels"][_entry_index(self, data, name)]
-    _assign(self, data)
+    self._assign(data)
 
 
 def _rename_channel(self, name, new_name):
@@ -196,7 +192,7 @@ def _rename_channel(self, name, new_name):
     if new_name != name and (new_name in self or new_name in self.tracks):
         raise ValueError(f"the scene already has a channel '{new_name}'")
     data["channels"][i]["name"] = new_name
-    _assign(self, data)
+    self._assign(data)
 
 
 @_contextlib.contextmanager
@@ -206,7 +202,7 @@ def _edit(self):
     unchanged when invalid). Nothing is written when the block raises."""
     data = _to_dict(self)
     yield data
-    _assign(self, data)
+    self._assign(data)
 
 
 def _setter(member):
@@ -217,7 +213,7 @@ def _setter(member):
         data[member] = _plain(value)
         if member == "extras" and value is None:
             del data[member]
-        _assign(self, data)
+        self._assign(data)
 
     return property(native.fget, set_member, doc=(native.__doc__ or "") +
                     " Settable: the scene is rebuilt and validated (SceneError when refused).")

@@ -753,13 +753,21 @@ PYBIND11_MODULE(_animcurve, m) {
           },
           arg("path"), "Writes to_json() to a file.")
       .def(
-          "_assign_json",
-          [](ap::PyScene& s, const std::string& text) {
-            ap::assign_scene(s, animcurve::load_scene_text(text, s.file), s.file);
+          "_assign",
+          [](ap::PyScene& s, const ap::JsonArg& data) {
+            std::vector<SceneError> errors;
+            const ap::ojson scene = ap::to_json(data, "", s.file, errors);
+            if (!errors.empty()) throw ap::SceneErrors(std::move(errors));
+            ap::assign_scene(
+                s,
+                animcurve::load_scene_text(
+                    scene.dump(-1, ' ', false, ap::ojson::error_handler_t::replace), s.file),
+                s.file);
           },
-          arg("text"),
-          "Replaces the scene by the scene file text, validated by the loader and the channel "
-          "builder; raises SceneError and leaves the scene as it was when it is invalid.")
+          arg("data"),
+          "Replaces the scene by its file form `data` (the dict to_dict() gives), validated by "
+          "the loader and the channel builder; raises SceneError and leaves the scene as it "
+          "was when it is invalid.")
       .def("__len__", [](const ap::PyScene& s) { return s.channels->size(); })
       .def(
           "__iter__",
