@@ -64,19 +64,22 @@ py::object as_float64_array(py::handle t) {
 Times array_times(py::handle t, const char* name) {
   Times out;
   out.scalar = false;
-  if (!py::isinstance<py::array>(t)) {
+  {
     // np.asarray(["0.5"], dtype=float64) would parse the strings: a number is refused as a
-    // string everywhere, so the sequence's own dtype must be numeric.
+    // string everywhere, so the input's own dtype must be numeric (bool, int or float).
     py::object raw;
     try {
-      raw = py::module_::import("numpy").attr("asarray")(t);
+      raw = py::isinstance<py::array>(t) ? py::reinterpret_borrow<py::object>(t)
+                                         : py::module_::import("numpy").attr("asarray")(t);
     } catch (py::error_already_set&) {
     }
     const std::string kind =
         raw ? py::str(raw.attr("dtype").attr("kind")).cast<std::string>() : std::string("O");
     if (kind != "b" && kind != "i" && kind != "u" && kind != "f") {
-      throw py::type_error(std::string(name) + " must be a number or an array of numbers, got a " +
-                           type_name(t) + " that is not all numbers");
+      throw py::type_error(std::string(name) + " must be a number or an array of numbers, got " +
+                           (py::isinstance<py::array>(t)
+                                ? "an array of " + py::str(t.attr("dtype")).cast<std::string>()
+                                : "a " + type_name(t) + " that is not all numbers"));
     }
   }
   py::object converted = as_float64_array(t);

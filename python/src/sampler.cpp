@@ -109,7 +109,12 @@ class FloatBuffer {
 };
 
 double finite_time(py::handle t) {
-  if (PyUnicode_Check(t.ptr()) || PyBytes_Check(t.ptr())) {
+  // A one-element array of strings converts to float as its parsed text would: refused too.
+  const bool text_array =
+      py::isinstance<py::array>(t) &&
+      std::string("biuf").find(py::str(t.attr("dtype").attr("kind")).cast<std::string>()) ==
+          std::string::npos;
+  if (PyUnicode_Check(t.ptr()) || PyBytes_Check(t.ptr()) || text_array) {
     throw py::type_error("t must be a number, got a " + type_name(t));
   }
   const double v = PyFloat_AsDouble(t.ptr());
