@@ -1,4 +1,4 @@
-"""samples/python/bake.py and plot_channels.py, run as a user runs them."""
+"""samples/python/bake.py, plot_channels.py and build_scene.py, run as a user runs them."""
 import csv
 import os
 import subprocess
@@ -20,7 +20,7 @@ def run(script, *args, cwd=None):
 
 
 def test_help():
-    for script in ("bake.py", "plot_channels.py"):
+    for script in ("bake.py", "plot_channels.py", "build_scene.py"):
         done = run(script, "--help")
         assert done.returncode == 0 and "usage:" in done.stdout
 
@@ -65,3 +65,21 @@ def test_plot_writes_a_png(tmp_path):
     assert done.returncode == 0, done.stderr
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert run("plot_channels.py", WALK, "--channels", "nope", "-o", out).returncode == 2
+
+
+def test_build_scene_saves_exports_and_draws(tmp_path):
+    done = run("build_scene.py", "-o", tmp_path / "arm")
+    assert done.returncode == 0, done.stderr
+    scene = animcurve.load(tmp_path / "arm.json")
+    assert list(scene.tracks) == ["arm.translate"]
+    assert (scene.duration, scene.fps, scene.loop) == (2.0, 24, True)
+    # The script's edited key and the points it set, read back from the saved file.
+    assert scene["hand.rotate_x"](0.8) == 35.0
+    assert scene["arm.rotate_z"](0.5) == 45.0
+    np.testing.assert_array_equal(scene.eval([1.0], channels=["arm.translate"])[0],
+                                  [0, 1.2, 0.1])
+    assert (tmp_path / "arm.glb").read_bytes()[:4] == b"glTF"
+    back = animcurve.import_file(tmp_path / "arm.glb")
+    assert "arm.translation" in back.tracks
+    svg = (tmp_path / "arm.svg").read_text(encoding="utf-8")
+    assert svg.lstrip().startswith(("<?xml", "<svg")) and "hand.rotate_x" in svg
