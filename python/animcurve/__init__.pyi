@@ -1,6 +1,7 @@
 """Type stubs of the animcurve Python package (the C++ extension animcurve._animcurve)."""
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from os import PathLike
+from contextlib import AbstractContextManager
 from typing import Any, Literal, TypedDict, overload
 
 import numpy as np
@@ -79,6 +80,10 @@ class Channel:
     def points(self) -> npt.NDArray[np.float64]:
         """The control points as used, shape (n, 2)."""
     @overload
+    def __call__(self, t: float) -> float: ...
+    @overload
+    def __call__(self, t: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+    @overload
     def value(self, t: float) -> float: ...
     @overload
     def value(self, t: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
@@ -96,44 +101,79 @@ class Channel:
     def from_keys(keys: Iterable[Mapping[str, Any]], **options: Any) -> Channel:
         """Options: name, wrap, pre, post, smoothing, regression, period, fps, time."""
 
-class Scene:
-    """A scene loaded by load() or loads(), its channels built."""
+class ChannelMap(Mapping[str, Channel]):
+    """A scene's channels by name, read-only, in file order; KeyError says "did you mean"."""
+    def __getitem__(self, name: str) -> Channel: ...
+    def __iter__(self) -> Iterator[str]: ...
+    def __len__(self) -> int: ...
 
-    @property
-    def name(self) -> str: ...
-    @property
-    def duration(self) -> float: ...
-    @property
-    def fps(self) -> float: ...
-    @property
-    def loop(self) -> bool: ...
+class Scene:
+    """A scene: its timing and its channels, built. Loaded by load() or loads(), or made empty
+    by Scene(...) and filled by add_channel(). A mapping of channel name → Channel. Every edit
+    is validated by the loader and the builder: SceneError, the scene unchanged, when
+    invalid."""
+
+    def __init__(self, duration: float = 1.0, fps: float = 30.0, loop: bool = False,
+                 name: str = "", extras: Any = None) -> None: ...
+    name: str
+    duration: float
+    fps: float
+    loop: bool
+    extras: Any
     @property
     def version(self) -> int: ...
     @property
     def file(self) -> str: ...
     @property
-    def extras(self) -> Any: ...
-    @property
-    def channels(self) -> Mapping[str, Channel]:
+    def channels(self) -> ChannelMap:
         """Channel name → Channel, read-only, in file order; a vector or quaternion track
         appears as its component channels NAME.x, NAME.y, …"""
     @property
     def tracks(self) -> Mapping[str, dict[str, Any]]:
         """Track name → {"type": "vec2" | "vec3" | "vec4" | "quat", "channels": its component
         channel names}, read-only, in file order."""
+    def __len__(self) -> int: ...
+    def __iter__(self) -> Iterator[str]: ...
+    def __contains__(self, name: object) -> bool: ...
+    def __getitem__(self, name: str) -> Channel: ...
+    def __copy__(self) -> Scene: ...
+    def __deepcopy__(self, memo: dict[int, Any]) -> Scene: ...
     def frames(self, fps: float | None = None, start: float = 0.0,
                end: float | None = None) -> npt.NDArray[np.float64]:
         """The frame times start + k/fps from start to end, both included (end when it lies on
         a frame within a rounding tolerance of a thousandth of a frame), as `animcurve eval`
         lists them; fps defaults to the scene's, end to its duration."""
+    @overload
     def eval(self, times: npt.ArrayLike | None = None,
              channels: str | Iterable[str] | None = None,
-             runtime: bool = False) -> npt.NDArray[np.float64]:
+             runtime: bool = False, labels: Literal[False] = False) -> npt.NDArray[np.float64]:
         """(len(times), channels) float64: exact doubles, or with runtime=True the float
         Sampler's values widened exactly to float64. channels names channels or tracks (a
         track gives its components); a quaternion track's components come out normalised."""
+    @overload
+    def eval(self, times: npt.ArrayLike | None = None,
+             channels: str | Iterable[str] | None = None,
+             runtime: bool = False, *, labels: Literal[True]) -> Any: ...
+    def eval_table(self, times: npt.ArrayLike | None = None,
+                   channels: str | Iterable[str] | None = None, runtime: bool = False) -> Any:
+        """Labelled columns: a pandas DataFrame (index "t") when pandas is installed, else a
+        structured NumPy array with fields "t" and the channel names."""
     def to_json(self) -> str: ...
+    def to_dict(self) -> dict[str, Any]:
+        """The scene's file form (every option explicit), a new dict."""
     def save(self, path: str | PathLike[str]) -> None: ...
+    def channel_spec(self, name: str) -> dict[str, Any]:
+        """The channel or track as the file writes it: a new dict to change and give to
+        set_channel()."""
+    def set_channel(self, name: str, spec: Mapping[str, Any]) -> None: ...
+    def add_channel(self, name: str, spec: Mapping[str, Any] | None = None, *,
+                    index: int | None = None, **fields: Any) -> Channel:
+        """fields: curve, points, keys, type ('vec2', 'vec3', 'vec4', 'quat'), wrap, pre,
+        post, tension, slopes, smoothing, regression, time."""
+    def remove_channel(self, name: str) -> None: ...
+    def rename_channel(self, name: str, new_name: str) -> None: ...
+    def edit(self) -> AbstractContextManager[dict[str, Any]]:
+        """with scene.edit() as data: change to_dict() in place; written back on leaving."""
 
 class Cursor:
     """A playback's state for a Sampler (one per playback and per thread)."""
@@ -223,4 +263,17 @@ class CheckReport(TypedDict):
 
 def load(path: str | PathLike[str]) -> Scene: ...
 def loads(text: str | bytes, file: str = "<string>") -> Scene: ...
-def check(scene: Scene, loop: bool | None = None, strict: bool = False) -> CheckReport: ...
+def check(scene: Scene | str | PathLike[str], loop: bool | None = None,
+          strict: bool = False) -> CheckReport: ...
+def import_file(path: str | PathLike[str], animation: str = "") -> Scene:
+    """One animation of a glTF 2.0 file (.gltf or .glb) as a scene of tracks NODE.PATH."""
+def export(scene: Scene, path: str | PathLike[str], tolerance: float = 1e-05,
+           rotation_order: str = "xyz") -> list[str]:
+    """glTF 2.0, .glb or .gltf by the extension; returns the node properties written."""
+def plot(scene: Scene, path: str | PathLike[str], channels: str | Sequence[str] | None = None,
+         start: float | None = None, end: float | None = None, width: int = 900,
+         height: int = 0, title: str = "", overlay: bool = False) -> None:
+    """An SVG file, as `animcurve plot` draws it."""
+def view(scene: Scene, path: str | PathLike[str], channels: str | Sequence[str] | None = None,
+         start: float | None = None, end: float | None = None, title: str = "") -> None:
+    """The interactive HTML view, as `animcurve view` writes it."""
