@@ -105,10 +105,8 @@ def _entry_index(self, data, name):
         if name in info["channels"]:
             raise KeyError(f"'{name}' is a component of the track '{track}': edit the track "
                            f"'{track}' (its key values are {info['type']} lists)")
-    if name in self.tracks:  # pragma: no cover - tracks are entries of the file form
-        raise KeyError(name)
-    self[name]  # raises KeyError with the library's "did you mean"
-    raise KeyError(name)  # pragma: no cover
+    self[name]  # not a channel either: KeyError with the library's "did you mean"
+    raise KeyError(name)  # a channel of the scene is always an entry or a track's component
 
 
 def _channel_spec(self, name):
