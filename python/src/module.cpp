@@ -64,6 +64,24 @@ py::object as_float64_array(py::handle t) {
 Times array_times(py::handle t, const char* name) {
   Times out;
   out.scalar = false;
+  {
+    // np.asarray(["0.5"], dtype=float64) would parse the strings: a number is refused as a
+    // string everywhere, so the input's own dtype must be numeric (bool, int or float).
+    py::object raw;
+    try {
+      raw = py::isinstance<py::array>(t) ? py::reinterpret_borrow<py::object>(t)
+                                         : py::module_::import("numpy").attr("asarray")(t);
+    } catch (py::error_already_set&) {
+    }
+    const std::string kind =
+        raw ? py::str(raw.attr("dtype").attr("kind")).cast<std::string>() : std::string("O");
+    if (kind != "b" && kind != "i" && kind != "u" && kind != "f") {
+      throw py::type_error(std::string(name) + " must be a number or an array of numbers, got " +
+                           (py::isinstance<py::array>(t)
+                                ? "an array of " + py::str(t.attr("dtype")).cast<std::string>()
+                                : "a " + type_name(t) + " that is not all numbers"));
+    }
+  }
   py::object converted = as_float64_array(t);
   if (!converted) {
     throw py::type_error(std::string(name) + " must be a number or an array of numbers, got " +
@@ -259,7 +277,7 @@ PyChannel build_in_code(ojson channel, const py::kwargs& options, const std::str
 
 // f(channel, t) over a float or an array of times: a float, or an array of their shape.
 template <class F>
-py::object map_times(const Channel& c, py::handle t, F f) {
+FloatOrArray map_times(const Channel& c, py::handle t, F f) {
   Times times = to_times(t, "t");
   if (times.scalar) return py::float_(f(c, times.value));
   std::vector<py::ssize_t> shape(times.array.shape(), times.array.shape() + times.array.ndim());
@@ -286,18 +304,57 @@ py::array_t<double> points_array(std::span<const glm::dvec2> points) {
 
 // --- Scenes ---------------------------------------------------------------------------------
 
-std::shared_ptr<PyScene> make_scene(SceneLoad load, const std::string& file) {
+// Loads and builds into `s`, which is left as it was when the scene has errors.
+void assign_scene(PyScene& s, SceneLoad load, const std::string& file) {
   if (!load.ok()) throw SceneErrors(std::move(load.errors));
   SceneChannels built = build_channels(*load.scene, file);
   if (!built.ok()) throw SceneErrors(std::move(built.errors));
+  s.scene = std::move(*load.scene);
+  s.file = file;
+  s.channels = std::make_shared<const std::vector<Channel>>(std::move(built.channels));
+  s.mapping = py::object();
+  s.sampler.reset();
+}
+
+std::shared_ptr<PyScene> make_scene(SceneLoad load, const std::string& file) {
   auto s = std::make_shared<PyScene>();
-  s->scene = std::move(*load.scene);
-  s->file = file;
-  s->channels = std::make_shared<const std::vector<Channel>>(std::move(built.channels));
+  assign_scene(*s, std::move(load), file);
   return s;
 }
 
-std::shared_ptr<PyScene> load_path(py::handle path) {
+// A new empty scene, validated by the loader like a file's header.
+std::shared_ptr<PyScene> new_scene(const Number& duration, const Number& fps, bool loop,
+                                   const std::string& name, const JsonArg& extras) {
+  const std::string file = "<Scene>";
+  std::vector<SceneError> errors;
+  ojson scene = ojson::object();
+  scene["animcurve"] = 1;
+  scene["name"] = name;
+  scene["duration"] = to_json(duration, "/duration", file, errors);
+  scene["fps"] = to_json(fps, "/fps", file, errors);
+  scene["loop"] = loop;
+  if (!extras.is_none()) scene["extras"] = to_json(extras, "/extras", file, errors);
+  scene["channels"] = ojson::array();
+  if (!errors.empty()) throw SceneErrors(std::move(errors));
+  return make_scene(
+      load_scene_text(scene.dump(-1, ' ', false, ojson::error_handler_t::replace), file), file);
+}
+
+ChannelObject scene_item(PyScene& s, const NameArg& name) {
+  if (!PyUnicode_Check(name.ptr())) {
+    throw py::type_error("a scene's channels are named by str, got a " + type_name(name));
+  }
+  const std::string n = name.cast<std::string>();
+  const std::optional<std::size_t> i = find_channel(*s.channels, n);
+  if (!i) throw py::key_error(unknown_channel_message(*s.channels, n));
+  // One Channel object per channel while the scene is unchanged: scene[n] is scene[n].
+  if (!s.mapping) s.mapping = py::dict();
+  py::dict cache = py::reinterpret_borrow<py::dict>(s.mapping);
+  if (!cache.contains(name)) cache[name] = py::cast(s.channel(*i));
+  return cache[name];
+}
+
+std::shared_ptr<PyScene> load_path(const PathArg& path) {
   const std::string p = py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
   SceneLoad load;
   {
@@ -307,7 +364,7 @@ std::shared_ptr<PyScene> load_path(py::handle path) {
   return make_scene(std::move(load), file_label(p));
 }
 
-std::shared_ptr<PyScene> load_text(py::handle text, const std::string& file) {
+std::shared_ptr<PyScene> load_text(const TextArg& text, const std::string& file) {
   std::string t;
   if (PyBytes_Check(text.ptr())) {
     t = text.cast<std::string>();
@@ -421,7 +478,8 @@ void fill_values(const PyScene& s, const double* t, std::size_t count,
   }
 }
 
-py::array_t<double> eval_scene(PyScene& s, py::handle times_arg, py::handle names, bool runtime) {
+py::array_t<double> eval_scene(PyScene& s, const TimeList& times_arg, const NamesArg& names,
+                               bool runtime) {
   std::vector<double> frames;
   Times times;
   if (times_arg.is_none()) {
@@ -554,7 +612,7 @@ PYBIND11_MODULE(_animcurve, m) {
           "The control points as used (repaired handles, no dropped closing key), (n, 2).")
       .def(
           "value",
-          [](const ap::PyChannel& c, py::handle t) {
+          [](const ap::PyChannel& c, const ap::FloatOrArray& t) {
             return ap::map_times(*c, t, [](const Channel& ch, double x) { return ch.value(x); });
           },
           arg("t"),
@@ -562,7 +620,7 @@ PYBIND11_MODULE(_animcurve, m) {
           "NaN or infinite times raise ValueError.")
       .def(
           "derivative",
-          [](const ap::PyChannel& c, py::handle t, int order) {
+          [](const ap::PyChannel& c, const ap::FloatOrArray& t, int order) {
             if (order == 1) {
               return ap::map_times(
                   *c, t, [](const Channel& ch, double x) { return ch.evaluate(x).slope; });
@@ -577,9 +635,15 @@ PYBIND11_MODULE(_animcurve, m) {
           arg("t"), arg("order") = 1,
           "dθ/dt (order=1) or d²θ/dt² (order=2) at t, right limits at joints; ±inf at a "
           "vertical tangent, never NaN.")
+      .def(
+          "__call__",
+          [](const ap::PyChannel& c, const ap::FloatOrArray& t) {
+            return ap::map_times(*c, t, [](const Channel& ch, double x) { return ch.value(x); });
+          },
+          arg("t"), "The same as value(t).")
       .def_static(
           "from_points",
-          [](py::handle curve, py::handle points, const py::kwargs& options) {
+          [](const ap::NameArg& curve, const ap::PointsArg& points, const py::kwargs& options) {
             const std::string file = "<from_points>";
             std::vector<SceneError> errors;
             ap::ojson channel = ap::ojson::object();
@@ -596,7 +660,7 @@ PYBIND11_MODULE(_animcurve, m) {
           "loader's messages, pointers relative to the channel ('/points/2').")
       .def_static(
           "from_keys",
-          [](py::handle keys, const py::kwargs& options) {
+          [](const ap::KeysArg& keys, const py::kwargs& options) {
             const std::string file = "<from_keys>";
             std::vector<SceneError> errors;
             ap::ojson channel = ap::ojson::object();
@@ -617,7 +681,12 @@ PYBIND11_MODULE(_animcurve, m) {
       });
 
   py::class_<ap::PyScene, std::shared_ptr<ap::PyScene>>(
-      m, "Scene", "A scene loaded by load() or loads(), its channels built.")
+      m, "Scene",
+      "A scene: its timing and its channels, built. Loaded by load() or loads(), or made empty "
+      "by Scene(duration, fps, loop, name, extras) and filled by add_channel().")
+      .def(py::init(&ap::new_scene), arg("duration") = 1.0, arg("fps") = 30.0, arg("loop") = false,
+           arg("name") = "", arg("extras") = py::none(),
+           "An empty scene; raises SceneError for a duration or fps the format refuses.")
       .def_property_readonly("name", [](const ap::PyScene& s) { return s.scene.name; })
       .def_property_readonly("duration", [](const ap::PyScene& s) { return s.scene.duration; })
       .def_property_readonly("fps", [](const ap::PyScene& s) { return s.scene.fps; })
@@ -631,20 +700,6 @@ PYBIND11_MODULE(_animcurve, m) {
                                if (s.scene.extras.empty()) return py::object(py::none());
                                return ap::json_to_python(nlohmann::json::parse(s.scene.extras));
                              })
-      .def_property_readonly(
-          "channels",
-          [](ap::PyScene& s) {
-            if (!s.mapping) {
-              py::dict d;
-              for (std::size_t i = 0; i < s.channels->size(); ++i) {
-                d[py::str((*s.channels)[i].name())] = py::cast(s.channel(i));
-              }
-              s.mapping = py::module_::import("types").attr("MappingProxyType")(d);
-            }
-            return s.mapping;
-          },
-          "Channel name → Channel, read-only, in file order. A vector or quaternion track "
-          "appears as its component channels NAME.x, NAME.y, … (see tracks).")
       .def_property_readonly(
           "tracks",
           [](const ap::PyScene& s) {
@@ -687,7 +742,7 @@ PYBIND11_MODULE(_animcurve, m) {
           "The scene as JSON text (save_scene): every member explicit; loads() gives it back.")
       .def(
           "save",
-          [](const ap::PyScene& s, py::handle path) {
+          [](const ap::PyScene& s, const ap::PathArg& path) {
             const std::string text = animcurve::save_scene(s.scene);
             py::object f = py::module_::import("builtins")
                                .attr("open")(path, "w", py::arg("encoding") = "utf-8");
@@ -700,6 +755,57 @@ PYBIND11_MODULE(_animcurve, m) {
             f.attr("close")();
           },
           arg("path"), "Writes to_json() to a file.")
+      .def(
+          "_assign",
+          [](ap::PyScene& s, const ap::JsonArg& data) {
+            std::vector<SceneError> errors;
+            const ap::ojson scene = ap::to_json(data, "", s.file, errors);
+            if (!errors.empty()) throw ap::SceneErrors(std::move(errors));
+            ap::assign_scene(
+                s,
+                animcurve::load_scene_text(
+                    scene.dump(-1, ' ', false, ap::ojson::error_handler_t::replace), s.file),
+                s.file);
+          },
+          arg("data"),
+          "Replaces the scene by its file form `data` (the dict to_dict() gives), validated by "
+          "the loader and the channel builder; raises SceneError and leaves the scene as it "
+          "was when it is invalid.")
+      .def("__len__", [](const ap::PyScene& s) { return s.channels->size(); })
+      .def(
+          "__iter__",
+          [](const ap::PyScene& s) {
+            py::list names;
+            for (const Channel& c : *s.channels) names.append(c.name());
+            return py::iter(names);
+          },
+          "The channel names, in file order.")
+      .def(
+          "__contains__",
+          [](const ap::PyScene& s, const ap::NameArg& name) {
+            return PyUnicode_Check(name.ptr()) &&
+                   animcurve::find_channel(*s.channels, name.cast<std::string>()).has_value();
+          },
+          arg("name"))
+      .def("__getitem__", &ap::scene_item, arg("name"),
+           "The channel of that name; KeyError says which names come close.")
+      .def("__copy__", [](const ap::PyScene& s) { return std::make_shared<ap::PyScene>(s); })
+      .def(
+          "__deepcopy__",
+          [](const ap::PyScene& s, const ap::JsonArg& /*memo*/) {
+            return std::make_shared<ap::PyScene>(s);
+          },
+          arg("memo"))
+      .def(py::pickle(
+          [](const ap::PyScene& s) {
+            return py::make_tuple(animcurve::save_scene(s.scene), s.file);
+          },
+          [](const py::tuple& state) {
+            if (state.size() != 2) throw std::runtime_error("invalid Scene state");
+            const std::string file = state[1].cast<std::string>();
+            return ap::make_scene(animcurve::load_scene_text(state[0].cast<std::string>(), file),
+                                  file);
+          }))
       .def("__repr__", [](const ap::PyScene& s) {
         return "<animcurve.Scene " + py::repr(py::str(s.scene.name)).cast<std::string>() + ": " +
                std::to_string(s.channels->size()) + " channels, duration " +
@@ -712,11 +818,36 @@ PYBIND11_MODULE(_animcurve, m) {
         "Loads a scene file (str or os.PathLike; '-' is standard input) and builds its "
         "channels. Raises SceneError.");
   m.def(
-      "loads", [](py::handle text, const std::string& file) { return ap::load_text(text, file); },
+      "import_file",
+      [](const ap::PathArg& path, const std::string& animation) {
+        const std::string p =
+            py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
+        animcurve::GltfOptions gltf;
+        gltf.animation = animation;
+        animcurve::SceneLoad load;
+        {
+          py::gil_scoped_release release;
+          load = animcurve::load_scene_file(p, animcurve::LoadLimits{}, gltf);
+        }
+        if (load.ok() && load.animations.empty()) {
+          throw py::value_error(animcurve::file_label(p) +
+                                ": is an animcurve scene, not a glTF file: import_file reads "
+                                ".gltf and .glb files (load() reads a scene file)");
+        }
+        return ap::make_scene(std::move(load), animcurve::file_label(p));
+      },
+      arg("path"), arg("animation") = "",
+      "One animation of a glTF 2.0 file (.gltf or .glb) as a scene of tracks NODE.PATH, as "
+      "`animcurve import` reads it; animation is its name or index ('' for the first). Raises "
+      "SceneError with the glTF file's JSON pointers.");
+  m.def(
+      "loads",
+      [](const ap::TextArg& text, const std::string& file) { return ap::load_text(text, file); },
       arg("text"), arg("file") = "<string>",
       "Loads a scene from its JSON text (str or bytes); `file` names it in errors. Raises "
       "SceneError.");
 
   ap::bind_sampler(m);
   ap::bind_check(m);
+  ap::bind_files(m);
 }

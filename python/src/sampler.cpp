@@ -27,6 +27,7 @@ struct PySampler {
 struct PyCursor {
   SamplerCursor cursor;
   bool busy = false;
+  std::size_t channels = 0;  // of the sampler that made it, for repr
 };
 
 class CursorUse {
@@ -108,7 +109,12 @@ class FloatBuffer {
 };
 
 double finite_time(py::handle t) {
-  if (PyUnicode_Check(t.ptr()) || PyBytes_Check(t.ptr())) {
+  // A one-element array of strings converts to float as its parsed text would: refused too.
+  const bool text_array =
+      py::isinstance<py::array>(t) &&
+      std::string("biuf").find(py::str(t.attr("dtype").attr("kind")).cast<std::string>()) ==
+          std::string::npos;
+  if (PyUnicode_Check(t.ptr()) || PyBytes_Check(t.ptr()) || text_array) {
     throw py::type_error("t must be a number, got a " + type_name(t));
   }
   const double v = PyFloat_AsDouble(t.ptr());
@@ -130,7 +136,7 @@ SamplerKernel kernel_named(const std::string& name) {
                         "'");
 }
 
-std::unique_ptr<PySampler> make_sampler(py::handle source, double tolerance,
+std::unique_ptr<PySampler> make_sampler(const SamplerSource& source, double tolerance,
                                         const std::string& kernel) {
   const SamplerSettings settings{tolerance, kernel_named(kernel)};
   auto out = std::make_unique<PySampler>();
@@ -177,7 +183,8 @@ std::unique_ptr<PySampler> make_sampler(py::handle source, double tolerance,
   return out;
 }
 
-py::object sample(const PySampler& s, py::handle t_arg, PyCursor& cursor, py::handle out) {
+FloatOrArray sample(const PySampler& s, const FloatOrArray& t_arg, PyCursor& cursor,
+                    const OutArray& out) {
   const double t = finite_time(t_arg);
   const std::size_t count = s.sampler->channel_count();
   py::object target = out.is_none()
@@ -192,8 +199,8 @@ py::object sample(const PySampler& s, py::handle t_arg, PyCursor& cursor, py::ha
   return target;
 }
 
-py::object sample_frames(const PySampler& s, py::handle times_arg, PyCursor& cursor,
-                         py::handle out) {
+OutArray sample_frames(const PySampler& s, const TimeList& times_arg, PyCursor& cursor,
+                       const OutArray& out) {
   const Times times = to_time_list(times_arg, "times");
   const std::size_t count = s.sampler->channel_count();
   const std::size_t frames = times.size();
@@ -213,7 +220,7 @@ py::object sample_frames(const PySampler& s, py::handle times_arg, PyCursor& cur
 
 // Sampler.load: a baked blob (animcurve bake, Sampler.save) from bytes or a file path. A refused
 // blob raises ValueError with load's reason.
-std::unique_ptr<PySampler> load_sampler(py::handle source, const std::string& kernel) {
+std::unique_ptr<PySampler> load_sampler(const BlobSource& source, const std::string& kernel) {
   std::vector<std::byte> bytes;
   std::string label = "<bytes>";
   if (py::isinstance<py::bytes>(source) || py::isinstance<py::bytearray>(source) ||
@@ -256,7 +263,11 @@ void bind_sampler(py::module_& m) {
                        "A playback's state for a Sampler: one per playback and per thread. A "
                        "cursor made by another sampler is accepted and rebuilt on first use "
                        "(it can never make a sample wrong); sharing one cursor between threads "
-                       "at the same time raises RuntimeError.");
+                       "at the same time raises RuntimeError.")
+      .def("__repr__", [](const PyCursor& c) {
+        return "<animcurve.Cursor: playback state of a sampler of " + std::to_string(c.channels) +
+               " channels" + (c.busy ? ", in use" : "") + ">";
+      });
 
   py::class_<PySampler>(
       m, "Sampler",
@@ -312,6 +323,7 @@ void bind_sampler(py::module_& m) {
           [](const PySampler& s) {
             auto c = std::make_unique<PyCursor>();
             c->cursor = s.sampler->make_cursor();
+            c->channels = s.sampler->channel_count();
             return c;
           },
           "A new playback cursor.")
