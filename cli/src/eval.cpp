@@ -206,8 +206,8 @@ int run_eval(const EvalOptions& o) {
   // refused at once.
   static constexpr std::string_view kCsv[] = {".csv"}, kJson[] = {".json"};
   static constexpr OutputFormat kFormats[] = {{"csv", "CSV", kCsv}, {"json", "JSON", kJson}};
-  const std::optional<std::string_view> format =
-      choose_output_format("eval", o.output, kFormats, o.format_given ? o.format : "");
+  const std::optional<std::string_view> format = choose_output_format(
+      "eval", o.output, kFormats, o.format_given ? std::string_view(o.format) : std::string_view());
   if (!format) return kExitInvalid;
   const bool json = *format == "json";
   Output out;
