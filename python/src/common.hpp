@@ -67,6 +67,11 @@ Times to_time_list(py::handle t, const char* name);
 // A Python type's name, for messages.
 std::string type_name(py::handle h);
 
+// The indices of the scene's channels that `names` names (None: all; a str or an iterable of
+// str), a track's name standing for its components in order; KeyError with "did you mean" for
+// an unknown name, TypeError for a name that is not a str.
+std::vector<std::size_t> pick_channels(const PyScene& s, py::handle names);
+
 void bind_check(py::module_& m);
 void bind_sampler(py::module_& m);
 void bind_files(py::module_& m);

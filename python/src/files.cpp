@@ -35,35 +35,10 @@ void write_file(const std::string& path, const std::string& bytes) {
   }
 }
 
-// The scene's channels named by `names` (None: all), tracks standing for their components.
+// The scene's channels named by `names` (pick_channels' rule), as copies for the writers.
 std::vector<Channel> picked_channels(const PyScene& s, py::handle names) {
-  if (names.is_none()) return *s.channels;
   std::vector<Channel> out;
-  std::vector<std::string> wanted;
-  if (PyUnicode_Check(names.ptr())) {
-    wanted.push_back(names.cast<std::string>());
-  } else {
-    for (py::handle n : py::iter(names)) {
-      if (!PyUnicode_Check(n.ptr())) {
-        throw py::type_error("channels must be channel names (str), got a " + type_name(n));
-      }
-      wanted.push_back(n.cast<std::string>());
-    }
-  }
-  for (const std::string& name : wanted) {
-    if (const std::optional<std::size_t> i = find_channel(*s.channels, name)) {
-      out.push_back((*s.channels)[*i]);
-      continue;
-    }
-    const Track* track = nullptr;
-    for (const Track& t : s.scene.tracks) {
-      if (t.name == name) track = &t;
-    }
-    if (track == nullptr) throw py::key_error(unknown_channel_message(*s.channels, name));
-    for (std::size_t c = 0; c < component_count(track->type); ++c) {
-      out.push_back((*s.channels)[track->first + c]);
-    }
-  }
+  for (std::size_t i : pick_channels(s, names)) out.push_back((*s.channels)[i]);
   return out;
 }
 

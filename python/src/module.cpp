@@ -396,6 +396,8 @@ std::vector<double> frames_of(double start, double end, double fps) {
   return frame_times(start, end, fps);
 }
 
+}  // namespace
+
 std::vector<std::size_t> pick_channels(const PyScene& s, py::handle names) {
   const std::vector<Channel>& channels = *s.channels;
   std::vector<std::size_t> picked;
@@ -429,6 +431,8 @@ std::vector<std::size_t> pick_channels(const PyScene& s, py::handle names) {
   }
   return picked;
 }
+
+namespace {
 
 // The quaternion track each picked channel belongs to (nullptr for the others): its values are
 // the track's, normalised (docs/channels.md, "Tracks"), as `animcurve eval` prints them.
