@@ -92,12 +92,12 @@ class ChannelBuilder {
   ChannelBuild run() {
     ChannelBuild out;
     if (spec_.key_form()) return run_keys(out);
-    validate_options();
+    validate_points();
     if (!errors_.empty()) return fail(out);
     pts_ = spec_.points;
-    if (spec_.wrap) drop_closing_key();
+    if (spec_.wrap && closing_key(authoring_keys())) drop_closing_point();
     if (!errors_.empty()) return fail(out);
-    check_keys();
+    check_times(authoring_keys());
     if (!errors_.empty()) return fail(out);
 
     c_.name_ = spec_.name;
@@ -194,9 +194,9 @@ class ChannelBuilder {
     validate_keys();
     if (!errors_.empty()) return fail(out);
     keys_ = spec_.keys;
-    if (spec_.wrap) drop_closing_key_form();
+    if (spec_.wrap && closing_key(authoring_keys())) drop_closing_key();
     if (!errors_.empty()) return fail(out);
-    check_key_times();
+    check_times(authoring_keys());
     if (!errors_.empty()) return fail(out);
 
     c_.name_ = spec_.name;
@@ -269,6 +269,26 @@ class ChannelBuilder {
     }
   }
 
+  bool finite_number(const std::string& where, const char* what, double x) {
+    if (std::isfinite(x)) return true;
+    error(ErrorKind::range, where,
+          std::string(what) + " = " + number(x) + " is not a finite number");
+    return false;
+  }
+  // An input coordinate (a key's or point's t or value): finite and within the domain.
+  void input(const std::string& where, const char* what, double x) {
+    if (finite_number(where, what, x)) in_domain(where, what, x);
+  }
+  // Wrapping's period, for both authoring forms.
+  void validate_wrap() {
+    if (spec_.wrap && !(std::isfinite(spec_.period) && spec_.period > 0.0)) {
+      error(
+          ErrorKind::range, "/wrap",
+          "wrapping needs a finite period (the animation length) > 0, got " + number(spec_.period));
+    }
+    period_in_domain();
+  }
+
   // Every built control coordinate finite and within ±kMaxBuilt: given slopes or handle widths
   // that are too steep for the key spacing (slope × spacing) would overflow the evaluation.
   void check_built_range() {
@@ -298,27 +318,17 @@ class ChannelBuilder {
     if (!(std::isfinite(spec_.fps) && spec_.fps > 0.0)) {
       error(ErrorKind::range, "", "fps = " + number(spec_.fps) + " must be a finite number > 0");
     }
-    if (spec_.wrap && !(std::isfinite(spec_.period) && spec_.period > 0.0)) {
-      error(
-          ErrorKind::range, "/wrap",
-          "wrapping needs a finite period (the animation length) > 0, got " + number(spec_.period));
-    }
-    period_in_domain();
+    validate_wrap();
     for (std::size_t i = 0; i < spec_.keys.size(); ++i) {
       const Key& k = spec_.keys[i];
       const std::string at = pointer("keys", i);
       auto finite = [&](const char* member, double x) {
-        if (!std::isfinite(x)) {
-          error(ErrorKind::range, at + "/" + member,
-                std::string(member) + " = " + number(x) + " is not a finite number");
-          return false;
-        }
-        return true;
+        return finite_number(at + "/" + member, member, x);
       };
-      if (finite("t", k.t)) in_domain(at + "/t", "t", k.t);
-      if (finite("v", k.v)) in_domain(at + "/v", "v", k.v);
+      input(at + "/t", "t", k.t);
+      input(at + "/v", "v", k.v);
       if (k.v_in) {
-        if (finite("v_in", *k.v_in)) in_domain(at + "/v_in", "v_in", *k.v_in);
+        input(at + "/v_in", "v_in", *k.v_in);
         if (i == 0 && !spec_.wrap) {
           error(ErrorKind::conflict, at + "/v_in",
                 "the first key of a channel that does not wrap has no segment "
@@ -361,50 +371,83 @@ class ChannelBuilder {
     }
   }
 
-  // A wrapped channel's last key at exactly t0 + L is the closing key: same value → dropped.
-  void drop_closing_key_form() {
-    if (keys_.size() < 2) return;
+  // The keys as the order and closing-key rules see them, whatever the authoring form: a
+  // key-form channel's keys, a point-form channel's points that are keys (key_indices), each
+  // with where its t and value are in the spec.
+  struct AuthoringKey {
+    double t, v;
+    std::string at_t, at_v;
+  };
+  std::vector<AuthoringKey> authoring_keys() const {
+    std::vector<AuthoringKey> keys;
+    if (spec_.key_form()) {
+      for (std::size_t i = 0; i < keys_.size(); ++i) {
+        const std::string at = pointer("keys", i);
+        keys.push_back({keys_[i].t, keys_[i].v, at + "/t", at + "/v"});
+      }
+    } else {
+      for (std::size_t i : key_indices()) {
+        keys.push_back({pts_[i].x, pts_[i].y, pointer("points", i), pointer("points", i)});
+      }
+    }
+    return keys;
+  }
+  const char* value_symbol() const { return spec_.key_form() ? "v" : "θ"; }
+
+  // A wrapped channel's last key at exactly t0 + L is the closing key (docs/channels.md,
+  // "Wrapping"): true when it repeats the first value and is to be dropped, an error when it
+  // does not.
+  bool closing_key(const std::vector<AuthoringKey>& keys) {
+    if (keys.size() < 2) return false;
     const double L = spec_.period;
-    const Key& first = keys_.front();
-    const Key& last = keys_.back();
+    const AuthoringKey& first = keys.front();
+    const AuthoringKey& last = keys.back();
     const double scale = std::max({1.0, std::abs(first.t), std::abs(L)});
-    if (std::abs(last.t - (first.t + L)) > 1e-12 * scale) return;
-    const std::size_t n = keys_.size() - 1;
+    if (std::abs(last.t - (first.t + L)) > 1e-12 * scale) return false;
     const double vscale = std::max({1.0, std::abs(first.v), std::abs(last.v)});
     if (std::abs(last.v - first.v) > 1e-12 * vscale) {
-      error(ErrorKind::mismatch, pointer("keys", n) + "/v",
-            "the closing key at t = " + number(last.t) + " (first t + duration) has v = " +
-                number(last.v) + " but the first key has v = " + number(first.v) +
+      const std::string v = value_symbol();
+      error(ErrorKind::mismatch, last.at_v,
+            "the closing key at t = " + number(last.t) + " (first t + duration) has " + v + " = " +
+                number(last.v) + " but the first key has " + v + " = " + number(first.v) +
                 "; a wrapped channel's closing key must repeat the first value");
-      return;
+      return false;
     }
     c_.dropped_closing_key_ = dvec2{last.t, last.v};
-    // What arrives at the closing key arrives at the first key of the next period.
-    Key closing = last;
+    return true;
+  }
+
+  // The closing key's in side is the first key's in side of the next period.
+  void drop_closing_key() {
+    const Key closing = keys_.back();
     keys_.pop_back();
-    // The closing key's in side is the first key's in side of the next period.
     if (closing.v_in) keys_.front().v_in = closing.v_in;
     keys_.front().in = closing.in;
   }
 
-  void check_key_times() {
-    for (std::size_t k = 1; k < keys_.size(); ++k) {
-      if (!(keys_[k].t > keys_[k - 1].t)) {
-        error(ErrorKind::order, pointer("keys", k) + "/t",
-              "t = " + number(keys_[k].t) + " is not after the previous key's t = " +
-                  number(keys_[k - 1].t) + "; keys must have strictly increasing t" +
-                  (keys_[k].t == keys_[k - 1].t ? resolution_note(keys_[k].t) : ""));
+  // Keys in strictly increasing time; a wrapped channel's within one period of its first.
+  void check_times(const std::vector<AuthoringKey>& keys) {
+    for (std::size_t k = 1; k < keys.size(); ++k) {
+      const double prev = keys[k - 1].t, t = keys[k].t;
+      if (!(t > prev)) {
+        error(ErrorKind::order, keys[k].at_t,
+              "t = " + number(t) + " is not after the previous key's t = " + number(prev) +
+                  "; keys must have strictly increasing t" + (t == prev ? resolution_note(t) : ""));
       }
     }
-    if (spec_.wrap && errors_.empty() && keys_.size() > 1) {
-      const double t0 = keys_.front().t, L = spec_.period;
-      if (!(keys_.back().t - t0 < L)) {
-        error(ErrorKind::order, pointer("keys", keys_.size() - 1) + "/t",
-              "t = " + number(keys_.back().t) +
-                  " is not within one period of the first key (t0 = " + number(t0) +
-                  ", duration = " + number(L) +
+    // Wrapping applies where there are segments: more than one point (a lone key with its
+    // closing handles has one) or key.
+    const std::size_t authored = spec_.key_form() ? keys_.size() : pts_.size();
+    if (spec_.wrap && errors_.empty() && authored > 1) {
+      // A Bézier closing segment's handles may lie anywhere; the keys must fit in one period.
+      const double t0 = keys.front().t, L = spec_.period;
+      const AuthoringKey& last = keys.back();
+      if (!(last.t - t0 < L)) {
+        error(ErrorKind::order, last.at_t,
+              "t = " + number(last.t) + " is not within one period of the first key (t0 = " +
+                  number(t0) + ", duration = " + number(L) +
                   "); a wrapped channel needs t_last − t_first < duration");
-      } else if (std::string why = closing_problem(t0, keys_.back().t, L); !why.empty()) {
+      } else if (std::string why = closing_problem(t0, last.t, L); !why.empty()) {
         error(ErrorKind::range, "/wrap", why);
       }
     }
@@ -507,30 +550,16 @@ class ChannelBuilder {
 
   // --- validation --------------------------------------------------------------------------
 
-  void validate_options() {
+  void validate_points() {
     if (spec_.points.empty())
       error(ErrorKind::missing, "/points", "needs at least one point [t, θ]");
+    validate_wrap();
     for (std::size_t i = 0; i < spec_.points.size(); ++i) {
       for (int k = 0; k < 2; ++k) {
-        const double x = spec_.points[i][k];
-        if (!std::isfinite(x)) {
-          error(ErrorKind::range, pointer("points", i) + "/" + std::to_string(k),
-                std::string(k == 0 ? "t" : "θ") + " = " + number(x) + " is not a finite number");
-        }
+        input(pointer("points", i) + "/" + std::to_string(k), k == 0 ? "t" : "θ",
+              spec_.points[i][k]);
       }
     }
-    if (spec_.wrap && !(std::isfinite(spec_.period) && spec_.period > 0.0)) {
-      error(
-          ErrorKind::range, "/wrap",
-          "wrapping needs a finite period (the animation length) > 0, got " + number(spec_.period));
-    }
-    for (std::size_t i = 0; i < spec_.points.size(); ++i) {
-      for (int k = 0; k < 2; ++k) {
-        in_domain(pointer("points", i) + "/" + std::to_string(k), k == 0 ? "t" : "θ",
-                  spec_.points[i][k]);
-      }
-    }
-    period_in_domain();
     if (spec_.curve == CurveType::catmull_rom && !(spec_.tension >= 0.0 && spec_.tension <= 1.0)) {
       error(ErrorKind::range, "/tension",
             "tension = " + number(spec_.tension) + " is outside 0..1");
@@ -553,28 +582,13 @@ class ChannelBuilder {
     }
   }
 
-  // A wrapped channel's last point at exactly t0 + L is the closing key: same value → dropped.
-  void drop_closing_key() {
-    if (pts_.size() < 2) return;
-    const double L = spec_.period;
-    const dvec2 first = pts_.front(), last = pts_.back();
-    const double scale = std::max({1.0, std::abs(first.x), std::abs(L)});
-    if (std::abs(last.x - (first.x + L)) > 1e-12 * scale) return;
-    const std::size_t n = pts_.size() - 1;
-    const double vscale = std::max({1.0, std::abs(first.y), std::abs(last.y)});
-    if (std::abs(last.y - first.y) > 1e-12 * vscale) {
-      error(ErrorKind::mismatch, pointer("points", n),
-            "the closing key at t = " + number(last.x) + " (first t + duration) has θ = " +
-                number(last.y) + " but the first key has θ = " + number(first.y) +
-                "; a wrapped channel's closing key must repeat the first value");
-      return;
-    }
-    c_.dropped_closing_key_ = last;
+  // A given hermite slope list drops the closing key's entry with it; its in-slope is the first
+  // key's in-slope of the next period.
+  void drop_closing_point() {
     pts_.pop_back();
     if (spec_.curve == CurveType::hermite && spec_.slope_rule == SlopeRule::given &&
         slopes_.empty()) {
       slopes_.assign(spec_.slopes.begin(), spec_.slopes.end() - 1);
-      // The closing key's in-slope is the first key's in-slope of the next period.
       slopes_.front().in = spec_.slopes.back().in;
     }
   }
@@ -594,31 +608,6 @@ class ChannelBuilder {
       for (std::size_t i = last_group_end + 1; i < count; ++i) keys.push_back(i);
     }
     return keys;
-  }
-
-  void check_keys() {
-    const std::vector<std::size_t> keys = key_indices();
-    for (std::size_t k = 1; k < keys.size(); ++k) {
-      const double prev = pts_[keys[k - 1]].x, t = pts_[keys[k]].x;
-      if (!(t > prev)) {
-        error(ErrorKind::order, pointer("points", keys[k]),
-              "t = " + number(t) + " is not after the previous key's t = " + number(prev) +
-                  "; keys must have strictly increasing t" + (t == prev ? resolution_note(t) : ""));
-      }
-    }
-    if (spec_.wrap && errors_.empty() && pts_.size() > 1) {
-      const double t0 = pts_.front().x, L = spec_.period;
-      // Handles of a bezier closing segment may lie anywhere; keys must fit in one period.
-      const std::size_t last = keys.back();
-      if (!(pts_[last].x - t0 < L)) {
-        error(ErrorKind::order, pointer("points", last),
-              "t = " + number(pts_[last].x) + " is not within one period of the first key (t0 = " +
-                  number(t0) + ", duration = " + number(L) +
-                  "); a wrapped channel needs t_last − t_first < duration");
-      } else if (std::string why = closing_problem(t0, pts_[last].x, L); !why.empty()) {
-        error(ErrorKind::range, "/wrap", why);
-      }
-    }
   }
 
   // --- segments per curve type ------------------------------------------------------------

@@ -186,6 +186,25 @@ TEST(ChannelValidation, ClosingKeyOfABezierLoopLeavesTheClosingHandles) {
   EXPECT_EQ(v[3], glm::dvec2(3, 0));
 }
 
+TEST(ChannelValidation, AClosingHandleAtOnePeriodIsAHandleNotAClosingKey) {
+  // Six points of a wrapped Bézier: P3 → P0 + (L, 0) has the closing handles P4 and P5. P5 at
+  // exactly t0 + L with the first value is still a handle (the closing-key rule is for keys):
+  // nothing is dropped and the closing segment ends on the phantom key.
+  ChannelSpec s = spec_of(CurveType::bezier, {{0, 0}, {0.5, 1}, {1, 1}, {1.5, 0}, {2, -1}, {3, 0}});
+  s.wrap = true;
+  s.period = 3.0;
+  const ChannelBuild b = build(s);
+  ASSERT_TRUE(b.ok()) << wheres(b);
+  EXPECT_FALSE(b.channel->dropped_closing_key().has_value());
+  ASSERT_EQ(b.channel->segments().size(), 2u);
+  const auto& v = b.channel->segments()[1].bezier.v;
+  EXPECT_EQ(v[2], glm::dvec2(3, 0));
+  EXPECT_EQ(v[3], glm::dvec2(3, 0));
+  // A closing handle of another value is not a closing key of the wrong value either.
+  s.points.back() = {3, 0.25};
+  EXPECT_TRUE(build(s).ok()) << wheres(build(s));
+}
+
 TEST(ChannelValidation, HermiteSlopeCountMustMatchThePoints) {
   ChannelSpec s = spec_of(CurveType::hermite, {{0, 0}, {1, 1}, {2, 0}});
   s.slope_rule = SlopeRule::given;
