@@ -118,6 +118,19 @@ std::string_view to_string(Repair::Kind kind) {
   return "regressive";
 }
 
+std::string_view interpolation_name(SegmentKind kind) {
+  switch (kind) {
+    case SegmentKind::constant: return "held";
+    case SegmentKind::linear: return "linear";
+    case SegmentKind::hermite: return "hermite";
+    case SegmentKind::bezier: return "bezier";
+    case SegmentKind::constant_next: return "held-next";
+    case SegmentKind::easing: return "easing";
+    case SegmentKind::slerp: return "slerp";
+  }
+  return "bezier";
+}
+
 std::string_view curve_label(const Channel& channel) {
   return channel.key_form() ? std::string_view("keys") : to_string(channel.curve());
 }

@@ -96,9 +96,36 @@ std::string time_resolution_warning(const Channel& c) {
          "more precisely";
 }
 
+std::vector<SegmentKind> key_interpolations(const Channel& channel) {
+  std::vector<SegmentKind> used;
+  if (!channel.key_form()) return used;
+  constexpr SegmentKind order[] = {
+      SegmentKind::bezier,        SegmentKind::hermite, SegmentKind::linear, SegmentKind::constant,
+      SegmentKind::constant_next, SegmentKind::easing,  SegmentKind::slerp};
+  const std::span<const Knot> knots = channel.knots();
+  for (SegmentKind kind : order) {
+    if (std::any_of(knots.begin(), knots.end(), [&](const Knot& k) { return k.next == kind; }))
+      used.push_back(kind);
+  }
+  return used;
+}
+
+std::vector<HeldStretch> held_stretches(const Channel& channel) {
+  std::vector<HeldStretch> held;
+  if (!channel.key_form()) return held;
+  const std::span<const Knot> knots = channel.knots();
+  for (std::size_t i = 0; i + 1 < knots.size(); ++i) {
+    if (knots[i].next == SegmentKind::constant)
+      held.push_back({knots[i].t, knots[i + 1].t, knots[i].value});
+  }
+  return held;
+}
+
 ChannelFindings channel_findings(std::span<const Channel> channels, std::span<const Track> tracks,
                                  std::size_t index, std::optional<double> loop_length) {
   ChannelFindings out;
+  out.interpolations = key_interpolations(channels[index]);
+  out.held = held_stretches(channels[index]);
   std::span<const Channel> rotation;
   std::size_t component = 0;
   for (const Track& t : tracks) {

@@ -19,28 +19,15 @@ namespace {
 
 // Six significant digits: the text report is read by people (the JSON form keeps every digit).
 
-// What a channel is made of, as the report names it: its curve type, or "keys" with the
-// interpolations its segments use (a key-form channel).
-std::string curve_text(const Channel& c) {
-  if (!c.key_form()) return std::string(curve_label(c));
-  const std::pair<SegmentKind, const char*> kinds[] = {{SegmentKind::bezier, "bezier"},
-                                                       {SegmentKind::hermite, "hermite"},
-                                                       {SegmentKind::linear, "linear"},
-                                                       {SegmentKind::constant, "held"},
-                                                       {SegmentKind::constant_next, "held-next"},
-                                                       {SegmentKind::easing, "easing"},
-                                                       {SegmentKind::slerp, "slerp"}};
-  std::string used;
-  for (const auto& [kind, name] : kinds) {
-    for (const Segment& seg : c.segments()) {
-      if (seg.kind != kind) continue;
-      used += used.empty() ? "" : ", ";
-      used += name;
-      break;
-    }
+// What a channel is made of, as the report names it: its curve label, with the interpolations
+// its keys chose (a key-form channel).
+std::string curve_text(const Channel& c, const ChannelCheck& verdict) {
+  std::string text(curve_label(c));
+  for (std::size_t i = 0; i < verdict.interpolations.size(); ++i) {
+    text += i == 0 ? " (" : ", ";
+    text += interpolation_name(verdict.interpolations[i]);
   }
-  const std::string label(curve_label(c));
-  return used.empty() ? label : label + " (" + used + ")";
+  return verdict.interpolations.empty() ? text : text + ")";
 }
 
 std::string point_text(glm::dvec2 p) {
@@ -61,7 +48,7 @@ void print_text(const CheckReport& report, std::optional<bool> loop) {
   for (const ChannelCheck& verdict : report.channels) {
     const Channel& c = *verdict.channel;
     const PointCount n = point_count(c);
-    std::cout << "  " << c.name() << ": " << curve_text(c) << ", " << n.count
+    std::cout << "  " << c.name() << ": " << curve_text(c, verdict) << ", " << n.count
               << (n.control_points ? (n.count == 1 ? " control point" : " control points")
                                    : (n.count == 1 ? " key" : " keys"))
               << ", t in [" << format_readable(c.start()) << ", " << format_readable(c.end())
@@ -82,11 +69,9 @@ void print_text(const CheckReport& report, std::optional<bool> loop) {
       if (verdict.kinks()) std::cout << "  <- kinks";
       std::cout << '\n';
     }
-    for (const Segment& seg : c.segments()) {
-      if (seg.kind != SegmentKind::constant || !c.key_form()) continue;
-      std::cout << "    held: t in [" << format_readable(seg.t0()) << ", "
-                << format_readable(seg.t1()) << "] at " << format_readable(seg.bezier.v[0].y)
-                << '\n';
+    for (const HeldStretch& h : verdict.held) {
+      std::cout << "    held: t in [" << format_readable(h.t0) << ", " << format_readable(h.t1)
+                << "] at " << format_readable(h.value) << '\n';
     }
     for (const ValueJump& j : verdict.jumps) {
       std::cout << "    jump " << (j.after ? "right after" : "at")
@@ -145,7 +130,17 @@ std::string json_report(const CheckReport& report) {
       text += ", \"pre\": " + json_string(to_string(c.pre())) +
               ", \"post\": " + json_string(to_string(c.post()));
     }
-    text += ", \"repairs\": [";
+    text += ", \"interpolations\": [";
+    for (std::size_t k = 0; k < verdict.interpolations.size(); ++k) {
+      text += (k ? ", " : "") + json_string(interpolation_name(verdict.interpolations[k]));
+    }
+    text += "], \"held\": [";
+    for (std::size_t k = 0; k < verdict.held.size(); ++k) {
+      const HeldStretch& h = verdict.held[k];
+      text += std::string(k ? ", " : "") + "{\"t0\": " + format_number(h.t0) +
+              ", \"t1\": " + format_number(h.t1) + ", \"value\": " + format_number(h.value) + "}";
+    }
+    text += "], \"repairs\": [";
     bool first = true;
     for (const Repair& r : c.repairs()) {
       text += first ? "" : ", ";

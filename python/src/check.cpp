@@ -45,6 +45,19 @@ py::dict channel_report(const ChannelCheck& findings) {
     d["pre"] = std::string(to_string(c.pre()));
     d["post"] = std::string(to_string(c.post()));
   }
+  py::list interpolations;
+  for (SegmentKind kind : findings.interpolations)
+    interpolations.append(std::string(interpolation_name(kind)));
+  d["interpolations"] = interpolations;
+  py::list held;
+  for (const HeldStretch& h : findings.held) {
+    py::dict hd;
+    hd["t0"] = h.t0;
+    hd["t1"] = h.t1;
+    hd["value"] = h.value;
+    held.append(hd);
+  }
+  d["held"] = held;
   py::list repairs;
   for (const Repair& r : c.repairs()) {
     py::dict rd;

@@ -33,6 +33,10 @@ enum class SegmentKind : std::uint8_t {
   slerp,
 };
 
+// The name of a segment kind as the scene format names the interpolation that builds it:
+// "held" (constant), "linear", "hermite", "bezier", "held-next", "easing", "slerp".
+std::string_view interpolation_name(SegmentKind kind);
+
 struct Segment {
   SegmentKind kind = SegmentKind::bezier;
   // V0 = (t0, θ0), V3 = (t1, θ1); t(u) monotonic non-decreasing. θ1 may differ from the next

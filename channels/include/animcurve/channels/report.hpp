@@ -36,12 +36,25 @@ bool is_sign_flip(std::span<const Channel> rotation, const ValueJump& jump);
 std::array<SeamReport, 4> analyze_rotation_seam(std::span<const Channel> rotation, double length,
                                                 double tol = 1e-6);
 
+// The interpolations a channel's keys choose, each once, in the order bezier, hermite, linear,
+// held, held-next, easing, slerp (named as the scene format names them: interpolation_name).
+// Empty for a channel of a curve type, whose type decides every segment.
+std::vector<SegmentKind> key_interpolations(const Channel& channel);
+// Where a key holds its value until the next key (held interpolation), in time order. Empty for
+// a step curve, all of whose segments hold (its curve type says so).
+struct HeldStretch {
+  double t0 = 0.0, t1 = 0.0, value = 0.0;
+};
+std::vector<HeldStretch> held_stretches(const Channel& channel);
+
 // What a check reports about channel `index` of a scene's `channels` (with its `tracks`): its
 // value jumps less a quaternion track's sign flips (is_sign_flip), and, for a loop of
 // `loop_length`, its seam — a quaternion component's as analyze_rotation_seam gives it,
 // every other channel's as analyze_loop_seam does. `animcurve check` and the Python check
 // both report this.
 struct ChannelFindings {
+  std::vector<SegmentKind> interpolations;  // key_interpolations
+  std::vector<HeldStretch> held;            // held_stretches
   std::vector<ValueJump> jumps;
   std::optional<SeamReport> seam;
   // A loop pops at a discontinuous seam and kinks at a C0 one.
