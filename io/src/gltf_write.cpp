@@ -300,11 +300,10 @@ constexpr double kUnitSlack = 0.0075;
 
 class PropertyWriter {
  public:
-  PropertyWriter(const Source& source, std::span<const Channel> channels,
-                 std::span<const ChannelSpec> specs, double duration, bool loop, double tolerance)
+  PropertyWriter(const Source& source, std::span<const Channel> channels, double duration,
+                 bool loop, double tolerance)
       : s_(source),
         ch_(channels),
-        specs_(specs),
         L_(duration),
         Lf_(detail::ceil_to_float(duration)),
         loop_(loop),
@@ -494,16 +493,9 @@ class PropertyWriter {
             in[ii] = (b.v[3].y - b.v[2].y) / (b.v[3].x - b.v[2].x);
           }
           // The tangents outside the keyed range glTF stores but never uses (it clamps): the
-          // first key's in and the last key's out, as the scene gives them.
-          const ChannelSpec& spec = specs_[*s_.channel[i]];
-          if (spec.key_form() && spec.keys.size() == times.size()) {
-            if (k == 0 && spec.keys.front().in.rule == TangentRule::given) {
-              in[ii] = spec.keys.front().in.slope;
-            }
-            if (k + 1 == times.size() && spec.keys.back().out.rule == TangentRule::given) {
-              out[ii] = spec.keys.back().out.slope;
-            }
-          }
+          // channel's linear-extrapolation slopes, its end tangents (Channel::pre_slope).
+          if (k == 0) in[ii] = c.pre_slope();
+          if (k + 1 == times.size()) out[ii] = c.post_slope();
         }
       }
       // Cubic quaternion keys stay as stored (interpolated, then normalised: glTF's rule).
@@ -697,7 +689,6 @@ class PropertyWriter {
  private:
   const Source& s_;
   std::span<const Channel> ch_;
-  std::span<const ChannelSpec> specs_;  // the channels' specs: the outer tangents of the ends
   double L_;
   float Lf_;  // the last key time: the smallest float ≥ L
   bool loop_;
@@ -912,8 +903,7 @@ GltfExport export_gltf(const Scene& scene, std::span<const Channel> channels,
     for (std::size_t p = 0; p < 3; ++p) {
       const std::optional<Source>& source = nodes[n].property[p];
       if (!source) continue;
-      PropertyWriter writer(*source, channels, scene.channels, scene.duration, scene.loop,
-                            options.tolerance);
+      PropertyWriter writer(*source, channels, scene.duration, scene.loop, options.tolerance);
       std::string error;
       ErrorKind kind{};
       std::optional<PropertyWriter::Written> w = writer.write(error, kind);

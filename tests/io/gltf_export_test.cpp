@@ -107,10 +107,11 @@ constexpr const char* kExactScene = R"({
       {"t": 0.3, "v": [2, 2.5, 2], "interp": "held"},
       {"t": 1.25, "v": [0.5, 1, 3]}]},
     {"name": "c.translation", "type": "vec3", "keys": [
-      {"t": 0, "v": [0, 0, 0], "interp": "hermite", "out": {"slope": [1, 2, 3]}},
+      {"t": 0, "v": [0, 0, 0], "interp": "hermite", "in": {"slope": [-1, 0.25, 5]},
+       "out": {"slope": [1, 2, 3]}},
       {"t": 1, "v": [1, 0.5, -1], "interp": "hermite", "in": {"slope": [0, -1, 4]},
        "out": {"slope": [0.5, 0.7, 0.5]}},
-      {"t": 2, "v": [2, 2, 2], "in": {"slope": [-2, 0, 1]}}]},
+      {"t": 2, "v": [2, 2, 2], "in": {"slope": [-2, 0, 1]}, "out": {"slope": [3, -0.5, 0]}}]},
     {"name": "d.rotation", "type": "quat", "keys": [
       {"t": 0, "v": [0, 0, 0, 1], "interp": "linear"},
       {"t": 1, "v": [0, 0.6, 0, 0.8], "interp": "linear"},
@@ -186,6 +187,8 @@ TEST(GltfExport, KeysGltfHoldsComeBackExactly) {
               {{0, {0, 0, 0, 1}}, {1, {0, 0.6, 0, 0.8}}, {2, {0.6, 0, 0, 0.8}}});
   // The hermite slopes, as CUBICSPLINE tangents.
   const double out0[] = {1, 2, 3}, in1[] = {0, -1, 4}, out1[] = {0.5, 0.7, 0.5}, in2[] = {-2, 0, 1};
+  // And the tangents outside the keyed range glTF stores but never plays: the end keys' own.
+  const double in0[] = {-1, 0.25, 5}, out2[] = {3, -0.5, 0};
   for (std::size_t c = 0; c < 3; ++c) {
     const ChannelSpec* spec = spec_named(s, "c.translation." + xyz[c]);
     ASSERT_NE(spec, nullptr);
@@ -194,6 +197,8 @@ TEST(GltfExport, KeysGltfHoldsComeBackExactly) {
     EXPECT_EQ(spec->keys[1].in.slope, static_cast<double>(static_cast<float>(in1[c])));
     EXPECT_EQ(spec->keys[1].out.slope, static_cast<double>(static_cast<float>(out1[c])));
     EXPECT_EQ(spec->keys[2].in.slope, static_cast<double>(static_cast<float>(in2[c])));
+    EXPECT_EQ(spec->keys[0].in.slope, static_cast<double>(static_cast<float>(in0[c])));
+    EXPECT_EQ(spec->keys[2].out.slope, static_cast<double>(static_cast<float>(out2[c])));
   }
 }
 
