@@ -614,6 +614,42 @@ PYBIND11_MODULE(_animcurve, m) {
       .def_property_readonly(
           "points", [](const ap::PyChannel& c) { return ap::points_array(c->points()); },
           "The control points as used (repaired handles, no dropped closing key), (n, 2).")
+      .def_property_readonly(
+          "knots",
+          [](const ap::PyChannel& c) {
+            const auto point = [](const std::optional<glm::dvec2>& p) -> py::object {
+              if (!p) return py::none();
+              return py::make_tuple(p->x, p->y);
+            };
+            py::list out;
+            for (const animcurve::Knot& k : c->knots()) {
+              py::dict d;
+              d["t"] = k.t;
+              d["value"] = k.value;
+              d["value_in"] = k.value_in;
+              d["next"] =
+                  k.next ? py::object(py::str(std::string(animcurve::interpolation_name(*k.next))))
+                         : py::object(py::none());
+              d["in_handle"] = point(k.in_handle);
+              d["out_handle"] = point(k.out_handle);
+              out.append(d);
+            }
+            return out;
+          },
+          "The built channel as knots, whatever its authoring form: per knot t, value, value_in "
+          "(the value arriving: differs for a dual-valued key), next (the interpolation of the "
+          "segment it starts, None for the last) and in_handle / out_handle ((t, θ) of its "
+          "tangent handles where the form edits handles, else None).")
+      .def_property_readonly(
+          "pre_slope", [](const ap::PyChannel& c) { return c->pre_slope(); },
+          "dθ/dt of linear extrapolation before the first key.")
+      .def_property_readonly(
+          "post_slope", [](const ap::PyChannel& c) { return c->post_slope(); },
+          "dθ/dt of linear extrapolation after the last key.")
+      .def_property_readonly(
+          "control_points", [](const ap::PyChannel& c) { return c->control_points(); },
+          "True when the points are control points the curve does not pass through (B-spline "
+          "de Boor points), False when they are keys and handles.")
       .def(
           "value",
           [](const ap::PyChannel& c, const ap::FloatOrArray& t) {

@@ -240,3 +240,37 @@ def test_frames_time_unit_option():
                                     time="frames", fps=24)
     assert c.end == 0.5
     assert c.value(0.25) == 0.5
+
+
+def test_knots_are_the_built_model_of_both_authoring_forms():
+    # A bezier curve's points: a key every third point, the two between are its handles.
+    pts = [[0, 0], [0.25, 1], [0.75, 1], [1, 0], [1.5, -1], [1.75, -1], [2, 0]]
+    knots = animcurve.Channel.from_points("bezier", pts).knots
+    assert [(k["t"], k["value"], k["value_in"]) for k in knots] == [(0, 0, 0), (1, 0, 0),
+                                                                     (2, 0, 0)]
+    assert [k["next"] for k in knots] == ["bezier", "bezier", None]
+    assert [k["out_handle"] for k in knots] == [(0.25, 1), (1.5, -1), None]
+    assert [k["in_handle"] for k in knots] == [None, (0.75, 1), (1.75, -1)]
+    # A catmull-rom's inner control points are derived, not handles.
+    cr = animcurve.Channel.from_points("catmull-rom", [[0, 0], [1, 1], [2, 0]])
+    assert [k["next"] for k in cr.knots] == ["bezier", "bezier", None]
+    assert all(k["in_handle"] is None and k["out_handle"] is None for k in cr.knots)
+
+    # Keys with explicit tangents: a handle at (t ± width, v ± slope·width); a dual-valued,
+    # held key; linear extrapolation along the end tangents.
+    keys = animcurve.Channel.from_keys([
+        {"t": 0, "v": 0, "in": {"slope": -0.5}, "out": {"slope": 2, "width": 0.25}},
+        {"t": 1, "v": 1, "v_in": 0.5, "in": {"slope": -1, "width": 0.5}, "interp": "held"},
+        {"t": 2, "v": 3, "interp": "linear"}], pre="linear", post="linear")
+    knots = keys.knots
+    assert knots[0]["out_handle"] == (0.25, 0.5)
+    assert knots[1]["in_handle"] == (0.5, 1.0)
+    assert (knots[1]["value_in"], knots[1]["value"]) == (0.5, 1.0)
+    assert [k["next"] for k in knots] == ["bezier", "held", None]
+    assert knots[1]["out_handle"] is None and knots[2]["in_handle"] is None
+    assert keys.pre_slope == -0.5  # before the first key: its in tangent
+    # The last key's interp is linear: the line through the two end keys' values.
+    assert keys.post_slope == 2.0
+    assert keys.value(3.0) == 5.0 and keys.value(-1.0) == 0.5
+    assert not keys.control_points
+    assert animcurve.Channel.from_points("b-spline", [[0, 0], [1, 1], [2, 0]]).control_points
