@@ -29,8 +29,9 @@ void add_animation(CLI::App* cmd, std::string& animation) {
 
 void add_scene(CLI::App* cmd, std::string& scene, animcurve::GltfOptions& gltf) {
   cmd->add_option("SCENE", scene,
-                  "Scene file (JSON, format version 1 or 2) or glTF 2.0 file (.gltf, .glb; "
-                  "recognised by its content), or - for standard input")
+                  "Scene file (JSON, format version 1 or 2), glTF 2.0 file (.gltf, .glb; "
+                  "recognised by its content), Maya .anim file (by its name), or - for "
+                  "standard input")
       ->required();
   add_animation(cmd, gltf.animation);
 }
@@ -353,18 +354,21 @@ int run(int argc, char** argv) {
       "NODE.scale or channels NODE.translate_x|y|z, NODE.rotate_x|y|z (Euler angles, composed "
       "into a quaternion), NODE.scale_x|y|z. Keys glTF holds as they are (all held, all linear, "
       "all cubic) are written exactly; everything else is baked into CUBICSPLINE keys within "
-      "the tolerance. Prints the key counts and the largest deviation measured.");
+      "the tolerance. Prints the key counts and the largest deviation measured. With -o "
+      "FILE.anim: Maya animation curves, every scalar channel with fixed tangents (exact "
+      "where the curve is cubic in time; easing and slerp baked within the tolerance).");
   add_scene(export_cmd, export_options.scene, export_options.gltf);
   export_cmd
       ->add_option("-o,--output", export_options.output,
-                   "glTF file to write (complete or not at all): .glb for binary glTF, "
-                   ".gltf for glTF JSON; - for standard output (JSON)")
+                   "File to write (complete or not at all): .glb for binary glTF, "
+                   ".gltf for glTF JSON, .anim for Maya animation curves; - for standard "
+                   "output (glTF JSON)")
       ->required();
   export_cmd
       ->add_option("--format", export_options.format,
-                   "gltf or glb, whatever -o's extension [default: what it names, .gltf or "
-                   ".glb]")
-      ->check(CLI::IsMember({"gltf", "glb"}));
+                   "gltf, glb or anim, whatever -o's extension [default: what it names, "
+                   ".gltf, .glb or .anim]")
+      ->check(CLI::IsMember({"gltf", "glb", "anim"}));
   add_force(export_cmd, export_options.force);
   export_cmd
       ->add_option("--tolerance", export_options.tolerance,
@@ -382,6 +386,7 @@ int run(int argc, char** argv) {
   export_cmd->footer(
       "Examples:\n"
       "  animcurve export samples/robot_arm.glb -o robot_arm.gltf --tolerance 1e-6\n"
+      "  animcurve export samples/bouncing_ball.json -o ball.anim\n"
       "  animcurve export samples/tracks.json -o tracks.glb --strict   # exit status 2: "
       "light.intensity maps to no node property");
 
@@ -411,8 +416,11 @@ int run(int argc, char** argv) {
       "import",
       "Read one animation of a glTF 2.0 file (.gltf or .glb) and write it as a scene file "
       "(format version 2): each animated node property a track NODE.translation, "
-      "NODE.rotation or NODE.scale.");
-  import_cmd->add_option("FILE", import_options.file, "glTF file (.gltf or .glb)")->required();
+      "NODE.rotation or NODE.scale. A Maya .anim file's curves become key-form channels "
+      "NODE.ATTRIBUTE.");
+  import_cmd
+      ->add_option("FILE", import_options.file, "glTF file (.gltf or .glb) or Maya .anim file")
+      ->required();
   import_cmd->add_option("-o,--output", import_options.output,
                          "Scene file to write (complete or not at all) [default: standard "
                          "output]");
@@ -426,7 +434,8 @@ int run(int argc, char** argv) {
   import_cmd->footer(
       "Examples:\n"
       "  animcurve import samples/robot_arm.glb -o robot_arm.json\n"
-      "  animcurve import samples/robot_arm.gltf --animation wave");
+      "  animcurve import samples/robot_arm.gltf --animation wave\n"
+      "  animcurve import curves.anim -o curves.json");
 
   try {
     app.parse(argc, argv);

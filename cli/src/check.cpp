@@ -245,6 +245,11 @@ int run_check(const CheckOptions& o) {
                   " animations; checking the first (name the file to check every one, or "
                   "choose one with --animation)");
   }
+  // What reading a file of another tool approximated (a Maya tangent type, say).
+  const std::vector<std::string> notes = loaded->notes;
+  if (o.format == "json") {
+    for (const std::string& note : notes) print_warning("approximated: " + note);
+  }
   std::vector<std::unique_ptr<Checked>> checked;
   checked.push_back(check_loaded(std::move(*loaded), o));
   for (std::size_t k = 1; every && k < animations; ++k) {
@@ -278,6 +283,7 @@ int run_check(const CheckOptions& o) {
       }
       print_text(checked[k]->report, o.loop);
     }
+    for (const std::string& note : notes) std::cout << "approximated: " << note << '\n';
   }
   std::cout.flush();
   return std::cout ? status : kExitInvalid;

@@ -85,6 +85,7 @@ struct LoadedScene {
   Scene scene;
   std::vector<Channel> channels;
   std::vector<std::string> animations;  // a glTF file's, by name (SceneLoad::animations)
+  std::vector<std::string> notes;       // what reading the file approximated (SceneLoad::notes)
 };
 // Loads and builds a scene ("-" is standard input, named "<stdin>"), printing every error on
 // stderr; the errors also go to `errors` when given (check's JSON report).

@@ -62,7 +62,7 @@ std::optional<LoadedScene> load_and_build(const std::string& path, const GltfOpt
     if (built.ok()) {
       set_stage("evaluating");
       return LoadedScene{std::move(*load.scene), std::move(built.channels),
-                         std::move(load.animations)};
+                         std::move(load.animations), std::move(load.notes)};
     }
     errors = std::move(built.errors);
   } else {

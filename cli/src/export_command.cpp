@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include <animcurve/io/gltf.hpp>
+#include <animcurve/io/maya_anim.hpp>
 
 #include "cli.hpp"
 
@@ -20,6 +21,59 @@ std::string joined(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
   return out;
+}
+
+// A scene's scalar channels as Maya .anim curves, with the report of what was exact.
+int write_maya_anim(const LoadedScene& loaded, const ExportCommandOptions& o, Output& out) {
+  MayaAnimExportOptions options;
+  options.tolerance = o.tolerance;
+  options.maya_version = std::string("animcurve ") + ANIMCURVE_VERSION;
+  set_stage("writing .anim");
+  const MayaAnimExport result = export_maya_anim(loaded.scene, loaded.channels, options);
+  const std::string file = file_label(o.scene);
+  if (!result.ok()) {
+    for (const SceneError& e : result.errors) print_error(file + ": " + e.message);
+    return kExitInvalid;
+  }
+  if (!result.skipped.empty()) {
+    if (o.strict) {
+      print_error(file + ": --strict: not written to .anim: " + joined(result.skipped));
+      return kExitInvalid;
+    }
+    std::cerr << "animcurve: warning: " << file << ": skipped " << joined(result.skipped) << '\n';
+  }
+  out.write(result.text);
+  if (!out.commit()) return kExitInvalid;
+  std::ostringstream report;
+  std::size_t keys = 0;
+  double worst = 0;
+  for (const MayaAnimChannelReport& c : result.channels) {
+    keys += c.keys;
+    worst = std::max(worst, c.deviation);
+  }
+  const std::string shown = o.output.empty() || o.output == "-" ? "standard output" : o.output;
+  report << "wrote " << shown << ": Maya .anim 1.1, " << result.channels.size()
+         << (result.channels.size() == 1 ? " curve, " : " curves, ") << keys << " keys\n";
+  for (const MayaAnimChannelReport& c : result.channels) {
+    report << "  " << c.curve << (c.curve == c.name ? "" : " (from " + c.name + ")") << ": "
+           << c.output << ", " << c.keys << " keys, "
+           << (c.exact       ? "exact"
+               : c.baked > 0 ? "baked"
+                             : "inexact");
+    if (c.baked > 0) {
+      report << " (" << c.baked << " easing or slerp segment" << (c.baked == 1 ? "" : "s")
+             << ", deviation " << format_readable(c.deviation) << ")";
+    }
+    report << '\n';
+    for (double t : c.dual_values) {
+      report << "    a dual value at t = " << format_number(t)
+             << ": .anim has none, the key's own value is written\n";
+    }
+  }
+  report << "largest deviation of a baked segment " << format_readable(worst) << " (tolerance "
+         << format_readable(o.tolerance) << " relative to 1 + each channel's range)\n";
+  (shown == "standard output" ? std::cerr : std::cout) << report.str();
+  return kExitOk;
 }
 
 }  // namespace
@@ -41,9 +95,10 @@ int run_export(const ExportCommandOptions& o) {
     print_error("--rotation-order '" + o.rotation_order + "': one of xyz, xzy, yxz, yzx, zxy, zyx");
     return kExitInvalid;
   }
-  static constexpr std::string_view kGltf[] = {".gltf"}, kGlb[] = {".glb"};
+  static constexpr std::string_view kGltf[] = {".gltf"}, kGlb[] = {".glb"}, kAnim[] = {".anim"};
   static constexpr OutputFormat kFormats[] = {{"gltf", "glTF JSON", kGltf},
-                                              {"glb", "binary glTF", kGlb}};
+                                              {"glb", "binary glTF", kGlb},
+                                              {"anim", "Maya animation curves", kAnim}};
   const std::optional<std::string_view> format =
       choose_output_format("export", o.output, kFormats, o.format);
   if (!format) return kExitInvalid;
@@ -51,6 +106,7 @@ int run_export(const ExportCommandOptions& o) {
   if (!out.open(o.output, o.force)) return kExitInvalid;
   std::optional<LoadedScene> loaded = load_and_build(o.scene, o.gltf);
   if (!loaded) return kExitInvalid;
+  if (*format == "anim") return write_maya_anim(*loaded, o, out);
 
   GltfExportOptions options;
   options.tolerance = o.tolerance;

@@ -15,4 +15,5 @@
 #include <animcurve/channels/track.hpp>
 
 #include <animcurve/io/gltf.hpp>
+#include <animcurve/io/maya_anim.hpp>
 #include <animcurve/io/scene.hpp>

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +20,7 @@
 
 #include "error_sink.hpp"
 #include "gltf.hpp"
+#include "maya_anim.hpp"
 #include "json_tree.hpp"
 
 namespace animcurve {
@@ -756,6 +758,13 @@ SceneLoad load_scene_text(std::string_view text, std::string_view file, const Lo
   return out;
 }
 
+bool is_maya_anim_file(std::string_view path) {
+  if (path.size() < 5) return false;
+  std::string tail(path.substr(path.size() - 5));
+  for (char& c : tail) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return tail == ".anim";
+}
+
 SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits) {
   return load_scene_file(path, limits, GltfOptions{});
 }
@@ -795,6 +804,15 @@ SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits,
   if (over) return fail(ErrorKind::limit, detail::file_too_large(limits.max_file_bytes));
   if (failed)
     return fail(ErrorKind::io, "cannot read the file: " + std::generic_category().message(error));
+  if (is_maya_anim_file(path)) {
+    if (!gltf.animation.empty()) {
+      return fail(ErrorKind::conflict, "is a Maya .anim file: it has no animation '" +
+                                           gltf.animation +
+                                           "' to choose (--animation is for "
+                                           ".gltf and .glb files)");
+    }
+    return detail::load_maya_anim(text, name, limits);
+  }
   if (const auto wrong = detail::not_gltf(text, path)) return fail(ErrorKind::syntax, *wrong);
   if (detail::looks_like_gltf(text)) {
     const std::string base_dir =

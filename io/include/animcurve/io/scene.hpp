@@ -99,6 +99,9 @@ struct SceneLoad {
   // A glTF file's animations, by name ("" for an unnamed one) in file order, of which the
   // scene is the one GltfOptions::animation picked; empty for a scene file.
   std::vector<std::string> animations;
+  // What reading a file of another tool only approximated, one located sentence each
+  // ("FILE:LINE:COLUMN: ..."), which `check` prints; empty for a scene file.
+  std::vector<std::string> notes;
   bool ok() const { return scene.has_value(); }
 };
 
@@ -109,6 +112,10 @@ SceneLoad load_scene_text(std::string_view text, std::string_view file,
                           const LoadLimits& limits = {});
 // Reads a file ("-" is standard input, named "<stdin>" in errors) and loads it.
 SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits = {});
+
+// Whether load_scene_file reads `path` as Maya animation curves: its name ends in ".anim"
+// (any case). docs/interop.md, "Maya .anim".
+bool is_maya_anim_file(std::string_view path);
 
 // What to read from a glTF 2.0 file (docs/interop.md, "Reading glTF").
 struct GltfOptions {
