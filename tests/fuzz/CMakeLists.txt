@@ -87,6 +87,9 @@ animcurve_fuzz_target(fuzz_channel)
 animcurve_fuzz_target(fuzz_cli)
 animcurve_fuzz_target(fuzz_gltf)
 animcurve_fuzz_target(fuzz_blob)
+animcurve_fuzz_target(fuzz_anim)
+# The .anim reader's internal entry point (io/src/maya_anim.hpp), fuzzed without a file.
+target_include_directories(fuzz_anim PRIVATE ${PROJECT_SOURCE_DIR}/io/src)
 target_link_libraries(fuzz_cli PRIVATE animcurve_fuzz_command)
 
 # `cmake --build build-fuzz --target fuzz` builds every fuzz target and nothing else.
