@@ -8,6 +8,7 @@
 
 #include <animcurve/engine/number.hpp>
 #include <animcurve/io/gltf.hpp>
+#include <animcurve/io/maya_anim.hpp>
 #include <animcurve/plot/svg.hpp>
 #include <animcurve/plot/view.hpp>
 
@@ -57,6 +58,24 @@ void bind_files(py::module_& m) {
       [](const PyScene& s, const PathArg& path, double tolerance,
          const std::string& rotation_order) {
         const std::string p = fspath(path);
+        if (ends_with(p, ".anim")) {
+          MayaAnimExportOptions anim;
+          anim.tolerance = tolerance;
+          anim.maya_version = std::string("animcurve ") + ANIMCURVE_VERSION;
+          MayaAnimExport out;
+          {
+            py::gil_scoped_release release;
+            out = export_maya_anim(s.scene, *s.channels, anim);
+          }
+          if (!out.ok()) {
+            for (SceneError& e : out.errors) e.file = s.file;
+            throw SceneErrors(std::move(out.errors));
+          }
+          write_file(p, out.text);
+          py::list curves;
+          for (const MayaAnimChannelReport& r : out.channels) curves.append(r.curve);
+          return curves;
+        }
         GltfExportOptions options;
         options.tolerance = tolerance;
         const std::optional<RotationOrder> order = parse_rotation_order(rotation_order);
@@ -69,7 +88,7 @@ void bind_files(py::module_& m) {
         if (ends_with(p, ".glb")) {
           options.binary = true;
         } else if (!ends_with(p, ".gltf")) {
-          throw py::value_error(p + ": export writes .gltf or .glb files");
+          throw py::value_error(p + ": export writes .gltf, .glb or .anim files");
         }
         options.generator = std::string("animcurve ") + ANIMCURVE_VERSION;
         GltfExport out;
@@ -89,7 +108,9 @@ void bind_files(py::module_& m) {
       arg("scene"), arg("path"), arg("tolerance") = 1e-5, arg("rotation_order") = "xyz",
       "Writes the scene's animation as glTF 2.0: .glb binary, .gltf JSON (by the extension), "
       "as `animcurve export` does. Returns the animated node properties written "
-      "('NODE.translation', …). Raises SceneError for what glTF cannot hold.");
+      "('NODE.translation', …). Raises SceneError for what glTF cannot hold. A path ending "
+      "in .anim writes Maya animation curves instead and returns the curves written "
+      "('NODE.ATTRIBUTE', …).");
   m.def(
       "plot",
       [](const PyScene& s, const PathArg& path, const NamesArg& channels,

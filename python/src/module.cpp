@@ -833,10 +833,10 @@ PYBIND11_MODULE(_animcurve, m) {
           py::gil_scoped_release release;
           load = animcurve::load_scene_file(p, animcurve::LoadLimits{}, gltf);
         }
-        if (load.ok() && load.animations.empty()) {
+        if (load.ok() && load.animations.empty() && !animcurve::is_maya_anim_file(p)) {
           throw py::value_error(animcurve::file_label(p) +
                                 ": is an animcurve scene, not a glTF file: import_file reads "
-                                ".gltf and .glb files (load() reads a scene file)");
+                                ".gltf, .glb and .anim files (load() reads a scene file)");
         }
         return ap::make_scene(std::move(load), animcurve::file_label(p));
       },

@@ -208,9 +208,22 @@ def test_export_import_plot_view_match_the_command(tmp_path):
     assert "hips.translate.x" in (tmp_path / "one.svg").read_text()
 
 
+def test_export_and_import_maya_anim_match_the_command(tmp_path):
+    sample = SOURCE_DIR / "samples" / "walk_cycle.json"
+    s = animcurve.load(sample)
+    written = animcurve.export(s, tmp_path / "py.anim")
+    assert "hips.rotate_z" in written and len(written) == 17
+    run_cli_files(tmp_path, "export", sample, "-o", tmp_path / "cli.anim")
+    assert (tmp_path / "py.anim").read_bytes() == (tmp_path / "cli.anim").read_bytes()
+    back = animcurve.import_file(tmp_path / "py.anim")
+    times = [k / 30 for k in range(31)]
+    np.testing.assert_allclose(back.eval(times, channels=["hips.rotate_z"]),
+                               s.eval(times, channels=["hips.rotate_z"]), rtol=0, atol=1e-10)
+
+
 def test_file_writer_errors(tmp_path):
     s = animcurve.load(SOURCE_DIR / "samples" / "tracks.json")
-    with pytest.raises(ValueError, match=".gltf or .glb"):
+    with pytest.raises(ValueError, match=".gltf, .glb or .anim"):
         animcurve.export(s, tmp_path / "x.txt")
     with pytest.raises(ValueError, match="rotation_order"):
         animcurve.export(s, tmp_path / "x.glb", rotation_order="abc")
