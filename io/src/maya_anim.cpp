@@ -33,8 +33,6 @@ namespace animcurve {
 
 namespace {
 
-constexpr double kDegree = std::numbers::pi / 180.0;
-
 // The time units of the 1.1 specification with their frame rates (frames per second).
 struct TimeUnit {
   std::string_view name;
@@ -188,6 +186,13 @@ class Lexer {
   std::size_t pos_ = 0, line_ = 1, column_ = 1;
 };
 
+// The columns a token takes: its code points (UTF-8 continuation bytes add none).
+std::size_t code_points(std::string_view text) {
+  return static_cast<std::size_t>(std::count_if(text.begin(), text.end(), [](char c) {
+    return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  }));
+}
+
 // One statement: its words up to the ';' (or the '{' that opens a block).
 struct Statement {
   std::vector<Token> words;
@@ -281,7 +286,7 @@ class Reader {
         if (t.line != s.words.back().line) {
           const Token& last = s.words.back();
           Token at = last;
-          at.column = last.column + last.text.size();
+          at.column = last.column + code_points(last.text);
           error(ErrorKind::syntax, at,
                 "missing ';' at the end of the line (every line outside braces ends with ';')");
         }
@@ -492,7 +497,7 @@ class Reader {
   void expect_open(const Token& keyword) {
     Token t = next();
     if (t.kind != Token::open) {
-      error(ErrorKind::syntax, t.kind == Token::end ? t : t,
+      error(ErrorKind::syntax, t,
             quoted(keyword.text) + " is followed by '{', not " +
                 (t.kind == Token::end ? std::string("the end of the file") : quoted(t.text)));
     }
@@ -501,6 +506,7 @@ class Reader {
   void anim_data(const Token& keyword, RawCurve& c) {
     expect_open(keyword);
     const ValueUnit* output_unit = nullptr;
+    Token output_token;
     bool have_keys = false;
     for (;;) {
       Token t = next();
@@ -559,7 +565,7 @@ class Reader {
         c.fps = time_unit(s.words[1]);
       } else if (k == "outputUnit") {
         one_value(s);
-        output_token_ = s.words[1];
+        output_token = s.words[1];
         output_unit = &output_unit_of(s.words[1]);
       } else if (k == "tangentType") {
         one_value(s);
@@ -577,7 +583,7 @@ class Reader {
     if (c.output == "linear") {
       const ValueUnit& u = output_unit != nullptr ? *output_unit : *linear_;
       if (output_unit != nullptr && !is_linear(*output_unit)) {
-        error(ErrorKind::mismatch, output_token_,
+        error(ErrorKind::mismatch, output_token,
               "outputUnit " + quoted(output_unit->name) + " is no linear unit for output linear");
       }
       c.value_per_internal = u.per_internal;
@@ -585,7 +591,7 @@ class Reader {
     } else if (c.output == "angular") {
       const ValueUnit& u = output_unit != nullptr ? *output_unit : *angular_;
       if (output_unit != nullptr && is_linear(*output_unit)) {
-        error(ErrorKind::mismatch, output_token_,
+        error(ErrorKind::mismatch, output_token,
               "outputUnit " + quoted(output_unit->name) + " is no angular unit for output angular");
       }
       c.value_per_internal = u.per_internal;
@@ -817,7 +823,6 @@ class Reader {
   std::optional<double> end_time_;
   std::size_t last_line_ = 1;
   Token end_token_;
-  Token output_token_;
   std::vector<RawCurve> curves_;
 };
 
