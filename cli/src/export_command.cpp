@@ -60,6 +60,7 @@ int write_maya_anim(const LoadedScene& loaded, const ExportCommandOptions& o, Ou
            << (c.exact       ? "exact"
                : c.baked > 0 ? "baked"
                              : "inexact");
+    if (!c.converted.empty()) report << " (the " << c.converted << "'s Bézier segments)";
     if (c.baked > 0) {
       report << " (" << c.baked << " easing or slerp segment" << (c.baked == 1 ? "" : "s")
              << ", deviation " << format_readable(c.deviation) << ")";

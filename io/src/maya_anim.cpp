@@ -482,12 +482,10 @@ class Reader {
     c.anim = first;
     c.attribute = std::string(s.words[names - 1].text);
     c.name = std::string(s.words[names].text) + "." + c.attribute;
-    for (const RawCurve& other : curves_) {
-      if (other.name == c.name) {
-        error(ErrorKind::duplicate, s.words[names - 1],
-              "the curve " + quoted(c.name) + " is given twice (first at line " +
-                  std::to_string(other.anim.line) + ")");
-      }
+    if (const auto [it, inserted] = lines_.try_emplace(c.name, first.line); !inserted) {
+      error(ErrorKind::duplicate, s.words[names - 1],
+            "the curve " + quoted(c.name) + " is given twice (first at line " +
+                std::to_string(it->second) + ")");
     }
     c.fps = fps_;
     anim_data(next(), c);
@@ -824,6 +822,7 @@ class Reader {
   std::size_t last_line_ = 1;
   Token end_token_;
   std::vector<RawCurve> curves_;
+  std::map<std::string, std::size_t> lines_;  // each curve's anim line, by name
 };
 
 // --- Writing ---------------------------------------------------------------------------------
@@ -1012,6 +1011,10 @@ MayaAnimExport export_maya_anim(const Scene& scene, std::span<const Channel> cha
                     : attribute.rfind("translate", 0) == 0 ? "linear"
                                                            : "unitless";
     const double per_internal = report.output == "angular" ? angular.per_internal : 1.0;
+    if (!c.key_form() && (c.curve() == CurveType::b_spline || c.curve() == CurveType::catmull_rom ||
+                          c.curve() == CurveType::c2_interpolating)) {
+      report.converted = std::string(to_string(c.curve()));
+    }
 
     // The value range for the baking tolerance.
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;

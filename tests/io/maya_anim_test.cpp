@@ -352,6 +352,17 @@ TEST(MayaAnim, ExportReportsWhatItCannotHold) {
     }
   }
   EXPECT_TRUE(dual);
+  // Point-form curves that are not Bézier in their points are written as their segments.
+  const LoadedChannels gallery = load_channels(kSource + "/samples/curve_gallery.json");
+  ASSERT_TRUE(gallery.ok());
+  const MayaAnimExport g = export_maya_anim(*gallery.scene, gallery.channels);
+  for (const MayaAnimChannelReport& r : g.channels) {
+    const bool converted =
+        r.name == "b-spline" || r.name == "catmull-rom" || r.name == "c2-interpolating";
+    EXPECT_EQ(r.converted, converted ? r.name : "") << r.name;
+    EXPECT_TRUE(r.exact) << r.name;
+    EXPECT_EQ(r.curve, r.name + ".value");  // a name without a node
+  }
 }
 
 }  // namespace

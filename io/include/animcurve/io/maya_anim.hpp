@@ -29,9 +29,12 @@ struct MayaAnimExportOptions {
 
 // How one channel was written.
 struct MayaAnimChannelReport {
-  std::string name;        // the scene's channel name
-  std::string curve;       // NODE.ATTRIBUTE as written
-  std::string output;      // "linear", "angular" or "unitless"
+  std::string name;    // the scene's channel name
+  std::string curve;   // NODE.ATTRIBUTE as written
+  std::string output;  // "linear", "angular" or "unitless"
+  // The curve type whose Bézier segments were written when the channel is a b-spline,
+  // catmull-rom or c2-interpolating curve (to_string(CurveType)); "" otherwise.
+  std::string converted;
   std::size_t keys = 0;    // keys written
   bool exact = true;       // false when a segment was baked or a dual value dropped
   std::size_t baked = 0;   // easing and slerp segments baked
