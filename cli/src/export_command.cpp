@@ -27,7 +27,7 @@ std::string joined(const std::vector<std::string>& names) {
 int write_maya_anim(const LoadedScene& loaded, const ExportCommandOptions& o, Output& out) {
   MayaAnimExportOptions options;
   options.tolerance = o.tolerance;
-  options.maya_version = std::string("animcurve ") + ANIMCURVE_VERSION;
+  options.maya_version = std::string("animcurve-") + ANIMCURVE_VERSION;
   set_stage("writing .anim");
   const MayaAnimExport result = export_maya_anim(loaded.scene, loaded.channels, options);
   const std::string file = file_label(o.scene);

@@ -61,7 +61,7 @@ void bind_files(py::module_& m) {
         if (ends_with(p, ".anim")) {
           MayaAnimExportOptions anim;
           anim.tolerance = tolerance;
-          anim.maya_version = std::string("animcurve ") + ANIMCURVE_VERSION;
+          anim.maya_version = std::string("animcurve-") + ANIMCURVE_VERSION;
           MayaAnimExport out;
           {
             py::gil_scoped_release release;

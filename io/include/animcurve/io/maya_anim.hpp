@@ -24,7 +24,7 @@ struct MayaAnimExportOptions {
   // A baked segment deviates from the exact curve by at most tolerance × (1 + the channel's
   // value range over its keyed span).
   double tolerance = 1e-5;
-  std::string maya_version;  // the header's mayaVersion ("" writes "animcurve")
+  std::string maya_version;  // the header's mayaVersion, one word ("" writes "animcurve")
 };
 
 // How one channel was written.
