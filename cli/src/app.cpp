@@ -435,7 +435,8 @@ int run(int argc, char** argv) {
       "Examples:\n"
       "  animcurve import samples/robot_arm.glb -o robot_arm.json\n"
       "  animcurve import samples/robot_arm.gltf --animation wave\n"
-      "  animcurve import curves.anim -o curves.json");
+      "  animcurve export samples/bouncing_ball.json -o ball.anim && animcurve import ball.anim "
+      "-o ball.json");
 
   try {
     app.parse(argc, argv);

@@ -78,7 +78,7 @@ TEST(CliGltf, ImportRefusesASceneFileAndWritesNothing) {
   const CliRun r = run_cli({"import", kSamples + "walk_cycle.json", "-o", out});
   EXPECT_EQ(r.exit, 2);
   EXPECT_NE(r.err.find("walk_cycle.json: is an animcurve scene, not a glTF file: import reads "
-                       ".gltf and .glb files"),
+                       ".gltf, .glb and .anim files"),
             std::string::npos)
       << r.err;
   EXPECT_EQ(r.out, "");

@@ -24,8 +24,9 @@ void expect_refused(const std::vector<std::string>& args, const std::string& fil
 TEST(CliOutputFormat, AnExtensionTheSubcommandCannotWriteIsRefusedWithWhatItCan) {
   TempDir dir;
   expect_refused({"export", kWalk, "-o", dir / "walk.fbx"}, dir / "walk.fbx",
-                 "export writes glTF JSON (.gltf) or binary glTF (.glb), not '.fbx'; name the "
-                 "file so, or choose the format with --format gltf|glb");
+                 "export writes glTF JSON (.gltf), binary glTF (.glb) or Maya animation curves "
+                 "(.anim), not '.fbx'; name the file so, or choose the format with --format "
+                 "gltf|glb|anim");
   expect_refused({"view", kWalk, "-o", dir / "walk.svg"}, dir / "walk.svg",
                  "view writes HTML (.html, .htm), not '.svg'; name the file so, or choose the "
                  "format with --format html");
