@@ -248,6 +248,28 @@ TEST(MayaAnim, EveryFileOfTheBadCorpusIsRefusedWithItsLocatedMessage) {
   }
 }
 
+TEST(MayaAnim, TheLoadLimitsApplyToCurvesAndKeys) {
+  const std::string text = header("film", "cm", "deg") +
+                           curve("n.a", "",
+                                 "    0 0 linear linear 0 0 0;\n    1 1 linear linear 0 0 0;\n    "
+                                 "2 0 flat flat 0 0 0;\n") +
+                           curve("n.b", "", "    0 0 linear linear 0 0 0;\n");
+  TempFile file("limits.anim", text);
+  LoadLimits keys;
+  keys.max_points = 2;
+  const SceneLoad a = load_scene_file(file.path(), keys);
+  ASSERT_EQ(a.errors.size(), 1u);
+  EXPECT_EQ(a.errors[0].kind, ErrorKind::limit);
+  EXPECT_EQ(a.errors[0].line, 13u);  // the third key of n.a (7 header lines, anim, animData, keys)
+  LoadLimits curves;
+  curves.max_channels = 1;
+  const SceneLoad b = load_scene_file(file.path(), curves);
+  ASSERT_EQ(b.errors.size(), 1u);
+  EXPECT_EQ(b.errors[0].kind, ErrorKind::limit);
+  EXPECT_EQ(b.errors[0].line, 16u);  // the anim line of n.b
+  EXPECT_TRUE(load_scene_file(file.path()).ok());
+}
+
 // The value range of a channel over its keys, for relative comparisons.
 double range_of(const Channel& c) {
   double lo = INFINITY, hi = -INFINITY;
