@@ -16,6 +16,10 @@ namespace animcurve::detail {
 // must never receive broken UTF-8.
 std::string printable(std::string_view text);
 
+// The length of the valid UTF-8 sequence starting at s[i], or 0 when it is not one (overlong
+// forms, surrogates and code points above U+10FFFF are invalid too).
+std::size_t utf8_sequence(std::string_view s, std::size_t i);
+
 class ErrorSink {
  public:
   ErrorSink(std::vector<SceneError>& errors, std::string_view file, std::size_t max_errors)

@@ -126,6 +126,14 @@ class Lexer {
     }
     const std::size_t start = pos_;
     while (pos_ < text_.size() && !separator(text_[pos_])) {
+      const auto u = static_cast<unsigned char>(text_[pos_]);
+      if (u >= 0x80) {
+        // Names and words become scene text, which is UTF-8.
+        const std::size_t n = detail::utf8_sequence(text_, pos_);
+        if (n == 0) fail("invalid UTF-8 (byte \\x" + hex(u) + "): a .anim file is text");
+        for (std::size_t k = 0; k < n; ++k) advance();
+        continue;
+      }
       check_byte(text_[pos_]);
       advance();
     }
@@ -249,7 +257,10 @@ class Reader {
       if (!c.unit.empty()) units[c.attribute] = c.unit;
       scene.channels.push_back(std::move(spec));
     }
-    if (!units.empty()) scene.extras = nlohmann::json{{"units", units}}.dump();
+    if (!units.empty()) {
+      scene.extras = nlohmann::json{{"units", units}}.dump(
+          -1, ' ', false, nlohmann::json::error_handler_t::replace);
+    }
     return scene;
   }
 

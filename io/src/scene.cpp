@@ -25,10 +25,6 @@ std::string SceneError::format() const {
 
 namespace detail {
 
-namespace {
-
-// The length of the valid UTF-8 sequence starting at s[i], or 0 when it is not one (overlong
-// forms, surrogates and code points above U+10FFFF are invalid too).
 std::size_t utf8_sequence(std::string_view s, std::size_t i) {
   const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
   const unsigned char c = byte(i);
@@ -56,8 +52,6 @@ std::size_t utf8_sequence(std::string_view s, std::size_t i) {
   if (cp < smallest[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
   return n;
 }
-
-}  // namespace
 
 std::string printable(std::string_view text) {
   static constexpr char hex[] = "0123456789ABCDEF";
