@@ -848,14 +848,15 @@ struct OutKey {
   OutTangent in, out;
 };
 
+// A word of a .anim line: no white space, ';' or braces, and no comment at its start.
 bool writable_name(std::string_view name) {
-  if (name.empty()) return false;
+  if (name.empty() || name[0] == '#' || name.rfind("//", 0) == 0) return false;
   for (char c : name) {
     if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f' || c == ';' ||
-        c == '{' || c == '}' || c == '#' || static_cast<unsigned char>(c) < 0x20)
+        c == '{' || c == '}' || static_cast<unsigned char>(c) < 0x20)
       return false;
   }
-  return name.find("//") == std::string_view::npos;
+  return true;
 }
 
 // θ of the cubic Hermite on [a, b] with end values and slopes.
@@ -1011,8 +1012,9 @@ MayaAnimExport export_maya_anim(const Scene& scene, std::span<const Channel> cha
     std::string node = dot == std::string::npos ? name : name.substr(0, dot);
     std::string attribute = dot == std::string::npos ? "value" : name.substr(dot + 1);
     if (node.empty() || attribute.empty() || !writable_name(node) || !writable_name(attribute)) {
-      out.skipped.push_back(name +
-                            " (a .anim name holds no white space, ';', '{', '}', '#' or '//')");
+      out.skipped.push_back(
+          name +
+          " (a .anim word holds no white space, ';', '{' or '}' and starts with no '#' or '//')");
       continue;
     }
     MayaAnimChannelReport report;

@@ -2,7 +2,7 @@
 // never crash, hang, leak or throw; a refused file must say why at one line and column; an
 // accepted one is a scene whose channels build, and the .anim export_maya_anim writes of it
 // reads back (or is refused with a located message: a time that rounds onto its neighbour in
-// frames), never anything else.
+// frames), never anything else; the writer refuses only a scene whose every channel it skips.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -47,7 +47,12 @@ void run(std::string_view text) {
   if (!built.ok()) fail("an accepted file's channels do not build", built.errors[0].format());
 
   const MayaAnimExport written = export_maya_anim(scene, built.channels);
-  if (!written.ok()) fail("the scene of an accepted file cannot be written", written.errors[0].message);
+  if (!written.ok()) {
+    // Refused only when every channel was skipped (a node or attribute .anim cannot hold).
+    if (written.skipped.size() != scene.channels.size())
+      fail("the scene of an accepted file cannot be written", written.errors[0].message);
+    return;
+  }
   const SceneLoad again = detail::load_maya_anim(written.text, "written.anim", limits);
   if (again.ok()) {
     if (again.scene->channels.size() != written.channels.size())

@@ -270,6 +270,24 @@ TEST(MayaAnim, TheLoadLimitsApplyToCurvesAndKeys) {
   EXPECT_TRUE(load_scene_file(file.path()).ok());
 }
 
+// A fuzz finding: a name the reader accepts ('#' inside a word) was refused by the writer.
+TEST(MayaAnim, RegressionAHashInsideANameIsWrittenAndOneAtItsStartSkipped) {
+  const std::string scene_text = R"({"animcurve": 1, "duration": 1, "channels": [
+    {"name": "n.a#b", "curve": "linear", "points": [[0, 0], [1, 1]]},
+    {"name": "n.#c", "curve": "linear", "points": [[0, 0], [1, 1]]}]})";
+  TempFile file("s.json", scene_text);
+  const LoadedChannels loaded = load_channels(file.path());
+  ASSERT_TRUE(loaded.ok());
+  const MayaAnimExport written = export_maya_anim(*loaded.scene, loaded.channels);
+  ASSERT_TRUE(written.ok());
+  ASSERT_EQ(written.channels.size(), 1u);
+  ASSERT_EQ(written.skipped.size(), 1u);
+  EXPECT_EQ(written.skipped[0].rfind("n.#c", 0), 0u);
+  const LoadedChannels back = load_text(written.text);
+  ASSERT_TRUE(back.ok()) << back.errors.front().format();
+  EXPECT_EQ(back.channels[0].name(), "n.a#b");
+}
+
 // The value range of a channel over its keys, for relative comparisons.
 double range_of(const Channel& c) {
   double lo = INFINITY, hi = -INFINITY;

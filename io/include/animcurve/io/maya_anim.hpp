@@ -46,7 +46,8 @@ struct MayaAnimExport {
   std::string text;  // the file, empty after errors
   std::vector<MayaAnimChannelReport> channels;
   // Channels not written: quaternion track components (a rotation is no scalar curve) and
-  // names .anim cannot hold (white space, ';', '{', '}'), each with the reason.
+  // names .anim cannot hold (white space, ';', '{', '}', a node or attribute starting with '#' or
+  // '//'), each with the reason.
   std::vector<std::string> skipped;
   // Nothing is written when there are errors (their `file` is empty: the caller names it).
   std::vector<SceneError> errors;
