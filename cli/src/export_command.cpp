@@ -49,7 +49,7 @@ int write_maya_anim(const LoadedScene& loaded, const ExportCommandOptions& o, Ou
   double worst = 0;
   for (const MayaAnimChannelReport& c : result.channels) {
     keys += c.keys;
-    worst = std::max(worst, c.deviation);
+    worst = std::max(worst, c.deviation / (1 + c.range));
   }
   const std::string shown = o.output.empty() || o.output == "-" ? "standard output" : o.output;
   report << "wrote " << shown << ": Maya .anim 1.1, " << result.channels.size()
@@ -63,16 +63,22 @@ int write_maya_anim(const LoadedScene& loaded, const ExportCommandOptions& o, Ou
     if (!c.converted.empty()) report << " (the " << c.converted << "'s Bézier segments)";
     if (c.baked > 0) {
       report << " (" << c.baked << " easing or slerp segment" << (c.baked == 1 ? "" : "s")
-             << ", deviation " << format_readable(c.deviation) << ")";
+             << ", deviation " << format_readable(c.deviation) << ", relative "
+             << format_readable(c.deviation / (1 + c.range)) << ")";
     }
     report << '\n';
+    for (double t : c.jumps) {
+      report << "    a jump of the easing at t = " << format_number(t)
+             << ": .anim has none, the curve passes it within a 1e-12th of the segment\n";
+    }
     for (double t : c.dual_values) {
       report << "    a dual value at t = " << format_number(t)
              << ": .anim has none, the key's own value is written\n";
     }
   }
-  report << "largest deviation of a baked segment " << format_readable(worst) << " (tolerance "
-         << format_readable(o.tolerance) << " relative to 1 + each channel's range)\n";
+  report << "largest relative deviation of a baked segment " << format_readable(worst)
+         << " (tolerance " << format_readable(o.tolerance) << ", relative to 1 + each channel's "
+         << "value range)\n";
   (shown == "standard output" ? std::cerr : std::cout) << report.str();
   return kExitOk;
 }

@@ -874,6 +874,9 @@ struct Baked {
   std::vector<OutKey> inner;
   OutTangent first_out, last_in;
   double deviation = 0;
+  // Where a piece stayed beyond the tolerance at the smallest width: a jump of the easing
+  // itself (expo's at its start), which no cubic piece holds.
+  std::vector<double> jumps;
 };
 
 // One point of a baked segment: its time, value and slope.
@@ -892,7 +895,7 @@ double limited(double slope, double chord) {
 // Splits [a, b] in halves until its Hermite piece is within `tolerance` (bounded depth: a
 // kink, as bounce has, is approached but never met exactly), appending the pieces' ends.
 void bake_piece(const Segment& seg, Sample a, Sample b, double tolerance, int depth,
-                std::vector<std::pair<Sample, Sample>>& pieces, double& deviation) {
+                std::vector<std::pair<Sample, Sample>>& pieces, Baked& out) {
   constexpr int kSamples = 16;
   constexpr int kMaxDepth = 40;
   const double chord = (b.v - a.v) / (b.t - a.t);
@@ -907,11 +910,12 @@ void bake_piece(const Segment& seg, Sample a, Sample b, double tolerance, int de
   if (worst > tolerance && depth < kMaxDepth && mid > a.t && mid < b.t) {
     const Evaluation e = evaluate_segment(seg, mid);
     const Sample m{mid, e.value, e.slope};
-    bake_piece(seg, a, m, tolerance, depth + 1, pieces, deviation);
-    bake_piece(seg, m, b, tolerance, depth + 1, pieces, deviation);
+    bake_piece(seg, a, m, tolerance, depth + 1, pieces, out);
+    bake_piece(seg, m, b, tolerance, depth + 1, pieces, out);
     return;
   }
-  deviation = std::max(deviation, worst);
+  out.deviation = std::max(out.deviation, worst);
+  if (worst > tolerance && (out.jumps.empty() || out.jumps.back() != a.t)) out.jumps.push_back(a.t);
   pieces.push_back({Sample{a.t, a.v, sa}, Sample{b.t, b.v, sb}});
 }
 
@@ -920,7 +924,7 @@ Baked bake(const Segment& seg, double tolerance) {
   const Evaluation e0 = evaluate_segment(seg, seg.t0()), e1 = evaluate_segment(seg, seg.t1());
   std::vector<std::pair<Sample, Sample>> pieces;
   bake_piece(seg, Sample{seg.t0(), seg.bezier.v[0].y, e0.slope},
-             Sample{seg.t1(), seg.bezier.v[3].y, e1.slope}, tolerance, 0, pieces, out.deviation);
+             Sample{seg.t1(), seg.bezier.v[3].y, e1.slope}, tolerance, 0, pieces, out);
   const auto handle = [](const Sample& a, const Sample& b, double slope) {
     const double width = (b.t - a.t) / 3;
     return glm::dvec2(width, slope * width);
@@ -1035,7 +1039,8 @@ MayaAnimExport export_maya_anim(const Scene& scene, std::span<const Channel> cha
       lo = std::min({lo, k.value, k.value_in});
       hi = std::max({hi, k.value, k.value_in});
     }
-    const double tolerance = options.tolerance * (1 + (hi > lo ? hi - lo : 0));
+    report.range = hi > lo ? hi - lo : 0;
+    const double tolerance = options.tolerance * (1 + report.range);
 
     std::vector<OutKey> keys;
     const std::span<const Knot> knots = c.knots();
@@ -1087,6 +1092,7 @@ MayaAnimExport export_maya_anim(const Scene& scene, std::span<const Channel> cha
           report.exact = false;
           ++report.baked;
           report.deviation = std::max(report.deviation, b.deviation);
+          report.jumps.insert(report.jumps.end(), b.jumps.begin(), b.jumps.end());
           for (OutKey& inner : b.inner) written.push_back(inner);
           break;
         }

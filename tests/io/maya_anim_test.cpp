@@ -389,6 +389,10 @@ TEST(MayaAnim, ExportReportsWhatItCannotHold) {
     if (r.name == "easing.all") {
       EXPECT_GT(r.baked, 0u);
       EXPECT_FALSE(r.exact);
+      // Penner's expo jumps by 2^-10 of its change at the end it special-cases.
+      EXPECT_FALSE(r.jumps.empty());
+    } else {
+      EXPECT_TRUE(r.jumps.empty()) << r.name;
     }
   }
   EXPECT_TRUE(dual);

@@ -38,8 +38,13 @@ struct MayaAnimChannelReport {
   std::size_t keys = 0;    // keys written
   bool exact = true;       // false when a segment was baked or a dual value dropped
   std::size_t baked = 0;   // easing and slerp segments baked
+  double range = 0.0;      // the channel's value range over its knots
   double deviation = 0.0;  // the largest measured |written − exact| of the baked segments
-  std::vector<double> dual_values;  // times of dual-valued keys written with their value only
+  std::vector<double> dual_values;
+  // Times of jumps inside baked segments (expo easing's at its start): .anim holds none, the
+  // written curve passes each within a width of about 1e-12 of the segment, where the
+  // deviation is measured beyond the tolerance.
+  std::vector<double> jumps;  // times of dual-valued keys written with their value only
 };
 
 struct MayaAnimExport {
