@@ -31,6 +31,7 @@
 #include <animcurve/channels/track.hpp>
 #include <animcurve/engine/number.hpp>
 
+#include "animation_tracks.hpp"
 #include "error_sink.hpp"
 
 namespace animcurve::detail {
@@ -822,33 +823,6 @@ std::optional<std::size_t> morph_targets(const tinygltf::Model& model, const tin
   return n;
 }
 
-std::optional<std::size_t> pick_animation(const tinygltf::Model& model, const std::string& wanted,
-                                          ErrorSink& sink) {
-  const std::size_t count = model.animations.size();
-  if (count == 0) {
-    sink.at(ErrorKind::missing, "", "the file has no animation");
-    return std::nullopt;
-  }
-  if (wanted.empty()) return 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    if (model.animations[i].name == wanted) return i;
-  }
-  if (!wanted.empty() && wanted.size() < 10 &&
-      std::all_of(wanted.begin(), wanted.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-    const std::size_t index = std::stoul(wanted);
-    if (index < count) return index;
-  }
-  std::string names;
-  for (std::size_t i = 0; i < count; ++i) {
-    if (!names.empty()) names += ", ";
-    names += (model.animations[i].name.empty() ? "unnamed" : in_quotes(model.animations[i].name)) +
-             " (" + std::to_string(i) + ")";
-  }
-  sink.at(ErrorKind::unknown_name, "/animations",
-          "the file has no animation " + in_quotes(wanted) + "; it has " + names);
-  return std::nullopt;
-}
-
 // tinygltf's messages, one located error per line: each says how the file fails to be glTF,
 // which is a syntax error of the format.
 void report_lines(const std::string& text, std::string_view prefix, ErrorSink& sink,
@@ -870,13 +844,9 @@ void report_lines(const std::string& text, std::string_view prefix, ErrorSink& s
   }
 }
 
-// A glTF animation sampler's keys as read (input times, output values, interpolation).
-struct AnimationSamplerKeys {
-  std::vector<double> times;
-  std::vector<double> values;  // elements × components
-  Interp interp = Interp::linear;
-  bool cubic = false;
-};
+// A glTF animation sampler's keys as read (input times, output values, interpolation); for
+// weights each element holds one value per morph target.
+using AnimationSamplerKeys = PropertyKeys;
 
 class Mapper {
  public:
@@ -1115,56 +1085,30 @@ class Mapper {
                     const std::string& at) {
     const PathInfo& info = kPaths[static_cast<std::size_t>(path)];
     const std::string track = node + "." + std::string(info.name);
-    // Weights: one float channel per target; others: the track's components.
-    const std::size_t channels =
-        path == Path::weights ? targets_count : component_count(info.value_type);
-    const std::size_t n = path == Path::weights ? 1 : channels;  // components per element
-    const std::size_t element_stride = path == Path::weights ? targets_count : 1;
-    if (scene.channels.size() + channels > limits_.max_channels) {
+    if (path != Path::weights) {
+      add_property(scene, track, info.value_type, data, Extrapolation::hold, Extrapolation::hold,
+                   used, limits_, at, sink_);
+      return;
+    }
+    // Weights: one float channel NODE.weights.J per target, the targets interleaved in each
+    // element.
+    if (scene.channels.size() + targets_count > limits_.max_channels) {
       sink_.at(ErrorKind::limit, at,
                "more than " + std::to_string(limits_.max_channels) +
                    " channels (LoadLimits::max_channels)");
       return;
     }
-    const std::size_t first = scene.channels.size();
-    for (std::size_t j = 0; j < channels; ++j) {
-      ChannelSpec spec;
-      spec.name =
-          path == Path::weights ? track + "." + std::to_string(j) : component_name(track, j);
-      if (!used.insert(spec.name).second) {
-        sink_.at(ErrorKind::duplicate, at,
-                 "the channel name " + in_quotes(spec.name) + " is taken by another node's");
+    for (std::size_t j = 0; j < targets_count; ++j) {
+      AnimationSamplerKeys target{data.times, {}, data.interp, data.cubic};
+      target.values.reserve(data.values.size() / targets_count);
+      for (std::size_t e = j; e < data.values.size(); e += targets_count) {
+        target.values.push_back(data.values[e]);
+      }
+      if (!add_property(scene, track + "." + std::to_string(j), ValueType::scalar, target,
+                        Extrapolation::hold, Extrapolation::hold, used, limits_, at, sink_)) {
         return;
       }
-      spec.pre = Extrapolation::hold;
-      spec.post = Extrapolation::hold;
-      spec.wrap = false;
-      // The value of element e for this channel: weights interleave targets within a key.
-      const std::size_t target = path == Path::weights ? j : 0;
-      const std::size_t component = path == Path::weights ? 0 : j;
-      const auto value = [&](std::size_t element) {
-        return data.values[(element * element_stride + target) * n + component];
-      };
-      spec.keys.reserve(data.times.size());
-      for (std::size_t k = 0; k < data.times.size(); ++k) {
-        Key key;
-        key.t = data.times[k];
-        key.interp = data.interp;
-        if (data.cubic) {
-          // Per key: in-tangents, values, out-tangents (each group over all targets).
-          key.v = value(3 * k + 1);
-          key.in.rule = TangentRule::given;
-          key.in.slope = value(3 * k);
-          key.out.rule = TangentRule::given;
-          key.out.slope = value(3 * k + 2);
-        } else {
-          key.v = value(k);
-        }
-        spec.keys.push_back(key);
-      }
-      scene.channels.push_back(std::move(spec));
     }
-    if (path != Path::weights) scene.tracks.push_back({track, info.value_type, first});
   }
 
   const tinygltf::Model& model_;
@@ -1246,7 +1190,7 @@ SceneLoad load(std::string_view bytes, const std::string& base_dir, const GltfOp
   if (!loaded || sink.count() != before) return out;
 
   for (const tinygltf::Animation& a : model.animations) out.animations.push_back(a.name);
-  const auto animation = pick_animation(model, options.animation, sink);
+  const auto animation = pick_animation(out.animations, options.animation, "/animations", sink);
   if (!animation) return out;
   Mapper mapper(model, sink, limits);
   out.scene = mapper.run(*animation);
