@@ -1,5 +1,7 @@
-# animcurve_io: JSON scenes (load, validate, save) and the glTF 2.0 animation reader.
-# tinygltf (Debian's libtinygltf-dev ships a CMake config) is private to io's sources.
+# animcurve_io: JSON scenes (load, validate, save), the glTF 2.0 animation reader and the reader
+# of the formats assimp imports (FBX, BVH, Collada, .x, …). tinygltf (Debian's libtinygltf-dev)
+# and assimp (libassimp-dev) both ship a CMake config and are private to io's sources.
 find_package(TinyGLTF CONFIG REQUIRED)
+find_package(assimp 5.2 CONFIG REQUIRED)
 animcurve_library(animcurve_io DEPS animcurve_channels
-                  PRIVATE_DEPS nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
+                  PRIVATE_DEPS nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF assimp::assimp)

@@ -20,17 +20,19 @@ namespace {
 
 using namespace animcurve::cli;
 
-// --animation: which animation of a glTF file the command reads.
+// --animation: which animation of a glTF file, or of a file read through assimp, the command
+// reads.
 void add_animation(CLI::App* cmd, std::string& animation) {
   cmd->add_option("--animation", animation,
-                  "For a glTF file: the animation, by its name, else its index [default: the "
-                  "first]");
+                  "For a glTF file or one read through assimp (FBX, BVH, Collada, .x, ...): the "
+                  "animation, by its name, else its index [default: the first]");
 }
 
 void add_scene(CLI::App* cmd, std::string& scene, animcurve::GltfOptions& gltf) {
   cmd->add_option("SCENE", scene,
-                  "Scene file (JSON, format version 1 or 2) or glTF 2.0 file (.gltf, .glb; "
-                  "recognised by its content), or - for standard input")
+                  "Scene file (JSON, format version 1 or 2), glTF 2.0 file (.gltf, .glb; "
+                  "recognised by its content), a file assimp reads by its extension (.fbx, "
+                  ".bvh, .dae, .x, .3ds, .lws, ...: docs/interop.md), or - for standard input")
       ->required();
   add_animation(cmd, gltf.animation);
 }
@@ -409,10 +411,13 @@ int run(int argc, char** argv) {
   ImportCommandOptions import_options;
   CLI::App* import_cmd = app.add_subcommand(
       "import",
-      "Read one animation of a glTF 2.0 file (.gltf or .glb) and write it as a scene file "
-      "(format version 2): each animated node property a track NODE.translation, "
-      "NODE.rotation or NODE.scale.");
-  import_cmd->add_option("FILE", import_options.file, "glTF file (.gltf or .glb)")->required();
+      "Read one animation of a glTF 2.0 file (.gltf or .glb) or of a file assimp reads (.fbx, "
+      ".bvh, .dae, .x, ...) and write it as a scene file (format version 2): each animated node "
+      "property a track NODE.translation, NODE.rotation or NODE.scale.");
+  import_cmd
+      ->add_option("FILE", import_options.file,
+                   "glTF file (.gltf or .glb), or a file assimp reads (docs/interop.md)")
+      ->required();
   import_cmd->add_option("-o,--output", import_options.output,
                          "Scene file to write (complete or not at all) [default: standard "
                          "output]");

@@ -48,8 +48,9 @@ std::string point_text(glm::dvec2 p) {
 }
 
 // `loop` is the command's --loop / --no-loop: a loop turned off is said, so that the reader
-// knows the seam was not checked on purpose.
-void print_text(const CheckReport& report, std::optional<bool> loop) {
+// knows the seam was not checked on purpose. A file read through assimp has its notes (how its
+// format was read) and assimp's warnings after the first line.
+void print_text(const CheckReport& report, std::optional<bool> loop, const LoadedScene& scene) {
   const std::size_t count = report.channels.size();
   std::cout << (report.name.empty() ? std::string("scene") : '"' + report.name + '"') << ": "
             << count << " channel" << (count == 1 ? "" : "s") << ", duration "
@@ -58,6 +59,8 @@ void print_text(const CheckReport& report, std::optional<bool> loop) {
                 : loop == false ? ", not played as a loop (--no-loop)"
                                 : "")
             << '\n';
+  for (const std::string& note : scene.notes) std::cout << "  note: " << note << '\n';
+  for (const SceneError& w : scene.warnings) std::cout << "  " << w.message << '\n';
   for (const ChannelCheck& verdict : report.channels) {
     const Channel& c = *verdict.channel;
     const PointCount n = point_count(c);
@@ -124,8 +127,9 @@ void print_text(const CheckReport& report, std::optional<bool> loop) {
   }
 }
 
-// The JSON report of one scene (one animation of a glTF file), without a final newline.
-std::string json_report(const CheckReport& report) {
+// The JSON report of one scene (one animation of a glTF file), without a final newline; a
+// file read through assimp adds "notes" and "read_warnings" (assimp's), arrays of strings.
+std::string json_report(const CheckReport& report, const LoadedScene& scene) {
   std::string text = "{\"ok\": ";
   text += report.ok ? "true" : "false";
   text += ", \"name\": " + json_string(report.name) +
@@ -190,7 +194,18 @@ std::string json_report(const CheckReport& report) {
             ", \"pointer\": " + json_string("/channels/" + std::to_string(i)) +
             ", \"message\": " + json_string(verdict.warning) + "}";
   }
-  text += "]}";
+  text += "]";
+  const auto strings = [&](std::string_view key, const auto& items, const auto& text_of) {
+    if (items.empty()) return;
+    text += ",\n \"" + std::string(key) + "\": [";
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      text += (i ? ",\n  " : "\n  ") + json_string(text_of(items[i]));
+    }
+    text += "]";
+  };
+  strings("notes", scene.notes, [](const std::string& n) { return n; });
+  strings("read_warnings", scene.warnings, [](const SceneError& w) { return w.message; });
+  text += "}";
   return text;
 }
 
@@ -228,11 +243,12 @@ std::unique_ptr<Checked> check_loaded(LoadedScene scene, const CheckOptions& o) 
 
 }  // namespace
 
-// One scene, or every animation of a glTF file unless --animation names one (each reported in
-// turn; in JSON {"ok", "animations": [report, …]}); the exit status is the worst of them.
+// One scene, or every animation of a glTF file or a file read through assimp unless --animation
+// names one (each reported in turn; in JSON {"ok", "animations": [report, …]}); the exit status
+// is the worst of them.
 int run_check(const CheckOptions& o) {
   std::vector<SceneError> errors;
-  std::optional<LoadedScene> loaded = load_and_build(o.scene, o.gltf, &errors);
+  std::optional<LoadedScene> loaded = load_and_build(o.scene, o.gltf, &errors, false);
   if (!loaded) {
     if (o.format == "json") print_json_errors(errors);
     std::cout.flush();
@@ -250,7 +266,7 @@ int run_check(const CheckOptions& o) {
   for (std::size_t k = 1; every && k < animations; ++k) {
     CheckOptions one = o;
     one.gltf.animation = std::to_string(k);
-    std::optional<LoadedScene> next = load_and_build(o.scene, one.gltf, &errors);
+    std::optional<LoadedScene> next = load_and_build(o.scene, one.gltf, &errors, false);
     if (!next) {
       if (o.format == "json") print_json_errors(errors);
       std::cout.flush();
@@ -262,12 +278,12 @@ int run_check(const CheckOptions& o) {
   for (const auto& c : checked) status = std::max(status, c->status());
   if (o.format == "json") {
     if (!every) {
-      std::cout << json_report(checked[0]->report) << '\n';
+      std::cout << json_report(checked[0]->report, checked[0]->scene) << '\n';
     } else {
       std::string text =
           std::string("{\"ok\": ") + (status == kExitOk ? "true" : "false") + ", \"animations\": [";
       for (std::size_t k = 0; k < checked.size(); ++k) {
-        text += (k ? ",\n" : "\n") + json_report(checked[k]->report);
+        text += (k ? ",\n" : "\n") + json_report(checked[k]->report, checked[k]->scene);
       }
       std::cout << text << "]}\n";
     }
@@ -276,7 +292,7 @@ int run_check(const CheckOptions& o) {
       if (every) {
         std::cout << (k ? "\n" : "") << "animation " << k << " of " << animations << ":\n";
       }
-      print_text(checked[k]->report, o.loop);
+      print_text(checked[k]->report, o.loop, checked[k]->scene);
     }
   }
   std::cout.flush();

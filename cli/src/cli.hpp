@@ -85,12 +85,20 @@ struct LoadedScene {
   Scene scene;
   std::vector<Channel> channels;
   std::vector<std::string> animations;  // a glTF file's, by name (SceneLoad::animations)
+  std::vector<std::string> notes;       // how a file read through assimp was read
+  std::vector<SceneError> warnings;     // assimp's warnings about it
 };
 // Loads and builds a scene ("-" is standard input, named "<stdin>"), printing every error on
 // stderr; the errors also go to `errors` when given (check's JSON report).
-// A glTF file is read as the animation `gltf` names (docs/interop.md).
+// A glTF file is read as the animation `gltf` names (docs/interop.md); so is a file read
+// through assimp, whose warnings are printed on stderr (a few in full, more as their count and
+// a pointer to `check`, which lists them) unless `print_warnings` is false.
 std::optional<LoadedScene> load_and_build(const std::string& path, const GltfOptions& gltf = {},
-                                          std::vector<SceneError>* errors = nullptr);
+                                          std::vector<SceneError>* errors = nullptr,
+                                          bool print_warnings = true);
+// assimp's warnings about a file read through it (SceneLoad::warnings) on stderr: up to three
+// in full, more as their count and a pointer to `animcurve check`, which lists them.
+void print_read_warnings(const std::vector<SceneError>& warnings, const std::string& path);
 // Whether the file (not standard input) begins with a baked Sampler's magic (animcurve bake):
 // load_and_build refuses it, eval --runtime samples it.
 bool is_baked_file(const std::string& path);

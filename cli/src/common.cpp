@@ -39,8 +39,26 @@ std::optional<std::vector<std::byte>> read_baked_file(const std::string& path) {
   return std::vector<std::byte>(view.begin(), view.end());
 }
 
+namespace {
+
+// A few warnings are printed as they are; more would bury the command's own output.
+constexpr std::size_t kWarningsInFull = 3;
+
+}  // namespace
+
+void print_read_warnings(const std::vector<SceneError>& warnings, const std::string& path) {
+  if (warnings.empty()) return;
+  if (warnings.size() <= kWarningsInFull) {
+    for (const SceneError& w : warnings) print_warning(w.format());
+    return;
+  }
+  print_warning(file_label(path) + ": assimp gave " + std::to_string(warnings.size()) +
+                " warnings while reading it; 'animcurve check " + path + "' lists them");
+}
+
 std::optional<LoadedScene> load_and_build(const std::string& path, const GltfOptions& gltf,
-                                          std::vector<SceneError>* errors_out) {
+                                          std::vector<SceneError>* errors_out,
+                                          bool print_warnings) {
   const std::string file = file_label(path);
   set_stage("loading ", file);
   std::vector<SceneError> errors;
@@ -57,12 +75,14 @@ std::optional<LoadedScene> load_and_build(const std::string& path, const GltfOpt
   }
   SceneLoad load = load_scene_file(path, LoadLimits{}, gltf);
   if (load.ok()) {
+    if (print_warnings) print_read_warnings(load.warnings, path);
     set_stage("building channels");
     SceneChannels built = build_channels(*load.scene, file);
     if (built.ok()) {
       set_stage("evaluating");
       return LoadedScene{std::move(*load.scene), std::move(built.channels),
-                         std::move(load.animations)};
+                         std::move(load.animations), std::move(load.notes),
+                         std::move(load.warnings)};
     }
     errors = std::move(built.errors);
   } else {

@@ -1,5 +1,6 @@
-// `animcurve import`: one animation of a glTF 2.0 file (load_scene_file with GltfOptions,
-// docs/interop.md, "Reading glTF") written as a scene file of format version 2.
+// `animcurve import`: one animation of a glTF 2.0 file or of a file read through assimp
+// (load_scene_file with GltfOptions, docs/interop.md) written as a scene file of format
+// version 2.
 #include <iostream>
 
 #include "cli.hpp"
@@ -23,11 +24,13 @@ int run_import(const ImportCommandOptions& o) {
     if (load.errors.empty()) print_error(file + ": cannot load the file");
     return kExitInvalid;
   }
+  print_read_warnings(load.warnings, o.file);
   if (load.animations.empty()) {
     // A scene file: there is nothing to import (every command reads it as it is).
     print_error(file +
-                ": is an animcurve scene, not a glTF file: import reads .gltf and .glb files "
-                "(eval, check, plot and export read a scene file as it is)");
+                ": is an animcurve scene, not a glTF file: import reads .gltf and .glb files and "
+                "the formats read through assimp (eval, check, plot and export read a scene "
+                "file as it is)");
     return kExitInvalid;
   }
   set_stage("building channels");

@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "error_sink.hpp"
+#include "assimp.hpp"
 #include "gltf.hpp"
 #include "json_tree.hpp"
 
@@ -801,12 +802,17 @@ SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits,
         standard_input ? std::string() : std::filesystem::path(path).parent_path().string();
     return detail::load_gltf(text, name, base_dir, gltf, limits);
   }
+  // FBX, BVH, Collada, .x, …: assimp reads the file itself, by its name (and what it names).
+  if (!standard_input && detail::reads_with_assimp(path)) {
+    return detail::load_assimp(path, name, gltf, limits);
+  }
   // An animation asked for by name or index where there is none to choose is a mistake (the
   // wrong file, say), not something to ignore.
   if (!gltf.animation.empty()) {
     return fail(ErrorKind::conflict,
                 "is an animcurve scene, not a glTF file: it has no animation '" + gltf.animation +
-                    "' to choose (--animation is for .gltf and .glb files)");
+                    "' to choose (--animation is for glTF files and the formats read through "
+                    "assimp)");
   }
   return load_scene_text(text, name, limits);
 }

@@ -1,8 +1,8 @@
 # The runtime component from an installed package (ctest entry runtime_only_install): installs
 # the build into a scratch prefix, builds samples/runtime_only against it with find_package(animcurve
-# COMPONENTS runtime) while glm, nlohmann_json, TinyGLTF and TBB cannot be found, runs it on a
-# walk cycle baked by the command, and checks with nm and ldd that nothing of JSON, glTF, TBB or
-# animcurve's channels and io is in the executable.
+# COMPONENTS runtime) while glm, nlohmann_json, TinyGLTF, assimp and TBB cannot be found, runs it
+# on a walk cycle baked by the command, and checks with nm and ldd that nothing of JSON, glTF,
+# assimp, TBB or animcurve's channels and io is in the executable.
 # Arguments: BUILD_DIR SOURCE_DIR CLI WORK_DIR CXX GENERATOR.
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -18,7 +18,8 @@ run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/samples/runtime_only -B ${WORK_DIR}/build -G ${GENERATOR}
     -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${prefix}
     -DCMAKE_DISABLE_FIND_PACKAGE_glm=TRUE -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=TRUE
-    -DCMAKE_DISABLE_FIND_PACKAGE_TinyGLTF=TRUE -DCMAKE_DISABLE_FIND_PACKAGE_TBB=TRUE)
+    -DCMAKE_DISABLE_FIND_PACKAGE_TinyGLTF=TRUE -DCMAKE_DISABLE_FIND_PACKAGE_assimp=TRUE
+    -DCMAKE_DISABLE_FIND_PACKAGE_TBB=TRUE)
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 set(exe ${WORK_DIR}/build/sample_runtime_only)
 
@@ -46,7 +47,7 @@ string(TOLOWER "${out}" symbols)
 if(NOT symbols MATCHES "animcurve::sampler::load")
   message(FATAL_ERROR "nm finds no animcurve::Sampler::load in ${exe}")
 endif()
-foreach(forbidden nlohmann tinygltf tbb "animcurve::channel" "animcurve::samplerbuilder"
+foreach(forbidden nlohmann tinygltf assimp tbb "animcurve::channel" "animcurve::samplerbuilder"
         "animcurve::scene" "animcurve::load_" "animcurve::build_channels" "animcurve::evaluate")
   string(FIND "${symbols}" "${forbidden}" at)
   if(NOT at EQUAL -1)
@@ -56,9 +57,9 @@ foreach(forbidden nlohmann tinygltf tbb "animcurve::channel" "animcurve::sampler
 endforeach()
 run(ldd ${exe})
 string(TOLOWER "${out}" libraries)
-foreach(forbidden tbb tinygltf nlohmann animcurve)
+foreach(forbidden tbb tinygltf assimp nlohmann animcurve)
   if(libraries MATCHES "${forbidden}")
     message(FATAL_ERROR "${exe} loads ${forbidden}:\n${out}")
   endif()
 endforeach()
-message(STATUS "runtime-only sample: ${a} lines, no JSON, glTF, TBB, channels or io symbol")
+message(STATUS "runtime-only sample: ${a} lines, no JSON, glTF, assimp, TBB, channels or io symbol")

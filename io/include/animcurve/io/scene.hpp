@@ -99,6 +99,13 @@ struct SceneLoad {
   // A glTF file's animations, by name ("" for an unnamed one) in file order, of which the
   // scene is the one GltfOptions::animation picked; empty for a scene file.
   std::vector<std::string> animations;
+  // A file read through assimp (docs/interop.md): how its format was read where that is not
+  // exact or not given — the tick rate, the pre/post states held, FBX's resampled curves — one
+  // sentence each, which `check` prints; and the warnings assimp gave while reading it (its
+  // recovered errors among them), located as errors are, at most LoadLimits::max_errors.
+  // Both empty for a scene or glTF file.
+  std::vector<std::string> notes;
+  std::vector<SceneError> warnings;
   bool ok() const { return scene.has_value(); }
 };
 
@@ -110,15 +117,17 @@ SceneLoad load_scene_text(std::string_view text, std::string_view file,
 // Reads a file ("-" is standard input, named "<stdin>" in errors) and loads it.
 SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits = {});
 
-// What to read from a glTF 2.0 file (docs/interop.md, "Reading glTF").
+// What to read from a file of several animations: glTF 2.0 (docs/interop.md, "Reading glTF")
+// or a format read through assimp ("Reading FBX, BVH, Collada and other formats").
 struct GltfOptions {
   // The animation: its exact name, else its index ("0", "1", ...); "" for the first.
   std::string animation;
 };
 // As above; a file whose content is glTF (.gltf JSON with an "asset" member, or .glb, whatever
 // its name) is read as one animation of it, with its external buffers resolved relative to
-// the file's directory. A scene file with a non-empty gltf.animation is an error (no
-// animation to choose).
+// the file's directory; a file named for a format read through assimp (.fbx, .bvh, .dae, .x,
+// …: docs/interop.md lists them) is read by assimp, one animation of it. A scene file with a
+// non-empty gltf.animation is an error (no animation to choose).
 SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits,
                           const GltfOptions& gltf);
 
