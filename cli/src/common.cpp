@@ -52,7 +52,10 @@ void print_read_warnings(const std::vector<SceneError>& warnings, const std::str
     for (const SceneError& w : warnings) print_warning(w.format());
     return;
   }
-  print_warning(file_label(path) + ": assimp gave " + std::to_string(warnings.size()) +
+  // The loader keeps LoadLimits::max_errors of them, and an entry of kind limit for the rest.
+  const bool capped = warnings.back().kind == ErrorKind::limit;
+  print_warning(file_label(path) + ": assimp gave " + (capped ? "more than " : "") +
+                std::to_string(warnings.size() - (capped ? 1 : 0)) +
                 " warnings while reading it; 'animcurve check " + path + "' lists them");
 }
 

@@ -1,8 +1,9 @@
 # The files `animcurve export` writes, checked by the Khronos glTF-Validator (the npm package
 # gltf-validator in tests/gltf/node_modules, installed by scripts/setup) under Node.js: the walk
-# cycle as .glb and .gltf, the tracks and robot arm samples and jumps.json, and the committed
-# robot arm files (.gltf with its .bin, .glb, data URI), each with 0 errors and 0 warnings. Missing
-# tools make the test fail with a message saying to run scripts/setup: it is never skipped.
+# cycle as .glb and .gltf, the tracks and robot arm samples and jumps.json, the animated files of
+# assimp-testmodels (tests/data/assimp-corpus.txt), and the committed robot arm files (.gltf with
+# its .bin, .glb, data URI), each with 0 errors and 0 warnings. Missing tools make the test fail
+# with a message saying to run scripts/setup: it is never skipped.
 find_program(ANIMCURVE_NODE node)
 set(gltf_dir ${CMAKE_CURRENT_SOURCE_DIR})
 if(ANIMCURVE_NODE)

@@ -1,6 +1,7 @@
-# gltf.validate: exports samples with `animcurve export` and validates every file, and the
-# committed robot arm samples, with validate.mjs (0 errors, 0 warnings). The validator itself
-# must refuse a broken file, so a validator that checks nothing cannot pass the test.
+# gltf.validate: exports samples and the animated files of assimp-testmodels with `animcurve
+# export` and validates every file, and the committed robot arm samples, with validate.mjs
+# (0 errors, 0 warnings). The validator itself must refuse a broken file, so a validator that
+# checks nothing cannot pass the test.
 # cmake -DNODE=... -DCLI=... -DSOURCE=... -DOUT=... -P validate.cmake
 set(validate ${SOURCE}/tests/gltf/validate.mjs)
 if(NOT EXISTS ${SOURCE}/tests/gltf/node_modules/gltf-validator)
@@ -27,6 +28,42 @@ foreach(job "samples/walk_cycle.json;walk_cycle.glb" "samples/walk_cycle.json;wa
   endif()
   list(APPEND files ${OUT}/${out})
 endforeach()
+
+# The animated files of assimp-testmodels (tests/data/assimp-corpus.txt) that export: each as
+# .glb; a file whose export is refused must exit 2 with the listed reason.
+set(models /usr/share/assimp/models)
+file(STRINGS ${SOURCE}/tests/data/assimp-corpus.txt corpus REGEX "^[^#].* \\| ")
+file(REMOVE_RECURSE ${OUT}/assimp)
+file(MAKE_DIRECTORY ${OUT}/assimp)
+set(exported 0)
+foreach(line IN LISTS corpus)
+  string(REGEX MATCH "^(.*) \\| (.*) \\| (.*)$" parsed "${line}")
+  set(model "${CMAKE_MATCH_1}")
+  set(export_outcome "${CMAKE_MATCH_3}")
+  if(export_outcome STREQUAL "-")
+    continue()
+  endif()
+  string(REGEX REPLACE "[^A-Za-z0-9_.-]" "_" out "${model}")
+  execute_process(COMMAND ${CLI} export ${models}/${model} -o ${OUT}/assimp/${out}.glb
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE report ERROR_VARIABLE errors)
+  if(export_outcome STREQUAL "ok")
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "animcurve export ${model} failed with ${rc}:\n${errors}")
+    endif()
+    list(APPEND files ${OUT}/assimp/${out}.glb)
+    math(EXPR exported "${exported} + 1")
+  else()
+    string(REGEX REPLACE "^refused: " "" reason "${export_outcome}")
+    string(FIND "${errors}" "${reason}" at)
+    if(NOT rc EQUAL 2 OR at EQUAL -1)
+      message(FATAL_ERROR "animcurve export ${model}: exit ${rc}, expected 2 with '${reason}':\n${errors}")
+    endif()
+  endif()
+endforeach()
+if(exported LESS 50)
+  message(FATAL_ERROR "only ${exported} files of tests/data/assimp-corpus.txt exported")
+endif()
+message(STATUS "exported ${exported} files of assimp-testmodels")
 
 # The committed glTF files as they are: the robot arm as .gltf with its .bin, as .glb, and
 # with its buffer a data URI.
