@@ -266,7 +266,8 @@ def loads(text: str | bytes, file: str = "<string>") -> Scene: ...
 def check(scene: Scene | str | PathLike[str], loop: bool | None = None,
           strict: bool = False) -> CheckReport: ...
 def import_file(path: str | PathLike[str], animation: str = "") -> Scene:
-    """One animation of a glTF 2.0 file (.gltf or .glb) as a scene of tracks NODE.PATH."""
+    """One animation of a glTF 2.0 file (.gltf or .glb), or of a file read through assimp (.fbx,
+    .bvh, .dae, .x, …), as a scene of tracks NODE.PATH."""
 def export(scene: Scene, path: str | PathLike[str], tolerance: float = 1e-05,
            rotation_order: str = "xyz") -> list[str]:
     """glTF 2.0, .glb or .gltf by the extension; returns the node properties written."""

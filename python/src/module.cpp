@@ -836,14 +836,16 @@ PYBIND11_MODULE(_animcurve, m) {
         if (load.ok() && load.animations.empty()) {
           throw py::value_error(animcurve::file_label(p) +
                                 ": is an animcurve scene, not a glTF file: import_file reads "
-                                ".gltf and .glb files (load() reads a scene file)");
+                                ".gltf and .glb files and the formats read through assimp "
+                                "(load() reads a scene file)");
         }
         return ap::make_scene(std::move(load), animcurve::file_label(p));
       },
       arg("path"), arg("animation") = "",
-      "One animation of a glTF 2.0 file (.gltf or .glb) as a scene of tracks NODE.PATH, as "
-      "`animcurve import` reads it; animation is its name or index ('' for the first). Raises "
-      "SceneError with the glTF file's JSON pointers.");
+      "One animation of a glTF 2.0 file (.gltf or .glb), or of a file read through assimp "
+      "(.fbx, .bvh, .dae, .x, ...), as a scene of tracks NODE.PATH, as `animcurve import` reads "
+      "it; animation is its name or index ('' for the first). Raises SceneError with the glTF "
+      "file's JSON pointers (the aiScene's for assimp).");
   m.def(
       "loads",
       [](const ap::TextArg& text, const std::string& file) { return ap::load_text(text, file); },
