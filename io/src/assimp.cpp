@@ -554,7 +554,8 @@ SceneLoad load_assimp(const std::string& path, std::string_view file, const Gltf
                       const LoadLimits& limits) {
   SceneLoad out;
   try {
-    const std::string format = extension_of(path).substr(1);
+    const std::string extension = extension_of(path);
+    const std::string format = extension.empty() ? extension : extension.substr(1);
     std::lock_guard<std::mutex> lock(assimp_mutex());
     Collector log;
     Assimp::Importer importer;
