@@ -16,7 +16,12 @@ function(animcurve_test_suite folder)
   target_compile_definitions(${target} PRIVATE
     ANIMCURVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ANIMCURVE_CLI="$<TARGET_FILE:animcurve_cli>")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+  # Under the sanitizers, leaks inside libassimp are its own (tests/lsan.supp).
+  set(environment)
+  if(ANIMCURVE_SANITIZE)
+    set(environment ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder} ${environment})
 endfunction()
 
 animcurve_test_suite(engine)
