@@ -96,14 +96,15 @@ struct LoadLimits {
 struct SceneLoad {
   std::optional<Scene> scene;
   std::vector<SceneError> errors;
-  // A glTF file's animations, by name ("" for an unnamed one) in file order, of which the
-  // scene is the one GltfOptions::animation picked; empty for a scene file.
+  // A glTF file's animations (or those of a file read through assimp), by name ("" for an
+  // unnamed one) in file order, of which the scene is the one GltfOptions::animation picked;
+  // empty for a scene file.
   std::vector<std::string> animations;
   // A file read through assimp (docs/interop.md): how its format was read where that is not
   // exact or not given — the tick rate, the pre/post states held, FBX's resampled curves — one
   // sentence each, which `check` prints; and the warnings assimp gave while reading it (its
-  // recovered errors among them), located as errors are, at most LoadLimits::max_errors.
-  // Both empty for a scene or glTF file.
+  // recovered errors among them), located as errors are: at most LoadLimits::max_errors, then
+  // one (of kind limit) saying how many more. Both empty for a scene or glTF file.
   std::vector<std::string> notes;
   std::vector<SceneError> warnings;
   bool ok() const { return scene.has_value(); }
