@@ -16,7 +16,12 @@ function(animcurve_test_suite folder)
   target_compile_definitions(${target} PRIVATE
     ANIMCURVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ANIMCURVE_CLI="$<TARGET_FILE:animcurve_cli>")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+  # Under the sanitizers, leaks inside libassimp are its own (tests/lsan.supp).
+  set(environment)
+  if(ANIMCURVE_SANITIZE)
+    set(environment ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder} ${environment})
 endfunction()
 
 animcurve_test_suite(engine)
@@ -39,6 +44,9 @@ if(NOT ANIMCURVE_SANITIZE AND NOT ANIMCURVE_TSAN)
   set_tests_properties(runtime_only_install PROPERTIES LABELS runtime TIMEOUT 600)
 endif()
 animcurve_test_suite(io)
+# …and the assimp reader's mapping on aiScenes built in code (io/src/assimp.hpp).
+find_package(assimp 5.2 CONFIG REQUIRED)
+target_link_libraries(test_io PRIVATE assimp::assimp)
 animcurve_test_suite(plot)
 animcurve_test_suite(cli)
 if(TARGET test_cli)

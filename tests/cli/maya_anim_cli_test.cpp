@@ -87,10 +87,10 @@ TEST(CliMayaAnim, CheckPrintsTheApproximatedTangents) {
              "1 0;\n  }\n}\n");
   const CliRun r = run_cli({"check", dir / "c.anim"});
   EXPECT_EQ(r.exit, 0) << r.err;
-  EXPECT_TRUE(has_line(r.out, "approximated: " + (dir / "c.anim") + ":6:9: ",
+  EXPECT_TRUE(has_line(r.out, "  note: " + (dir / "c.anim") + ":6:9: ",
                        "box.translateX: 2 'clamped' tangents read as the rule 'spline'"))
       << r.out;
-  EXPECT_TRUE(has_line(r.out, "approximated: " + (dir / "c.anim") + ":7:10: ",
+  EXPECT_TRUE(has_line(r.out, "  note: " + (dir / "c.anim") + ":7:10: ",
                        "'plateau' tangents read as the rule 'auto-ease'"))
       << r.out;
 }

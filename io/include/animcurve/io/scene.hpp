@@ -96,12 +96,20 @@ struct LoadLimits {
 struct SceneLoad {
   std::optional<Scene> scene;
   std::vector<SceneError> errors;
-  // A glTF file's animations, by name ("" for an unnamed one) in file order, of which the
-  // scene is the one GltfOptions::animation picked; empty for a scene file.
+  // A glTF file's animations (or those of a file read through assimp), by name ("" for an
+  // unnamed one) in file order, of which the scene is the one GltfOptions::animation picked;
+  // empty for a scene file.
   std::vector<std::string> animations;
-  // What reading a file of another tool only approximated, one located sentence each
-  // ("FILE:LINE:COLUMN: ..."), which `check` prints; empty for a scene file.
+  // What reading a file of another tool approximated or assumed (docs/interop.md), one
+  // sentence each, which `check` prints: a Maya .anim file's approximated tangents, located
+  // ("FILE:LINE:COLUMN: ..."); for a file read through assimp, how its format was read where
+  // that is not exact or not given — the tick rate, the pre/post states held, FBX's resampled
+  // curves. Empty for a scene or glTF file.
   std::vector<std::string> notes;
+  // The warnings assimp gave while reading a file (its recovered errors among them), located
+  // as errors are: at most LoadLimits::max_errors, then one (of kind limit) saying how many
+  // more. Empty for every other file.
+  std::vector<SceneError> warnings;
   bool ok() const { return scene.has_value(); }
 };
 
@@ -117,15 +125,17 @@ SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits = {}
 // (any case). docs/interop.md, "Maya .anim".
 bool is_maya_anim_file(std::string_view path);
 
-// What to read from a glTF 2.0 file (docs/interop.md, "Reading glTF").
+// What to read from a file of several animations: glTF 2.0 (docs/interop.md, "Reading glTF")
+// or a format read through assimp ("Reading FBX, BVH, Collada and other formats").
 struct GltfOptions {
   // The animation: its exact name, else its index ("0", "1", ...); "" for the first.
   std::string animation;
 };
 // As above; a file whose content is glTF (.gltf JSON with an "asset" member, or .glb, whatever
 // its name) is read as one animation of it, with its external buffers resolved relative to
-// the file's directory. A scene file with a non-empty gltf.animation is an error (no
-// animation to choose).
+// the file's directory; a file named for a format read through assimp (.fbx, .bvh, .dae, .x,
+// …: docs/interop.md lists them) is read by assimp, one animation of it. A scene file with a
+// non-empty gltf.animation is an error (no animation to choose).
 SceneLoad load_scene_file(const std::string& path, const LoadLimits& limits,
                           const GltfOptions& gltf);
 
