@@ -5,7 +5,8 @@
 add_library(animcurve_runtime
   src/blob.cpp
   src/kernels.cpp
-  src/runtime.cpp)
+  src/runtime.cpp
+  src/seek.cpp)
 add_library(animcurve::runtime ALIAS animcurve_runtime)
 target_include_directories(animcurve_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

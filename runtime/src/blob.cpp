@@ -32,7 +32,7 @@ namespace {
 constexpr std::array<unsigned char, 8> kMagic = {0x89, 'A', 'C', 'B', '\r', '\n', 0x1a, '\n'};
 // The layout of the payload below. Any change to it (a field added, removed, widened or
 // reordered, a meaning changed) must bump this number: load refuses every other version.
-constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::uint32_t kFormatVersion = 2;
 // magic, version, header size, payload size (u64), CRC-32 of the payload, flags (0).
 constexpr std::uint32_t kHeaderSize = 32;
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -411,6 +411,12 @@ std::vector<std::byte> Sampler::save(const BakeInfo& info) const {
   for (const TimeSpan& s : d.wrapped_spans) w.span(s);
   w.count(d.quats.size());
   for (const std::uint32_t q : d.quats) w.u32(q);
+  // The seek's intervals per time-map group; its index is derived from them at load.
+  // (The empty sampler's data has no index: one interval per group.)
+  w.count(d.slots.size() + 2);
+  for (std::size_t g = 0; g < d.slots.size() + 2; ++g) {
+    w.u32(g < d.seek_groups.size() ? d.seek_groups[g].intervals : 1);
+  }
 
   const std::size_t payload = out.size() - kHeaderSize;
   std::vector<std::byte> header;
@@ -513,8 +519,23 @@ Sampler Sampler::load(std::span<const std::byte> blob, SamplerKernel kernel) {
   read_array(r, d.wrapped_spans, r.count(kSpanBytes, "the wrapped time maps"), kSpanBytes,
              "the wrapped time maps", [&](const char* what) { return r.span(what); });
   read_array(r, d.quats, r.count(4, "the quaternion tracks"), 4, "the quaternion tracks", u32);
+  std::vector<std::uint32_t> intervals;
+  read_array(r, intervals, r.count(4, "the seek intervals"), 4, "the seek intervals", u32);
   if (r.left() != 0) refuse(std::to_string(r.left()) + " bytes after the last array");
   check(d);
+  // The seek's index, derived from the checked pieces with the intervals the compiler chose.
+  if (intervals.size() != d.slots.size() + 2) {
+    refuse("seek intervals for " + std::to_string(intervals.size()) +
+           " time-map groups, the blob has " + std::to_string(d.slots.size() + 2));
+  }
+  for (std::uint32_t g = 0; g < intervals.size(); ++g) {
+    const std::uint64_t limit = seek_intervals_limit(d, g);
+    if (!(intervals[g] >= 1 && intervals[g] <= limit)) {
+      refuse("seek intervals " + std::to_string(intervals[g]) + " out of range (1 to " +
+             std::to_string(limit) + ") in time-map group " + std::to_string(g));
+    }
+  }
+  index_seek(d, intervals);
   d.kernels = &kernels;
   d.id = next_sampler_id();
   return detail::SamplerAccess::make(std::move(data));

@@ -62,6 +62,41 @@ struct SamplerRange {
   double lo = 0.0, hi = 0.0;
 };
 
+// The seek's index of one time-map group (docs/performance.md, "Seek"): the channels that take the
+// same local time — the direct ones (t), the wrapped ones of one time slot (t mod its period), the
+// mapped ones (t in their keyed range) — share one grid of buckets over that time, and per bucket
+// one row with an entry per channel of the group, contiguous: the first piece of the channel that
+// ends after the bucket starts (relative to the channel's first piece). A seek reads its row,
+// then steps forward while the time is at or past the piece's end.
+//
+// Buckets: 0 before origin (every entry the channel's first piece); 1 … intervals, each
+// 1 / inv_width long from origin on; intervals + 1 from there to +∞. A bucket starts at the
+// smallest time seek_bucket puts into it, so that every time in it has the entry's piece or a later
+// one.
+struct SeekGroup {
+  double origin = 0.0;
+  double inv_width = 1.0;
+  std::uint32_t intervals = 1;
+  std::uint32_t count = 0;  // channels in the group
+  std::size_t index = 0;    // bucket b's row: seek_index[index + b · count …]
+  std::uint32_t buckets() const { return intervals + 2; }
+};
+
+// The bucket of local time u: a multiplication and a comparison, monotonic in u (NaN: bucket 0).
+inline std::uint32_t seek_bucket(const SeekGroup& g, double u) {
+  const double q = (u - g.origin) * g.inv_width;
+  if (!(q >= 0.0)) return 0;
+  return q < static_cast<double>(g.intervals) ? static_cast<std::uint32_t>(q) + 1u
+                                              : g.intervals + 1u;
+}
+
+// What one seek reads per group: its local time and the row of its bucket (SamplerRuntime::seek).
+struct SeekFrame {
+  const double* time;
+  const std::uint16_t* const* row;
+  std::uint32_t mapped_group;
+};
+
 struct SamplerData {
   // Per piece, every channel's pieces one after another, each channel's followed
   // by its end (where its last piece's normalisation ends; +∞ after an open channel's keys): the
@@ -101,6 +136,13 @@ struct SamplerData {
   // index in the one of the two its kind has (0 for a direct one).
   std::vector<TimeSpan> wrapped_spans;
   std::vector<std::uint32_t> aux;
+  // The seek's index (SeekGroup): per time-map group (0 the direct channels, k the wrapped ones of
+  // slot k, slots.size() + 1 the mapped ones) its grid and rows, and per channel its place in its
+  // group's rows. Derived from the pieces (index_seek) by the compiler and by load alike, from the
+  // intervals per group alone, which the blob stores.
+  std::vector<SeekGroup> seek_groups;
+  std::vector<std::uint16_t> seek_index;
+  std::vector<std::uint32_t> seek_rank;
   // The first channel (caller's order) of each quaternion track; per caller channel, the first
   // channel of the quaternion track it belongs to, or −1 (empty without quaternions).
   std::vector<std::uint32_t> quats;
@@ -137,9 +179,40 @@ inline const SamplerRange& range_of(const SamplerData& d, std::uint32_t i) {
 inline const TimeSpan& wrapped_span_of(const SamplerData& d, std::uint32_t i) {
   return d.wrapped_spans[d.aux[i]];
 }
+// A wrapped channel's place in its layout on [0, period) for t, through its own time map (the
+// shared t mod period is the same for |t| < shared_below).
+inline double wrapped_local(const SamplerData& d, std::uint32_t i, double t) {
+  const SamplerSlot& s = d.slots[d.slot[i] - 1u];
+  const MappedTime m = map_time(wrapped_span_of(d, i), t);
+  return wrap_phase(m.local, s.period, s.inv_period);
+}
+
+// The local time of a wrapped channel's slot s at t, NaN where |t| is beyond the slot's
+// shared_below (the channel then maps t itself: wrapped_local).
+inline double slot_phase(const SamplerSlot& s, double t) {
+  return std::abs(t) >= s.shared_below ? std::numeric_limits<double>::quiet_NaN()
+                                       : wrap_phase(t, s.period, s.inv_period);
+}
+
 inline bool is_mapped(const SamplerData& d, std::uint32_t i) {
   return ((d.blocks[i / kBlock].mapped >> (i % kBlock)) & 1u) != 0;
 }
+
+// Channel i's time-map group in the seek's index.
+inline std::uint32_t seek_group_of(const SamplerData& d, std::uint32_t i) {
+  return is_mapped(d, i) ? static_cast<std::uint32_t>(d.slots.size() + 1) : d.slot[i];
+}
+
+// The seek's intervals per group as the compiler chooses them (kSeekBucketsPerPiece per piece of
+// the group's average channel), and the most load accepts (seek_intervals_limit: the index stays
+// within a few entries per piece whatever a blob says).
+std::vector<std::uint32_t> seek_intervals(const SamplerData& d);
+std::uint64_t seek_intervals_limit(const SamplerData& d, std::uint32_t group);
+// Builds the seek's index (seek_groups, seek_index, seek_rank) with the given intervals per group
+// (slots.size() + 2 of them, each from 1 to seek_intervals_limit).
+void index_seek(SamplerData& d, const std::vector<std::uint32_t>& intervals);
+// The start of bucket b ≥ 1 of g: the smallest time seek_bucket puts into bucket b or later.
+double seek_bucket_start(const SeekGroup& g, std::uint32_t b);
 
 // Channel i's number of coefficients per piece, whether its pieces store their end values, and
 // the floats per piece.
@@ -179,6 +252,19 @@ inline float piece_scale(double t0, double t1) {
   if (t1 == kInf) return 1.0f;
   const float s = static_cast<float>(1.0 / (t1 - t0));
   return std::isfinite(s) ? s : std::numeric_limits<float>::max();
+}
+
+// The piece of channel i holding local time u — the largest whose start ≤ u, else its first, as
+// a search of its start times finds it — from the seek's index: its bucket's entry, then forward
+// while u is at or past the piece's end.
+inline std::uint32_t seek_piece(const SamplerData& d, double u, std::uint32_t i) {
+  const SeekGroup& g = d.seek_groups[seek_group_of(d, i)];
+  const std::uint32_t first = d.first[i], last = d.first[i + 1] - 2;
+  std::uint32_t p =
+      first + d.seek_index[g.index + std::size_t{seek_bucket(g, u)} * g.count + d.seek_rank[i]];
+  const double* start = d.start.data();
+  while (p < last && u >= start[p + 1]) ++p;
+  return p;
 }
 
 }  // namespace animcurve::detail

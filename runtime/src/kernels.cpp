@@ -8,6 +8,11 @@
 // select_kernels.
 #include "kernels.hpp"
 
+#include <algorithm>
+#include <limits>
+
+#include "data.hpp"
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
 #elif defined(__SSE2__)
@@ -277,33 +282,136 @@ template <bool kFma, bool kPerChannel>
   }
 }
 
+// The seek's coefficients of a piece for Horner: its own m, then zeros (as the cursor holds them),
+// without a branch on m — AVX-512 and AVX2 load them under a mask (lanes past m are neither read
+// nor faulted on), the baseline reads the piece's first coefficient in their place and drops it.
+struct seek_coefs_portable {
+  [[gnu::always_inline]] static inline void load(const float* c, std::uint32_t m, float* to) {
+    for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(kCoefs); ++k) {
+      const float v = c[k < m ? k : 0u];
+      to[k] = k < m ? v : 0.0f;
+    }
+  }
+};
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// Per coefficient count m, the lanes below m set.
+struct LaneMasks {
+  alignas(32) std::int32_t at[kCoefs + 1][kCoefs];
+  constexpr LaneMasks() : at{} {
+    for (int m = 0; m <= kCoefs; ++m) {
+      for (int k = 0; k < kCoefs; ++k) at[m][k] = k < m ? -1 : 0;
+    }
+  }
+};
+constexpr LaneMasks kLaneMasks;
+
+struct seek_coefs_avx2 {
+  [[gnu::target("avx2,fma")]] static inline void load(const float* c, std::uint32_t m, float* to) {
+    const __m256i mask = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLaneMasks.at[m]));
+    _mm256_store_ps(to, _mm256_maskload_ps(c, mask));
+  }
+};
+
+struct seek_coefs_avx512 {
+  [[gnu::target(ANIMCURVE_SAMPLER_AVX512_FEATURES)]] static inline void load(const float* c,
+                                                                             std::uint32_t m,
+                                                                             float* to) {
+    _mm256_store_ps(to, _mm256_maskz_loadu_ps(static_cast<__mmask8>((1u << m) - 1u), c));
+  }
+};
+#endif
+
+// The stateless seek (Kernels::seek): per channel, in the caller's order, its group's time and
+// bucket row, the entry's piece and the forward steps, then the piece where it is stored —
+// bounds, x scale and end value as the cursor's refill computes them (data.hpp), Horner and the
+// end-value select as evaluate_body — so that it gives what a fresh cursor gives, bit for bit.
+// The piece kAhead channels on is prefetched from its entry.
+template <bool kFma, class Coefs>
+[[gnu::always_inline]] inline void seek_body(const SamplerData& d, const SeekFrame& f,
+                                             std::uint32_t begin, std::uint32_t end,
+                                             float* __restrict out) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr std::uint32_t kAhead = 16;
+  const double* start = d.start.data();
+  const std::uint32_t* first = d.first.data();
+  const std::uint8_t* slot = d.slot.data();
+  const std::uint32_t* rank = d.seek_rank.data();
+  const SamplerBlockInfo* blocks = d.blocks.data();
+  const SamplerRange open{-kInf, kInf};
+  const auto mapped_at = [&](std::uint32_t i) {
+    return ((blocks[i / kBlock].mapped >> (i % kBlock)) & 1u) != 0;
+  };
+  for (std::uint32_t i = begin; i < end; ++i) {
+    if (const std::uint32_t a = i + kAhead; a < end) {
+      const std::uint32_t ga = mapped_at(a) ? f.mapped_group : slot[a];
+      const std::uint32_t pa = first[a] + f.row[ga][rank[a]];
+      __builtin_prefetch(start + pa + 1);
+      __builtin_prefetch(piece_coefs(d, pa, a));
+    }
+    const bool mapped = mapped_at(i);
+    const std::uint32_t g = mapped ? f.mapped_group : slot[i];
+    const double u = f.time[g];
+    const std::uint32_t last = first[i + 1] - 2;
+    std::uint32_t p = first[i] + f.row[g][rank[i]];
+    while (p < last && u >= start[p + 1]) ++p;
+    const double t0 = start[p], t1 = start[p + 1];
+    const SamplerRange& r = mapped ? d.ranges[d.aux[i]] : open;
+    const double lo = std::max(t0, r.lo), hi = std::min(p == last ? kInf : t1, r.hi);
+    const float scale = piece_scale(t0, t1);
+    const float* c = piece_coefs(d, p, i);
+    const float e = piece_end(d, p, i, c);
+    alignas(32) float k8[kCoefs];
+    Coefs::load(c, coef_count(d, i), k8);
+    const double origin = scale > 0.0f ? lo : hi;
+    float x = static_cast<float>(u - origin) * scale;
+    x = x < kClampf ? x : kClampf;
+    float v = k8[kCoefs - 1];
+    for (int k = kCoefs - 2; k >= 0; --k) {
+      if constexpr (kFma)
+        v = __builtin_fmaf(v, x, k8[k]);
+      else
+        v = v * x + k8[k];
+    }
+    const float from = e == e ? kPinX : kNoPin;
+    v = x >= from ? e : v;
+    v = v < kMaxf ? v : kMaxf;
+    v = v > -kMaxf ? v : -kMaxf;
+    out[i - begin] = v;
+  }
+}
+
 }  // namespace
 
 // One instruction set's Kernels table: NAME (the namespace and Sampler::kernel()'s name), TARGET
 // (the functions' attribute, empty for the baseline), FMA (fused multiply-adds in Horner).
-#define ANIMCURVE_SAMPLER_KERNELS(NAME, TARGET, FMA)                                       \
-  namespace NAME {                                                                         \
-  TARGET Flags check(const Block& b, const double* u, double step) {                       \
-    return check_##NAME<false>(b, u, step);                                                \
-  }                                                                                        \
-  TARGET Flags check_each(const Block& b, const double* u, double step) {                  \
-    return check_##NAME<true>(b, u, step);                                                 \
-  }                                                                                        \
-  TARGET void evaluate(const Block& b, const double* u, float* out) {                      \
-    evaluate_body<FMA, false>(b, u, out);                                                  \
-  }                                                                                        \
-  TARGET void evaluate_each(const Block& b, const double* u, float* out) {                 \
-    evaluate_body<FMA, true>(b, u, out);                                                   \
-  }                                                                                        \
-  TARGET void gather(const std::uint8_t* slot, std::uint32_t n, const double* table,       \
-                     std::uint32_t size, double* times) {                                  \
-    gather_##NAME(slot, n, table, size, times);                                            \
-  }                                                                                        \
-  TARGET std::uint32_t indices(const std::uint64_t* masks, std::uint32_t count,            \
-                               std::uint32_t base, std::uint32_t* out) {                   \
-    return indices_##NAME(masks, count, base, out);                                        \
-  }                                                                                        \
-  const Kernels table{check, check_each, evaluate, evaluate_each, gather, indices, #NAME}; \
+#define ANIMCURVE_SAMPLER_KERNELS(NAME, TARGET, FMA)                                             \
+  namespace NAME {                                                                               \
+  TARGET Flags check(const Block& b, const double* u, double step) {                             \
+    return check_##NAME<false>(b, u, step);                                                      \
+  }                                                                                              \
+  TARGET Flags check_each(const Block& b, const double* u, double step) {                        \
+    return check_##NAME<true>(b, u, step);                                                       \
+  }                                                                                              \
+  TARGET void evaluate(const Block& b, const double* u, float* out) {                            \
+    evaluate_body<FMA, false>(b, u, out);                                                        \
+  }                                                                                              \
+  TARGET void evaluate_each(const Block& b, const double* u, float* out) {                       \
+    evaluate_body<FMA, true>(b, u, out);                                                         \
+  }                                                                                              \
+  TARGET void gather(const std::uint8_t* slot, std::uint32_t n, const double* table,             \
+                     std::uint32_t size, double* times) {                                        \
+    gather_##NAME(slot, n, table, size, times);                                                  \
+  }                                                                                              \
+  TARGET std::uint32_t indices(const std::uint64_t* masks, std::uint32_t count,                  \
+                               std::uint32_t base, std::uint32_t* out) {                         \
+    return indices_##NAME(masks, count, base, out);                                              \
+  }                                                                                              \
+  TARGET void seek(const SamplerData& d, const SeekFrame& f, std::uint32_t begin,                \
+                   std::uint32_t end, float* out) {                                              \
+    seek_body<FMA, seek_coefs_##NAME>(d, f, begin, end, out);                                    \
+  }                                                                                              \
+  const Kernels table{check, check_each, evaluate, evaluate_each, gather, indices, seek, #NAME}; \
   }
 
 namespace {

@@ -75,6 +75,9 @@ struct Flags {
 
 constexpr std::uint32_t kIndicesSlack = 16;
 
+struct SamplerData;
+struct SeekFrame;
+
 // One instruction set's loops.
 struct Kernels {
   // Every channel of the block at one shared time u[0] (check) or its own u[i − begin]
@@ -94,6 +97,14 @@ struct Kernels {
   // count · kBlock + kIndicesSlack (the vector forms store whole registers past the last).
   std::uint32_t (*indices)(const std::uint64_t* masks, std::uint32_t count, std::uint32_t base,
                            std::uint32_t* out);
+  // The stateless seek (Sampler::sample without a cursor) of channels [begin, end) into
+  // out[i − begin]: per channel its group's time and bucket row from the frame, the entry's piece
+  // and forward steps, the piece evaluated where it is stored (its coefficients by a masked load,
+  // zero past its count, as in the cursor), with the arithmetic of evaluate. Mapped channels are
+  // clipped to the times that map to themselves (the caller redoes those outside them), and a
+  // wrapped slot's NaN time (beyond shared_below) gives a finite value the caller replaces.
+  void (*seek)(const SamplerData&, const SeekFrame&, std::uint32_t begin, std::uint32_t end,
+               float* out);
   const char* name;  // Sampler::kernel()
 };
 

@@ -52,21 +52,6 @@ void for_each_bit(std::uint64_t mask, Fn fn) {
   }
 }
 
-// A wrapped channel's place in its layout on [0, period) for t, through its own time map (the
-// shared t mod period is the same for |t| < shared_below).
-double wrapped_local(const SamplerData& d, std::uint32_t i, double t) {
-  const SamplerSlot& s = d.slots[d.slot[i] - 1u];
-  const MappedTime m = map_time(wrapped_span_of(d, i), t);
-  return wrap_phase(m.local, s.period, s.inv_period);
-}
-
-// The local time of a wrapped channel's slot s at t, NaN where |t| is beyond the slot's
-// shared_below (the channel then maps t itself: wrapped_local).
-double slot_phase(const SamplerSlot& s, double t) {
-  return std::abs(t) >= s.shared_below ? std::numeric_limits<double>::quiet_NaN()
-                                       : wrap_phase(t, s.period, s.inv_period);
-}
-
 // Whether t is its own local time in a mapped channel's time map (inside the keyed range, or on a
 // side that holds or extends linearly): map_time(c.span, t).local == t, without the map.
 bool maps_to_itself(const SamplerRange& r, double t) { return t >= r.lo && t < r.hi; }
@@ -186,10 +171,8 @@ Block SamplerRuntime::block(const CursorState& cursor) {
                0};
 }
 
-void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i,
-                          CursorState& cursor) {
+HeldPiece SamplerRuntime::held(const SamplerData& d, std::uint32_t p, std::uint32_t i) {
   const std::uint32_t last = d.first[i + 1] - 2;  // the entry after it is the channel's end
-  cursor.piece[i] = p;
   double lo = d.start[p], hi = p == last ? kInf : d.start[p + 1];
   if (is_mapped(d, i)) [[unlikely]] {
     // Clipped to the times that map to themselves: a time outside them then misses the piece in
@@ -198,17 +181,25 @@ void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i
     lo = std::max(lo, r.lo);
     hi = std::min(hi, r.hi);
   }
-  cursor.lo[i] = lo;
-  cursor.hi[i] = hi;
-  cursor.scale[i] = piece_scale(d.start[p], d.start[p + 1]);
-  const std::uint32_t m = coef_count(d, i);
   const float* c = piece_coefs(d, p, i);
-  cursor.end[i] = piece_end(d, p, i, c);
+  return HeldPiece{
+      lo, hi, piece_scale(d.start[p], d.start[p + 1]), piece_end(d, p, i, c), c, coef_count(d, i)};
+}
+
+void SamplerRuntime::load(const SamplerData& d, std::uint32_t p, std::uint32_t i,
+                          CursorState& cursor) {
+  const HeldPiece h = held(d, p, i);
+  cursor.piece[i] = p;
+  cursor.lo[i] = h.lo;
+  cursor.hi[i] = h.hi;
+  cursor.scale[i] = h.scale;
+  cursor.end[i] = h.end;
   // Only the channel's own m: its coefficients past m are zero in the cursor from prepare on (the
   // Horner loop reads all kCoefs).
   const std::size_t n = cursor.count;
+  const float* c = h.c;
   float* to = cursor.c.data() + i;
-  switch (m) {  // from the last one down, unrolled
+  switch (h.m) {  // from the last one down, unrolled
     case 8: to[7 * n] = c[7]; [[fallthrough]];
     case 7: to[6 * n] = c[6]; [[fallthrough]];
     case 6: to[5 * n] = c[5]; [[fallthrough]];
@@ -249,19 +240,8 @@ std::uint32_t SamplerRuntime::find(const SamplerData& d, double t, std::uint32_t
 }
 
 std::uint32_t SamplerRuntime::search(const SamplerData& d, double t, std::uint32_t i) {
-  // Branch-free binary search (upper bound) over the channel's start times after the first: a few
-  // contiguous cache lines.
-  const std::uint32_t first = d.first[i], last = d.first[i + 1] - 2;
-  if (first == last) return first;
-  const double* start = d.start.data();
-  const double* base = start + first + 1;
-  std::uint32_t len = last - first;
-  while (len > 1) {
-    const std::uint32_t half = len / 2;
-    base = base[half] <= t ? base + half : base;
-    len -= half;
-  }
-  return static_cast<std::uint32_t>(base - start) + (base[0] <= t ? 1u : 0u) - 1u;
+  // The seek's index: the entry of t's bucket, then a step or two forward (data.hpp).
+  return seek_piece(d, t, i);
 }
 
 void SamplerRuntime::refill_jump(const SamplerData& d, const double* u, std::uint32_t begin,
@@ -275,13 +255,17 @@ void SamplerRuntime::refill_jump(const SamplerData& d, const double* u, std::uin
     return;
   }
   // Many: in three passes, so that the cache misses of different channels overlap instead of
-  // queueing behind each other — ask for every channel's start times, then search them and ask
-  // for the pieces found, then copy those.
+  // queueing behind each other — ask for every channel's piece from the seek's index, then step
+  // to the one holding the time and ask for its coefficients, then copy those.
   std::uint32_t found[kBlock];
   for_each_bit(miss, [&](std::uint32_t j) {
+    // The entry of the channel's bucket in the seek's index (the piece or one before it).
     const std::uint32_t i = begin + j;
-    __builtin_prefetch(&d.start[d.first[i]]);
-    __builtin_prefetch(&d.start[d.first[i + 1] - 1]);
+    const SeekGroup& g = d.seek_groups[seek_group_of(d, i)];
+    const std::uint32_t p =
+        d.first[i] +
+        d.seek_index[g.index + std::size_t{seek_bucket(g, u[j])} * g.count + d.seek_rank[i]];
+    __builtin_prefetch(&d.start[p + 1]);
   });
   for_each_bit(miss, [&](std::uint32_t j) {
     const std::uint32_t i = begin + j;
@@ -502,6 +486,18 @@ std::uint32_t SamplerRuntime::mapped_piece(const SamplerData& d, std::uint32_t i
 bool SamplerRuntime::enter_window(const SamplerData& d, const TimeSpan& span, const MappedTime& m,
                                   double t, std::uint32_t i, std::uint32_t p, bool playing,
                                   CursorState& cursor) {
+  HeldPiece h{cursor.lo[i], cursor.hi[i], cursor.scale[i], cursor.end[i], nullptr, 0};
+  if (!window(d, span, m, t, i, p, playing, h)) return false;
+  cursor.lo[i] = h.lo;
+  cursor.hi[i] = h.hi;
+  cursor.scale[i] = h.scale;
+  cursor.windowed[i / kBlock] |= std::uint64_t{1} << (i % kBlock);
+  return true;
+}
+
+bool SamplerRuntime::window(const SamplerData& d, const TimeSpan& span, const MappedTime& m,
+                            double t, std::uint32_t i, std::uint32_t p, bool playing,
+                            HeldPiece& h) {
   // A repetition of a piece between two keys (of an open channel; of any piece of a wrapped one):
   // t − start = k·T + r, the local time start + r (end − r mirrored) in [t0, t1) of the piece
   // ((t0, t1] mirrored).
@@ -564,10 +560,9 @@ bool SamplerRuntime::enter_window(const SamplerData& d, const TimeSpan& span, co
   }
   if (!(a <= t && t < b)) return false;  // the end x counts from is beyond t
   // x counts from the window's side where the local time is the piece's start: a, or b mirrored.
-  cursor.lo[i] = a;
-  cursor.hi[i] = b;
-  if (m.mirrored) cursor.scale[i] = -cursor.scale[i];
-  cursor.windowed[i / kBlock] |= std::uint64_t{1} << (i % kBlock);
+  h.lo = a;
+  h.hi = b;
+  if (m.mirrored) h.scale = -h.scale;
   return true;
 }
 
@@ -624,7 +619,9 @@ std::size_t Sampler::memory_bytes() const {
          d.cycles.size() * sizeof(detail::SamplerCycle) +
          d.ranges.size() * sizeof(detail::SamplerRange) +
          d.wrapped_spans.size() * sizeof(detail::TimeSpan) +
-         d.quats.size() * sizeof(std::uint32_t) + d.quat_first.size() * sizeof(std::int64_t);
+         d.quats.size() * sizeof(std::uint32_t) + d.quat_first.size() * sizeof(std::int64_t) +
+         d.seek_groups.size() * sizeof(detail::SeekGroup) +
+         d.seek_index.size() * sizeof(std::uint16_t) + d.seek_rank.size() * sizeof(std::uint32_t);
 }
 
 std::size_t Sampler::hot_bytes_per_frame() const {

@@ -14,6 +14,15 @@
 
 namespace animcurve::detail {
 
+// A piece as the cursor holds it (lo ≤ t < hi, x from lo or, scale < 0, from hi; its end value; its
+// coefficients where they are stored, m of them): what a refill copies and the seek evaluates.
+struct HeldPiece {
+  double lo, hi;
+  float scale, end;
+  const float* c;
+  std::uint32_t m;
+};
+
 class SamplerRuntime {
  public:
   // Blocks per group in steady playback (sample_range): its passes over a group's blocks (times and
@@ -39,6 +48,11 @@ class SamplerRuntime {
   // … and in a subset sample, those whose four components are all requested.
   static void normalise_subset(const SamplerData& d, std::span<const std::uint32_t> subset,
                                std::span<float> out, CursorState& cursor);
+  // The stateless seek (Sampler::sample without a cursor): channels [begin, end) at time t into
+  // out[i − begin], bit for bit what a fresh cursor gives; allocates nothing, writes nothing but
+  // out (docs/performance.md, "Seek").
+  static void seek(const SamplerData& d, double t, std::uint32_t begin, std::uint32_t end,
+                   float* out);
   // The chosen channels at t (Sampler::sample with a subset; sizes already checked).
   static void sample_subset(const SamplerData& d, double t, SamplerCursor& cursor,
                             std::span<const std::uint32_t> subset, std::span<float> out);
@@ -61,6 +75,18 @@ class SamplerRuntime {
   static bool enter_window(const SamplerData& d, const TimeSpan& span, const MappedTime& m,
                            double t, std::uint32_t i, std::uint32_t p, bool playing,
                            CursorState& cursor);
+  // The same on a piece held outside a cursor (h: piece p on its own times, which becomes the
+  // window).
+  static bool window(const SamplerData& d, const TimeSpan& span, const MappedTime& m, double t,
+                     std::uint32_t i, std::uint32_t p, bool playing, HeldPiece& h);
+  // Piece p of channel i as load puts it into the cursor (a mapped channel's clipped to the times
+  // that map to themselves).
+  static HeldPiece held(const SamplerData& d, std::uint32_t p, std::uint32_t i);
+  // The hot loop's arithmetic (Kernels::evaluate) on one held piece at local time u.
+  static float evaluate_one(const SamplerData& d, const HeldPiece& h, double u);
+  // A mapped channel's seek at t outside the times that map to themselves: map_one's work on a
+  // fresh cursor, without one.
+  static float seek_mapped(const SamplerData& d, double t, std::uint32_t i);
   // Prefetches the piece channel i enters next frame, if it leaves its piece by then.
   static void predict(const SamplerData& d, double local, double step, std::uint32_t i,
                       CursorState& cursor);

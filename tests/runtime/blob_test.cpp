@@ -251,7 +251,7 @@ TEST(BakedBlob, HeaderIsAsDocumented) {
   const unsigned char magic[] = {0x89, 'A', 'C', 'B', '\r', '\n', 0x1a, '\n'};
   ASSERT_EQ(0, std::memcmp(b.data(), magic, 8));
   EXPECT_TRUE(Sampler::is_blob(b));
-  EXPECT_EQ(get_u32(b, 8), 1u);    // version
+  EXPECT_EQ(get_u32(b, 8), 2u);    // version
   EXPECT_EQ(get_u32(b, 12), 32u);  // header size
   EXPECT_EQ(get_u32(b, 16) + (std::uint64_t{get_u32(b, 20)} << 32), b.size() - 32);
   EXPECT_EQ(get_u32(b, 24), crc32_bitwise(b.data() + 32, b.size() - 32));
@@ -275,7 +275,7 @@ TEST(BakedBlob, DamagedHeadersAreRefusedWithTheirReason) {
     return refusal(b);
   };
   EXPECT_NE(with([](auto& b) { b[1] = std::byte{'X'}; }).find("wrong magic"), std::string::npos);
-  EXPECT_NE(with([](auto& b) { put_u32(b, 8, 3); }).find("version 3, this library reads 1"),
+  EXPECT_NE(with([](auto& b) { put_u32(b, 8, 3); }).find("version 3, this library reads 2"),
             std::string::npos);
   EXPECT_NE(with([](auto& b) { b[40] ^= std::byte{1}; }).find("checksum mismatch"),
             std::string::npos);

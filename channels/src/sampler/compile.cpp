@@ -781,6 +781,7 @@ Sampler SamplerBuilder::build(std::span<const Channel> channels, std::span<const
   d.start.shrink_to_fit();
   d.coef.shrink_to_fit();
   d.coef_shape.shrink_to_fit();
+  detail::index_seek(d, detail::seek_intervals(d));
   return detail::SamplerAccess::make(std::move(data));
 }
 

@@ -60,7 +60,7 @@ def main():
         ("truncated-payload", good[: len(good) // 2], "truncated: the header says"),
         ("truncated-last-byte", good[:-1], "truncated"),
         ("wrong-magic", b"\x89ACX" + good[4:], "wrong magic"),
-        ("version-3", patch(good, "<I", 8, 3, seal=False), "version 3, this library reads 1"),
+        ("version-3", patch(good, "<I", 8, 3, seal=False), "version 3, this library reads 2"),
         ("bad-checksum", patch(good, "<B", HEADER + 40, good[HEADER + 40] ^ 0x01, seal=False),
          "checksum mismatch"),
         ("trailing-bytes", good + b"\0", "1 bytes after the payload"),
@@ -83,6 +83,9 @@ def main():
          "coefficient not finite in channel 0"),
         ("nan-tolerance", patch(good, "<d", HEADER + 16, float("nan")), "tolerance or fit error"),
         ("negative-fps", patch(good, "<d", HEADER + 8, -30.0), "duration or fps"),
+        # The seek intervals are the payload's last array: the last one is the mapped group's.
+        ("huge-seek-intervals", patch(good, "<I", len(good) - 4, 0xFFFFFFFF),
+         "seek intervals 4294967295 out of range"),
     ]
     with open(os.path.join(out, "expected.txt"), "w") as listing:
         listing.write("# FILE<TAB>what Sampler::load's reason contains (make_corpus.py writes this)\n")

@@ -114,6 +114,13 @@ class Sampler {
   // quaternion track's four components normalised to unit length (in double, then rounded to
   // float; four zeros stay 0, never NaN).
   void sample(double t, SamplerCursor& cursor, std::span<float> out) const;
+  // All channels at time t without a cursor (a seek: random access, scrubbing, many instances of
+  // one clip at different times): the same floats, bit for bit, as a fresh cursor gives at t, in
+  // the same kernel. Stateless, so any number of threads may call it on one sampler at once; it
+  // allocates nothing. Each channel's piece comes from an index of buckets over its time map's
+  // local time (docs/performance.md, "Seek"). Throws std::invalid_argument when out.size() !=
+  // channel_count(), before anything is written.
+  void sample(double t, std::span<float> out) const;
   // The chosen channels (indices) at time t: out[k] is channel subset[k]. A quaternion
   // track is normalised here only when all four of its components are in the subset (in any
   // order and position); a subset with some of them returns those unnormalised, as the
