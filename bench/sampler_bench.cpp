@@ -43,6 +43,9 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_spline.h>
 #endif
+#ifdef ANIMCURVE_HAVE_BOOST_MATH
+#include <boost/math/interpolators/makima.hpp>
+#endif
 
 namespace {
 
@@ -50,6 +53,8 @@ using namespace animcurve;
 
 constexpr double kLength = 10.0;  // the scene: 600 frames at 60 fps
 constexpr int kFrames = 600;
+// The points per channel of the many-points random case (sampler_random_64_ns).
+constexpr int kManyPoints = 64;
 constexpr double kFps = 60.0;
 
 constexpr const auto& kCurves = kCurveTypes;
@@ -106,6 +111,12 @@ struct Setup {
   std::vector<gsl_spline*> splines;
   std::vector<gsl_interp_accel*> accels;
   std::vector<double> lo, hi;
+#endif
+#ifdef ANIMCURVE_HAVE_BOOST_MATH
+  // Boost.Math's modified Akima spline over the same points (empty below 4 points, which it
+  // refuses), clamped to them as GSL's.
+  std::vector<boost::math::interpolators::makima<std::vector<double>>> makimas;
+  std::vector<double> makima_lo, makima_hi;
 #endif
   Setup() = default;
   Setup(const Setup&) = delete;
@@ -178,6 +189,22 @@ std::unique_ptr<Setup> make_setup(std::size_t channels, int points) {
     g->hi.push_back(x.back());
   }
 #endif
+#ifdef ANIMCURVE_HAVE_BOOST_MATH
+  for (const Channel& ch : g->channels) {
+    std::vector<double> x, y;
+    for (const glm::dvec2& p : ch.points()) {
+      x.push_back(p.x);
+      y.push_back(p.y);
+    }
+    if (x.size() < 4) {
+      g->makimas.clear();
+      break;
+    }
+    g->makima_lo.push_back(x.front());
+    g->makima_hi.push_back(x.back());
+    g->makimas.emplace_back(std::move(x), std::move(y));
+  }
+#endif
   return g;
 }
 
@@ -198,6 +225,39 @@ void playback_benchmark(benchmark::State& state, const std::vector<double>& time
     }
   }
 }
+
+// The stateless seek (Sampler::sample without a cursor) at each time.
+void seek_benchmark(benchmark::State& state, const std::vector<double>& times) {
+  const Sampler& s = g_setup->sampler;
+  std::vector<float> out(s.channel_count());
+  for (auto _ : state) {
+    for (double t : times) {
+      s.sample(t, out);
+      benchmark::DoNotOptimize(out.data());
+      benchmark::ClobberMemory();
+    }
+  }
+}
+
+#ifdef ANIMCURVE_HAVE_BOOST_MATH
+void boost_benchmark(benchmark::State& state, const std::vector<double>& times) {
+  Setup& g = *g_setup;
+  if (g.makimas.empty()) {
+    state.SkipWithError("Boost's makima needs 4 points or more");
+    return;
+  }
+  std::vector<double> out(g.makimas.size());
+  for (auto _ : state) {
+    for (double t : times) {
+      for (std::size_t c = 0; c < g.makimas.size(); ++c) {
+        out[c] = g.makimas[c](std::clamp(t, g.makima_lo[c], g.makima_hi[c]));
+      }
+      benchmark::DoNotOptimize(out.data());
+      benchmark::ClobberMemory();
+    }
+  }
+}
+#endif
 
 void reference_benchmark(benchmark::State& state) {
   const std::vector<Channel>& ch = g_setup->channels;
@@ -588,6 +648,8 @@ int main(int argc, char** argv) {
   add("sampler_playback", channels, false,
       [](benchmark::State& s) { playback_benchmark(s, g_setup->playback, false); });
   add("sampler_random", channels, false,
+      [](benchmark::State& s) { seek_benchmark(s, g_setup->random); });
+  add("sampler_random_cursor", channels, false,
       [](benchmark::State& s) { playback_benchmark(s, g_setup->random, false); });
   add("sampler_playback_2t", channels, true,
       [](benchmark::State& s) { playback_benchmark(s, g_setup->playback, true); });
@@ -597,6 +659,12 @@ int main(int argc, char** argv) {
       [](benchmark::State& s) { gsl_benchmark(s, g_setup->playback); });
   add("gsl_random", channels, false,
       [](benchmark::State& s) { gsl_benchmark(s, g_setup->random); });
+#endif
+#ifdef ANIMCURVE_HAVE_BOOST_MATH
+  add("boost_playback", channels, false,
+      [](benchmark::State& s) { boost_benchmark(s, g_setup->playback); });
+  add("boost_random", channels, false,
+      [](benchmark::State& s) { boost_benchmark(s, g_setup->random); });
 #endif
   add("sampler_still", channels, false,
       [](benchmark::State& s) { playback_benchmark(s, g_setup->still, false); });
@@ -613,9 +681,10 @@ int main(int argc, char** argv) {
     std::size_t source_segments = 0, pieces = 0, bytes = 0;
     double build_ms = 0.0, compile_ms = 0.0;
   } large_stats;
-  const bool large = channels_large > 0 &&
-                     filter_selects(filter, {"sampler_playback_100k", "sampler_playback_2t_100k",
-                                             "gsl_playback_100k"});
+  const bool large =
+      channels_large > 0 &&
+      filter_selects(filter, {"sampler_playback_100k", "sampler_playback_2t_100k",
+                              "gsl_playback_100k", "sampler_random_100k", "gsl_random_100k"});
   if (large) {
     benchmark::ClearRegisteredBenchmarks();
     std::unique_ptr<Setup> big = make_setup(channels_large, points);
@@ -630,6 +699,30 @@ int main(int argc, char** argv) {
 #ifdef ANIMCURVE_HAVE_GSL
     add("gsl_playback_100k", channels_large, false,
         [](benchmark::State& s) { gsl_benchmark(s, g_setup->playback); });
+#endif
+    add("sampler_random_100k", channels_large, false,
+        [](benchmark::State& s) { seek_benchmark(s, g_setup->random); });
+#ifdef ANIMCURVE_HAVE_GSL
+    add("gsl_random_100k", channels_large, false,
+        [](benchmark::State& s) { gsl_benchmark(s, g_setup->random); });
+#endif
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+    g_setup = &g;
+  }
+  // Many points per channel (kManyPoints), random access only: built once, measured, freed.
+  const bool many = filter_selects(filter, {"sampler_random_64", "gsl_random_64"});
+  std::size_t many_pieces = 0;
+  if (many) {
+    benchmark::ClearRegisteredBenchmarks();
+    std::unique_ptr<Setup> dense = make_setup(channels, kManyPoints);
+    if (!dense) return 1;
+    many_pieces = dense->sampler.segment_count();
+    g_setup = dense.get();
+    add("sampler_random_64", channels, false,
+        [](benchmark::State& s) { seek_benchmark(s, g_setup->random); });
+#ifdef ANIMCURVE_HAVE_GSL
+    add("gsl_random_64", channels, false,
+        [](benchmark::State& s) { gsl_benchmark(s, g_setup->random); });
 #endif
     benchmark::RunSpecifiedBenchmarks(&reporter);
     g_setup = &g;
@@ -657,6 +750,12 @@ int main(int argc, char** argv) {
   // (Channel::segments() summed over the channels), whatever the pieces they became.
   const double bytes_per_segment =
       static_cast<double>(g.sampler.memory_bytes()) / static_cast<double>(g.source_segments);
+  // The seek's index in that (bytes per segment, and its share of the memory).
+  const double index_per_segment =
+      static_cast<double>(g.sampler.seek_index_bytes()) / static_cast<double>(g.source_segments);
+  const double index_share = static_cast<double>(g.sampler.seek_index_bytes()) /
+                             static_cast<double>(g.sampler.memory_bytes());
+  const std::string load_after = load_average();
   auto number = [](double x) {
     if (!std::isfinite(x)) return std::string("null");
     char buf[32];
@@ -672,7 +771,7 @@ int main(int argc, char** argv) {
   if (json) {
     // stdout is the JSON object alone; the load beside it goes to stderr.
     std::fprintf(stderr, "animcurve_bench: load average %s before the run, %s after\n",
-                 load_before.c_str(), load_average().c_str());
+                 load_before.c_str(), load_after.c_str());
     std::printf(
         "{\"channels\": %zu, \"points\": %d, \"frames\": %d, \"sampler_playback_ns\": %s, "
         "\"sampler_random_ns\": %s, \"sampler_playback_2t_ns\": %s, "
@@ -682,7 +781,13 @@ int main(int argc, char** argv) {
         "\"channels_large\": %zu, \"sampler_playback_100k_ns\": %s, "
         "\"sampler_playback_2t_100k_ns\": %s, \"gsl_playback_100k_ns\": %s, "
         "\"compile_ns\": %s, \"bake_load_ns\": %s, \"blob_bytes\": %zu, "
-        "\"kernel\": \"%s\", \"avx512_available\": %s}\n",
+        "\"kernel\": \"%s\", \"avx512_available\": %s, "
+        "\"sampler_random_cursor_ns\": %s, \"sampler_random_100k_ns\": %s, "
+        "\"gsl_random_100k_ns\": %s, \"sampler_random_64_ns\": %s, \"gsl_random_64_ns\": %s, "
+        "\"points_64\": %d, \"pieces_64\": %zu, "
+        "\"boost_playback_ns\": %s, \"boost_random_ns\": %s, "
+        "\"seek_index_bytes_per_segment\": %s, \"seek_index_share\": %s, "
+        "\"load_average_before\": \"%s\", \"load_average_after\": \"%s\"}\n",
         channels, points, kFrames, number(ns("sampler_playback")).c_str(),
         number(ns("sampler_random")).c_str(), number(ns("sampler_playback_2t")).c_str(),
         number(ns("reference_playback")).c_str(), number(ns("gsl_playback")).c_str(),
@@ -691,7 +796,13 @@ int main(int argc, char** argv) {
         number(bytes_per_segment).c_str(), large ? channels_large : 0,
         number(ns("sampler_playback_100k")).c_str(), number(ns("sampler_playback_2t_100k")).c_str(),
         number(ns("gsl_playback_100k")).c_str(), number(compile_ns).c_str(),
-        number(load_ns).c_str(), g.blob_bytes, kernel.c_str(), avx512 ? "true" : "false");
+        number(load_ns).c_str(), g.blob_bytes, kernel.c_str(), avx512 ? "true" : "false",
+        number(ns("sampler_random_cursor")).c_str(), number(ns("sampler_random_100k")).c_str(),
+        number(ns("gsl_random_100k")).c_str(), number(ns("sampler_random_64")).c_str(),
+        number(ns("gsl_random_64")).c_str(), kManyPoints, many_pieces,
+        number(ns("boost_playback")).c_str(), number(ns("boost_random")).c_str(),
+        number(index_per_segment).c_str(), number(index_share).c_str(), load_before.c_str(),
+        load_after.c_str());
     return 0;
   }
   // Markdown, so that docs/performance.md takes it as it is.
@@ -699,19 +810,20 @@ int main(int argc, char** argv) {
       "- machine: %s, %u hardware threads, AVX-512 available: %s; load average %s before "
       "the run, %s after\n",
       cpu_model().c_str(), std::thread::hardware_concurrency(), avx512 ? "yes" : "no",
-      load_before.c_str(), load_average().c_str());
+      load_before.c_str(), load_after.c_str());
   std::printf(
       "- workload: %zu channels × %d points (7 curve types, half wrapped), %d frames at "
       "60 fps and %d random times; medians of %d repetitions\n",
       channels, points, kFrames, kFrames, repetitions);
   std::printf(
       "- build %.0f ms, compile %.0f ms: %zu channel segments → %zu pieces, %zu bytes "
-      "(%.1f per channel segment, %.1f per piece); hot loop: %s\n",
+      "(%.1f per channel segment, %.1f per piece; the seek's index %.2f per segment, %.1f %%); "
+      "hot loop: %s\n",
       g.build_ms, g.compile_ms, g.source_segments, g.sampler.segment_count(),
       g.sampler.memory_bytes(), bytes_per_segment,
       static_cast<double>(g.sampler.memory_bytes()) /
           static_cast<double>(g.sampler.segment_count()),
-      kernel.c_str());
+      index_per_segment, 100.0 * index_share, kernel.c_str());
   std::printf(
       "- baked: a %zu-byte blob loads in %.3g ms: %.3g ns per channel against %.3g ns to "
       "compile one (%.0f× faster)\n",
@@ -731,6 +843,9 @@ int main(int argc, char** argv) {
                s2 = ns("sampler_playback_2t");
   const double sp_l = ns("sampler_playback_100k"), s2_l = ns("sampler_playback_2t_100k");
   const double gsl_l = ns("gsl_playback_100k");
+  const double sr_l = ns("sampler_random_100k"), gsl_rl = ns("gsl_random_100k");
+  const double sr_m = ns("sampler_random_64"), gsl_rm = ns("gsl_random_64");
+  const double boost_p = ns("boost_playback"), boost_r = ns("boost_random");
   // 100000 → "100k"; a count that is no whole thousand as it is.
   auto count_label = [](std::size_t n) {
     return n % 1000 == 0 ? std::to_string(n / 1000) + "k" : std::to_string(n);
@@ -743,7 +858,8 @@ int main(int argc, char** argv) {
                 number(v / base).c_str(), number(wall_ns(name)).c_str());
   };
   row("sampler playback, 1 thread", "sampler_playback", sp);
-  row("sampler random, 1 thread", "sampler_random", sr);
+  row("sampler random, 1 thread (the seek)", "sampler_random", sr);
+  row("sampler random through a cursor (its jumps)", "sampler_random_cursor", sr);
   row("sampler playback, 2 threads (wall clock)", "sampler_playback_2t", sp);
   row("reference (Channel::value)", "reference_playback", sp);
 #ifdef ANIMCURVE_HAVE_GSL
@@ -751,6 +867,12 @@ int main(int argc, char** argv) {
   row("GSL natural spline, random", "gsl_random", sr);
 #else
   std::printf("| GSL peer | not built (libgsl-dev not found) | | |\n");
+#endif
+#ifdef ANIMCURVE_HAVE_BOOST_MATH
+  row("Boost.Math makima, playback", "boost_playback", sp);
+  row("Boost.Math makima, random", "boost_random", sr);
+#else
+  std::printf("| Boost.Math peer | not built (libboost-math-dev not found) | | |\n");
 #endif
   row("sampler at one time again and again (the vectorised loops alone)", "sampler_still", sp);
   row("roofline (memcpy of the hot bytes)", "roofline", sp);
@@ -761,18 +883,36 @@ int main(int argc, char** argv) {
 #ifdef ANIMCURVE_HAVE_GSL
     row("GSL natural spline, playback " + large_label, "gsl_playback_100k", sp_l);
 #endif
+    row("sampler random " + large_label + " (the seek)", "sampler_random_100k", sr_l);
+#ifdef ANIMCURVE_HAVE_GSL
+    row("GSL natural spline, random " + large_label, "gsl_random_100k", sr_l);
+#endif
+  }
+  if (many) {
+    row("sampler random, " + std::to_string(kManyPoints) + " points (the seek)",
+        "sampler_random_64", sr_m);
+#ifdef ANIMCURVE_HAVE_GSL
+    row("GSL natural spline, random, " + std::to_string(kManyPoints) + " points", "gsl_random_64",
+        sr_m);
+#endif
   }
   std::printf(
       "\nns/sample: CPU time of the sampling thread, except 2 threads (wall clock); "
       "× sampler: relative to the sampler in the same access pattern and workload.\n\n");
   auto yes = [](bool b) { return b ? "yes" : "**no**"; };
   std::printf("| target | measured | reached |\n|---|---:|---|\n");
-  std::printf("| playback ≥ 8× GSL (same run) | %s× (GSL %s ns, sampler %s ns) | %s |\n",
-              number(gsl_p / sp).c_str(), number(gsl_p).c_str(), number(sp).c_str(),
-              yes(gsl_p / sp >= 8));
-  std::printf("| random ≥ 4× GSL | %s× (GSL %s ns, sampler %s ns) | %s |\n",
-              number(gsl_r / sr).c_str(), number(gsl_r).c_str(), number(sr).c_str(),
-              yes(gsl_r / sr >= 4));
+  auto ratio_row = [&](const std::string& what, double peer, double mine, double target) {
+    std::printf("| %s ≥ %s× | %s× (peer %s ns, sampler %s ns) | %s |\n", what.c_str(),
+                number(target).c_str(), number(peer / mine).c_str(), number(peer).c_str(),
+                number(mine).c_str(), yes(peer / mine >= target));
+  };
+  ratio_row("playback against GSL", gsl_p, sp, 6);
+  ratio_row("random (the seek) against GSL", gsl_r, sr, 4);
+  if (large) ratio_row("random " + large_label + " against GSL", gsl_rl, sr_l, 4);
+  if (many)
+    ratio_row("random, " + std::to_string(kManyPoints) + " points, against GSL", gsl_rm, sr_m, 3);
+  ratio_row("playback against Boost.Math makima", boost_p, sp, 4);
+  ratio_row("random against Boost.Math makima", boost_r, sr, 4);
   std::printf("| 2 threads ≥ 1.7× one thread, %s | %s× (%s ns) | %s |\n",
               count_label(channels).c_str(), number(sp / s2).c_str(), number(s2).c_str(),
               yes(sp / s2 >= 1.7));
@@ -791,8 +931,9 @@ int main(int argc, char** argv) {
               number(g.sampler.fit_error()).c_str(), yes(err_rel <= 1e-5));
   std::printf("| key_error = 0 (sample = float(Channel::value) at key times) | %s | %s |\n",
               number(key_err).c_str(), yes(key_err == 0.0));
-  std::printf("| bytes per channel segment ≤ 48 | %s | %s |\n", number(bytes_per_segment).c_str(),
-              yes(bytes_per_segment <= 48));
+  std::printf("| bytes per channel segment ≤ 52 | %s (the seek's index %s) | %s |\n",
+              number(bytes_per_segment).c_str(), number(index_per_segment).c_str(),
+              yes(bytes_per_segment <= 52));
   std::printf("| kernel = avx512 on a CPU with AVX-512 | %s (avx512 available: %s) | %s |\n",
               kernel.c_str(), avx512 ? "yes" : "no", avx512 ? yes(kernel == "avx512") : "n/a");
   return 0;

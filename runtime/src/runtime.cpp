@@ -620,7 +620,12 @@ std::size_t Sampler::memory_bytes() const {
          d.ranges.size() * sizeof(detail::SamplerRange) +
          d.wrapped_spans.size() * sizeof(detail::TimeSpan) +
          d.quats.size() * sizeof(std::uint32_t) + d.quat_first.size() * sizeof(std::int64_t) +
-         d.seek_groups.size() * sizeof(detail::SeekGroup) +
+         seek_index_bytes();
+}
+
+std::size_t Sampler::seek_index_bytes() const {
+  const detail::SamplerData& d = data();
+  return d.seek_groups.size() * sizeof(detail::SeekGroup) +
          d.seek_index.size() * sizeof(std::uint16_t) + d.seek_rank.size() * sizeof(std::uint32_t);
 }
 

@@ -138,6 +138,9 @@ class Sampler {
   // time each; a parametric Bézier segment may become several, a wrapped channel's segment
   // crossing the period is split in two, open channels have one more at each end).
   std::size_t memory_bytes() const;
+  // The part of memory_bytes that is the seek's index (its buckets' entries, each channel's place
+  // in them, the grids).
+  std::size_t seek_index_bytes() const;
   std::size_t segment_count() const;
   // The bytes a frame reads and writes when no channel changes piece, summed over all
   // channels: the cursor's copy of the piece, the output permutation, the float written.
