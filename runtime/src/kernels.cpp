@@ -322,19 +322,27 @@ struct seek_coefs_avx512 {
 };
 #endif
 
-// The stateless seek (Kernels::seek): per channel, in the caller's order, its group's time and
-// bucket row, the entry's piece and the forward steps, then the piece where it is stored —
-// bounds, x scale and end value as the cursor's refill computes them (data.hpp), Horner and the
-// end-value select as evaluate_body — so that it gives what a fresh cursor gives, bit for bit.
-// The piece kAhead channels on is prefetched from its entry.
+// The stateless seek (Kernels::seek), sixteen channels at a time in the caller's order. First,
+// per channel: its group's time and bucket row, the entry's piece, two forward steps without a
+// branch (then a loop for the rare rest), the piece's bounds (a mapped channel's clipped to the
+// times that map to themselves, as the cursor's refill clips them), its end value (piece_end,
+// without a branch) and its coefficients by a masked load into a row, zero past the channel's
+// count. Then, vectorised across the sixteen like evaluate_body: the x scale (piece_scale), x,
+// Horner over the rows, the end-value select, saturation — the same operations on the same
+// values as a fresh cursor's refill and Horner, so the same floats. The piece kAhead channels on
+// is prefetched from its entry.
 template <bool kFma, class Coefs>
 [[gnu::always_inline]] inline void seek_body(const SamplerData& d, const SeekFrame& f,
                                              std::uint32_t begin, std::uint32_t end,
                                              float* __restrict out) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  constexpr std::uint32_t kAhead = 16;
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  constexpr std::uint32_t kAhead = 16, kChunk = 16;
   const double* start = d.start.data();
   const std::uint32_t* first = d.first.data();
+  const std::uint32_t* coef_first = d.coef_first.data();
+  const std::uint8_t* shape = d.coef_shape.data();
+  const float* coef = d.coef.data();
   const std::uint8_t* slot = d.slot.data();
   const std::uint32_t* rank = d.seek_rank.data();
   const SamplerBlockInfo* blocks = d.blocks.data();
@@ -342,42 +350,82 @@ template <bool kFma, class Coefs>
   const auto mapped_at = [&](std::uint32_t i) {
     return ((blocks[i / kBlock].mapped >> (i % kBlock)) & 1u) != 0;
   };
-  for (std::uint32_t i = begin; i < end; ++i) {
-    if (const std::uint32_t a = i + kAhead; a < end) {
-      const std::uint32_t ga = mapped_at(a) ? f.mapped_group : slot[a];
-      const std::uint32_t pa = first[a] + f.row[ga][rank[a]];
-      __builtin_prefetch(start + pa + 1);
-      __builtin_prefetch(piece_coefs(d, pa, a));
+  alignas(64) double u[kChunk], lo[kChunk], hi[kChunk], t0[kChunk], t1[kChunk];
+  alignas(64) float e[kChunk];
+  alignas(64) float rows[kChunk][kCoefs];
+  for (std::uint32_t i0 = begin; i0 < end; i0 += kChunk) {
+    const std::uint32_t n = std::min(kChunk, end - i0);
+    for (std::uint32_t j = 0; j < n; ++j) {
+      const std::uint32_t i = i0 + j;
+      if (const std::uint32_t a = i + kAhead; a < end) {
+        const std::uint32_t ga = mapped_at(a) ? f.mapped_group : slot[a];
+        const std::uint32_t pa = first[a] + f.row[ga][rank[a]];
+        __builtin_prefetch(start + pa + 1);
+        __builtin_prefetch(piece_coefs(d, pa, a));
+      }
+      const bool mapped = mapped_at(i);
+      const std::uint32_t g = mapped ? f.mapped_group : slot[i];
+      const double t = f.time[g];
+      const std::uint32_t last = first[i + 1] - 2;
+      std::uint32_t p = first[i] + f.row[g][rank[i]];
+      p += (p < last && t >= start[p + 1]) ? 1u : 0u;
+      p += (p < last && t >= start[p + 1]) ? 1u : 0u;
+      while (p < last && t >= start[p + 1]) [[unlikely]]++ p;
+      const double a = start[p], b = start[p + 1];
+      const SamplerRange& r = mapped ? d.ranges[d.aux[i]] : open;
+      u[j] = t;
+      t0[j] = a;
+      t1[j] = b;
+      lo[j] = std::max(a, r.lo);
+      hi[j] = std::min(p == last ? kInf : b, r.hi);
+      // piece_end, its cases as selects.
+      const std::uint8_t sh = shape[i];
+      const std::uint32_t m = sh & SamplerData::kCountMask;
+      const bool stored = (sh & SamplerData::kEndsStored) != 0;
+      const bool cyclic = (sh & SamplerData::kCyclic) != 0;
+      const bool not_last = p + 2 < first[i + 1];
+      const std::uint32_t ci = coef_first[i] + (p - first[i]) * (m + (stored ? 1u : 0u));
+      const float next = coef[stored || not_last ? ci + m : coef_first[i]];
+      const float c0 = coef[ci];
+      e[j] = stored ? next : m == 1 ? c0 : a == -kInf || (!not_last && !cyclic) ? kNaN : next;
+      Coefs::load(coef + ci, m, rows[j]);
     }
-    const bool mapped = mapped_at(i);
-    const std::uint32_t g = mapped ? f.mapped_group : slot[i];
-    const double u = f.time[g];
-    const std::uint32_t last = first[i + 1] - 2;
-    std::uint32_t p = first[i] + f.row[g][rank[i]];
-    while (p < last && u >= start[p + 1]) ++p;
-    const double t0 = start[p], t1 = start[p + 1];
-    const SamplerRange& r = mapped ? d.ranges[d.aux[i]] : open;
-    const double lo = std::max(t0, r.lo), hi = std::min(p == last ? kInf : t1, r.hi);
-    const float scale = piece_scale(t0, t1);
-    const float* c = piece_coefs(d, p, i);
-    const float e = piece_end(d, p, i, c);
-    alignas(32) float k8[kCoefs];
-    Coefs::load(c, coef_count(d, i), k8);
-    const double origin = scale > 0.0f ? lo : hi;
-    float x = static_cast<float>(u - origin) * scale;
-    x = x < kClampf ? x : kClampf;
-    float v = k8[kCoefs - 1];
-    for (int k = kCoefs - 2; k >= 0; --k) {
-      if constexpr (kFma)
-        v = __builtin_fmaf(v, x, k8[k]);
-      else
-        v = v * x + k8[k];
+    // A short chunk's other lanes: a piece [0, 1) at 0, never stored.
+    for (std::uint32_t j = n; j < kChunk; ++j) {
+      u[j] = t0[j] = lo[j] = 0.0;
+      t1[j] = hi[j] = 1.0;
+      e[j] = kNaN;
+      for (int k = 0; k < kCoefs; ++k) rows[j][k] = 0.0f;
     }
-    const float from = e == e ? kPinX : kNoPin;
-    v = x >= from ? e : v;
-    v = v < kMaxf ? v : kMaxf;
-    v = v > -kMaxf ? v : -kMaxf;
-    out[i - begin] = v;
+    alignas(64) float values[kChunk];
+    for (std::uint32_t j = 0; j < kChunk; ++j) {
+      // piece_scale: −1 before the keys, 1 after them, else float(1 / length), FLT_MAX where that
+      // is not finite.
+      float scale = static_cast<float>(1.0 / (t1[j] - t0[j]));
+      scale = scale <= kMaxf ? scale : kMaxf;
+      scale = t1[j] == kInf ? 1.0f : scale;
+      scale = t0[j] == -kInf ? -1.0f : scale;
+      const double origin = scale > 0.0f ? lo[j] : hi[j];
+      float x = static_cast<float>(u[j] - origin) * scale;
+      x = x < kClampf ? x : kClampf;
+      float v = rows[j][kCoefs - 1];
+#pragma GCC unroll 8
+      for (int k = kCoefs - 2; k >= 0; --k) {
+        if constexpr (kFma)
+          v = __builtin_fmaf(v, x, rows[j][k]);
+        else
+          v = v * x + rows[j][k];
+      }
+      const float pin = e[j];
+      const float from = pin == pin ? kPinX : kNoPin;
+      const std::uint32_t mask = 0u - static_cast<std::uint32_t>(x >= from);
+      v = std::bit_cast<float>((std::bit_cast<std::uint32_t>(pin) & mask) |
+                               (std::bit_cast<std::uint32_t>(v) & ~mask));
+      v = v < kMaxf ? v : kMaxf;
+      v = v > -kMaxf ? v : -kMaxf;
+      values[j] = v;
+    }
+    std::copy_n(values, n, out + (i0 - begin));
   }
 }
 
