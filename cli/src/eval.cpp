@@ -134,9 +134,13 @@ int eval_baked(const EvalOptions& o, bool json, Output& out) {
   // picked ones: values[f * width + k] is channel picked[k] at times[f].
   const std::size_t width = picked.size();
   std::vector<float> values(times->size() * width), row(n);
+  // Isolated times (--times) by the stateless seek; a range of frames plays through a cursor.
   SamplerCursor cursor = sampler.make_cursor();
   for (std::size_t f = 0; f < times->size(); ++f) {
-    sampler.sample((*times)[f], cursor, row);
+    if (o.times_given)
+      sampler.sample((*times)[f], row);
+    else
+      sampler.sample((*times)[f], cursor, row);
     for (std::size_t k = 0; k < width; ++k) values[f * width + k] = row[picked[k]];
   }
   std::string text;
@@ -306,11 +310,15 @@ int run_eval(const EvalOptions& o) {
                    "for their key spacing: see 'animcurve check'); the exact values are printed "
                    "without --runtime\n";
     }
+    // Isolated times (--times) by the stateless seek; a range of frames plays through a cursor.
     SamplerCursor cursor = sampler.make_cursor();
     runtime.resize(times.size() * stride);
     for (std::size_t f = 0; f < times.size(); ++f) {
       std::span<float> row(runtime.data() + f * stride, stride);
-      sampler.sample(times[f], cursor, row);
+      if (o.times_given)
+        sampler.sample(times[f], row);
+      else
+        sampler.sample(times[f], cursor, row);
       for (std::size_t k = 0; k < width; ++k) {
         // Saturated at float's largest magnitude: the exact value lies beyond float's range.
         if (!(std::abs(row[column[k]]) < std::numeric_limits<float>::max())) {

@@ -199,6 +199,21 @@ FloatOrArray sample(const PySampler& s, const FloatOrArray& t_arg, PyCursor& cur
   return target;
 }
 
+// The stateless seek: no cursor to guard, so any number of threads may call it at once.
+FloatOrArray seek(const PySampler& s, const FloatOrArray& t_arg, const OutArray& out) {
+  const double t = finite_time(t_arg);
+  const std::size_t count = s.sampler->channel_count();
+  py::object target = out.is_none()
+                          ? py::object(py::array_t<float>(static_cast<py::ssize_t>(count)))
+                          : py::reinterpret_borrow<py::object>(out);
+  const FloatBuffer buffer(target, count, "channel_count elements");
+  {
+    py::gil_scoped_release release;
+    s.sampler->sample(t, buffer.span());
+  }
+  return target;
+}
+
 OutArray sample_frames(const PySampler& s, const TimeList& times_arg, PyCursor& cursor,
                        const OutArray& out) {
   const Times times = to_time_list(times_arg, "times");
@@ -332,6 +347,11 @@ void bind_sampler(py::module_& m) {
            "of exactly channel_count elements (TypeError for another dtype, ValueError for "
            "another size, a strided view or a read-only array) — and returns out; with "
            "out=None a new float32 array.")
+      .def("sample", &seek, py::arg("t"), py::arg("out") = py::none(),
+           "Every channel at time t (finite) without a cursor (a seek: random access, "
+           "scrubbing; safe from many threads at once) into out, as sample(t, cursor, out) "
+           "checks it, and returns out (with out=None a new float32 array): bit for bit what a "
+           "new cursor gives at t.")
       .def("sample_frames", &sample_frames, py::arg("times"), py::arg("cursor"),
            py::arg("out") = py::none(),
            "Every channel at each time into out, a C-contiguous float32 array of len(times) × "

@@ -35,6 +35,38 @@ def test_sample_into_out_without_copy(scene):
     np.testing.assert_array_equal(out, scene.eval([0.4], runtime=True)[0].astype(np.float32))
 
 
+def test_seek_without_a_cursor_equals_a_new_cursor(scene):
+    # Sampler.sample(t, out): no cursor, the same floats as a fresh cursor at every time, at the
+    # keys and one float64 step beside them, in any order; from several threads at once.
+    sampler = animcurve.Sampler(scene)
+    keys = np.concatenate([c.keys[:, 0] for c in scene.channels.values()])
+    times = np.concatenate([keys, np.nextafter(keys, -np.inf), np.nextafter(keys, np.inf),
+                            np.random.default_rng(3).uniform(-3.0, 5.0, 200)])
+    expected = np.stack([sampler.sample(t, sampler.cursor()) for t in times])
+    out = np.full(sampler.channel_count, np.nan, dtype=np.float32)
+    for f, t in enumerate(times):
+        assert sampler.sample(t, out) is out
+        np.testing.assert_array_equal(out.view(np.uint32), expected[f].view(np.uint32))
+    assert sampler.sample(float(times[0]), out=None).dtype == np.float32
+    np.testing.assert_array_equal(sampler.sample(times[5]), expected[5])
+    got = np.zeros_like(expected)
+
+    def work(rows):
+        for f in rows:
+            sampler.sample(times[f], got[f])
+
+    threads = [threading.Thread(target=work, args=(range(k, len(times), 3),)) for k in range(3)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    np.testing.assert_array_equal(got, expected)
+    with pytest.raises(ValueError, match="out has 3 elements; it must have channel_count"):
+        sampler.sample(0.5, np.zeros(3, dtype=np.float32))
+    with pytest.raises(ValueError, match="t must be finite"):
+        sampler.sample(float("nan"), out)
+
+
 def test_sample_allocates_when_out_is_none(scene):
     sampler = animcurve.Sampler(scene)
     a = sampler.sample(0.25, sampler.cursor())
@@ -158,9 +190,9 @@ def test_bad_times_and_cursors(scene):
             sampler.sample_frames([0.0, bad], cursor)
     with pytest.raises(TypeError):
         sampler.sample("0.1", cursor)
-    with pytest.raises(TypeError):
-        sampler.sample(0.1, None)
-    with pytest.raises(TypeError):
+    # Without a cursor the second argument is out: None asks for a new array (the seek).
+    np.testing.assert_array_equal(sampler.sample(0.1, None), sampler.sample(0.1, sampler.cursor()))
+    with pytest.raises(TypeError, match="out must be a float32 array"):
         sampler.sample(0.1, object())
 
 
