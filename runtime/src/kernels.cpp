@@ -25,6 +25,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace animcurve::detail {
 namespace {
@@ -322,6 +323,15 @@ struct seek_coefs_avx512 {
 };
 #endif
 
+// c ? a : b on the bit patterns, so that the compiler makes it a conditional move rather than a
+// branch on data the predictor cannot learn (channels of every kind side by side).
+template <class T>
+[[gnu::always_inline]] inline T select(bool c, T a, T b) {
+  using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
+  const Bits mask = Bits{0} - static_cast<Bits>(c);
+  return std::bit_cast<T>((std::bit_cast<Bits>(a) & mask) | (std::bit_cast<Bits>(b) & ~mask));
+}
+
 // The stateless seek (Kernels::seek), sixteen channels at a time in the caller's order. First,
 // per channel: its group's time and bucket row, the entry's piece, two forward steps without a
 // branch (then a loop for the rare rest), the piece's bounds (a mapped channel's clipped to the
@@ -368,16 +378,17 @@ template <bool kFma, class Coefs>
       const double t = f.time[g];
       const std::uint32_t last = first[i + 1] - 2;
       std::uint32_t p = first[i] + f.row[g][rank[i]];
-      p += (p < last && t >= start[p + 1]) ? 1u : 0u;
-      p += (p < last && t >= start[p + 1]) ? 1u : 0u;
+      // start[p + 1] exists for p ≤ last (the channel's end follows its last piece).
+      p += static_cast<std::uint32_t>((p < last) & (t >= start[p + 1]));
+      p += static_cast<std::uint32_t>((p < last) & (t >= start[p + 1]));
       while (p < last && t >= start[p + 1]) [[unlikely]]++ p;
       const double a = start[p], b = start[p + 1];
-      const SamplerRange& r = mapped ? d.ranges[d.aux[i]] : open;
+      const SamplerRange* r = mapped ? d.ranges.data() + d.aux[i] : &open;
       u[j] = t;
       t0[j] = a;
       t1[j] = b;
-      lo[j] = std::max(a, r.lo);
-      hi[j] = std::min(p == last ? kInf : b, r.hi);
+      lo[j] = std::max(a, r->lo);
+      hi[j] = std::min(select(p == last, kInf, b), r->hi);
       // piece_end, its cases as selects.
       const std::uint8_t sh = shape[i];
       const std::uint32_t m = sh & SamplerData::kCountMask;
@@ -385,9 +396,10 @@ template <bool kFma, class Coefs>
       const bool cyclic = (sh & SamplerData::kCyclic) != 0;
       const bool not_last = p + 2 < first[i + 1];
       const std::uint32_t ci = coef_first[i] + (p - first[i]) * (m + (stored ? 1u : 0u));
-      const float next = coef[stored || not_last ? ci + m : coef_first[i]];
-      const float c0 = coef[ci];
-      e[j] = stored ? next : m == 1 ? c0 : a == -kInf || (!not_last && !cyclic) ? kNaN : next;
+      const float next = coef[(stored | not_last) ? ci + m : coef_first[i]];
+      const bool held = !stored & (m == 1);
+      const bool none = !stored & (m != 1) & ((a == -kInf) | (!not_last & !cyclic));
+      e[j] = select(none, kNaN, select(held, coef[ci], next));
       Coefs::load(coef + ci, m, rows[j]);
     }
     // A short chunk's other lanes: a piece [0, 1) at 0, never stored.
