@@ -7,9 +7,9 @@
 // its period, computed once per call; per channel its own time map where |t| is so large that
 // t − start rounds by more than a negligible part of the period), the vectorised check of every
 // cursor piece against that time and the next frame's predicted time (kernels.hpp), a scalar fix-up
-// of the few that left their piece (refill: the cursor's piece and the next two, then a binary
-// search of the channel's start times; after a jump, many at once in three passes so their cache
-// misses overlap) or will leave it next frame (prefetch, so the refill then hits the cache), then
+// of the few that left their piece (refill: the cursor's piece and the next two, then the seek's
+// bucket index, data.hpp; after a jump, many at once in three passes so their cache misses
+// overlap) or will leave it next frame (prefetch, so the refill then hits the cache), then
 // the vectorised Horner loop straight into the caller's output. Steady playback takes eight
 // blocks at a time, their fix-up from lists of the channels concerned (docs/performance.md, "The
 // hot loop"). A mapped channel takes t inside its keyed range;

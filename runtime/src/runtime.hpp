@@ -96,8 +96,8 @@ class SamplerRuntime {
   // The piece of channel i holding t (the search of refill, without the copy), trying the piece
   // hint and the next two first.
   static std::uint32_t find(const SamplerData& d, double t, std::uint32_t i, std::uint32_t hint);
-  // The same by a binary search of the channel's start times alone (a jump, where the cursor's
-  // piece is no guide).
+  // The same from the seek's bucket index alone (a jump, where the cursor's piece is no guide):
+  // the entry of t's bucket and the steps forward from it (seek_piece).
   static std::uint32_t search(const SamplerData& d, double t, std::uint32_t i);
   // After a jump, refills the channels begin + j whose bit j of miss is set, at their times u[j]:
   // a few one at a time, many in three passes whose cache misses overlap.

@@ -1,7 +1,8 @@
 // Fuzz target: bytes → Sampler::load (the baked-blob reader, docs/baked-format.md). Asserted: load
 // refuses with SamplerBlobError or builds a sampler whose every sample is finite, at ordinary,
 // huge and negative times, and the same bit for bit from a cursor reused across the times as from
-// a fresh cursor each time (and from a subset of all channels, and from sample_frames). The seed
+// a fresh cursor each time, as from the stateless seek (and from a subset of all channels, and
+// from sample_frames). The seed
 // corpus holds baked sample scenes. A mutation rarely keeps the checksum right, so each input is
 // also tried resealed — its header's payload size and CRC-32 made to match the bytes after it —
 // which takes every mutation past the checksum to the checks behind it and to the sampling.
@@ -58,7 +59,7 @@ void run(std::span<const std::byte> bytes) {
   if (n > 4096) return;  // keeps each run short; the checks do not depend on the count
   const double times[] = {0.0,  0.25,  1.0,    -1.0, 2.5,    1e9 + 0.5, -1e9,
                           1e15, 1e300, -1e300, 0.5,  1e-300, 7.25,      -0.0};
-  std::vector<float> kept(n), fresh(n), part(n);
+  std::vector<float> kept(n), fresh(n), part(n), seek(n);
   std::vector<std::uint32_t> all(n);
   for (std::size_t c = 0; c < n; ++c) all[c] = static_cast<std::uint32_t>(n - 1 - c);
   SamplerCursor cursor, subset_cursor;
@@ -67,7 +68,11 @@ void run(std::span<const std::byte> bytes) {
     SamplerCursor once;
     s.sample(t, once, fresh);
     s.sample(t, subset_cursor, all, part);
+    s.sample(t, seek);
     for (std::size_t c = 0; c < n; ++c) {
+      if (std::bit_cast<std::uint32_t>(seek[c]) != std::bit_cast<std::uint32_t>(fresh[c])) {
+        fail("the seek and a fresh cursor disagree", t, c);
+      }
       if (!std::isfinite(kept[c])) fail("sample is not finite", t, c);
       if (std::bit_cast<std::uint32_t>(kept[c]) != std::bit_cast<std::uint32_t>(fresh[c])) {
         fail("a reused cursor and a fresh one disagree", t, c);
