@@ -368,13 +368,13 @@ template <bool kFma, class Coefs>
     for (std::uint32_t j = 0; j < n; ++j) {
       const std::uint32_t i = i0 + j;
       if (const std::uint32_t a = i + kAhead; a < end) {
-        const std::uint32_t ga = mapped_at(a) ? f.mapped_group : slot[a];
+        const std::uint32_t ga = select(mapped_at(a), f.mapped_group, std::uint32_t{slot[a]});
         const std::uint32_t pa = first[a] + f.row[ga][rank[a]];
         __builtin_prefetch(start + pa + 1);
         __builtin_prefetch(piece_coefs(d, pa, a));
       }
       const bool mapped = mapped_at(i);
-      const std::uint32_t g = mapped ? f.mapped_group : slot[i];
+      const std::uint32_t g = select(mapped, f.mapped_group, std::uint32_t{slot[i]});
       const double t = f.time[g];
       const std::uint32_t last = first[i + 1] - 2;
       std::uint32_t p = first[i] + f.row[g][rank[i]];
