@@ -4,7 +4,9 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <cstdlib>
@@ -197,9 +199,18 @@ inline void check_sampler(std::span<const Channel> channels, std::vector<double>
   order.insert(order.end(), sorted.rbegin(), sorted.rend());  // backward
   order.insert(order.end(), times.begin(), times.end());      // jumps, in probe order
   SamplerCursor cursor = sampler.make_cursor();
+  std::vector<float> seek(channels.size());
   for (double t : order) {
     sampler.sample(t, cursor, out);
     for (std::size_t c = 0; c < channels.size(); ++c) compare(t, c, out[c]);
+    // The stateless seek: the cursor's floats, bit for bit (a sample never depends on a cursor's
+    // past).
+    sampler.sample(t, seek);
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      if (std::bit_cast<std::uint32_t>(seek[c]) != std::bit_cast<std::uint32_t>(out[c])) {
+        fail("the seek and a cursor disagree", channels[c], t, seek[c], out[c]);
+      }
+    }
   }
   if (channels.empty() || times.empty()) return;
 
