@@ -8,6 +8,11 @@
 // select_kernels.
 #include "kernels.hpp"
 
+#include <algorithm>
+#include <limits>
+
+#include "data.hpp"
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
 #elif defined(__SSE2__)
@@ -20,6 +25,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace animcurve::detail {
 namespace {
@@ -277,33 +283,195 @@ template <bool kFma, bool kPerChannel>
   }
 }
 
+// The seek's coefficients of a piece for Horner: its own m, then zeros (as the cursor holds them),
+// without a branch on m — AVX-512 and AVX2 load them under a mask (lanes past m are neither read
+// nor faulted on), the baseline reads the piece's first coefficient in their place and drops it.
+struct seek_coefs_portable {
+  [[gnu::always_inline]] static inline void load(const float* c, std::uint32_t m, float* to) {
+    for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(kCoefs); ++k) {
+      const float v = c[k < m ? k : 0u];
+      to[k] = k < m ? v : 0.0f;
+    }
+  }
+};
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// Per coefficient count m, the lanes below m set.
+struct LaneMasks {
+  alignas(32) std::int32_t at[kCoefs + 1][kCoefs];
+  constexpr LaneMasks() : at{} {
+    for (int m = 0; m <= kCoefs; ++m) {
+      for (int k = 0; k < kCoefs; ++k) at[m][k] = k < m ? -1 : 0;
+    }
+  }
+};
+constexpr LaneMasks kLaneMasks;
+
+struct seek_coefs_avx2 {
+  [[gnu::target("avx2,fma")]] static inline void load(const float* c, std::uint32_t m, float* to) {
+    const __m256i mask = _mm256_load_si256(reinterpret_cast<const __m256i*>(kLaneMasks.at[m]));
+    _mm256_store_ps(to, _mm256_maskload_ps(c, mask));
+  }
+};
+
+struct seek_coefs_avx512 {
+  [[gnu::target(ANIMCURVE_SAMPLER_AVX512_FEATURES)]] static inline void load(const float* c,
+                                                                             std::uint32_t m,
+                                                                             float* to) {
+    _mm256_store_ps(to, _mm256_maskz_loadu_ps(static_cast<__mmask8>((1u << m) - 1u), c));
+  }
+};
+#endif
+
+// c ? a : b on the bit patterns, so that the compiler makes it a conditional move rather than a
+// branch on data the predictor cannot learn (channels of every kind side by side).
+template <class T>
+[[gnu::always_inline]] inline T select(bool c, T a, T b) {
+  using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
+  const Bits mask = Bits{0} - static_cast<Bits>(c);
+  return std::bit_cast<T>((std::bit_cast<Bits>(a) & mask) | (std::bit_cast<Bits>(b) & ~mask));
+}
+
+// The stateless seek (Kernels::seek), sixteen channels at a time in the caller's order. First,
+// per channel: its group's time and bucket row, the entry's piece, two forward steps without a
+// branch (then a loop for the rare rest), the piece's bounds (a mapped channel's clipped to the
+// times that map to themselves, as the cursor's refill clips them), its end value (piece_end,
+// without a branch) and its coefficients by a masked load into a row, zero past the channel's
+// count. Then, vectorised across the sixteen like evaluate_body: the x scale (piece_scale), x,
+// Horner over the rows, the end-value select, saturation — the same operations on the same
+// values as a fresh cursor's refill and Horner, so the same floats. The piece kAhead channels on
+// is prefetched from its entry.
+template <bool kFma, class Coefs>
+[[gnu::always_inline]] inline void seek_body(const SamplerData& d, const SeekFrame& f,
+                                             std::uint32_t begin, std::uint32_t end,
+                                             float* __restrict out) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  constexpr std::uint32_t kAhead = 16, kChunk = 16;
+  const double* start = d.start.data();
+  const std::uint32_t* first = d.first.data();
+  const std::uint32_t* coef_first = d.coef_first.data();
+  const std::uint8_t* shape = d.coef_shape.data();
+  const float* coef = d.coef.data();
+  const std::uint8_t* slot = d.slot.data();
+  const std::uint32_t* rank = d.seek_rank.data();
+  const SamplerBlockInfo* blocks = d.blocks.data();
+  const SamplerRange open{-kInf, kInf};
+  const auto mapped_at = [&](std::uint32_t i) {
+    return ((blocks[i / kBlock].mapped >> (i % kBlock)) & 1u) != 0;
+  };
+  alignas(64) double u[kChunk], lo[kChunk], hi[kChunk], t0[kChunk], t1[kChunk];
+  alignas(64) float e[kChunk];
+  alignas(64) float rows[kChunk][kCoefs];
+  for (std::uint32_t i0 = begin; i0 < end; i0 += kChunk) {
+    const std::uint32_t n = std::min(kChunk, end - i0);
+    for (std::uint32_t j = 0; j < n; ++j) {
+      const std::uint32_t i = i0 + j;
+      if (const std::uint32_t a = i + kAhead; a < end) {
+        const std::uint32_t ga = select(mapped_at(a), f.mapped_group, std::uint32_t{slot[a]});
+        const std::uint32_t pa = first[a] + f.row[ga][rank[a]];
+        __builtin_prefetch(start + pa + 1);
+        __builtin_prefetch(piece_coefs(d, pa, a));
+      }
+      const bool mapped = mapped_at(i);
+      const std::uint32_t g = select(mapped, f.mapped_group, std::uint32_t{slot[i]});
+      const double t = f.time[g];
+      const std::uint32_t last = first[i + 1] - 2;
+      std::uint32_t p = first[i] + f.row[g][rank[i]];
+      // start[p + 1] exists for p ≤ last (the channel's end follows its last piece).
+      p += static_cast<std::uint32_t>((p < last) & (t >= start[p + 1]));
+      p += static_cast<std::uint32_t>((p < last) & (t >= start[p + 1]));
+      while (p < last && t >= start[p + 1]) [[unlikely]]++ p;
+      const double a = start[p], b = start[p + 1];
+      const SamplerRange* r = mapped ? d.ranges.data() + d.aux[i] : &open;
+      u[j] = t;
+      t0[j] = a;
+      t1[j] = b;
+      lo[j] = std::max(a, r->lo);
+      hi[j] = std::min(select(p == last, kInf, b), r->hi);
+      // piece_end, its cases as selects.
+      const std::uint8_t sh = shape[i];
+      const std::uint32_t m = sh & SamplerData::kCountMask;
+      const bool stored = (sh & SamplerData::kEndsStored) != 0;
+      const bool cyclic = (sh & SamplerData::kCyclic) != 0;
+      const bool not_last = p + 2 < first[i + 1];
+      const std::uint32_t ci = coef_first[i] + (p - first[i]) * (m + (stored ? 1u : 0u));
+      const float next = coef[(stored | not_last) ? ci + m : coef_first[i]];
+      const bool held = !stored & (m == 1);
+      const bool none = !stored & (m != 1) & ((a == -kInf) | (!not_last & !cyclic));
+      e[j] = select(none, kNaN, select(held, coef[ci], next));
+      Coefs::load(coef + ci, m, rows[j]);
+    }
+    // A short chunk's other lanes: a piece [0, 1) at 0, never stored.
+    for (std::uint32_t j = n; j < kChunk; ++j) {
+      u[j] = t0[j] = lo[j] = 0.0;
+      t1[j] = hi[j] = 1.0;
+      e[j] = kNaN;
+      for (int k = 0; k < kCoefs; ++k) rows[j][k] = 0.0f;
+    }
+    alignas(64) float values[kChunk];
+    for (std::uint32_t j = 0; j < kChunk; ++j) {
+      // piece_scale: −1 before the keys, 1 after them, else float(1 / length), FLT_MAX where that
+      // is not finite.
+      float scale = static_cast<float>(1.0 / (t1[j] - t0[j]));
+      scale = scale <= kMaxf ? scale : kMaxf;
+      scale = t1[j] == kInf ? 1.0f : scale;
+      scale = t0[j] == -kInf ? -1.0f : scale;
+      const double origin = scale > 0.0f ? lo[j] : hi[j];
+      float x = static_cast<float>(u[j] - origin) * scale;
+      x = x < kClampf ? x : kClampf;
+      float v = rows[j][kCoefs - 1];
+#pragma GCC unroll 8
+      for (int k = kCoefs - 2; k >= 0; --k) {
+        if constexpr (kFma)
+          v = __builtin_fmaf(v, x, rows[j][k]);
+        else
+          v = v * x + rows[j][k];
+      }
+      const float pin = e[j];
+      const float from = pin == pin ? kPinX : kNoPin;
+      const std::uint32_t mask = 0u - static_cast<std::uint32_t>(x >= from);
+      v = std::bit_cast<float>((std::bit_cast<std::uint32_t>(pin) & mask) |
+                               (std::bit_cast<std::uint32_t>(v) & ~mask));
+      v = v < kMaxf ? v : kMaxf;
+      v = v > -kMaxf ? v : -kMaxf;
+      values[j] = v;
+    }
+    std::copy_n(values, n, out + (i0 - begin));
+  }
+}
+
 }  // namespace
 
 // One instruction set's Kernels table: NAME (the namespace and Sampler::kernel()'s name), TARGET
 // (the functions' attribute, empty for the baseline), FMA (fused multiply-adds in Horner).
-#define ANIMCURVE_SAMPLER_KERNELS(NAME, TARGET, FMA)                                       \
-  namespace NAME {                                                                         \
-  TARGET Flags check(const Block& b, const double* u, double step) {                       \
-    return check_##NAME<false>(b, u, step);                                                \
-  }                                                                                        \
-  TARGET Flags check_each(const Block& b, const double* u, double step) {                  \
-    return check_##NAME<true>(b, u, step);                                                 \
-  }                                                                                        \
-  TARGET void evaluate(const Block& b, const double* u, float* out) {                      \
-    evaluate_body<FMA, false>(b, u, out);                                                  \
-  }                                                                                        \
-  TARGET void evaluate_each(const Block& b, const double* u, float* out) {                 \
-    evaluate_body<FMA, true>(b, u, out);                                                   \
-  }                                                                                        \
-  TARGET void gather(const std::uint8_t* slot, std::uint32_t n, const double* table,       \
-                     std::uint32_t size, double* times) {                                  \
-    gather_##NAME(slot, n, table, size, times);                                            \
-  }                                                                                        \
-  TARGET std::uint32_t indices(const std::uint64_t* masks, std::uint32_t count,            \
-                               std::uint32_t base, std::uint32_t* out) {                   \
-    return indices_##NAME(masks, count, base, out);                                        \
-  }                                                                                        \
-  const Kernels table{check, check_each, evaluate, evaluate_each, gather, indices, #NAME}; \
+#define ANIMCURVE_SAMPLER_KERNELS(NAME, TARGET, FMA)                                             \
+  namespace NAME {                                                                               \
+  TARGET Flags check(const Block& b, const double* u, double step) {                             \
+    return check_##NAME<false>(b, u, step);                                                      \
+  }                                                                                              \
+  TARGET Flags check_each(const Block& b, const double* u, double step) {                        \
+    return check_##NAME<true>(b, u, step);                                                       \
+  }                                                                                              \
+  TARGET void evaluate(const Block& b, const double* u, float* out) {                            \
+    evaluate_body<FMA, false>(b, u, out);                                                        \
+  }                                                                                              \
+  TARGET void evaluate_each(const Block& b, const double* u, float* out) {                       \
+    evaluate_body<FMA, true>(b, u, out);                                                         \
+  }                                                                                              \
+  TARGET void gather(const std::uint8_t* slot, std::uint32_t n, const double* table,             \
+                     std::uint32_t size, double* times) {                                        \
+    gather_##NAME(slot, n, table, size, times);                                                  \
+  }                                                                                              \
+  TARGET std::uint32_t indices(const std::uint64_t* masks, std::uint32_t count,                  \
+                               std::uint32_t base, std::uint32_t* out) {                         \
+    return indices_##NAME(masks, count, base, out);                                              \
+  }                                                                                              \
+  TARGET void seek(const SamplerData& d, const SeekFrame& f, std::uint32_t begin,                \
+                   std::uint32_t end, float* out) {                                              \
+    seek_body<FMA, seek_coefs_##NAME>(d, f, begin, end, out);                                    \
+  }                                                                                              \
+  const Kernels table{check, check_each, evaluate, evaluate_each, gather, indices, seek, #NAME}; \
   }
 
 namespace {
