@@ -252,7 +252,7 @@ TEST(SamplerSeekIndex, ChannelsOfOneGroupShareRowsContiguousAcrossThem) {
   }
 }
 
-TEST(SamplerSeek, ManyThreadsSeekOneSamplerAtOnce) {
+TEST(SamplerThreads, ManyThreadsSeekOneSamplerAtOnce) {
   const std::vector<Channel> channels = every_kind();
   const Sampler sampler = SamplerBuilder::build(channels);
   std::vector<double> times;

@@ -37,8 +37,11 @@ target_compile_definitions(animcurve_fuzz_runtime PUBLIC TINYGLTF_NO_STB_IMAGE
                            TINYGLTF_NO_STB_IMAGE_WRITE)
 # The runtime's and the sampler compiler's detail headers (data.hpp, kernels.hpp, time_map.hpp).
 target_include_directories(animcurve_fuzz_runtime PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+# io/ reads the formats of other tools through assimp: Debian's library, not instrumented (as
+# TBB); what the fuzzers reach of io/ is the code that maps its scenes.
+find_package(assimp 5.2 CONFIG REQUIRED)
 target_link_libraries(animcurve_fuzz_runtime
-  PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb
+  PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb assimp::assimp
   PRIVATE animcurve_warnings)
 target_compile_options(animcurve_fuzz_runtime PRIVATE -fsanitize=fuzzer-no-link
                        ${animcurve_fuzz_sanitizers})
