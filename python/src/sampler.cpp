@@ -183,13 +183,17 @@ std::unique_ptr<PySampler> make_sampler(const SamplerSource& source, double tole
   return out;
 }
 
+// Where one frame of `count` values goes: `out` when given, else a new float32 array.
+py::object frame_target(const OutArray& out, std::size_t count) {
+  if (!out.is_none()) return py::reinterpret_borrow<py::object>(out);
+  return py::array_t<float>(static_cast<py::ssize_t>(count));
+}
+
 FloatOrArray sample(const PySampler& s, const FloatOrArray& t_arg, PyCursor& cursor,
                     const OutArray& out) {
   const double t = finite_time(t_arg);
   const std::size_t count = s.sampler->channel_count();
-  py::object target = out.is_none()
-                          ? py::object(py::array_t<float>(static_cast<py::ssize_t>(count)))
-                          : py::reinterpret_borrow<py::object>(out);
+  py::object target = frame_target(out, count);
   const FloatBuffer buffer(target, count, "channel_count elements");
   const CursorUse use(cursor);
   {
@@ -203,9 +207,7 @@ FloatOrArray sample(const PySampler& s, const FloatOrArray& t_arg, PyCursor& cur
 FloatOrArray seek(const PySampler& s, const FloatOrArray& t_arg, const OutArray& out) {
   const double t = finite_time(t_arg);
   const std::size_t count = s.sampler->channel_count();
-  py::object target = out.is_none()
-                          ? py::object(py::array_t<float>(static_cast<py::ssize_t>(count)))
-                          : py::reinterpret_borrow<py::object>(out);
+  py::object target = frame_target(out, count);
   const FloatBuffer buffer(target, count, "channel_count elements");
   {
     py::gil_scoped_release release;
