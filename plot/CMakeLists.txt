@@ -4,7 +4,8 @@ animcurve_library(animcurve_plot DEPS animcurve_channels)
 
 # The HTML view's page (plot/src/view/page.*) compiled in as string literals.
 set(view_page_files ${CMAKE_CURRENT_SOURCE_DIR}/src/view/page.html
-    ${CMAKE_CURRENT_SOURCE_DIR}/src/view/page.css ${CMAKE_CURRENT_SOURCE_DIR}/src/view/page.js)
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/view/page.css ${CMAKE_CURRENT_SOURCE_DIR}/src/view/page.js
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/view/edit.js)
 string(REPLACE ";" "|" view_page_list "${view_page_files}")
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/view_page.cpp

@@ -147,9 +147,27 @@ const char* region_code(CurvePiece::Region r) {
   return "i";
 }
 
+Grid frame_grid(const ViewFrame& f) {
+  Grid g;
+  g.k0 = f.grid_k0;
+  g.k1 = f.grid_k1;
+  g.num = f.grid_num;
+  g.den = f.grid_den;
+  return g;
+}
+
 void channel_json(std::string& out, const Channel& c, std::string_view unit, const ViewOptions& o,
-                  double r0, double r1, double frame_width, const Grid& grid,
-                  const std::vector<double>& specials) {
+                  const ViewFrame& frame, bool own_specials) {
+  const double r0 = frame.r0, r1 = frame.r1, frame_width = frame.f1 - frame.f0;
+  const Grid grid = frame_grid(frame);
+  std::vector<double> own;
+  if (own_specials) {
+    own = {0.0, std::isfinite(o.duration) && o.duration > 0 ? o.duration : 1.0};
+    key_times(c, r0, r1, own);
+    std::sort(own.begin(), own.end());
+    own.erase(std::unique(own.begin(), own.end()), own.end());
+  }
+  const std::vector<double>& specials = own_specials ? own : frame.specials;
   out += "{\"name\":" + json_string(c.name());
   out += ",\"unit\":" + json_string(unit);
   out += ",\"curve\":" + json_string(curve_label(c));
@@ -266,7 +284,16 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
       left += ']';
     }
   }
-  out += sv + ']' + ss + ']' + left + "]}";
+  out += sv + ']' + ss + ']' + left + ']';
+  if (own_specials) {
+    out += ",\"st\":[";
+    for (std::size_t j = 0; j < specials.size(); ++j) {
+      if (j) out += ',';
+      number(out, specials[j]);
+    }
+    out += ']';
+  }
+  out += '}';
 }
 
 // JSON inside <script>: '<' only occurs inside strings, where \u003c means the same and
@@ -286,7 +313,7 @@ std::string script_safe(std::string json) {
 
 }  // namespace
 
-std::string view_html(std::span<const Channel> channels, const ViewOptions& o) {
+ViewFrame view_frame(std::span<const Channel> channels, const ViewOptions& o) {
   const double duration = std::isfinite(o.duration) && o.duration > 0 ? o.duration : 1.0;
   // The initial frame: the animation [0, L] and every key, with a margin showing how each
   // channel continues; the data cover one more half frame on each side for panning.
@@ -314,25 +341,48 @@ std::string view_html(std::span<const Channel> channels, const ViewOptions& o) {
                                  : std::clamp(kGridBudget / static_cast<double>(channels.size()),
                                               kMinGridPerChannel, kMaxGridPerChannel);
   const Grid grid = make_grid(r0, r1, per_channel);
+  ViewFrame frame;
+  frame.f0 = f0;
+  frame.f1 = f1;
+  frame.r0 = r0;
+  frame.r1 = r1;
+  frame.grid_k0 = grid.k0;
+  frame.grid_k1 = grid.k1;
+  frame.grid_num = grid.num;
+  frame.grid_den = grid.den;
+  frame.specials = {0.0, duration};
+  for (const Channel& c : channels) key_times(c, r0, r1, frame.specials);
+  std::sort(frame.specials.begin(), frame.specials.end());
+  frame.specials.erase(std::unique(frame.specials.begin(), frame.specials.end()),
+                       frame.specials.end());
+  return frame;
+}
 
-  std::vector<double> specials = {0.0, duration};
-  for (const Channel& c : channels) key_times(c, r0, r1, specials);
-  std::sort(specials.begin(), specials.end());
-  specials.erase(std::unique(specials.begin(), specials.end()), specials.end());
+std::string view_channel_json(const Channel& channel, std::string_view unit,
+                              const ViewOptions& options, const ViewFrame& frame,
+                              bool own_specials) {
+  std::string out;
+  channel_json(out, channel, unit, options, frame, own_specials);
+  return out;
+}
 
+std::string view_data_json(std::span<const Channel> channels, const ViewOptions& o,
+                           const ViewFrame& frame) {
+  const double duration = std::isfinite(o.duration) && o.duration > 0 ? o.duration : 1.0;
+  const Grid grid = frame_grid(frame);
   std::string data = "{\"title\":" + json_string(o.title) + ",\"duration\":";
   number(data, duration);
   data += o.loop ? ",\"loop\":true" : ",\"loop\":false";
   data += ",\"fps\":";
   number(data, std::isfinite(o.fps) && o.fps > 0 ? o.fps : 30.0);
   data += ",\"frame\":[";
-  number(data, f0);
+  number(data, frame.f0);
   data += ',';
-  number(data, f1);
+  number(data, frame.f1);
   data += "],\"range\":[";
-  number(data, r0);
+  number(data, frame.r0);
   data += ',';
-  number(data, r1);
+  number(data, frame.r1);
   data += "],\"grid\":";
   if (grid.empty()) {
     data += "null";
@@ -348,23 +398,31 @@ std::string view_html(std::span<const Channel> channels, const ViewOptions& o) {
     data += '}';
   }
   data += ",\"specials\":[";
-  for (std::size_t j = 0; j < specials.size(); ++j) {
+  for (std::size_t j = 0; j < frame.specials.size(); ++j) {
     if (j) data += ',';
-    number(data, specials[j]);
+    number(data, frame.specials[j]);
   }
   data += "],\"channels\":[";
   for (std::size_t i = 0; i < channels.size(); ++i) {
     if (i) data += ",\n";
     const std::string_view unit = i < o.units.size() ? std::string_view(o.units[i]) : "";
-    channel_json(data, channels[i], unit, o, r0, r1, f1 - f0, grid, specials);
+    channel_json(data, channels[i], unit, o, frame, false);
   }
   data += "]}";
+  return data;
+}
 
+std::string view_html(std::span<const Channel> channels, const ViewOptions& o) {
+  return view_page_html(view_data_json(channels, o, view_frame(channels, o)), PageMode::view);
+}
+
+std::string view_page_html(std::string_view data_json, PageMode mode) {
   // The page: the template with its style, script and data in place of the markers.
   std::string page = view_page::file("page.html");
   const std::string style = view_page::file("page.css");
-  const std::string script = view_page::file("page.js");
-  const std::string safe = script_safe(std::move(data));
+  std::string script = view_page::file("page.js");
+  if (mode == PageMode::editor) script += view_page::file("edit.js");
+  const std::string safe = script_safe(std::string(data_json));
   std::string out;
   out.reserve(page.size() + style.size() + script.size() + safe.size());
   const std::string_view markers[] = {"@STYLE@", "@DATA@", "@SCRIPT@"};

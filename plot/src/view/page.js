@@ -40,11 +40,12 @@
     return out;
   }
 
-  // The channel's table of exact samples: grid times and special times (keys) merged in time
-  // order; at a jump the left limit comes first, then the value at the time (right limit).
+  // The channel's table of exact samples: grid times and special times (keys: the channel's
+  // own "st" when it has them, else the page's) merged in time order; at a jump the left limit
+  // comes first, then the value at the time (right limit).
   function buildTable(c) {
     var T = [], V = [], S = [];
-    var g = D.grid, sp = D.specials, left = {};
+    var g = D.grid, sp = c.st || D.specials, left = {};
     (c.left || []).forEach(function (e) { left[e[0]] = e; });
     var k = g ? g.k0 : 0, kEnd = g ? g.k1 : -1, j = 0;
     function num(x) { return x === null ? NaN : x; }

@@ -11,6 +11,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <animcurve/channels/channel.hpp>
@@ -33,5 +34,33 @@ struct ViewOptions {
 // The HTML document (UTF-8). Channel names and units may hold any bytes: they are escaped for
 // HTML and JSON, and bytes that are not UTF-8 become U+FFFD.
 std::string view_html(std::span<const Channel> channels, const ViewOptions& options);
+
+// The parts of the page, for the editor (`animcurve edit`), which serves the same page and
+// sends each rebuilt channel's data as it changes.
+//
+// The time ranges the page's data cover: the frame shown first [f0, f1], the range the curves
+// and values are computed over [r0, r1] (half a frame more on either side), the shared grid of
+// exact samples t_k = (k · grid_num) / grid_den for grid_k0 ≤ k ≤ grid_k1 (none when
+// grid_k1 < grid_k0), and the special times (0, L and every key time in [r0, r1]) where every
+// channel's exact value is given.
+struct ViewFrame {
+  double f0 = 0, f1 = 1, r0 = 0, r1 = 1;
+  double grid_k0 = 0, grid_k1 = -1, grid_num = 1, grid_den = 1;
+  std::vector<double> specials;
+};
+ViewFrame view_frame(std::span<const Channel> channels, const ViewOptions& options);
+// The page's data object (JSON): the scene's timing, the frame and every channel.
+std::string view_data_json(std::span<const Channel> channels, const ViewOptions& options,
+                           const ViewFrame& frame);
+// One channel's entry of that data. With `own_specials` the entry carries its own special
+// times ("st": 0, L and its own key times in [r0, r1]) instead of the frame's, so that it stays
+// valid when other channels' keys move.
+std::string view_channel_json(const Channel& channel, std::string_view unit,
+                              const ViewOptions& options, const ViewFrame& frame,
+                              bool own_specials);
+// The page around a data object: the view's page, or the editor's (the view's page plus the
+// editing script, which talks to the server that served it).
+enum class PageMode { view, editor };
+std::string view_page_html(std::string_view data_json, PageMode mode);
 
 }  // namespace animcurve
