@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.hpp"
+#include "edit_command.hpp"
 #include "export_command.hpp"
 #include "view_command.hpp"
 
@@ -58,7 +59,7 @@ CLI::Option* add_number(CLI::App* cmd, const std::string& name, std::optional<do
 }
 
 constexpr std::string_view kSubcommands[] = {"eval",   "check",  "plot", "view",
-                                             "export", "import", "bake"};
+                                             "edit",   "export", "import", "bake"};
 
 // The first argument names the subcommand unless it is an option (--help, --version): an
 // unknown name is refused here with a suggestion, before CLI11 would only say that a
@@ -66,7 +67,7 @@ constexpr std::string_view kSubcommands[] = {"eval",   "check",  "plot", "view",
 bool check_subcommand_name(int argc, char** argv) {
   if (argc < 2) {
     print_error(
-        "a subcommand is required: eval, check, plot, view, export, import or bake (see "
+        "a subcommand is required: eval, check, plot, view, edit, export, import or bake (see "
         "'animcurve --help')");
     return false;
   }
@@ -86,7 +87,7 @@ bool check_subcommand_name(int argc, char** argv) {
     message += "; did you mean '" + std::string(best) + "'?";
   } else {
     message +=
-        " (the subcommands are eval, check, plot, view, export, import and bake; see "
+        " (the subcommands are eval, check, plot, view, edit, export, import and bake; see "
         "'animcurve --help')";
   }
   print_error(message);
@@ -190,6 +191,7 @@ int run(int argc, char** argv) {
       "  animcurve check samples/walk_cycle.json --loop\n"
       "  animcurve plot samples/curve_gallery.json -o gallery.svg\n"
       "  animcurve view samples/walk_cycle.json -o walk_cycle.html\n"
+      "  animcurve edit samples/walk_cycle.json\n"
       "  animcurve export samples/robot_arm.glb -o robot_arm.gltf\n"
       "  animcurve bake samples/walk_cycle.json -o walk_cycle.acb\n"
       "Run 'animcurve SUBCOMMAND --help' for the options of each.");
@@ -348,6 +350,39 @@ int run(int argc, char** argv) {
       "  animcurve view samples/pendulum.json -o pendulum.html --start -2 --end 6\n"
       "  cat samples/bouncing_ball.json | animcurve view - -o ball.html");
 
+  EditCommandOptions edit;
+  CLI::App* edit_cmd = app.add_subcommand(
+      "edit",
+      "Edit a scene in the browser: a local server (127.0.0.1 unless --host) serves the view's "
+      "graph editor, where keys, handles and control points are dragged, inserted and deleted, "
+      "interpolations, tangents, curve types and channels changed, with undo and redo; the "
+      "engine rebuilds every edited channel and draws what it computes. Ctrl-S in the page "
+      "saves SCENE by the -o rules (atomic, the previous content kept as SCENE~). Prints the "
+      "page's address with its token; stop with Ctrl-C (exit 0). docs/editor.md.");
+  edit_cmd
+      ->add_option("SCENE", edit.scene,
+                   "Scene file to edit (created by the first save when missing), or a glTF, "
+                   "Maya .anim or assimp file to read (saved only with --save-as)")
+      ->required();
+  add_animation(edit_cmd, edit.gltf.animation);
+  edit_cmd->add_option("--port", edit.port, "Port to listen on [default: a free one]");
+  edit_cmd->add_option("--host", edit.host,
+                       "Address to listen on; anything but a loopback address lets other "
+                       "machines reach the editor (the token still guards it)")
+      ->capture_default_str();
+  edit_cmd->add_flag("--no-browser", edit.no_browser,
+                     "Only print the address: do not open it in a browser");
+  edit_cmd->add_flag("--force", edit.force, "Saving may replace a read-only file");
+  edit_cmd->add_option_function<std::string>(
+      "--save-as", [&edit](const std::string& v) { edit.save_as = v; },
+      "Save to this scene file (format version 2) instead of SCENE; needed to save a file that "
+      "is not an animcurve scene");
+  edit_cmd->footer(
+      "Examples:\n"
+      "  animcurve edit samples/walk_cycle.json\n"
+      "  animcurve edit new_scene.json --port 8080\n"
+      "  animcurve edit samples/robot_arm.glb --save-as robot_arm.json --no-browser");
+
   ExportCommandOptions export_options;
   CLI::App* export_cmd = app.add_subcommand(
       "export",
@@ -471,6 +506,7 @@ int run(int argc, char** argv) {
   if (eval_cmd->parsed()) return run_eval(eval);
   if (check_cmd->parsed()) return run_check(check);
   if (view_cmd->parsed()) return run_view(view);
+  if (edit_cmd->parsed()) return run_edit(edit);
   if (export_cmd->parsed()) return run_export(export_options);
   if (import_cmd->parsed()) return run_import(import_options);
   if (bake_cmd->parsed()) return run_bake(bake);

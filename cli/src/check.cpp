@@ -15,6 +15,14 @@
 
 namespace animcurve::cli {
 
+std::string repair_text(const Repair& r) {
+  return "segment " + std::to_string(r.segment) + ", " + std::string(to_string(r.kind)) + ", " +
+         std::string(to_string(r.mode)) + ": widths (" + format_readable(r.old_l1) + ", " +
+         format_readable(r.old_l2) + ") → (" + format_readable(r.new_l1) + ", " +
+         format_readable(r.new_l2) + ")";
+}
+
+
 namespace {
 
 // Six significant digits: the text report is read by people (the JSON form keeps every digit).
@@ -81,12 +89,7 @@ void print_text(const CheckReport& report, std::optional<bool> loop, const Loade
                 << " t = " << format_readable(j.t) << ": value " << format_readable(j.from) << " → "
                 << format_readable(j.to) << '\n';
     }
-    for (const Repair& r : c.repairs()) {
-      std::cout << "    repair: segment " << r.segment << ", " << to_string(r.kind) << ", "
-                << to_string(r.mode) << ": widths (" << format_readable(r.old_l1) << ", "
-                << format_readable(r.old_l2) << ") → (" << format_readable(r.new_l1) << ", "
-                << format_readable(r.new_l2) << ")\n";
-    }
+    for (const Repair& r : c.repairs()) std::cout << "    repair: " << repair_text(r) << '\n';
     if (const auto& key = c.dropped_closing_key()) {
       std::cout << "    dropped closing key " << point_text(*key)
                 << " (it repeats the first key one period later)\n";

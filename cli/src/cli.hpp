@@ -105,6 +105,10 @@ bool is_baked_file(const std::string& path);
 // The whole file, or nothing after the error went to stderr.
 std::optional<std::vector<std::byte>> read_baked_file(const std::string& path);
 
+// A repair as `check` lists it: "segment 2, regressive, keep-ratio: widths (0.9, 0.8) → (0.75,
+// 0.25)".
+std::string repair_text(const Repair& repair);
+
 // Prints "animcurve: error: message" on stderr.
 void print_error(std::string_view message);
 // Prints "animcurve: warning: message" on stderr.

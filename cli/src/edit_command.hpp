@@ -1,0 +1,26 @@
+// `animcurve edit`: the graph editor in the browser, served from a local HTTP server
+// (docs/editor.md).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <animcurve/io/scene.hpp>
+
+namespace animcurve::cli {
+
+struct EditCommandOptions {
+  std::string scene;
+  GltfOptions gltf;
+  int port = 0;                        // 0: a free port
+  std::string host = "127.0.0.1";      // the address the server listens on
+  bool no_browser = false;             // do not open the page in a browser
+  bool force = false;                  // a save may replace a read-only file
+  std::optional<std::string> save_as;  // saves go to this new scene file instead
+};
+
+// Serves the editor until SIGINT or SIGTERM (exit 0); exit 2 when the scene cannot be read or
+// the server cannot listen.
+int run_edit(const EditCommandOptions& options);
+
+}  // namespace animcurve::cli
