@@ -695,7 +695,9 @@ EditResponse EditSession::save(std::string_view body, std::string_view if_match)
   }
   if (!problems.empty()) return {422, problems_body(problems)};
   const std::string saved = save_scene(*load.scene);
-  if (on_disk && !s.options.force && ::access(s.target.c_str(), W_OK) != 0) {
+  // Read-only as the -o rules read it: no write permission bit (docs/robustness.md).
+  struct stat st {};
+  if (on_disk && !s.options.force && ::stat(s.target.c_str(), &st) == 0 && (st.st_mode & 0222) == 0) {
     return error_response(403, file_label(s.target) +
                                    " is read-only: nothing was written (start the editor with "
                                    "--force to replace it)");

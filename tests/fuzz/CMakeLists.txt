@@ -65,7 +65,8 @@ file(GLOB command_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/src/*.cpp
 list(REMOVE_ITEM command_sources ${PROJECT_SOURCE_DIR}/cli/src/main.cpp)
 set(view_dir ${PROJECT_SOURCE_DIR}/plot/src/view)
 if(EXISTS ${view_dir}/embed.cmake)
-  set(view_page_files ${view_dir}/page.html ${view_dir}/page.css ${view_dir}/page.js)
+  set(view_page_files ${view_dir}/page.html ${view_dir}/page.css ${view_dir}/page.js
+      ${view_dir}/edit.js)
   string(REPLACE ";" "|" view_page_list "${view_page_files}")
   add_custom_command(
     OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/view_page.cpp
@@ -77,8 +78,11 @@ endif()
 add_library(animcurve_fuzz_command STATIC ${command_sources})
 target_include_directories(animcurve_fuzz_command PUBLIC ${PROJECT_SOURCE_DIR}/cli/src
                            ${PROJECT_SOURCE_DIR}/plot/include)
+# The editor's server (cli/src/edit_*.cpp) as cli/CMakeLists.txt finds it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(cpp_httplib REQUIRED IMPORTED_TARGET cpp-httplib)
 target_link_libraries(animcurve_fuzz_command PUBLIC animcurve_fuzz_runtime CLI11::CLI11
-                      PRIVATE animcurve_warnings)
+                      PRIVATE animcurve_warnings PkgConfig::cpp_httplib nlohmann_json::nlohmann_json)
 target_compile_definitions(animcurve_fuzz_command PRIVATE ANIMCURVE_VERSION="${PROJECT_VERSION}")
 target_compile_options(animcurve_fuzz_command PRIVATE -fsanitize=fuzzer-no-link
                        ${animcurve_fuzz_sanitizers})
