@@ -182,6 +182,13 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
   points(out, c.keys());
   out += ",\"phantoms\":";
   points(out, c.phantoms());
+  // The channel's own control points, drawn as squares (as plot draws them): the points as
+  // used, which for a B-spline are its de Boor points off the curve. The editor's entries
+  // carry the document's points instead (index for index the ones it edits).
+  if (!own_specials) {
+    out += ",\"points\":";
+    points(out, c.points());
+  }
 
   // Handles: the control points of the segments whose inner control points are tangent
   // handles (Channel::has_handles).

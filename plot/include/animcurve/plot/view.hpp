@@ -52,9 +52,10 @@ ViewFrame view_frame(std::span<const Channel> channels, const ViewOptions& optio
 // The page's data object (JSON): the scene's timing, the frame and every channel.
 std::string view_data_json(std::span<const Channel> channels, const ViewOptions& options,
                            const ViewFrame& frame);
-// One channel's entry of that data. With `own_specials` the entry carries its own special
-// times ("st": 0, L and its own key times in [r0, r1]) instead of the frame's, so that it stays
-// valid when other channels' keys move.
+// One channel's entry of that data, with its control points ("points", Channel::points()).
+// With `own_specials` (the editor's entries) it carries its own special times ("st": 0, L and
+// its own key times in [r0, r1]) instead of the frame's, so that it stays valid when other
+// channels' keys move, and no "points": the editor gives the document's own.
 std::string view_channel_json(const Channel& channel, std::string_view unit,
                               const ViewOptions& options, const ViewFrame& frame,
                               bool own_specials);
