@@ -216,6 +216,22 @@ TEST(View, BezierPiecesCarryTheChannelsOwnControlPoints) {
             (std::vector<double>{0, 0, 0.3, 2.5, 0.6, 3, 1, 2}));
 }
 
+TEST(View, ABSplinesDeBoorPointsAreItsControlPointsOffTheCurve) {
+  // The file's points of a B-spline: the curve passes through none of the inner ones.
+  const std::vector<glm::dvec2> points = {{0, 0}, {0.25, 4}, {0.5, -3}, {0.75, 2}, {1, 0}};
+  const std::vector<Channel> channels = {build(points_spec("s", CurveType::b_spline, points))};
+  const nlohmann::json data = page_data(view_html(channels, options("s", 1)));
+  std::vector<double> flat;
+  for (glm::dvec2 p : points) {
+    flat.push_back(p.x);
+    flat.push_back(p.y);
+  }
+  EXPECT_EQ(data["channels"][0]["points"].get<std::vector<double>>(), flat);
+  // Off the curve: θ at the de Boor point's time is not its value (the uniform cubic B-spline
+  // averages its neighbours: (4 + 4·(-3) + 2)/6 at the middle).
+  EXPECT_NE(channels[0].value(0.5), -3.0);
+}
+
 TEST(View, LoopSeamClassified) {
   // A wrapped catmull-rom closes smoothly; the bouncing ball pops as a loop.
   Scene scene;
