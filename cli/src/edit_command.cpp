@@ -88,6 +88,23 @@ void json_reply(httplib::Response& res, const EditResponse& r) {
   res.set_content(r.body, "application/json");
 }
 
+// Runs one API call: a request of the wrong shape (a member of the wrong JSON type) is the
+// client's error, answered 400; an output error of a save, 500. Nothing changed in either case.
+template <class Call>
+void api(httplib::Response& res, Call&& call) {
+  try {
+    json_reply(res, call());
+  } catch (const std::bad_alloc&) {
+    json_reply(res, {500, "{\"error\":\"out of memory: nothing was changed\"}"});
+  } catch (const OutputStopped&) {
+    json_reply(res, {500, "{\"error\":\"writing the file failed (the terminal says why): the "
+                          "file on disk is the one before\"}"});
+  } catch (const std::exception& e) {
+    json_reply(res, {400, "{\"error\":" + json_string(std::string("bad request: ") + e.what()) +
+                              "}"});
+  }
+}
+
 }  // namespace
 
 int run_edit(const EditCommandOptions& o) {
@@ -176,19 +193,19 @@ int run_edit(const EditCommandOptions& o) {
     res.set_content(page, "text/html; charset=utf-8");
   });
   server.Get("/api/scene", [&](const httplib::Request&, httplib::Response& res) {
-    json_reply(res, session->scene());
+    api(res, [&] { return session->scene(); });
   });
   server.Post("/api/reload", [&](const httplib::Request&, httplib::Response& res) {
-    json_reply(res, session->reload());
+    api(res, [&] { return session->reload(); });
   });
   server.Post("/api/edit", [&](const httplib::Request& req, httplib::Response& res) {
-    json_reply(res, session->edit(req.body));
+    api(res, [&] { return session->edit(req.body); });
   });
   server.Post("/api/values", [&](const httplib::Request& req, httplib::Response& res) {
-    json_reply(res, session->values(req.body));
+    api(res, [&] { return session->values(req.body); });
   });
   server.Post("/api/save", [&](const httplib::Request& req, httplib::Response& res) {
-    json_reply(res, session->save(req.body, req.get_header_value("If-Match")));
+    api(res, [&] { return session->save(req.body, req.get_header_value("If-Match")); });
   });
   server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
     if (!res.body.empty()) return;

@@ -232,6 +232,13 @@ TEST(EditServer, EditsAreValidatedByTheLoaderAndLocatedInTheDocument) {
   bad["keys"][1]["t"] = bad["keys"][0]["t"];
   refused(bad, "/channels/1/keys/1/t", "strictly increasing");
 
+  // Requests of the wrong shape are the client's errors, not the server's.
+  editor.post("/api/edit", {{"revision", revision}, {"ops", {{{"op", 5}}}}}, 400);
+  editor.post("/api/edit", {{"revision", revision}, {"ops", {{{"op", "rename"}}}}}, 422);
+  editor.post("/api/edit", {{"revision", revision}, {"ops", {{{"op", "delete"}, {"index", 99}}}}}, 422);
+  editor.post("/api/save", {{"overwrite", "yes"}}, 400);
+  editor.post("/api/values", {{"t", {"soon"}}}, 422);
+
   // Nothing changed: the revision is the same, and an edit of it still goes through.
   EXPECT_EQ(editor.get("/api/scene")["revision"], revision);
   const json ok = editor.post(
