@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <string_view>
 
@@ -18,7 +19,7 @@ namespace animcurve {
 namespace {
 
 // Exact samples per channel on the shared grid: at most this many per channel and in all
-// (between the samples the page interpolates values and slopes by cubic Hermite).
+// (between the samples the page interpolates by quintic Hermite, refined where needed).
 constexpr double kMaxGridPerChannel = 1200;
 constexpr double kMinGridPerChannel = 200;
 constexpr double kGridBudget = 30000;
@@ -40,8 +41,8 @@ void number(std::string& out, double x) {
   }
 }
 
-// A slope for the page's interpolation between exact samples: 9 significant digits are
-// plenty, and keep the file small.
+// A slope or curvature for the page's interpolation between exact samples: 9 significant
+// digits are plenty, and keep the file small.
 void slope(std::string& out, double x) {
   if (!std::isfinite(x)) {
     out += "null";
@@ -50,6 +51,26 @@ void slope(std::string& out, double x) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.9g", x);
   out += buffer;
+}
+
+// The value of a sample inside a divided interval, which only the interpolation reads: 13
+// significant digits keep it well within the readout's bound.
+void inner_value(std::string& out, double x) {
+  if (!std::isfinite(x)) {
+    out += "null";
+    return;
+  }
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.13g", x);
+  out += buffer;
+}
+
+// Such a value as the page reads it back.
+double written_inner(double x) {
+  if (!std::isfinite(x)) return x;
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.13g", x);
+  return std::strtod(buffer, nullptr);
 }
 
 void points(std::string& out, std::span<const glm::dvec2> ps) {
@@ -156,6 +177,186 @@ Grid frame_grid(const ViewFrame& f) {
   return g;
 }
 
+// The readout's bound: between its samples the page's quintic Hermite interpolation (values,
+// slopes and curvatures at both ends) is within this fraction of max(|θ|, the channel's value
+// scale) of the exact value, checked at the quarter points of every interval, which is divided
+// evenly where it is not (refine), up to kMaxRefineSamples per channel.
+constexpr double kReadoutTolerance = 4e-10;
+constexpr std::size_t kMaxRefineSamples = 4000;
+
+// A slope or curvature as the page reads it back: the text slope() writes.
+double written_slope(double x) {
+  if (!std::isfinite(x)) return std::numeric_limits<double>::quiet_NaN();
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", x);
+  return std::strtod(buffer, nullptr);
+}
+
+// One exact sample of the page's table: θ at t with the slope and curvature on the side the
+// interpolation uses (a time where the two sides differ has two samples, the left limit first).
+struct Sample {
+  double t = 0, value = 0, slope = 0, curvature = 0;
+};
+Sample sample(double t, const Evaluation& e) {
+  return {t, e.value, written_slope(e.slope), written_slope(e.curvature)};
+}
+
+// The exact value at a special time with the derivatives on either side: the engine's just
+// before and just after t (at the last key evaluate reports the last segment's, while hold or
+// linear extrapolation follows it), and whether the left side differs (a jump in θ, its slope
+// or its curvature) so that the page needs the left limit as a sample of its own.
+struct Special {
+  Evaluation left, right;
+  bool sided = false;
+};
+Special special(const Channel& c, double t) {
+  Special s;
+  s.right = c.evaluate(t);
+  s.left = c.evaluate_left(t);
+  const double inf = std::numeric_limits<double>::infinity();
+  const Evaluation after = c.evaluate(std::nextafter(t, inf));
+  const Evaluation before = c.evaluate(std::nextafter(t, -inf));
+  s.right.slope = after.slope;
+  s.right.curvature = after.curvature;
+  s.left.slope = before.slope;
+  s.left.curvature = before.curvature;
+  const auto same = [](double a, double b, double relative) {
+    if (a == b || (!std::isfinite(a) && !std::isfinite(b))) return true;
+    return std::abs(a - b) <= relative * std::max(std::abs(a), std::abs(b));
+  };
+  s.sided = !same(s.left.value, s.right.value, 0.0) || !same(s.left.slope, s.right.slope, 1e-12) ||
+            !same(s.left.curvature, s.right.curvature, 1e-9);
+  if (!s.sided) {
+    const Evaluation at = c.evaluate(t);
+    s.right.slope = at.slope;
+    s.right.curvature = at.curvature;
+  }
+  return s;
+}
+
+// The page's table before refinement: the grid and the special times merged in time order, as
+// the page's buildTable merges them.
+std::vector<Sample> sample_table(const Channel& c, const Grid& g,
+                                 const std::vector<double>& specials) {
+  std::vector<Sample> out;
+  double k = g.k0;
+  std::size_t j = 0;
+  while (k <= g.k1 || j < specials.size()) {
+    const double tg = k <= g.k1 ? g.time(k) : std::numeric_limits<double>::infinity();
+    const double ts = j < specials.size() ? specials[j] : std::numeric_limits<double>::infinity();
+    if (ts <= tg) {
+      const Special s = special(c, ts);
+      if (s.sided) out.push_back(sample(ts, s.left));
+      out.push_back(sample(ts, s.right));
+      if (ts == tg) ++k;
+      ++j;
+    } else {
+      out.push_back(sample(tg, c.evaluate(tg)));
+      ++k;
+    }
+  }
+  return out;
+}
+
+// The page's interpolation between two samples (tableValue in page.js, the same operations):
+// quintic Hermite, cubic where a curvature is missing, linear where a slope is.
+double interpolate(const Sample& a, const Sample& b, double t) {
+  const double h = b.t - a.t, s = (t - a.t) / h;
+  if (!std::isfinite(a.slope) || !std::isfinite(b.slope)) return a.value + (b.value - a.value) * s;
+  const double s2 = s * s, s3 = s2 * s;
+  if (!std::isfinite(a.curvature) || !std::isfinite(b.curvature)) {
+    return (2 * s3 - 3 * s2 + 1) * a.value + (s3 - 2 * s2 + s) * h * a.slope +
+           (-2 * s3 + 3 * s2) * b.value + (s3 - s2) * h * b.slope;
+  }
+  const double s4 = s3 * s, s5 = s4 * s, hh = h * h;
+  return (1 - 10 * s3 + 15 * s4 - 6 * s5) * a.value + (s - 6 * s3 + 8 * s4 - 3 * s5) * h * a.slope +
+         (s2 - 3 * s3 + 3 * s4 - s5) * 0.5 * hh * a.curvature +
+         (10 * s3 - 15 * s4 + 6 * s5) * b.value + (-4 * s3 + 7 * s4 - 3 * s5) * h * b.slope +
+         (s3 - 2 * s4 + s5) * 0.5 * hh * b.curvature;
+}
+
+// Whether the interpolation between a and b is within the bound at the quarter points.
+bool within_bound(const Channel& c, double scale, const Sample& a, const Sample& b) {
+  for (double q : {0.25, 0.5, 0.75}) {
+    const double t = a.t + (b.t - a.t) * q;
+    const double exact = c.value(t);
+    if (!(std::abs(interpolate(a, b, t) - exact) <=
+          kReadoutTolerance * std::max(scale, std::abs(exact)))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The time of sample m of n in the interval [a, b] divided evenly: the page computes the same
+// double with the same operations.
+double division_time(double a, double b, double m, double n) { return a + ((b - a) * m) / n; }
+
+// The table's intervals that need dividing: for each, its index in the table, the number of
+// even divisions n, and the n − 1 samples inside it. n is the first of 1, 2, 3, 4, 6, 8, 12, …
+// with which every part is within the bound, at most kMaxDivisions.
+struct Division {
+  std::size_t interval = 0;
+  int parts = 1;
+  std::vector<Sample> inside;
+};
+constexpr int kMaxDivisions = 1024;
+
+std::vector<Division> refine(const Channel& c, const std::vector<Sample>& table) {
+  std::vector<Division> out;
+  const double scale = value_scale(c);
+  std::size_t total = 0;
+  for (std::size_t i = 0; i + 1 < table.size() && total < kMaxRefineSamples; ++i) {
+    const Sample& a = table[i];
+    const Sample& b = table[i + 1];
+    if (!(b.t > a.t) || !std::isfinite(a.value) || !std::isfinite(b.value)) continue;
+    if (within_bound(c, scale, a, b)) continue;
+    Division d;
+    d.interval = i;
+    for (int n = 2; n <= kMaxDivisions; n = n % 3 == 0 ? n / 3 * 4 : n / 2 * 3) {
+      d.parts = n;
+      d.inside.clear();
+      bool good = true;
+      Sample previous = a;
+      for (int m = 1; m <= n; ++m) {
+        Sample next = b;
+        if (m < n) {
+          const double t = division_time(a.t, b.t, m, n);
+          next = sample(t, c.evaluate(t));
+          next.value = written_inner(next.value);
+        }
+        if (m < n) d.inside.push_back(next);
+        if (good && !within_bound(c, scale, previous, next)) good = false;
+        previous = next;
+      }
+      if (good) break;
+    }
+    total += d.inside.size();
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+// The sides on which a channel repeats its keyed range moved by whole repetition lengths
+// (Channel::repetition: shift k·L, value offset k times the first's): wrapped channels on
+// both sides, cycle and cycle-offset on theirs. There the page draws the repetitions from the
+// pieces of the keyed range, for as many as it shows; oscillate (mirrored), hold and linear
+// come as pieces over the exported range.
+struct Shifted {
+  bool pre = false, post = false;
+};
+Shifted shifted_repetitions(const Channel& c) {
+  Shifted s;
+  const double length = c.repetition_length();
+  if (c.segments().empty() || !(length > 0) || !std::isfinite(length)) return s;
+  const auto by_shift = [](Extrapolation e) {
+    return e == Extrapolation::cycle || e == Extrapolation::cycle_offset;
+  };
+  s.pre = c.wraps() || by_shift(c.pre());
+  s.post = c.wraps() || by_shift(c.post());
+  return s;
+}
+
 void channel_json(std::string& out, const Channel& c, std::string_view unit, const ViewOptions& o,
                   const ViewFrame& frame, bool own_specials) {
   const double r0 = frame.r0, r1 = frame.r1, frame_width = frame.f1 - frame.f0;
@@ -178,7 +379,30 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
   number(out, c.start());
   out += ',';
   number(out, c.end());
-  out += "],\"keys\":";
+  out += "],\"rep\":";
+  const Shifted shifted = shifted_repetitions(c);
+  if (shifted.pre || shifted.post) {
+    out += "{\"a\":";
+    number(out, c.start());
+    out += ",\"L\":";
+    number(out, c.repetition_length());
+    out += ",\"pre\":";
+    if (shifted.pre) {
+      number(out, c.repetition(-1).value_offset);
+    } else {
+      out += "null";
+    }
+    out += ",\"post\":";
+    if (shifted.post) {
+      number(out, c.repetition(1).value_offset);
+    } else {
+      out += "null";
+    }
+    out += '}';
+  } else {
+    out += "null";
+  }
+  out += ",\"keys\":";
   points(out, c.keys());
   out += ",\"phantoms\":";
   points(out, c.phantoms());
@@ -217,8 +441,8 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
   // The drawn pieces over the exported range, polylines flattened for a deep zoom of the
   // initial frame (kDeepZoom times), so that zooming in keeps them within the tolerance.
   PieceOptions po;
-  po.t0 = r0;
-  po.t1 = r1;
+  po.t0 = shifted.pre ? c.start() : r0;
+  po.t1 = shifted.post ? c.end() : r1;
   po.t_per_px = frame_width / kFramePixelsT / kDeepZoom;
   po.v_per_px = value_scale(c) / kFramePixelsV / kDeepZoom;
   po.tolerance_px = 0.25;
@@ -243,48 +467,71 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
   }
   out += ']';
 
-  // Exact values (and slopes, for interpolating between them) on the grid and at the
-  // special times; at a special time whose left limit differs, that limit too.
-  out += ",\"values\":[";
-  std::string slopes = ",\"slopes\":[";
+  // Exact values, slopes and curvatures (for interpolating between them) on the grid and at
+  // the special times; at a special time whose left limit differs, that limit too.
+  std::string values = ",\"values\":[", slopes = ",\"slopes\":[", curvatures = ",\"curvatures\":[";
   for (double k = grid.k0; k <= grid.k1; ++k) {
     if (k != grid.k0) {
-      out += ',';
+      values += ',';
       slopes += ',';
+      curvatures += ',';
     }
     const Evaluation e = c.evaluate(grid.time(k));
-    number(out, e.value);
+    number(values, e.value);
     slope(slopes, e.slope);
+    slope(curvatures, e.curvature);
   }
-  out += ']';
-  out += slopes;
-  out += ']';
-  std::string sv = ",\"sv\":[", ss = ",\"ss\":[", left = ",\"left\":[";
+  out += values + ']' + slopes + ']' + curvatures + ']';
+  std::string sv = ",\"sv\":[", ss = ",\"ss\":[", sc = ",\"sc\":[", left = ",\"left\":[";
   bool any_left = false;
   for (std::size_t j = 0; j < specials.size(); ++j) {
     if (j) {
       sv += ',';
       ss += ',';
+      sc += ',';
     }
-    const Evaluation right = c.evaluate(specials[j]);
-    const Evaluation before = c.evaluate_left(specials[j]);
-    number(sv, right.value);
-    slope(ss, right.slope);
-    const bool same_value = before.value == right.value ||
-                            (!std::isfinite(before.value) && !std::isfinite(right.value));
-    const bool same_slope = before.slope == right.slope ||
-                            (!std::isfinite(before.slope) && !std::isfinite(right.slope));
-    if (!same_value || !same_slope) {
+    const Special s = special(c, specials[j]);
+    number(sv, s.right.value);
+    slope(ss, s.right.slope);
+    slope(sc, s.right.curvature);
+    if (s.sided) {
       if (any_left) left += ',';
       any_left = true;
       left += '[' + std::to_string(j) + ',';
-      number(left, before.value);
+      number(left, s.left.value);
       left += ',';
-      slope(left, before.slope);
+      slope(left, s.left.slope);
+      left += ',';
+      slope(left, s.left.curvature);
       left += ']';
     }
   }
-  out += sv + ']' + ss + ']' + left + ']';
+  out += sv + ']' + ss + ']' + sc + ']' + left + ']';
+
+  // The samples that refine the table where the interpolation between its samples is not
+  // within the readout's bound: per divided interval its index and number of parts, then the
+  // samples inside the intervals in time order.
+  const std::vector<Division> divisions = refine(c, sample_table(c, grid, specials));
+  if (!divisions.empty()) {
+    std::string xn = ",\"xn\":[", xv = ",\"xv\":[", xs = ",\"xs\":[", xc = ",\"xc\":[";
+    bool first_sample = true;
+    for (std::size_t j = 0; j < divisions.size(); ++j) {
+      if (j) xn += ',';
+      xn += std::to_string(divisions[j].interval) + ',' + std::to_string(divisions[j].parts);
+      for (const Sample& x : divisions[j].inside) {
+        if (!first_sample) {
+          xv += ',';
+          xs += ',';
+          xc += ',';
+        }
+        first_sample = false;
+        inner_value(xv, x.value);
+        slope(xs, x.slope);
+        slope(xc, x.curvature);
+      }
+    }
+    out += xn + ']' + xv + ']' + xs + ']' + xc + ']';
+  }
   if (own_specials) {
     out += ",\"st\":[";
     for (std::size_t j = 0; j < specials.size(); ++j) {
@@ -406,7 +653,12 @@ std::string view_data_json(std::span<const Channel> channels, const ViewOptions&
   for (std::size_t i = 0; i < channels.size(); ++i) {
     if (i) data += ",\n";
     const std::string_view unit = i < o.units.size() ? std::string_view(o.units[i]) : "";
-    channel_json(data, channels[i], unit, o, frame, false);
+    // A channel whose own key times are few against the scene's carries its own special
+    // times, so that a big scene does not write every channel's value at every channel's keys.
+    std::vector<double> own;
+    key_times(channels[i], frame.r0, frame.r1, own);
+    const bool own_specials = 4 * (own.size() + 2) < frame.specials.size();
+    channel_json(data, channels[i], unit, o, frame, own_specials);
   }
   data += "]}";
   return data;

@@ -64,9 +64,9 @@ for (const url of ["http://", "https://", "//cdn"]) {
 }
 
 // The reference values: what `animcurve eval` prints, at the given times.
-function evalAt(times) {
-  const json = execFileSync(cli, ["eval", scene, "--times", times.map(String).join(","), "--format", "json"],
-                            { encoding: "utf8" });
+function evalAt(times, file = scene) {
+  const json = execFileSync(cli, ["eval", file, "--times", times.map(String).join(","), "--format", "json"],
+                            { encoding: "utf8", maxBuffer: 1 << 28 });
   const r = JSON.parse(json);
   const byName = {};
   for (const c of r.channels) byName[c.name] = c.values;
@@ -84,11 +84,11 @@ const problems = [];
 const requests = [];
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-async function open(width, height) {
+async function open(width, height, file = html) {
   const page = await browser.newPage();
   await page.setViewport({ width, height, deviceScaleFactor: 1 });
   await page.setRequestInterception(true);
-  const url = pathToFileURL(html).href;
+  const url = pathToFileURL(file).href;
   page.on("request", (req) => {
     if (req.url() === url) return req.continue();
     requests.push(req.url());
@@ -110,7 +110,7 @@ try {
   check(entries.length === 17 && sceneNames.length === 17, "one entry per channel (17)", entries.length);
   check(JSON.stringify(entries.map((e) => e.name)) === JSON.stringify(sceneNames),
         "the entries are the scene's channels in order");
-  check((await page.$$("#channels li")).length === 17, "the list shows 17 rows");
+  check((await page.$$("#channels li.channel")).length === 17, "the list shows 17 rows");
   let drawn = await hook(page, () => window.animcurveView.drawn());
   check(drawn.length === 17, "every channel is drawn", drawn.length);
 
@@ -118,7 +118,7 @@ try {
   const canvas = await page.$("#graph");
   const before = await canvas.screenshot({ encoding: "base64" });
   const target = sceneNames[5];
-  await page.click(`#channels li:nth-child(6) input[type=checkbox]`);
+  await page.click(`#channels li.channel[data-index="5"] input[type=checkbox]`);
   await sleep(100);
   drawn = await hook(page, () => window.animcurveView.drawn());
   check(drawn.length === 16 && !drawn.includes(target), `hiding ${target} removes its curve`, drawn.join(","));
@@ -170,7 +170,7 @@ try {
           `${worstName} differs by ${worst}`);
     const shown = await page.$eval("#time-readout", (e) => e.textContent);
     check(shown.includes("t = " + t + " s"), `the time readout shows t = ${t}`, shown);
-    const cell = await page.$eval("#channels li:nth-child(3) .value", (e) => e.textContent);
+    const cell = await page.$eval("#channels li.channel[data-index=\"2\"] .value", (e) => e.textContent);
     const want = reference.values[sceneNames[2]][i];
     check(Math.abs(parseFloat(cell) - want) <= 1e-4 * Math.max(1, Math.abs(want)),
           `the list shows ${sceneNames[2]} = ${want} at t = ${t}`, cell);
@@ -277,10 +277,308 @@ try {
   console.log("screenshot: " + path.join(out, "view.png"));
   await page.close();
 
+  // ---- Time in frames ----------------------------------------------------------------------
+  {
+    const p = await open(1200, 700);
+    const fps = JSON.parse(fs.readFileSync(scene, "utf8")).fps;
+    const r = await hook(p, () => window.animcurveView.plotRect());
+    const y = r.top + r.height / 2;
+    // The pointer between frames, then the arrow keys: one frame after the nearest, then back.
+    const x = await hook(p, () => window.animcurveView.timeToClientX(0.4321));
+    await p.mouse.move(x, y);
+    await p.mouse.click(x, y);
+    const near = Math.round((await hook(p, () => window.animcurveView.readout().t)) * fps);
+    await p.keyboard.press("ArrowRight");
+    await sleep(50);
+    let t = (await hook(p, () => window.animcurveView.readout())).t;
+    check(t === (near + 1) / fps, `ArrowRight puts the cursor on frame ${near + 1}`, t);
+    await p.keyboard.press("ArrowLeft");
+    await p.keyboard.press("ArrowLeft");
+    await sleep(50);
+    const back = await hook(p, () => window.animcurveView.readout());
+    check(back.t === (near - 1) / fps, `ArrowLeft twice puts it on frame ${near - 1}`, back.t);
+    const text = await p.$eval("#time-readout", (e) => e.textContent);
+    check(text.includes("frame " + (near - 1)) && !/frame \d+\.\d/.test(text), "the readout names the whole frame", text);
+    const ref = evalAt([(near - 1) / fps]);
+    let worst = 0;
+    for (const name of sceneNames) worst = Math.max(worst, Math.abs(back.values[name] - ref.values[name][0]));
+    check(worst <= 1e-9, "the values on that frame are animcurve eval's", worst);
+
+    // Playback at 1x: the cursor only ever on whole frames, advancing at the scene's fps.
+    await p.select("#speed", "1");
+    if (!(await p.$eval("#loop", (e) => e.checked))) await p.click("#loop");
+    await p.click("#play");
+    const startedAt = Date.now();
+    const seen = [];
+    let offFrame = [];
+    while (Date.now() - startedAt < 900) {
+      const now = await hook(p, () => [window.animcurveView.readout().t, document.getElementById("time-readout").textContent]);
+      const f = now[0] * fps;
+      if (Math.abs(f - Math.round(f)) > 1e-9 || /frame \d+\.\d/.test(now[1])) offFrame.push(now[1]);
+      seen.push(Math.round(f));
+      await sleep(15);
+    }
+    const elapsed = (Date.now() - startedAt) / 1000;
+    await p.click("#play");
+    check(offFrame.length === 0, "during playback the cursor is on whole frames only", offFrame.slice(0, 3).join("; "));
+    // Frames advanced, counting the loop from the range's last frame back to its first.
+    const length = (await hook(p, () => window.animcurveView.playRange().end)) + 1;
+    let advanced = 0;
+    for (let i = 1; i < seen.length; i++) advanced += (seen[i] - seen[i - 1] + length) % length;
+    check(advanced >= 0.4 * fps * elapsed && advanced <= fps * elapsed + 2,
+          `playback advances about ${fps} frames per second`, `${advanced} frames in ${elapsed} s`);
+
+    // A play range typed into the header: playback loops within it.
+    for (const [id, value] of [["#play-start", "10"], ["#play-end", "15"]]) {
+      await p.click(id, { clickCount: 3 });
+      await p.keyboard.type(value);
+      await p.keyboard.press("Tab");
+    }
+    const range = await hook(p, () => window.animcurveView.playRange());
+    check(range.start === 10 && range.end === 15, "the play range is frames 10 to 15", JSON.stringify(range));
+    await p.click("#play");
+    const inRange = [];
+    const t0 = Date.now();
+    while (Date.now() - t0 < 1000) {
+      inRange.push(Math.round((await hook(p, () => window.animcurveView.readout().t)) * fps));
+      await sleep(15);
+    }
+    await p.click("#play");
+    const outside = inRange.filter((f) => f < 10 || f > 15);
+    const wrappedBack = inRange.some((f, i) => i > 0 && f < inRange[i - 1]);
+    check(outside.length === 0 && wrappedBack && new Set(inRange).size >= 4,
+          "playback loops within the play range", inRange.join(","));
+
+    // Space toggles play with the Loop checkbox focused (and leaves it as it was); in the
+    // filter box it types a space.
+    await p.focus("#loop");
+    const loopBefore = await p.$eval("#loop", (e) => e.checked);
+    await p.keyboard.press("Space");
+    await sleep(50);
+    const playingNow = await hook(p, () => window.animcurveView.playing());
+    const loopAfter = await p.$eval("#loop", (e) => e.checked);
+    await p.keyboard.press("Space");
+    await sleep(50);
+    check(playingNow && loopAfter === loopBefore && !(await hook(p, () => window.animcurveView.playing())),
+          "Space plays and pauses with a checkbox focused, leaving the checkbox alone",
+          `playing ${playingNow}, checkbox ${loopBefore} -> ${loopAfter}`);
+    await p.click("#filter");
+    await p.keyboard.press("Space");
+    await sleep(50);
+    check(!(await hook(p, () => window.animcurveView.playing())) && (await p.$eval("#filter", (e) => e.value)) === " ",
+          "Space in the filter box types a space and does not play");
+    await p.keyboard.press("Backspace");
+    await p.close();
+  }
+
+  // ---- Groups, solo, frame selected, the value axis's unit ------------------------------
+  {
+    const p = await open(1200, 700);
+    const sceneJson = JSON.parse(fs.readFileSync(scene, "utf8"));
+    const units = sceneJson.extras.units;
+    const unitOf = (name) => {
+      const attribute = name.slice(name.lastIndexOf(".") + 1);
+      let best = "";
+      for (const key of Object.keys(units)) if (attribute.startsWith(key) && key.length > best.length) best = key;
+      return best ? units[best] : "";
+    };
+    const node = (name) => name.slice(0, name.lastIndexOf("."));
+    const hips = sceneNames.filter((n) => node(n) === "hips");
+    const hipsGroup = `#channels li.group[data-node="hips"]`;
+    check((await p.$$(`${hipsGroup} li.channel`)).length === hips.length, `the hips group lists its ${hips.length} channels`);
+    await p.click(`${hipsGroup} .solo`);
+    await sleep(100);
+    let drawnNow = await hook(p, () => window.animcurveView.drawn());
+    check(JSON.stringify(drawnNow.slice().sort()) === JSON.stringify(hips.slice().sort()), "solo on hips draws only hips",
+          drawnNow.join(","));
+    await p.click(`${hipsGroup} .solo`);
+    await sleep(100);
+    drawnNow = await hook(p, () => window.animcurveView.drawn());
+    check(drawnNow.length === sceneNames.length, "solo again draws every channel", drawnNow.length);
+    const knee = sceneNames.indexOf("knee_l.rotate_x");
+    await p.keyboard.down("Alt");
+    await p.click(`#channels li.channel[data-index="${knee}"] .name`);
+    await p.keyboard.up("Alt");
+    await sleep(100);
+    drawnNow = await hook(p, () => window.animcurveView.drawn());
+    check(drawnNow.length === 1 && drawnNow[0] === "knee_l.rotate_x", "Alt-click solos one channel", drawnNow.join(","));
+    await p.click("#all");
+    await p.click(`${hipsGroup} .caret`);
+    await sleep(50);
+    const shownRows = await p.$$eval(`${hipsGroup} li.channel`, (l) => l.filter((e) => e.offsetParent !== null).length);
+    check(shownRows === 0, "collapsing a group hides its rows", shownRows);
+    await p.click(`${hipsGroup} .caret`);
+
+    // The value axis: theta while units differ, the selected channel's unit when one is.
+    check((await hook(p, () => window.animcurveView.axisName())) === "\u03b8", "the value axis is theta while units differ");
+    await p.click(`#channels li.channel[data-index="${knee}"] .name`);
+    await sleep(50);
+    check((await hook(p, () => window.animcurveView.axisName())) === unitOf("knee_l.rotate_x"),
+          `with knee_l.rotate_x selected the value axis is in ${unitOf("knee_l.rotate_x")}`);
+    // F frames the selected channel: its keys (the points of a Catmull-Rom curve) and values.
+    await p.focus("#graph");
+    await p.keyboard.press("f");
+    await sleep(100);
+    const keys = sceneJson.channels.find((c) => c.name === "knee_l.rotate_x").points;
+    const kt = keys.map((k) => k[0]), kv = keys.map((k) => k[1]);
+    const fr = await hook(p, () => window.animcurveView.visibleRange());
+    const span = Math.max(...kt) - Math.min(...kt);
+    check(fr.t0 <= Math.min(...kt) && fr.t1 >= Math.max(...kt) && fr.t1 - fr.t0 < 1.5 * span &&
+          fr.v0 <= Math.min(...kv) && fr.v1 >= Math.max(...kv),
+          "F frames the selected channel's keys", JSON.stringify(fr));
+    await p.close();
+  }
+
+  // ---- Layout at small windows -----------------------------------------------------------
+  for (const [w, h] of [[800, 500], [500, 400]]) {
+    const p = await open(w, h);
+    const geometry = () => hook(p, () => {
+      const bar = document.getElementById("bar");
+      const right = Math.max(...Array.from(bar.querySelectorAll("*")).map((e) => e.getBoundingClientRect().right));
+      const g = document.getElementById("graph").getBoundingClientRect();
+      return { barScroll: bar.scrollWidth, barClient: bar.clientWidth, right, width: innerWidth,
+               graphW: g.width, graphH: g.height,
+               side: document.getElementById("side").getBoundingClientRect().width };
+    });
+    const g = await geometry();
+    check(g.barScroll <= g.barClient && g.right <= g.width, `at ${w}x${h} the header does not overflow`,
+          `scroll ${g.barScroll} client ${g.barClient}, rightmost ${g.right}`);
+    if (w >= 700) {
+      check(g.graphW >= 0.6 * w && g.side > 100, `at ${w}x${h} the list is open and the graph ${g.graphW} px wide (>= 60 %)`);
+      // Drag the handle 60 px to the left: the list narrows by as much.
+      const handle = await (await p.$("#side-handle")).boundingBox();
+      const hx = handle.x + handle.width / 2, hy = handle.y + handle.height / 2;
+      await p.mouse.move(hx, hy);
+      await p.mouse.down();
+      await p.mouse.move(hx - 30, hy, { steps: 4 });
+      await p.mouse.move(hx - 60, hy, { steps: 4 });
+      await p.mouse.up();
+      await sleep(100);
+      const g2 = await geometry();
+      check(Math.abs(g.side - 60 - g2.side) <= 1 && Math.abs(g2.graphW - g.graphW - 60) <= 1,
+            "dragging the handle 60 px left narrows the list and widens the graph by 60 px",
+            `${g.side} -> ${g2.side}, graph ${g.graphW} -> ${g2.graphW}`);
+      await p.click("#side-toggle");
+      await sleep(100);
+      const g3 = await geometry();
+      check(g3.side === 0 && g3.graphW === w, "the Channels button collapses the list", `${g3.side}, ${g3.graphW}`);
+    } else {
+      check(g.side === 0 && g.graphW === w, `at ${w}x${h} the list starts collapsed and the graph is ${w} px wide`,
+            `side ${g.side}, graph ${g.graphW}`);
+      check(g.graphH >= 0.5 * h, `at ${w}x${h} the graph is ${g.graphH} px high`);
+      await p.click("#side-toggle");
+      await sleep(100);
+      const g2 = await geometry();
+      check(g2.side > 100 && g2.graphW > 150, "the Channels button opens the list", `side ${g2.side}, graph ${g2.graphW}`);
+    }
+    await p.close();
+  }
+
+  // ---- The readout between samples: the engine's value within the documented bound -------
+  for (const file of [path.join(source, "samples/curve_gallery.json"), scene]) {
+    const name = path.basename(file, ".json");
+    const page = path.join(out, name + "_readout.html");
+    execFileSync(cli, ["view", file, "-o", page], { stdio: ["ignore", "inherit", "inherit"] });
+    const p = await open(1200, 700, page);
+    const info = await hook(p, () => window.animcurveView.dataInfo());
+    // 200 random times over the exported range and beyond (a repeating channel repeats there).
+    let seed = 12345;
+    const random = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
+    const [r0, r1] = info.range, widen = r1 - r0;
+    const times = [];
+    for (let k = 0; k < 200; k++) times.push(r0 - widen + random() * 3 * widen);
+    const ref = evalAt(times, file);
+    const got = await hook(p, (t) => window.animcurveView.valuesAt(t), times);
+    let worst = 0, where = "", compared = 0, missing = 0;
+    for (const c of info.channels) {
+      const want = ref.values[c.name];
+      const scale = Math.max(...want) - Math.min(...want) || 1;
+      for (let k = 0; k < times.length; k++) {
+        const inside = times[k] >= r0 && times[k] <= r1;
+        const repeats = c.rep !== null && ((times[k] < r0 && c.rep.pre !== null) || (times[k] > r1 && c.rep.post !== null));
+        const v = got[c.name][k];
+        if (!inside && !repeats) continue;
+        if (v === null) { missing++; continue; }
+        compared++;
+        const err = Math.abs(v - want[k]) / Math.max(Math.abs(want[k]), scale);
+        if (err > worst) { worst = err; where = `${c.name} at t = ${times[k]}: ${v} vs ${want[k]}`; }
+      }
+    }
+    console.log(`     ${name}: ${compared} values compared, worst relative error ${worst.toExponential(2)}`);
+    check(missing === 0 && compared >= 200 && worst <= 1e-9,
+          `${name}: the readout at 200 random times is animcurve eval's within 1e-9 (relative)`,
+          `${missing} missing, worst ${worst} (${where})`);
+    await p.close();
+  }
+
+  // ---- A big scene: 500 channels x 50 keys -----------------------------------------------
+  {
+    const big = path.join(out, "big_scene.json");
+    const bigHtml = path.join(out, "big_scene.html");
+    const fps = 30, duration = 10, channelsWanted = 500, keysPer = 50;
+    const curves = ["bezier", "catmull-rom", "linear", "c2-interpolating", "hermite"];
+    let seed = 7;
+    const random = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
+    const list = [];
+    for (let i = 0; i < channelsWanted; i++) {
+      const points = [];
+      let frame = Math.floor(random() * 3);
+      for (let k = 0; k < keysPer; k++) {
+        points.push([frame / fps, Math.round((Math.sin(k * 0.7 + i) * 40 + (random() - 0.5) * 20) * 1000) / 1000]);
+        frame += 4 + Math.floor(random() * 4);
+      }
+      list.push({ name: `node${String(Math.floor(i / 10)).padStart(2, "0")}.attr_${i % 10}`,
+                  curve: curves[i % curves.length], points });
+    }
+    fs.writeFileSync(big, JSON.stringify({ animcurve: 1, name: "big scene", duration, fps, channels: list }));
+    execFileSync(cli, ["view", big, "-o", bigHtml], { stdio: ["ignore", "inherit", "inherit"] });
+    const opened = Date.now();
+    const p = await open(1200, 700, bigHtml);
+    await hook(p, () => new Promise((r) => requestAnimationFrame(() => r())));
+    const openMs = Date.now() - opened;
+    const drawnBig = await hook(p, () => window.animcurveView.drawn());
+    check(drawnBig.length === channelsWanted, `every one of the ${channelsWanted} channels is drawn`, drawnBig.length);
+    // Playback at 4x (120 frames a second asked for: a new frame on every display frame),
+    // counted by requestAnimationFrame over 3 s.
+    await p.select("#speed", "4");
+    if (!(await p.$eval("#loop", (e) => e.checked))) await p.click("#loop");
+    await p.click("#play");
+    const measured = await hook(p, () => new Promise((resolve) => {
+      const s0 = window.animcurveView.stats();
+      let frames = 0;
+      const t0 = performance.now();
+      function count(now) {
+        frames++;
+        if (now - t0 < 3000) requestAnimationFrame(count);
+        else {
+          const s1 = window.animcurveView.stats();
+          resolve({ seconds: (now - t0) / 1000, frames, draws: s1.draws - s0.draws, layers: s1.layers - s0.layers });
+        }
+      }
+      requestAnimationFrame(count);
+    }));
+    await p.click("#play");
+    const rate = measured.frames / measured.seconds, drawRate = measured.draws / measured.seconds;
+    // One full redraw (the graph layer: every curve and key), for the figures.
+    const full = await hook(p, () => {
+      const t0 = performance.now();
+      for (let k = 0; k < 5; k++) window.animcurveView.draw();
+      return (performance.now() - t0) / 5;
+    });
+    const size = fs.statSync(bigHtml).size;
+    console.log(`     big scene (${channelsWanted} x ${keysPer} keys, ${(size / 1e6).toFixed(1)} MB): opens in ` +
+                `${openMs} ms; playing: ${rate.toFixed(1)} frames/s (${drawRate.toFixed(1)} drawn/s, ` +
+                `${measured.layers} graph redraws); a full redraw ${full.toFixed(1)} ms`);
+    check(rate >= 10 && drawRate >= 10, "the 500 x 50 scene plays at 10 frames per second or more",
+          `${rate.toFixed(1)} frames/s, ${drawRate.toFixed(1)} drawn/s`);
+    check(openMs <= 10000, "the 500 x 50 scene's page opens", `${openMs} ms`);
+    await p.close();
+  }
+
   // The README's picture: a fresh page, one channel selected, the cursor on a time.
   if (args["docs-image"]) {
     const p = await open(1200, 700);
-    await p.click("#channels li:nth-child(6) .name");
+    await p.click("#channels li.channel[data-index=\"5\"] .name");
     const x = await hook(p, () => window.animcurveView.timeToClientX(0.3));
     const r = await hook(p, () => window.animcurveView.plotRect());
     await p.mouse.move(x, r.top + r.height * 0.6);

@@ -14,14 +14,24 @@
   var speedEl = document.getElementById("speed");
   var normaliseEl = document.getElementById("normalise");
   var timeEl = document.getElementById("time-readout");
+  var startEl = document.getElementById("play-start");
+  var endEl = document.getElementById("play-end");
+  var sideEl = document.getElementById("side");
+  var handleEl = document.getElementById("side-handle");
+  var sideToggleEl = document.getElementById("side-toggle");
+  var FPS = D.fps > 0 ? D.fps : 30;
   if (D.title) {
     document.title = D.title + " - animcurve view";
     document.getElementById("title").textContent = D.title;
   }
 
-  var MARGIN = { left: 62, right: 14, top: 10, bottom: 30 };
+  var MARGIN = { left: 62, right: 14, top: 24, bottom: 30 };  // top: the frame ruler
   var SNAP_PX = 6;           // the cursor snaps to a key time this close
   var MANY = 3;              // more visible channels than this: handles of the selected only
+  var KEY_PX = 3;            // keys closer than this on average are not drawn (but the selected's)
+  var CROWD = 64;            // more shown channels than this: the light drawing (drawCurve)
+  var MAX_REPEATS = 400;     // repetitions drawn per channel and side at most
+  var NARROW = 700;          // below this window width the channel list starts collapsed
   var SEAM_COLOURS = { discontinuous: "#ff5c5c", C0: "#ffa23a", C1: "#e8d44d", C2: "#5fd07a" };
   var SEAM_ORDER = ["discontinuous", "C0", "C1", "C2"];
 
@@ -42,34 +52,77 @@
 
   // The channel's table of exact samples: grid times and special times (keys: the channel's
   // own "st" when it has them, else the page's) merged in time order; at a jump the left limit
-  // comes first, then the value at the time (right limit).
+  // comes first, then the value at the time (right limit). Each sample has the value, and the
+  // slope and curvature on the side the interpolation towards its neighbour uses.
   function buildTable(c) {
-    var T = [], V = [], S = [];
+    var T = [], V = [], S = [], C = [];
     var g = D.grid, sp = c.st || D.specials, left = {};
+    var cv = c.curvatures || [], sc = c.sc || [], xc = c.xc || [];
     (c.left || []).forEach(function (e) { left[e[0]] = e; });
     var k = g ? g.k0 : 0, kEnd = g ? g.k1 : -1, j = 0;
-    function num(x) { return x === null ? NaN : x; }
-    function push(t, v, s) { T.push(t); V.push(num(v)); S.push(num(s)); }
+    function num(x) { return x === null || x === undefined ? NaN : x; }
+    function push(t, v, s, q) { T.push(t); V.push(num(v)); S.push(num(s)); C.push(num(q)); }
     while (k <= kEnd || j < sp.length) {
       var tg = k <= kEnd ? (k * g.num) / g.den : Infinity;
       var ts = j < sp.length ? sp[j] : Infinity;
       if (ts <= tg) {
-        if (left[j]) push(ts, left[j][1], left[j][2]);
-        push(ts, c.sv[j], c.ss[j]);
+        if (left[j]) push(ts, left[j][1], left[j][2], left[j][3]);
+        push(ts, c.sv[j], c.ss[j], sc[j]);
         if (ts === tg) k++;
         j++;
       } else {
-        push(tg, c.values[k - g.k0], c.slopes[k - g.k0]);
+        push(tg, c.values[k - g.k0], c.slopes[k - g.k0], cv[k - g.k0]);
         k++;
       }
     }
-    c.T = T; c.V = V; c.S = S;
+    // The samples that refine the table where interpolation would not be within the bound:
+    // interval i (between samples i and i + 1) divided evenly into n parts, at the times
+    // T[i] + ((T[i + 1] - T[i]) * m) / n that view.cpp computed them at.
+    var xn = c.xn || [];
+    if (xn.length) {
+      var T2 = [], V2 = [], S2 = [], C2 = [], x = 0, q = 0;
+      for (var i = 0; i < T.length; i++) {
+        T2.push(T[i]); V2.push(V[i]); S2.push(S[i]); C2.push(C[i]);
+        if (q < xn.length && xn[q] === i && i + 1 < T.length) {
+          var n = xn[q + 1];
+          for (var m = 1; m < n; m++, x++) {
+            T2.push(T[i] + ((T[i + 1] - T[i]) * m) / n);
+            V2.push(num(c.xv[x])); S2.push(num(c.xs[x])); C2.push(num(xc[x]));
+          }
+          q += 2;
+        }
+      }
+      T = T2; V = V2; S = S2; C = C2;
+    }
+    c.T = T; c.V = V; c.S = S; c.C = C;
   }
 
   // Theta at t from the exact samples: the sample itself at a sample time (the right limit at a
-  // jump), cubic Hermite interpolation of values and slopes between samples; null outside the
-  // exported time range.
+  // jump), quintic Hermite interpolation of values and one-sided slopes and curvatures between
+  // samples (cubic where a curvature is missing, linear where a slope is); null
+  // outside the exported time range, except where the channel repeats by whole periods.
   function valueAt(c, t) {
+    var v = tableValue(c, t);
+    if (v !== null || !c.rep || !isFinite(t)) return v;
+    var m = repetitionOf(c, t);
+    if (m === null) return null;
+    v = tableValue(c, m.x);
+    return v === null ? null : v + m.offset;
+  }
+
+  // Where a time outside the exported range takes its value on a channel that repeats by
+  // whole periods (wrap, cycle, cycle-offset: Channel::repetition): the time x of the keyed
+  // range it repeats and the value offset, |k| times the first repetition's on its side.
+  function repetitionOf(c, t) {
+    var r = c.rep, k = Math.floor((t - r.a) / r.L);
+    if (k === 0 || !isFinite(k)) return null;
+    var first = k < 0 ? r.pre : r.post;
+    if (first === null) return null;
+    var x = Math.min(r.a + r.L, Math.max(r.a, r.a + ((t - r.a) - k * r.L)));
+    return { x: x, offset: Math.abs(k) * first };
+  }
+
+  function tableValue(c, t) {
     var T = c.T, n = T.length;
     if (!n || !(t >= T[0] && t <= T[n - 1])) return null;
     var lo = 0, hi = n - 1;
@@ -82,12 +135,23 @@
     var j = i + 1, h = T[j] - T[i], s = (t - T[i]) / h;
     var a = c.V[i], b = c.V[j];
     if (!isFinite(a) || !isFinite(b)) return null;
-    var sa = c.S[i], sb = c.S[j];
+    var sa = c.S[i], sb = c.S[j], ca = c.C[i], cb = c.C[j];
     if (!isFinite(sa) || !isFinite(sb)) return a + (b - a) * s;
     var s2 = s * s, s3 = s2 * s;
-    return (2 * s3 - 3 * s2 + 1) * a + (s3 - 2 * s2 + s) * h * sa + (-2 * s3 + 3 * s2) * b +
-           (s3 - s2) * h * sb;
+    if (!isFinite(ca) || !isFinite(cb)) {
+      return (2 * s3 - 3 * s2 + 1) * a + (s3 - 2 * s2 + s) * h * sa + (-2 * s3 + 3 * s2) * b +
+             (s3 - s2) * h * sb;
+    }
+    var s4 = s3 * s, s5 = s4 * s, hh = h * h;
+    return (1 - 10 * s3 + 15 * s4 - 6 * s5) * a + (s - 6 * s3 + 8 * s4 - 3 * s5) * h * sa +
+           (s2 - 3 * s3 + 3 * s4 - s5) * 0.5 * hh * ca +
+           (10 * s3 - 15 * s4 + 6 * s5) * b + (-4 * s3 + 7 * s4 - 3 * s5) * h * sb +
+           (s3 - 2 * s4 + s5) * 0.5 * hh * cb;
   }
+
+  // The time range of piece k: a cubic's end points, a polyline's first and last points.
+  function pieceStart(p) { return p.c ? p.c[0] : p.p[0]; }
+  function pieceEnd(p) { return p.c ? p.c[6] : p.p[p.p.length - 2]; }
 
   var channels = D.channels.map(function (c, i) {
     c.index = i;
@@ -96,6 +160,10 @@
     c.phantomPts = pairs(c.phantoms);
     c.visible = true;
     c.listed = true;
+    c.rep = c.rep || null;
+    // The node a channel belongs to: its name before the last '.' ("" for none).
+    var dot = c.name.lastIndexOf(".");
+    c.node = dot > 0 ? c.name.slice(0, dot) : "";
     buildTable(c);
     // Normalisation: the channel's values over its keyed range (all of them for a constant)
     // mapped to [-1, 1].
@@ -108,15 +176,22 @@
     if (!(hi >= lo)) { lo = hi = 0; }
     c.normMid = (lo + hi) / 2;
     c.normHalf = hi > lo ? (hi - lo) / 2 : 0;
+    c.paths = null;
+    c.pathKey = "";
     return c;
   });
 
   // ---- State ------------------------------------------------------------------------------
 
   var view = { t0: D.frame[0], t1: D.frame[1], v0: -1, v1: 1 };
+  var lastFrameIndex = Math.max(0, Math.floor(L * FPS + 1e-9));
   var state = { normalise: false, selected: -1, cursor: null, snapped: false, playing: false,
-                lastFrame: 0, drag: null, drawn: [] };
-  var plotW = 1, plotH = 1, dpr = 1;
+                lastFrame: 0, playFrame: 0, playFrac: 0, drag: null, drawn: [],
+                range: { start: 0, end: lastFrameIndex }, side: null, layerKey: "",
+                draws: 0, layers: 0, drawMs: 0 };
+  var plotW = 1, plotH = 1, dpr = 1, cssW = 0, cssH = 0;
+  var layer = document.createElement("canvas");
+  var lctx = layer.getContext("2d");
 
   function norm(c, v) {
     if (!state.normalise) return v;
@@ -127,27 +202,65 @@
   function Y(v) { return MARGIN.top + plotH - (v - view.v0) / (view.v1 - view.v0) * plotH; }
   function timeAt(x) { return view.t0 + (x - MARGIN.left) / plotW * (view.t1 - view.t0); }
   function valueAtY(y) { return view.v0 + (MARGIN.top + plotH - y) / plotH * (view.v1 - view.v0); }
+  // The frame a time is on (frame f is at f / fps), for times on whole frames exactly.
+  function frameOf(t) { return Math.round(t * FPS); }
+  function onFrame(t) { return Math.abs(t * FPS - Math.round(t * FPS)) < 1e-9; }
 
   // ---- The channel list -------------------------------------------------------------------
+  //
+  // Channels are grouped by node (the name before the last '.'), each group in the order of its
+  // first channel; a group collapses and expands, shows or hides all its channels at once, and
+  // solos. Alt-click on a channel or a group solos it.
 
+  var groups = [], groupOf = {};
   channels.forEach(function (c) {
+    if (!c.node) return;
+    var g = groupOf[c.node];
+    if (!g) {
+      g = groupOf[c.node] = { name: c.node, members: [], collapsed: false };
+      groups.push(g);
+    }
+    g.members.push(c);
+  });
+  // A node of one channel is no group: its channel is listed under its full name.
+  groups = groups.filter(function (g) {
+    if (g.members.length < 2) { delete groupOf[g.name]; return false; }
+    g.members.forEach(function (c) { c.group = g; });
+    return true;
+  });
+
+  // Shows only `list`; soloing what is already shown alone shows every listed channel again.
+  function solo(list) {
+    var alone = channels.every(function (c) { return c.visible === (list.indexOf(c) >= 0) || !c.listed; });
+    channels.forEach(function (c) {
+      if (c.listed) c.visible = alone ? true : list.indexOf(c) >= 0;
+    });
+    refreshList(); redraw();
+  }
+
+  function channelRow(c) {
     var li = document.createElement("li");
+    li.className = "channel";
     li.dataset.index = c.index;
     var box = document.createElement("input");
     box.type = "checkbox";
     box.checked = true;
-    box.title = "Show or hide " + c.name;
+    box.title = "Show or hide " + c.name + " (Alt-click the row: solo)";
     box.addEventListener("change", function () { c.visible = box.checked; refreshList(); redraw(); });
     var swatch = document.createElement("span");
     swatch.className = "swatch";
     swatch.style.background = c.colour;
     var name = document.createElement("span");
     name.className = "name";
-    name.textContent = c.name;
+    name.textContent = c.group ? c.name.slice(c.node.length + 1) : c.name;
     name.title = c.name + " (" + c.curve + (c.wraps ? ", wraps" : ", pre " + c.pre + ", post " + c.post) +
                  ", " + c.keyPts.length + (c.keyPts.length === 1 ? " key)" : " keys)");
     var value = document.createElement("span");
     value.className = "value";
+    var valueText = document.createTextNode("");
+    value.appendChild(valueText);
+    var unit = document.createElement("span");
+    unit.className = "unit";
     li.appendChild(box); li.appendChild(swatch); li.appendChild(name); li.appendChild(value);
     if (c.seam) {
       var badge = document.createElement("span");
@@ -160,12 +273,66 @@
       li.appendChild(badge);
     }
     li.addEventListener("click", function (e) {
+      if (e.altKey) { e.preventDefault(); solo([c]); return; }
       if (e.target === box) return;
       state.selected = state.selected === c.index ? -1 : c.index;
       refreshList(); redraw();
     });
-    c.li = li; c.box = box; c.valueEl = value;
-    listEl.appendChild(li);
+    c.li = li; c.box = box; c.valueEl = value; c.valueText = valueText; c.unitEl = unit;
+    c.shownValue = null;
+    return li;
+  }
+
+  function groupRow(g) {
+    var li = document.createElement("li");
+    li.className = "group";
+    li.dataset.node = g.name;
+    var head = document.createElement("div");
+    head.className = "group-head";
+    var caret = document.createElement("button");
+    caret.type = "button";
+    caret.className = "caret";
+    caret.title = "Collapse or expand " + g.name;
+    var box = document.createElement("input");
+    box.type = "checkbox";
+    box.title = "Show or hide every channel of " + g.name;
+    var name = document.createElement("span");
+    name.className = "name";
+    name.textContent = g.name;
+    name.title = g.name + ": " + g.members.length + (g.members.length === 1 ? " channel" : " channels") +
+                 " (Alt-click: solo)";
+    var count = document.createElement("span");
+    count.className = "count";
+    count.textContent = String(g.members.length);
+    var soloEl = document.createElement("button");
+    soloEl.type = "button";
+    soloEl.className = "solo";
+    soloEl.textContent = "S";
+    soloEl.title = "Solo " + g.name + ": show only its channels (again: show all)";
+    head.appendChild(caret); head.appendChild(box); head.appendChild(name); head.appendChild(count);
+    head.appendChild(soloEl);
+    var members = document.createElement("ul");
+    members.className = "members";
+    g.members.forEach(function (c) { members.appendChild(channelRow(c)); });
+    li.appendChild(head); li.appendChild(members);
+    caret.addEventListener("click", function () { g.collapsed = !g.collapsed; refreshList(); updateReadout(); });
+    box.addEventListener("change", function () {
+      g.members.forEach(function (c) { if (c.listed) c.visible = box.checked; });
+      refreshList(); redraw();
+    });
+    soloEl.addEventListener("click", function () { solo(g.members.filter(function (c) { return c.listed; })); });
+    head.addEventListener("click", function (e) {
+      if (e.target !== name && e.target !== head && e.target !== count) return;
+      if (e.altKey) solo(g.members.filter(function (c) { return c.listed; }));
+      else { g.collapsed = !g.collapsed; refreshList(); updateReadout(); }
+    });
+    g.li = li; g.box = box; g.caret = caret;
+    return li;
+  }
+
+  channels.forEach(function (c) {
+    if (!c.group) listEl.appendChild(channelRow(c));
+    else if (c.group.members[0] === c) listEl.appendChild(groupRow(c.group));
   });
 
   function refreshList() {
@@ -177,6 +344,16 @@
       c.li.classList.toggle("filtered", !c.listed);
       c.li.classList.toggle("hidden", !c.visible);
       c.li.classList.toggle("selected", c.index === state.selected);
+    });
+    groups.forEach(function (g) {
+      var listed = g.members.filter(function (c) { return c.listed; });
+      var on = listed.filter(function (c) { return c.visible; }).length;
+      g.li.classList.toggle("filtered", listed.length === 0);
+      g.li.classList.toggle("collapsed", g.collapsed);
+      g.li.classList.toggle("hidden", on === 0);
+      g.box.checked = on > 0 && on === listed.length;
+      g.box.indeterminate = on > 0 && on < listed.length;
+      g.caret.textContent = g.collapsed ? "\u25b8" : "\u25be";
     });
   }
   filterEl.addEventListener("input", function () { refreshList(); redraw(); });
@@ -191,7 +368,7 @@
     var el = document.getElementById("legend");
     var row = document.createElement("div");
     row.className = "row";
-    ["\u25cf key", "\u25cb phantom key", "- - - extrapolation", "window [0, " + L + "]"].forEach(function (t, k) {
+    ["\u25a0 key", "\u25a1 phantom key", "- - - extrapolation", "window [0, " + L + "]"].forEach(function (t, k) {
       var s = document.createElement("span");
       if (k === 3) {
         var box = document.createElement("span");
@@ -219,16 +396,61 @@
     var help = document.createElement("div");
     help.className = "row help";
     help.textContent = "Wheel: zoom (Shift: time only, Ctrl: value only) \u00b7 drag: pan \u00b7 " +
-                       "double-click or Home: frame all \u00b7 Space: play \u00b7 click a name: select";
+                       "double-click or Home: frame all \u00b7 F: frame selected \u00b7 Space: play \u00b7 " +
+                       "\u2190/\u2192: one frame \u00b7 click a name: select \u00b7 Alt-click: solo";
     el.appendChild(help);
   })();
 
+  // ---- The side panel: resizable, collapsible ---------------------------------------------
+
+  function sideWidth(w) {
+    var max = Math.max(160, Math.min(700, window.innerWidth - 240));
+    return Math.round(Math.max(160, Math.min(max, w)));
+  }
+  function setSideOpen(open) {
+    document.body.classList.toggle("side-collapsed", !open);
+    sideToggleEl.classList.toggle("on", open);
+    sideToggleEl.setAttribute("aria-expanded", open ? "true" : "false");
+    if (open) updateReadout();
+  }
+  function sideOpen() { return !document.body.classList.contains("side-collapsed"); }
+  sideToggleEl.addEventListener("click", function () {
+    state.side = !sideOpen();  // the user's choice holds from now on
+    setSideOpen(state.side);
+  });
+  handleEl.addEventListener("pointerdown", function (e) {
+    if (e.button !== 0) return;
+    handleEl.setPointerCapture(e.pointerId);
+    handleEl.classList.add("dragging");
+    state.sideDrag = { x: e.clientX, width: sideEl.getBoundingClientRect().width };
+    e.preventDefault();
+  });
+  handleEl.addEventListener("pointermove", function (e) {
+    if (!handleEl.hasPointerCapture(e.pointerId) || !state.sideDrag) return;
+    sideEl.style.width = sideWidth(state.sideDrag.width + e.clientX - state.sideDrag.x) + "px";
+  });
+  function endHandleDrag(e) {
+    if (handleEl.hasPointerCapture(e.pointerId)) handleEl.releasePointerCapture(e.pointerId);
+    handleEl.classList.remove("dragging");
+  }
+  handleEl.addEventListener("pointerup", endHandleDrag);
+  handleEl.addEventListener("pointercancel", endHandleDrag);
+  handleEl.addEventListener("dblclick", function () { state.side = false; setSideOpen(false); });
+  function fitSide() {
+    // A narrow window starts with the list collapsed and collapses it when it gets narrow,
+    // until the user opens or closes it.
+    if (state.side === null) setSideOpen(window.innerWidth >= NARROW);
+    sideEl.style.width = sideWidth(sideEl.getBoundingClientRect().width || 300) + "px";
+  }
+  sideEl.style.width = sideWidth(Math.min(320, 0.3 * window.innerWidth)) + "px";
+  fitSide();
+
   // ---- Framing, zoom and pan --------------------------------------------------------------
 
-  // The value range of the shown channels over the time range (their exact samples and keys).
-  function valueRange(t0, t1) {
+  // The value range of the channels over the time range (their exact samples and keys).
+  function valueRange(t0, t1, list) {
     var lo = Infinity, hi = -Infinity;
-    shown().forEach(function (c) {
+    (list || shown()).forEach(function (c) {
       for (var k = 0; k < c.T.length; k++) {
         if (c.T[k] < t0 || c.T[k] > t1 || !isFinite(c.V[k])) continue;
         var v = norm(c, c.V[k]);
@@ -253,6 +475,21 @@
     redraw();
   }
   document.getElementById("frame-all").addEventListener("click", frameAll);
+  // Frames the selected channel (else every shown one): its keys with a margin, its values.
+  function frameSelected() {
+    var sel = channels[state.selected];
+    var list = sel && sel.visible && sel.listed ? [sel] : shown();
+    var lo = Infinity, hi = -Infinity;
+    list.forEach(function (c) {
+      c.keyPts.forEach(function (p) { lo = Math.min(lo, p[0]); hi = Math.max(hi, p[0]); });
+    });
+    if (!(hi > lo)) { frameAll(); return; }
+    var margin = 0.08 * (hi - lo);
+    view.t0 = lo - margin; view.t1 = hi + margin;
+    var r = valueRange(view.t0, view.t1, list);
+    view.v0 = r[0]; view.v1 = r[1];
+    redraw();
+  }
 
   function zoomAbout(x, y, ft, fv) {
     var t = timeAt(x), v = valueAtY(y);
@@ -302,9 +539,12 @@
       view.t0 = d.t0 - dt; view.t1 = d.t1 - dt;
       view.v0 = d.v0 + dv; view.v1 = d.v1 + dv;
       canvas.classList.toggle("dragging", d.moved);
+      moveCursorTo(p.x);
+      redraw();
+    } else {
+      moveCursorTo(p.x);
+      redrawCursor();
     }
-    moveCursorTo(p.x);
-    redraw();
   });
   function endDrag(e) {
     if (!state.drag) return;
@@ -315,10 +555,32 @@
   canvas.addEventListener("pointerup", endDrag);
   canvas.addEventListener("pointercancel", endDrag);
   canvas.addEventListener("dblclick", frameAll);
+
+  // Where typing goes to the element: Space and the arrows are its own there.
+  function typing(el) {
+    if (!el || !el.tagName) return false;
+    if (el.isContentEditable || el.tagName === "TEXTAREA") return true;
+    return el.tagName === "INPUT" && !/^(checkbox|radio|button|submit|reset|range|color)$/i.test(el.type);
+  }
   document.addEventListener("keydown", function (e) {
-    if (e.target === filterEl) return;
+    if (typing(e.target) || e.ctrlKey || e.metaKey) return;
+    if (e.key === " ") {
+      // Space plays even where a checkbox or button has the focus (which would toggle or
+      // press it on the key's release, prevented below).
+      e.preventDefault();
+      if (!e.repeat) togglePlay();
+      return;
+    }
+    if (e.altKey) return;
     if (e.key === "Home") { frameAll(); e.preventDefault(); }
-    if (e.key === " ") { togglePlay(); e.preventDefault(); }
+    else if ((e.key === "f" || e.key === "F") && !e.shiftKey) { frameSelected(); e.preventDefault(); }
+    else if ((e.key === "ArrowLeft" || e.key === "ArrowRight") && e.target.tagName !== "SELECT") {
+      stepFrame(e.key === "ArrowLeft" ? -1 : 1);
+      e.preventDefault();
+    }
+  });
+  document.addEventListener("keyup", function (e) {
+    if (e.key === " " && !typing(e.target)) e.preventDefault();
   });
 
   // ---- The time cursor and the play head --------------------------------------------------
@@ -345,6 +607,18 @@
     state.cursor = t;
     updateReadout();
   }
+  // Left/Right arrows: the cursor to the frame before or after the one it is on (or nearest).
+  function stepFrame(d) {
+    var f = state.cursor === null ? state.range.start : frameOf(state.cursor) + d;
+    if (state.playing) {
+      f = Math.max(state.range.start, Math.min(state.range.end, f));
+      state.playFrame = f;
+      state.playFrac = 0;
+    }
+    state.snapped = false;
+    setCursor(f / FPS);
+    redrawCursor();
+  }
 
   function formatValue(v) {
     if (v === null) return "\u2013";
@@ -355,6 +629,7 @@
   }
   function formatTime(t) {
     if (state.snapped || state.cursor === null) return String(t);
+    if (onFrame(t)) return String(Number(t.toPrecision(12)));
     var per = (view.t1 - view.t0) / plotW;
     var digits = Math.max(0, Math.min(12, Math.ceil(-Math.log10(per)) + 1));
     return t.toFixed(digits);
@@ -368,47 +643,79 @@
     var t = state.cursor;
     if (t === null) { timeEl.textContent = "t = \u2013"; }
     else {
-      var frame = t * D.fps;
-      var fr = Math.abs(frame - Math.round(frame)) < 1e-9 ? String(Math.round(frame)) : frame.toFixed(2);
+      var fr = onFrame(t) ? String(frameOf(t)) : (t * FPS).toFixed(2);
       timeEl.textContent = "t = " + formatTime(t) + " s \u00b7 frame " + fr +
                            (state.snapped ? " (key)" : "");
     }
+    if (!sideOpen()) return;  // the list is not on screen: it catches up when it opens
     channels.forEach(function (c) {
+      if (c.group && c.group.collapsed) return;
       var v = t === null || !c.visible || !c.listed ? null : valueAt(c, t);
-      c.valueEl.textContent = v === null ? "" : formatValue(v);
+      if (v === c.shownValue) return;
+      c.shownValue = v;
+      c.valueText.nodeValue = v === null ? "" : formatValue(v);
       if (v !== null && c.unit) {
-        var u = document.createElement("span");
-        u.className = "unit";
-        u.textContent = c.unit;
-        c.valueEl.appendChild(u);
+        if (!c.unitEl.parentNode) { c.unitEl.textContent = c.unit; c.valueEl.appendChild(c.unitEl); }
+      } else if (c.unitEl.parentNode) {
+        c.valueEl.removeChild(c.unitEl);
       }
-      c.valueEl.title = v === null ? "" : "\u03b8(" + t + ") = " + v + (c.unit ? " " + c.unit : "");
+      if (!state.playing) c.valueEl.title = v === null ? "" : "\u03b8(" + t + ") = " + v + (c.unit ? " " + c.unit : "");
     });
   }
 
+  // The play range: whole frames, from the start and end inputs.
+  function readRange() {
+    var a = Math.round(Number(startEl.value)), b = Math.round(Number(endEl.value));
+    if (!isFinite(a)) a = 0;
+    if (!isFinite(b)) b = lastFrameIndex;
+    if (b < a) { var x = a; a = b; b = x; }
+    state.range = { start: a, end: b };
+    startEl.value = String(a); endEl.value = String(b);
+    redraw();
+  }
+  startEl.value = "0";
+  endEl.value = String(lastFrameIndex);
+  startEl.addEventListener("change", readRange);
+  endEl.addEventListener("change", readRange);
+
   function speed() { return Number(speedEl.value) || 1; }
+  // Playback steps the cursor over whole frames of the play range at the scene's fps times
+  // the speed, from the frame the cursor is on (the range's start when it is outside).
   function togglePlay() {
     state.playing = !state.playing;
     playEl.textContent = state.playing ? "Pause" : "Play";
     playEl.classList.toggle("on", state.playing);
     if (state.playing) {
-      if (state.cursor === null || !(state.cursor >= 0 && state.cursor < L)) state.cursor = 0;
+      var r = state.range, f = state.cursor === null ? NaN : Math.floor(state.cursor * FPS + 1e-9);
+      if (!(f >= r.start && f < r.end)) f = r.start;
+      state.playFrame = f;
+      state.playFrac = 0;
       state.snapped = false;
+      setCursor(f / FPS);
       state.lastFrame = performance.now();
+      redrawCursor();
       requestAnimationFrame(tick);
+    } else {
+      updateReadout();
     }
   }
   function tick(now) {
     if (!state.playing) return;
     var dt = Math.max(0, Math.min(0.25, (now - state.lastFrame) / 1000));
     state.lastFrame = now;
-    var t = state.cursor + dt * speed();
-    if (t >= L) {
-      if (loopEl.checked) { t = L > 0 ? t % L : 0; }
-      else { t = L; togglePlay(); }
+    state.playFrac += dt * speed() * FPS;
+    var steps = Math.floor(state.playFrac);
+    if (steps > 0) {
+      state.playFrac -= steps;
+      var r = state.range, f = state.playFrame + steps;
+      if (f > r.end) {
+        if (loopEl.checked) { f = r.start + (f - r.start) % (r.end - r.start + 1); }
+        else { f = r.end; state.playFrame = f; setCursor(f / FPS); togglePlay(); redrawCursor(); return; }
+      }
+      state.playFrame = f;
+      setCursor(f / FPS);
+      drawFrame();
     }
-    setCursor(t);
-    redraw();
     if (state.playing) requestAnimationFrame(tick);
   }
   playEl.addEventListener("click", togglePlay);
@@ -421,6 +728,11 @@
   });
 
   // ---- Drawing ----------------------------------------------------------------------------
+  //
+  // Two layers: the graph (grid, curves, keys), redrawn into an offscreen canvas only when the
+  // view, the channels shown or the selection change, and the cursor drawn over a copy of it on
+  // every frame. Each channel keeps its curve and keys as Path2D objects for the current view
+  // transform, built from the pieces that are visible.
 
   function niceStep(range, target) {
     var raw = range / target, mag = Math.pow(10, Math.floor(Math.log10(raw))), n = raw / mag;
@@ -439,21 +751,45 @@
     }
     return out;
   }
+  // Frame numbers: a step of 1, 2, 5, 10, ... frames at least `px` pixels apart.
+  function frameTicks(px) {
+    var perFrame = plotW / ((view.t1 - view.t0) * FPS), step = 1;
+    while (step * perFrame < px && step < 1e12) {
+      var d = String(step).charAt(0);
+      step *= d === "2" ? 2.5 : 2;
+    }
+    var first = Math.ceil(view.t0 * FPS / step), last = Math.floor(view.t1 * FPS / step);
+    var out = [];
+    if (!(last - first < 400)) return { step: step, perFrame: perFrame, list: out };
+    for (var k = first; k <= last; k++) out.push(k * step);
+    return { step: step, perFrame: perFrame, list: out };
+  }
 
   var redrawPending = false;
+  // The whole picture again (the view, the channels or their data changed).
   function redraw() {
+    state.layerKey = "";
     if (redrawPending) return;
     redrawPending = true;
-    requestAnimationFrame(function () { redrawPending = false; draw(); });
+    requestAnimationFrame(function () { redrawPending = false; drawFrame(); });
+  }
+  // Only the cursor moved.
+  function redrawCursor() {
+    if (redrawPending) return;
+    redrawPending = true;
+    requestAnimationFrame(function () { redrawPending = false; drawFrame(); });
   }
 
   function resize() {
-    var r = canvas.getBoundingClientRect();
-    dpr = window.devicePixelRatio || 1;
-    canvas.width = Math.max(1, Math.round(r.width * dpr));
-    canvas.height = Math.max(1, Math.round(r.height * dpr));
+    var r = canvas.getBoundingClientRect(), ratio = window.devicePixelRatio || 1;
+    if (r.width === cssW && r.height === cssH && ratio === dpr) return false;
+    cssW = r.width; cssH = r.height; dpr = ratio;
+    canvas.width = layer.width = Math.max(1, Math.round(r.width * dpr));
+    canvas.height = layer.height = Math.max(1, Math.round(r.height * dpr));
     plotW = Math.max(10, r.width - MARGIN.left - MARGIN.right);
     plotH = Math.max(10, r.height - MARGIN.top - MARGIN.bottom);
+    state.layerKey = "";
+    return true;
   }
 
   function worstSeam(list) {
@@ -468,212 +804,360 @@
   }
 
   function pieceVisible(t0, t1) { return t1 >= view.t0 && t0 <= view.t1; }
-
-  // The curve of one channel: cubic pieces as Bezier commands, the rest as polylines; the
-  // part inside the keyed range solid, extrapolation dashed.
-  function drawCurve(c, selected) {
-    var pathsDrawn = 0;
-    [false, true].forEach(function (outside) {
-      ctx.beginPath();
-      var any = false, lastX = NaN, lastY = NaN;
-      c.pieces.forEach(function (p) {
-        if ((p.r !== "i") !== outside) return;
-        if (p.c) {
-          var q = p.c;
-          if (!pieceVisible(q[0], q[6])) return;
-          var x0 = X(q[0]), y0 = Y(norm(c, q[1]));
-          if (!(Math.abs(x0 - lastX) < 0.01 && Math.abs(y0 - lastY) < 0.01)) ctx.moveTo(x0, y0);
-          lastX = X(q[6]); lastY = Y(norm(c, q[7]));
-          ctx.bezierCurveTo(X(q[2]), Y(norm(c, q[3])), X(q[4]), Y(norm(c, q[5])), lastX, lastY);
-          any = true;
-        } else {
-          var pts = p.p, n = pts.length;
-          if (n < 4 || !pieceVisible(pts[0], pts[n - 2])) return;
-          var sx = X(pts[0]), sy = Y(norm(c, pts[1]));
-          if (!(Math.abs(sx - lastX) < 0.01 && Math.abs(sy - lastY) < 0.01)) ctx.moveTo(sx, sy);
-          for (var k = 2; k < n; k += 2) ctx.lineTo(X(pts[k]), Y(norm(c, pts[k + 1])));
-          lastX = X(pts[n - 2]); lastY = Y(norm(c, pts[n - 1]));
-          any = true;
-        }
-      });
-      if (!any) return;
-      ctx.strokeStyle = c.colour;
-      ctx.globalAlpha = outside ? 0.75 : 1;
-      ctx.lineWidth = selected ? 2.6 : 1.6;
-      ctx.setLineDash(outside ? [6, 4] : []);
-      ctx.stroke();
-      pathsDrawn++;
-    });
-    ctx.globalAlpha = 1;
-    ctx.setLineDash([]);
-    return pathsDrawn;
+  function transformKey() {
+    return [view.t0, view.t1, view.v0, view.v1, plotW, plotH, state.normalise].join(" ");
   }
 
-  function drawHandles(c) {
+  // The repetitions k != 0 of a channel's keyed range that the view shows, on the sides it
+  // repeats by whole periods, at most MAX_REPEATS per side (the nearest to its keyed range).
+  function visibleRepeats(c) {
+    var r = c.rep, out = [];
+    if (!r || !(r.L > 0)) return out;
+    var k0 = Math.floor((view.t0 - r.a) / r.L), k1 = Math.floor((view.t1 - r.a) / r.L);
+    if (r.pre !== null) {
+      for (var k = Math.min(-1, k1); k >= Math.max(k0, -MAX_REPEATS) && out.length < MAX_REPEATS; k--) out.push(k);
+    }
+    var before = out.length;
+    if (r.post !== null) {
+      for (var q = Math.max(1, k0); q <= Math.min(k1, MAX_REPEATS) && out.length - before < MAX_REPEATS; q++) out.push(q);
+    }
+    return out;
+  }
+
+  // A channel's paths in the current view: the curve inside its keyed range, the curve outside
+  // (extrapolation and repetitions, dashed), the keys and the phantom keys.
+  function channelPaths(c) {
+    var key = transformKey();
+    if (c.pathKey === key) return c.paths;
+    var inside = new Path2D(), outside = new Path2D();
+    var any = { inside: false, outside: false };
+    var last = { inside: [NaN, NaN], outside: [NaN, NaN] };
+    function add(which, p, dt, dv) {
+      var path = which === "inside" ? inside : outside, end = last[which], q, x, y, k;
+      if (p.c) {
+        q = p.c;
+        x = X(q[0] + dt); y = Y(norm(c, q[1] + dv));
+        if (!(Math.abs(x - end[0]) < 0.01 && Math.abs(y - end[1]) < 0.01)) path.moveTo(x, y);
+        end[0] = X(q[6] + dt); end[1] = Y(norm(c, q[7] + dv));
+        path.bezierCurveTo(X(q[2] + dt), Y(norm(c, q[3] + dv)), X(q[4] + dt), Y(norm(c, q[5] + dv)), end[0], end[1]);
+      } else {
+        q = p.p;
+        if (q.length < 4) return;
+        x = X(q[0] + dt); y = Y(norm(c, q[1] + dv));
+        if (!(Math.abs(x - end[0]) < 0.01 && Math.abs(y - end[1]) < 0.01)) path.moveTo(x, y);
+        // Points closer than a quarter pixel to the last one drawn add nothing.
+        var px = x, py = y;
+        for (k = 2; k < q.length; k += 2) {
+          x = X(q[k] + dt); y = Y(norm(c, q[k + 1] + dv));
+          if (k + 2 < q.length && Math.abs(x - px) < 0.25 && Math.abs(y - py) < 0.25) continue;
+          path.lineTo(x, y); px = x; py = y;
+        }
+        end[0] = px; end[1] = py;
+      }
+      any[which] = true;
+    }
+    var pieces = c.pieces;
+    for (var i = 0; i < pieces.length; i++) {
+      var p = pieces[i];
+      if (!pieceVisible(pieceStart(p), pieceEnd(p))) continue;
+      add(p.r === "i" ? "inside" : "outside", p, 0, 0);
+    }
+    visibleRepeats(c).forEach(function (k) {
+      var dt = k * c.rep.L, dv = Math.abs(k) * (k < 0 ? c.rep.pre : c.rep.post);
+      last.outside[0] = NaN;
+      for (var j = 0; j < pieces.length; j++) {
+        var p = pieces[j];
+        if (p.r !== "i" || !pieceVisible(pieceStart(p) + dt, pieceEnd(p) + dt)) continue;
+        add("outside", p, dt, dv);
+      }
+    });
+    // Keys as small squares in one path; none where they would be closer than KEY_PX apart
+    // on average (the selected channel's are drawn all the same).
+    var keys = [], phantoms = [];
+    c.keyPts.forEach(function (p) { if (pieceVisible(p[0], p[0])) keys.push([X(p[0]), Y(norm(c, p[1]))]); });
+    c.phantomPts.forEach(function (p) { if (pieceVisible(p[0], p[0])) phantoms.push([X(p[0]), Y(norm(c, p[1]))]); });
+    var spread = keys.length > 1 ? (keys[keys.length - 1][0] - keys[0][0]) / (keys.length - 1) : Infinity;
+    c.paths = { inside: any.inside ? inside : null, outside: any.outside ? outside : null,
+                keys: keys, phantoms: phantoms, dense: spread < KEY_PX };
+    c.pathKey = key;
+    return c.paths;
+  }
+
+  function squares(points, half) {
+    var path = new Path2D();
+    points.forEach(function (q) { path.rect(q[0] - half, q[1] - half, 2 * half, 2 * half); });
+    return path;
+  }
+
+  // With many channels shown (crowd), curves are hairlines, extrapolation is faded rather than
+  // dashed and keys are not outlined: the strokes that cost the most to draw.
+  function drawCurve(g, c, selected, crowd) {
+    var paths = channelPaths(c), n = 0;
+    g.strokeStyle = c.colour;
+    g.lineWidth = selected ? 2.6 : crowd ? 1 : 1.6;
+    if (paths.inside) { g.globalAlpha = 1; g.setLineDash([]); g.stroke(paths.inside); n++; }
+    if (paths.outside) {
+      g.globalAlpha = crowd && !selected ? 0.45 : 0.75;
+      g.setLineDash(crowd && !selected ? [] : [6, 4]);
+      g.stroke(paths.outside);
+      n++;
+    }
+    g.globalAlpha = 1;
+    g.setLineDash([]);
+    return n;
+  }
+
+  function drawHandles(g, c) {
     var h = c.handles;
-    ctx.lineWidth = 1;
+    g.lineWidth = 1;
     for (var k = 0; k + 7 < h.length; k += 8) {
       if (!pieceVisible(h[k], h[k + 6])) continue;
       var ax = X(h[k]), ay = Y(norm(c, h[k + 1])), bx = X(h[k + 2]), by = Y(norm(c, h[k + 3]));
       var cx = X(h[k + 4]), cy = Y(norm(c, h[k + 5])), dx = X(h[k + 6]), dy = Y(norm(c, h[k + 7]));
-      ctx.strokeStyle = "rgba(220, 222, 226, 0.55)";
-      ctx.beginPath(); ctx.moveTo(ax, ay); ctx.lineTo(bx, by); ctx.moveTo(dx, dy); ctx.lineTo(cx, cy); ctx.stroke();
-      ctx.fillStyle = "#1f2125";
-      ctx.strokeStyle = c.colour;
+      g.strokeStyle = "rgba(220, 222, 226, 0.55)";
+      g.beginPath(); g.moveTo(ax, ay); g.lineTo(bx, by); g.moveTo(dx, dy); g.lineTo(cx, cy); g.stroke();
+      g.fillStyle = "#1f2125";
+      g.strokeStyle = c.colour;
       [[bx, by], [cx, cy]].forEach(function (q) {
-        ctx.beginPath(); ctx.arc(q[0], q[1], 3, 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
+        g.beginPath(); g.arc(q[0], q[1], 3, 0, 2 * Math.PI); g.fill(); g.stroke();
       });
     }
   }
 
-  function drawKeys(c, selected) {
-    c.phantomPts.forEach(function (p) {
-      if (!pieceVisible(p[0], p[0])) return;
-      ctx.globalAlpha = 0.4;
-      ctx.strokeStyle = c.colour;
-      ctx.lineWidth = 1.2;
-      ctx.beginPath(); ctx.arc(X(p[0]), Y(norm(c, p[1])), 3.6, 0, 2 * Math.PI); ctx.stroke();
-      ctx.globalAlpha = 1;
-    });
-    c.keyPts.forEach(function (p) {
-      if (!pieceVisible(p[0], p[0])) return;
-      var x = X(p[0]), y = Y(norm(c, p[1]));
-      ctx.fillStyle = selected ? "#ffffff" : c.colour;
-      ctx.strokeStyle = selected ? c.colour : "#15171a";
-      ctx.lineWidth = 1.2;
-      ctx.beginPath(); ctx.arc(x, y, selected ? 4.2 : 3.4, 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
-    });
+  function drawKeys(g, c, selected, crowd) {
+    var paths = channelPaths(c);
+    if (paths.dense && !selected) return false;
+    if (paths.phantoms.length) {
+      g.globalAlpha = 0.4;
+      g.strokeStyle = c.colour;
+      g.lineWidth = 1.2;
+      g.stroke(squares(paths.phantoms, 3));
+      g.globalAlpha = 1;
+    }
+    if (!paths.keys.length) return false;
+    var keys = squares(paths.keys, selected ? 3.8 : 3);
+    g.fillStyle = selected ? "#ffffff" : c.colour;
+    g.strokeStyle = selected ? c.colour : "#15171a";
+    g.lineWidth = 1.2;
+    g.fill(keys);
+    if (!crowd || selected) g.stroke(keys);
+    return true;
   }
 
-  function draw() {
-    resize();
-    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    var W = canvas.width / dpr, H = canvas.height / dpr;
+  // A label centred on x, moved inside [lo, hi] so that it is never cut off.
+  function labelAt(g, text, x, y, lo, hi) {
+    var w = g.measureText(text).width;
+    g.fillText(text, Math.max(lo + w / 2, Math.min(hi - w / 2, x)), y);
+  }
+
+  // The value axis's name: the selected channel's unit, else the unit the shown channels share;
+  // theta when there is none or they differ.
+  function axisName(list, selected) {
+    if (state.normalise) return "\u03b8 normalised";
+    if (selected) return selected.unit || "\u03b8";
+    var unit = list.length ? list[0].unit : "";
+    for (var i = 1; i < list.length && unit; i++) if (list[i].unit !== unit) unit = "";
+    return unit || "\u03b8";
+  }
+
+  // The graph layer: everything but the cursor.
+  function drawLayer(g) {
+    state.layers++;
+    g.setTransform(dpr, 0, 0, dpr, 0, 0);
+    var W = cssW, H = cssH;
     var px0 = MARGIN.left, px1 = MARGIN.left + plotW, py0 = MARGIN.top, py1 = MARGIN.top + plotH;
-    ctx.fillStyle = "#1f2125";
-    ctx.fillRect(0, 0, W, H);
-    ctx.fillStyle = "#23262b";
-    ctx.fillRect(px0, py0, plotW, plotH);
+    var list = shown();
+    var selected = list.filter(function (c) { return c.index === state.selected; })[0] || null;
+    g.fillStyle = "#1f2125";
+    g.fillRect(0, 0, W, H);
+    g.fillStyle = "#23262b";
+    g.fillRect(px0, py0, plotW, plotH);
 
     // The window [0, L].
     var wx0 = Math.max(px0, X(0)), wx1 = Math.min(px1, X(L));
-    if (wx1 > wx0) { ctx.fillStyle = "#313845"; ctx.fillRect(wx0, py0, wx1 - wx0, plotH); }
+    if (wx1 > wx0) { g.fillStyle = "#313845"; g.fillRect(wx0, py0, wx1 - wx0, plotH); }
 
-    // Beyond the exported range the page has no curves or values: hatched and labelled.
-    [[view.t0, D.range[0]], [D.range[1], view.t1]].forEach(function (r) {
+    // Beyond the exported range the page has no curves or values for the channels that do not
+    // repeat by whole periods there: hatched and labelled.
+    var open = [list.some(function (c) { return !c.rep || c.rep.pre === null; }),
+                list.some(function (c) { return !c.rep || c.rep.post === null; })];
+    [[view.t0, D.range[0]], [D.range[1], view.t1]].forEach(function (r, side) {
       var a = Math.max(px0, X(r[0])), b = Math.min(px1, X(r[1]));
-      if (!(b > a)) return;
-      ctx.save();
-      ctx.beginPath(); ctx.rect(a, py0, b - a, plotH); ctx.clip();
-      ctx.fillStyle = "#1b1d21";
-      ctx.fillRect(a, py0, b - a, plotH);
-      ctx.strokeStyle = "rgba(255, 255, 255, 0.05)";
-      ctx.lineWidth = 6;
-      ctx.beginPath();
-      for (var x = a - plotH; x < b; x += 18) { ctx.moveTo(x, py1); ctx.lineTo(x + plotH, py0); }
-      ctx.stroke();
+      if (!(b > a) || !open[side]) return;
+      g.save();
+      g.beginPath(); g.rect(a, py0, b - a, plotH); g.clip();
+      g.fillStyle = "#1b1d21";
+      g.fillRect(a, py0, b - a, plotH);
+      g.strokeStyle = "rgba(255, 255, 255, 0.05)";
+      g.lineWidth = 6;
+      g.beginPath();
+      for (var x = a - plotH; x < b; x += 18) { g.moveTo(x, py1); g.lineTo(x + plotH, py0); }
+      g.stroke();
       if (b - a > 120) {
-        ctx.fillStyle = "#8a9099";
-        ctx.font = "12px system-ui, -apple-system, 'Segoe UI', 'DejaVu Sans', sans-serif";
-        ctx.textAlign = "center"; ctx.textBaseline = "middle";
-        ctx.fillText("not in this file (animcurve view --start/--end)", (a + b) / 2, py0 + plotH / 2);
+        g.fillStyle = "#8a9099";
+        g.font = "12px system-ui, -apple-system, 'Segoe UI', 'DejaVu Sans', sans-serif";
+        g.textAlign = "center"; g.textBaseline = "middle";
+        g.fillText("not in this file (animcurve view --start/--end)", (a + b) / 2, py0 + plotH / 2);
       }
-      ctx.restore();
+      g.restore();
     });
 
-    // Grid and tick labels.
-    ctx.font = "11px system-ui, -apple-system, 'Segoe UI', 'DejaVu Sans', sans-serif";
-    ctx.lineWidth = 1;
+    // Grid and tick labels: seconds below the graph, frames in the ruler above it.
+    g.font = "11px system-ui, -apple-system, 'Segoe UI', 'DejaVu Sans', sans-serif";
+    g.lineWidth = 1;
     var tt = ticks(view.t0, view.t1, Math.max(2, plotW / 90));
     var vt = ticks(view.v0, view.v1, Math.max(2, plotH / 55));
-    ctx.strokeStyle = "rgba(255, 255, 255, 0.07)";
-    ctx.beginPath();
-    tt.forEach(function (k) { var x = Math.round(X(k.v)) + 0.5; ctx.moveTo(x, py0); ctx.lineTo(x, py1); });
-    vt.forEach(function (k) { var y = Math.round(Y(k.v)) + 0.5; ctx.moveTo(px0, y); ctx.lineTo(px1, y); });
-    ctx.stroke();
-    ctx.strokeStyle = "rgba(255, 255, 255, 0.22)";
-    ctx.beginPath();
-    if (view.v0 < 0 && view.v1 > 0) { var y0 = Math.round(Y(0)) + 0.5; ctx.moveTo(px0, y0); ctx.lineTo(px1, y0); }
+    var ft = frameTicks(48);
+    g.strokeStyle = "rgba(255, 255, 255, 0.07)";
+    g.beginPath();
+    tt.forEach(function (k) { var x = Math.round(X(k.v)) + 0.5; g.moveTo(x, py0); g.lineTo(x, py1); });
+    vt.forEach(function (k) { var y = Math.round(Y(k.v)) + 0.5; g.moveTo(px0, y); g.lineTo(px1, y); });
+    g.stroke();
+    g.strokeStyle = "rgba(255, 255, 255, 0.22)";
+    g.beginPath();
+    if (view.v0 < 0 && view.v1 > 0) { var y0 = Math.round(Y(0)) + 0.5; g.moveTo(px0, y0); g.lineTo(px1, y0); }
     [0, L].forEach(function (t) {
-      if (t > view.t0 && t < view.t1) { var x = Math.round(X(t)) + 0.5; ctx.moveTo(x, py0); ctx.lineTo(x, py1); }
+      if (t > view.t0 && t < view.t1) { var x = Math.round(X(t)) + 0.5; g.moveTo(x, py0); g.lineTo(x, py1); }
     });
-    ctx.stroke();
-    ctx.fillStyle = "#aab0ba";
-    ctx.textAlign = "center"; ctx.textBaseline = "top";
-    tt.forEach(function (k) { ctx.fillText(k.label, X(k.v), py1 + 5); });
-    ctx.textAlign = "right"; ctx.textBaseline = "middle";
-    vt.forEach(function (k) { ctx.fillText(k.label, px0 - 6, Y(k.v)); });
-    ctx.textAlign = "left"; ctx.textBaseline = "top";
-    ctx.fillText("t (s)", 6, py1 + 5);
-    ctx.save();
-    ctx.translate(12, py0 + plotH / 2); ctx.rotate(-Math.PI / 2);
-    ctx.textAlign = "center"; ctx.textBaseline = "middle";
-    ctx.fillText(state.normalise ? "\u03b8 normalised" : "\u03b8", 0, 0);
-    ctx.restore();
+    g.stroke();
 
-    ctx.save();
-    ctx.beginPath(); ctx.rect(px0, py0, plotW, plotH); ctx.clip();
+    // The frame ruler: the play range, a tick per frame where frames are 5 px apart or more,
+    // numbered every ft.step frames.
+    g.fillStyle = "#262a30";
+    g.fillRect(px0, 0, plotW, py0 - 1);
+    var ra = Math.max(px0, X(state.range.start / FPS)), rb = Math.min(px1, X(state.range.end / FPS));
+    if (rb >= ra) { g.fillStyle = "rgba(91, 156, 240, 0.28)"; g.fillRect(ra, py0 - 6, Math.max(1, rb - ra), 5); }
+    g.strokeStyle = "rgba(255, 255, 255, 0.3)";
+    g.beginPath();
+    if (ft.perFrame >= 5) {
+      for (var f = Math.ceil(view.t0 * FPS); f <= view.t1 * FPS; f++) {
+        var fx = Math.round(X(f / FPS)) + 0.5;
+        g.moveTo(fx, py0 - 1); g.lineTo(fx, py0 - 4);
+      }
+    }
+    ft.list.forEach(function (f) { var x = Math.round(X(f / FPS)) + 0.5; g.moveTo(x, py0 - 1); g.lineTo(x, py0 - 8); });
+    g.stroke();
+    g.fillStyle = "#aab0ba";
+    g.textAlign = "center"; g.textBaseline = "top";
+    ft.list.forEach(function (f) {
+      var x = X(f / FPS);
+      if (x >= px0 - 1 && x <= px1 + 1) labelAt(g, String(f), x, 2, px0, W - 2);
+    });
+    tt.forEach(function (k) { labelAt(g, k.label, X(k.v), py1 + 5, px0 - MARGIN.left / 2, W - 2); });
+    g.textAlign = "right"; g.textBaseline = "middle";
+    vt.forEach(function (k) { g.fillText(k.label, px0 - 6, Y(k.v)); });
+    g.textAlign = "left"; g.textBaseline = "top";
+    g.fillText("t (s)", 6, py1 + 5);
+    g.fillText("frame", 6, 2);
+    g.save();
+    g.translate(12, py0 + plotH / 2); g.rotate(-Math.PI / 2);
+    g.textAlign = "center"; g.textBaseline = "middle";
+    g.fillText(axisName(list, selected), 0, 0);
+    g.restore();
 
-    var list = shown();
-    var selected = list.filter(function (c) { return c.index === state.selected; })[0] || null;
+    g.save();
+    g.beginPath(); g.rect(px0, py0, plotW, plotH); g.clip();
 
     // The loop seam at L, coloured by its continuity (the selected channel's, else the worst).
     if (D.loop && list.length) {
       var cls = selected && selected.seam ? selected.seam.continuity : worstSeam(list);
       if (cls && L > view.t0 && L < view.t1) {
         var sx = Math.round(X(L)) + 0.5;
-        ctx.strokeStyle = SEAM_COLOURS[cls];
-        ctx.lineWidth = 2;
-        ctx.setLineDash([3, 3]);
-        ctx.beginPath(); ctx.moveTo(sx, py0); ctx.lineTo(sx, py1); ctx.stroke();
-        ctx.setLineDash([]);
+        g.strokeStyle = SEAM_COLOURS[cls];
+        g.lineWidth = 2;
+        g.setLineDash([3, 3]);
+        g.beginPath(); g.moveTo(sx, py0); g.lineTo(sx, py1); g.stroke();
+        g.setLineDash([]);
         var text = "seam " + (cls === "discontinuous" ? "pops" : cls) + (selected ? "" : " (worst)");
-        ctx.font = "bold 11px system-ui, -apple-system, 'Segoe UI', 'DejaVu Sans', sans-serif";
-        var w = ctx.measureText(text).width + 8;
+        g.font = "bold 11px system-ui, -apple-system, 'Segoe UI', 'DejaVu Sans', sans-serif";
+        var w = g.measureText(text).width + 8;
         var bx = sx + 4 + w > px1 ? sx - 4 - w : sx + 4;
-        ctx.fillStyle = SEAM_COLOURS[cls];
-        ctx.fillRect(bx, py0 + 4, w, 16);
-        ctx.fillStyle = "#111";
-        ctx.textAlign = "left"; ctx.textBaseline = "middle";
-        ctx.fillText(text, bx + 4, py0 + 12);
+        g.fillStyle = SEAM_COLOURS[cls];
+        g.fillRect(bx, py0 + 4, w, 16);
+        g.fillStyle = "#111";
+        g.textAlign = "left"; g.textBaseline = "middle";
+        g.fillText(text, bx + 4, py0 + 12);
       }
     }
 
     var drawn = [];
     var order = list.filter(function (c) { return c !== selected; });
     if (selected) order.push(selected);
+    var crowd = list.length > CROWD;
     order.forEach(function (c) {
-      if (drawCurve(c, c === selected) > 0 || c.keyPts.length) drawn.push(c.name);
+      if (drawCurve(g, c, c === selected, crowd) > 0 || c.keyPts.length) drawn.push(c.name);
     });
     order.forEach(function (c) {
-      if (c.handles.length && (list.length <= MANY || c === selected)) drawHandles(c);
+      if (c.handles.length && (list.length <= MANY || c === selected)) drawHandles(g, c);
     });
-    order.forEach(function (c) { drawKeys(c, c === selected); });
+    order.forEach(function (c) { drawKeys(g, c, c === selected, crowd); });
     state.drawn = drawn;
+    g.restore();
+    g.strokeStyle = "#454a53";
+    g.lineWidth = 1;
+    g.strokeRect(px0 + 0.5, py0 + 0.5, plotW - 1, plotH - 1);
+  }
 
-    // The cursor: a line and a dot on every shown curve.
+  // One frame: the graph layer (rebuilt when out of date) and the cursor over it.
+  function drawFrame() {
+    var started = performance.now();
+    resize();
+    var key = transformKey() + "|" + cssW + "x" + cssH;
+    if (state.layerKey !== key) {
+      drawLayer(lctx);
+      state.layerKey = key;
+    }
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.drawImage(layer, 0, 0);
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    var px0 = MARGIN.left, py0 = MARGIN.top, py1 = MARGIN.top + plotH;
     if (state.cursor !== null && state.cursor >= view.t0 && state.cursor <= view.t1) {
-      var cx = X(state.cursor);
+      var cx = X(state.cursor), list = shown();
+      ctx.save();
+      ctx.beginPath(); ctx.rect(px0, 0, plotW, py1); ctx.clip();
       ctx.strokeStyle = state.playing ? "#5b9cf0" : "rgba(255, 255, 255, 0.8)";
       ctx.lineWidth = 1.5;
       ctx.beginPath(); ctx.moveTo(cx, py0); ctx.lineTo(cx, py1); ctx.stroke();
+      var few = list.length <= CROWD;
       list.forEach(function (c) {
         var v = valueAt(c, state.cursor);
         if (v === null) return;
+        var y = Y(norm(c, v));
+        if (!(y >= py0 - 4 && y <= py1 + 4)) return;
         ctx.fillStyle = c.colour;
-        ctx.strokeStyle = "#111";
-        ctx.lineWidth = 1;
-        ctx.beginPath(); ctx.arc(cx, Y(norm(c, v)), 3, 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
+        if (few) {
+          ctx.strokeStyle = "#111";
+          ctx.lineWidth = 1;
+          ctx.beginPath(); ctx.arc(cx, y, 3, 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
+        } else {
+          ctx.fillRect(cx - 2, y - 2, 4, 4);
+        }
       });
+      // The cursor's frame in the ruler, on a whole frame.
+      if (onFrame(state.cursor)) {
+        ctx.font = "bold 11px system-ui, -apple-system, 'Segoe UI', 'DejaVu Sans', sans-serif";
+        var label = String(frameOf(state.cursor)), w = ctx.measureText(label).width + 8;
+        var bx = Math.max(px0, Math.min(px0 + plotW - w, cx - w / 2));
+        ctx.fillStyle = "#5b9cf0";
+        ctx.fillRect(bx, 1, w, py0 - 3);
+        ctx.fillStyle = "#0d1420";
+        ctx.textAlign = "center"; ctx.textBaseline = "top";
+        ctx.fillText(label, bx + w / 2, 2);
+      }
+      ctx.restore();
     }
-    ctx.restore();
-    ctx.strokeStyle = "#454a53";
-    ctx.lineWidth = 1;
-    ctx.strokeRect(px0 + 0.5, py0 + 0.5, plotW - 1, plotH - 1);
+    state.draws++;
+    state.drawMs = performance.now() - started;
+  }
+  // The whole picture now (the hook's draw, and after data changes).
+  function draw() {
+    state.layerKey = "";
+    channels.forEach(function (c) { c.pathKey = ""; });
+    drawFrame();
   }
 
-  if (window.ResizeObserver) new ResizeObserver(function () { draw(); }).observe(canvas);
-  window.addEventListener("resize", redraw);
+  if (window.ResizeObserver) new ResizeObserver(function () { drawFrame(); }).observe(canvas);
+  window.addEventListener("resize", function () { fitSide(); redraw(); });
 
   // ---- A small hook for tests and scripts -------------------------------------------------
 
@@ -684,9 +1168,15 @@
     },
     // The channels whose curve or keys the last drawing drew.
     drawn: function () { return state.drawn.slice(); },
-    setCursor: function (t) { state.snapped = false; setCursor(t); draw(); },
+    setCursor: function (t) { state.snapped = false; setCursor(t); drawFrame(); },
     // The cursor's time and the value of every shown channel there (null outside the data).
     readout: readout,
+    // The value of every channel (shown or not) at each of the times.
+    valuesAt: function (times) {
+      var out = {};
+      channels.forEach(function (c) { out[c.name] = times.map(function (t) { return valueAt(c, t); }); });
+      return out;
+    },
     visibleRange: function () { return { t0: view.t0, t1: view.t1, v0: view.v0, v1: view.v1 }; },
     // The client (page) coordinates of a time on the time axis, and of the plot area.
     timeToClientX: function (t) { return canvas.getBoundingClientRect().left + X(t); },
@@ -694,8 +1184,23 @@
       var r = canvas.getBoundingClientRect();
       return { left: r.left + MARGIN.left, top: r.top + MARGIN.top, width: plotW, height: plotH };
     },
+    // The time range the data cover, and how each channel repeats beyond it.
+    dataInfo: function () {
+      return { range: D.range.slice(), channels: channels.map(function (c) { return { name: c.name, rep: c.rep }; }) };
+    },
     playing: function () { return state.playing; },
+    playRange: function () { return { start: state.range.start, end: state.range.end }; },
+    fps: FPS,
+    // The value axis's name as drawn.
+    axisName: function () {
+      var list = shown();
+      return axisName(list, list.filter(function (c) { return c.index === state.selected; })[0] || null);
+    },
+    // Drawing statistics: frames drawn, graph layers drawn, the last frame's time in ms.
+    stats: function () { return { draws: state.draws, layers: state.layers, drawMs: state.drawMs }; },
     frameAll: frameAll,
+    frameSelected: frameSelected,
+    redraw: redraw,
     draw: draw
   };
 
