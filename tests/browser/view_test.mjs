@@ -283,6 +283,21 @@ try {
     const fps = JSON.parse(fs.readFileSync(scene, "utf8")).fps;
     const r = await hook(p, () => window.animcurveView.plotRect());
     const y = r.top + r.height / 2;
+    // The frame ruler: frame numbers at their times (frame f at f / fps), and no label on
+    // either axis cut off at the canvas's edges.
+    const labels = await hook(p, () => window.animcurveView.axisLabels());
+    const width = await hook(p, () => window.animcurveView.canvasWidth());
+    const frameLabels = labels.filter((l) => l.axis === "frame");
+    let misplaced = 0;
+    for (const l of frameLabels) {
+      const want = (await hook(p, (t) => window.animcurveView.timeToClientX(t), Number(l.text) / fps)) -
+                   (await p.$eval("#graph", (e) => e.getBoundingClientRect().left));
+      if (!(Math.abs(want - l.at) < 0.5)) misplaced++;
+    }
+    check(frameLabels.length >= 5 && misplaced === 0 && frameLabels.some((l) => l.text === String(fps)),
+          `the frame ruler numbers frames at t = frame / ${fps}`, `${frameLabels.length} labels, ${misplaced} misplaced`);
+    check(labels.every((l) => l.left >= 0 && l.right <= width), "no tick label is cut off at the edges",
+          JSON.stringify(labels.filter((l) => l.left < 0 || l.right > width)));
     // The pointer between frames, then the arrow keys: one frame after the nearest, then back.
     const x = await hook(p, () => window.animcurveView.timeToClientX(0.4321));
     await p.mouse.move(x, y);
@@ -443,6 +458,11 @@ try {
     const g = await geometry();
     check(g.barScroll <= g.barClient && g.right <= g.width, `at ${w}x${h} the header does not overflow`,
           `scroll ${g.barScroll} client ${g.barClient}, rightmost ${g.right}`);
+    const edgeLabels = await hook(p, () => {
+      const v = window.animcurveView, width = v.canvasWidth();
+      return v.axisLabels().filter((l) => l.left < 0 || l.right > width);
+    });
+    check(edgeLabels.length === 0, `at ${w}x${h} no tick label is cut off`, JSON.stringify(edgeLabels));
     if (w >= 700) {
       check(g.graphW >= 0.6 * w && g.side > 100, `at ${w}x${h} the list is open and the graph ${g.graphW} px wide (>= 60 %)`);
       // Drag the handle 60 px to the left: the list narrows by as much.
@@ -552,7 +572,7 @@ try {
         if (now - t0 < 3000) requestAnimationFrame(count);
         else {
           const s1 = window.animcurveView.stats();
-          resolve({ seconds: (now - t0) / 1000, frames, draws: s1.draws - s0.draws, layers: s1.layers - s0.layers });
+          resolve({ seconds: (now - t0) / 1000, frames, draws: s1.frames - s0.frames, layers: s1.layers - s0.layers });
         }
       }
       requestAnimationFrame(count);

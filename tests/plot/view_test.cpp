@@ -125,11 +125,15 @@ TEST(View, SamplesAreTheEvaluatorsValuesAtEveryKeyTime) {
   ASSERT_TRUE(grid.is_object());
   const double k0 = grid["k0"], k1 = grid["k1"], num = grid["num"], den = grid["den"];
   ASSERT_GT(k1 - k0, 100);
-  std::vector<double> specials = data["specials"].get<std::vector<double>>();
-  ASSERT_TRUE(std::is_sorted(specials.begin(), specials.end()));
+  const std::vector<double> shared = data["specials"].get<std::vector<double>>();
+  ASSERT_TRUE(std::is_sorted(shared.begin(), shared.end()));
+  std::vector<double> specials;
   for (std::size_t i = 0; i < channels.size(); ++i) {
     SCOPED_TRACE(channels[i].name());
     const nlohmann::json& c = data["channels"][i];
+    // A channel with few keys carries its own special times.
+    specials = c.contains("st") ? c["st"].get<std::vector<double>>() : shared;
+    ASSERT_TRUE(std::is_sorted(specials.begin(), specials.end()));
     ASSERT_EQ(c["values"].size(), static_cast<std::size_t>(k1 - k0 + 1));
     for (double k = k0; k <= k1; ++k) {
       const double t = (k * num) / den;
@@ -145,6 +149,7 @@ TEST(View, SamplesAreTheEvaluatorsValuesAtEveryKeyTime) {
   }
   // The step's jump at 0.25: the value there is the new key's, the left limit the old one's.
   const nlohmann::json& step = data["channels"].back();
+  if (step.contains("st")) specials = step["st"].get<std::vector<double>>();
   const std::size_t j = static_cast<std::size_t>(std::find(specials.begin(), specials.end(), 0.25) -
                                                  specials.begin());
   ASSERT_LT(j, specials.size());
@@ -196,6 +201,147 @@ TEST(View, KeyImagesInEveryRepetitionAreSpecialTimes) {
       }
     }
     EXPECT_GE(images, 20u);
+  }
+}
+
+// The readout's samples carry the derivatives of the side they interpolate towards: after the
+// last key of a held channel the slope is 0 (hold), before it the curve's own slope.
+TEST(View, OneSidedSlopesAtTheLastKey) {
+  ChannelSpec spec = points_spec("c2", CurveType::c2_interpolating, {{0, 0}, {1, 1}, {2, 0.25}});
+  spec.pre = spec.post = Extrapolation::hold;
+  const Channel c = build(spec);
+  const nlohmann::json data = page_data(view_html(std::vector<Channel>{c}, options("c", 2)));
+  const nlohmann::json& ch = data["channels"][0];
+  const std::vector<double> specials =
+      (ch.contains("st") ? ch["st"] : data["specials"]).get<std::vector<double>>();
+  const std::size_t j =
+      static_cast<std::size_t>(std::find(specials.begin(), specials.end(), 2.0) - specials.begin());
+  ASSERT_LT(j, specials.size());
+  EXPECT_EQ(ch["sv"][j].get<double>(), 0.25);
+  EXPECT_EQ(ch["ss"][j].get<double>(), 0.0);
+  EXPECT_EQ(ch["sc"][j].get<double>(), 0.0);
+  // The left limit: the curve's slope from a finite difference of its values.
+  const double h = 1e-6, slope = (c.value(2.0) - c.value(2.0 - h)) / h;
+  ASSERT_GT(std::abs(slope), 0.1);
+  bool found = false;
+  for (const nlohmann::json& left : ch["left"]) {
+    if (left[0].get<std::size_t>() != j) continue;
+    found = true;
+    EXPECT_EQ(left[1].get<double>(), 0.25);
+    EXPECT_NEAR(left[2].get<double>(), slope, 1e-4 * std::abs(slope));
+  }
+  EXPECT_TRUE(found);
+}
+
+// The samples inside a divided interval are the evaluator's values at the times the page
+// computes for them: interval i of the table (grid and special times merged, a left limit
+// before its time's value) divided into n even parts at a + ((b − a) · m) / n.
+TEST(View, DividedIntervalsHoldTheEvaluatorsValues) {
+  const std::vector<Channel> channels = load("walk_cycle.json");
+  const nlohmann::json data = page_data(view_html(channels, options("walk", 1, true)));
+  const nlohmann::json& grid = data["grid"];
+  const double k0 = grid["k0"], k1 = grid["k1"], num = grid["num"], den = grid["den"];
+  std::size_t divided = 0;
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    SCOPED_TRACE(channels[i].name());
+    const nlohmann::json& c = data["channels"][i];
+    if (!c.contains("xn")) continue;
+    const std::vector<double> specials =
+        (c.contains("st") ? c["st"] : data["specials"]).get<std::vector<double>>();
+    std::vector<bool> sided(specials.size(), false);
+    for (const nlohmann::json& left : c["left"]) sided[left[0].get<std::size_t>()] = true;
+    std::vector<double> times;
+    double k = k0;
+    std::size_t j = 0;
+    while (k <= k1 || j < specials.size()) {
+      const double tg = k <= k1 ? (k * num) / den : INFINITY;
+      const double ts = j < specials.size() ? specials[j] : INFINITY;
+      if (ts <= tg) {
+        if (sided[j]) times.push_back(ts);
+        times.push_back(ts);
+        if (ts == tg) ++k;
+        ++j;
+      } else {
+        times.push_back(tg);
+        ++k;
+      }
+    }
+    const std::vector<double> xn = c["xn"].get<std::vector<double>>();
+    const nlohmann::json& xv = c["xv"];
+    std::size_t x = 0;
+    for (std::size_t q = 0; q + 1 < xn.size(); q += 2) {
+      const auto interval = static_cast<std::size_t>(xn[q]);
+      ASSERT_LT(interval + 1, times.size());
+      const double a = times[interval], b = times[interval + 1], n = xn[q + 1];
+      ASSERT_GE(n, 2.0);
+      for (double m = 1; m < n; ++m, ++x) {
+        const double t = a + ((b - a) * m) / n, want = channels[i].value(t);
+        ASSERT_LT(x, xv.size());
+        EXPECT_NEAR(xv[x].get<double>(), want, 1e-12 * std::max(1.0, std::abs(want))) << t;
+      }
+      ++divided;
+    }
+    EXPECT_EQ(x, xv.size());
+  }
+  EXPECT_GT(divided, 0u);
+}
+
+// Where a channel repeats its keyed range by whole periods (wrap, cycle, cycle-offset) the
+// page draws the repetitions itself from the keyed range's pieces: the data give the range
+// [a, a + L] and the value offset of the first repetition on each side; oscillate, hold and
+// linear come as pieces over the exported range.
+TEST(View, RepetitionsByWholePeriods) {
+  struct Case {
+    Extrapolation pre, post;
+    bool wrap;
+  };
+  for (const Case& m : {Case{Extrapolation::hold, Extrapolation::hold, true},
+                        Case{Extrapolation::hold, Extrapolation::cycle_offset, false},
+                        Case{Extrapolation::cycle, Extrapolation::linear, false},
+                        Case{Extrapolation::oscillate, Extrapolation::oscillate, false}}) {
+    SCOPED_TRACE(std::string(to_string(m.pre)) + " " + std::string(to_string(m.post)) +
+                 (m.wrap ? " wrap" : ""));
+    ChannelSpec spec = points_spec(CurveType::catmull_rom, {{0.2, 0}, {0.5, 2}, {0.9, 1.5}});
+    spec.pre = m.pre;
+    spec.post = m.post;
+    spec.wrap = m.wrap;
+    spec.period = 1.0;
+    const Channel c = build(spec);
+    const nlohmann::json ch =
+        page_data(view_html(std::vector<Channel>{c}, options("r", 1)))["channels"][0];
+    const auto by_shift = [&](Extrapolation e) {
+      return m.wrap || e == Extrapolation::cycle || e == Extrapolation::cycle_offset;
+    };
+    if (!by_shift(m.pre) && !by_shift(m.post)) {
+      EXPECT_TRUE(ch["rep"].is_null());
+      continue;
+    }
+    const nlohmann::json& rep = ch["rep"];
+    EXPECT_EQ(rep["a"].get<double>(), 0.2);
+    EXPECT_DOUBLE_EQ(rep["L"].get<double>(), m.wrap ? 1.0 : 0.7);
+    // cycle-offset: each repetition rises by θ(end) − θ(start) = 1.5.
+    const auto offset = [](Extrapolation e) {
+      return e == Extrapolation::cycle_offset ? 1.5 : 0.0;
+    };
+    for (const char* side : {"pre", "post"}) {
+      const Extrapolation e = std::string(side) == "pre" ? m.pre : m.post;
+      if (!by_shift(e)) {
+        EXPECT_TRUE(rep[side].is_null()) << side;
+      } else {
+        EXPECT_DOUBLE_EQ(rep[side].get<double>(), (std::string(side) == "pre" ? -1 : 1) * offset(e))
+            << side;
+      }
+    }
+    // The pieces on a side that repeats are those of the keyed range alone.
+    const double lo = by_shift(m.pre) ? c.start() : -INFINITY;
+    const double hi = by_shift(m.post) ? c.end() : INFINITY;
+    for (const nlohmann::json& p : ch["pieces"]) {
+      const std::vector<double> xy = (p.contains("c") ? p["c"] : p["p"]).get<std::vector<double>>();
+      for (std::size_t k = 0; k < xy.size(); k += 2) {
+        EXPECT_GE(xy[k], lo - 1e-12);
+        EXPECT_LE(xy[k], hi + 1e-12);
+      }
+    }
   }
 }
 

@@ -29,6 +29,7 @@
   var SNAP_PX = 6;           // the cursor snaps to a key time this close
   var MANY = 3;              // more visible channels than this: handles of the selected only
   var KEY_PX = 3;            // keys closer than this on average are not drawn (but the selected's)
+  var KEY_AREA = 64;         // nor when there are more than one per this many square pixels
   var CROWD = 64;            // more shown channels than this: the light drawing (drawCurve)
   var MAX_REPEATS = 400;     // repetitions drawn per channel and side at most
   var NARROW = 700;          // below this window width the channel list starts collapsed
@@ -188,7 +189,7 @@
   var state = { normalise: false, selected: -1, cursor: null, snapped: false, playing: false,
                 lastFrame: 0, playFrame: 0, playFrac: 0, drag: null, drawn: [],
                 range: { start: 0, end: lastFrameIndex }, side: null, layerKey: "",
-                draws: 0, layers: 0, drawMs: 0 };
+                frames: 0, layers: 0, drawMs: 0, labels: [] };
   var plotW = 1, plotH = 1, dpr = 1, cssW = 0, cssH = 0;
   var layer = document.createElement("canvas");
   var lctx = layer.getContext("2d");
@@ -238,6 +239,18 @@
     refreshList(); redraw();
   }
 
+  // Which rows are on screen (not scrolled out of the list, in an expanded group, the list
+  // open): only those have their values updated.
+  var rowObserver = window.IntersectionObserver ? new IntersectionObserver(function (entries) {
+    var any = false;
+    entries.forEach(function (e) {
+      var c = channels[Number(e.target.dataset.index)];
+      c.onscreen = e.isIntersecting;
+      any = any || c.onscreen;
+    });
+    if (any) updateRows();
+  }, { root: listEl }) : null;
+
   function channelRow(c) {
     var li = document.createElement("li");
     li.className = "channel";
@@ -280,6 +293,8 @@
     });
     c.li = li; c.box = box; c.valueEl = value; c.valueText = valueText; c.unitEl = unit;
     c.shownValue = null;
+    c.onscreen = !rowObserver;
+    if (rowObserver) rowObserver.observe(li);
     return li;
   }
 
@@ -607,7 +622,7 @@
     state.cursor = t;
     updateReadout();
   }
-  // Left/Right arrows: the cursor to the frame before or after the one it is on (or nearest).
+  // The Left and Right arrow keys: the cursor to the frame before or after the one it is on (or nearest).
   function stepFrame(d) {
     var f = state.cursor === null ? state.range.start : frameOf(state.cursor) + d;
     if (state.playing) {
@@ -647,9 +662,15 @@
       timeEl.textContent = "t = " + formatTime(t) + " s \u00b7 frame " + fr +
                            (state.snapped ? " (key)" : "");
     }
-    if (!sideOpen()) return;  // the list is not on screen: it catches up when it opens
+    updateRows();
+  }
+  // The values in the list, in the rows on screen: the list catches up when it opens, a row
+  // when it scrolls into view or its group expands.
+  function updateRows() {
+    var t = state.cursor;
+    if (!sideOpen()) return;
     channels.forEach(function (c) {
-      if (c.group && c.group.collapsed) return;
+      if (!c.onscreen || (c.group && c.group.collapsed)) return;
       var v = t === null || !c.visible || !c.listed ? null : valueAt(c, t);
       if (v === c.shownValue) return;
       c.shownValue = v;
@@ -780,7 +801,12 @@
     requestAnimationFrame(function () { redrawPending = false; drawFrame(); });
   }
 
+  // The canvas's size, measured again only after the ResizeObserver or the window say it
+  // may have changed (measuring forces a layout of the page, the list's included).
+  var sizeDirty = true;
   function resize() {
+    if (sizeDirty === false && (window.devicePixelRatio || 1) === dpr) return false;
+    if (sizeDirty) sizeDirty = false;
     var r = canvas.getBoundingClientRect(), ratio = window.devicePixelRatio || 1;
     if (r.width === cssW && r.height === cssH && ratio === dpr) return false;
     cssW = r.width; cssH = r.height; dpr = ratio;
@@ -945,9 +971,10 @@
   }
 
   // A label centred on x, moved inside [lo, hi] so that it is never cut off.
-  function labelAt(g, text, x, y, lo, hi) {
-    var w = g.measureText(text).width;
-    g.fillText(text, Math.max(lo + w / 2, Math.min(hi - w / 2, x)), y);
+  function labelAt(g, text, x, y, lo, hi, axis) {
+    var w = g.measureText(text).width, at = Math.max(lo + w / 2, Math.min(hi - w / 2, x));
+    g.fillText(text, at, y);
+    state.labels.push({ axis: axis, text: text, at: x, left: at - w / 2, right: at + w / 2 });
   }
 
   // The value axis's name: the selected channel's unit, else the unit the shown channels share;
@@ -993,11 +1020,12 @@
       g.beginPath();
       for (var x = a - plotH; x < b; x += 18) { g.moveTo(x, py1); g.lineTo(x + plotH, py0); }
       g.stroke();
-      if (b - a > 120) {
+      g.font = "12px system-ui, -apple-system, 'Segoe UI', 'DejaVu Sans', sans-serif";
+      var note = "not in this file (animcurve view --start/--end)";
+      if (b - a > g.measureText(note).width + 16) {
         g.fillStyle = "#8a9099";
-        g.font = "12px system-ui, -apple-system, 'Segoe UI', 'DejaVu Sans', sans-serif";
         g.textAlign = "center"; g.textBaseline = "middle";
-        g.fillText("not in this file (animcurve view --start/--end)", (a + b) / 2, py0 + plotH / 2);
+        g.fillText(note, (a + b) / 2, py0 + plotH / 2);
       }
       g.restore();
     });
@@ -1008,6 +1036,7 @@
     var tt = ticks(view.t0, view.t1, Math.max(2, plotW / 90));
     var vt = ticks(view.v0, view.v1, Math.max(2, plotH / 55));
     var ft = frameTicks(48);
+    state.labels = [];
     g.strokeStyle = "rgba(255, 255, 255, 0.07)";
     g.beginPath();
     tt.forEach(function (k) { var x = Math.round(X(k.v)) + 0.5; g.moveTo(x, py0); g.lineTo(x, py1); });
@@ -1041,9 +1070,9 @@
     g.textAlign = "center"; g.textBaseline = "top";
     ft.list.forEach(function (f) {
       var x = X(f / FPS);
-      if (x >= px0 - 1 && x <= px1 + 1) labelAt(g, String(f), x, 2, px0, W - 2);
+      if (x >= px0 - 1 && x <= px1 + 1) labelAt(g, String(f), x, 2, px0, W - 2, "frame");
     });
-    tt.forEach(function (k) { labelAt(g, k.label, X(k.v), py1 + 5, px0 - MARGIN.left / 2, W - 2); });
+    tt.forEach(function (k) { labelAt(g, k.label, X(k.v), py1 + 5, px0 - MARGIN.left / 2, W - 2, "time"); });
     g.textAlign = "right"; g.textBaseline = "middle";
     vt.forEach(function (k) { g.fillText(k.label, px0 - 6, Y(k.v)); });
     g.textAlign = "left"; g.textBaseline = "top";
@@ -1090,7 +1119,12 @@
     order.forEach(function (c) {
       if (c.handles.length && (list.length <= MANY || c === selected)) drawHandles(g, c);
     });
-    order.forEach(function (c) { drawKeys(g, c, c === selected, crowd); });
+    // Keys where they would cover the graph (more than one per KEY_AREA square pixels of it):
+    // the selected channel's only.
+    var keyCount = 0;
+    order.forEach(function (c) { keyCount += channelPaths(c).keys.length; });
+    var keysFit = keyCount * KEY_AREA <= plotW * plotH;
+    order.forEach(function (c) { if (keysFit || c === selected) drawKeys(g, c, c === selected, crowd); });
     state.drawn = drawn;
     g.restore();
     g.strokeStyle = "#454a53";
@@ -1146,7 +1180,7 @@
       }
       ctx.restore();
     }
-    state.draws++;
+    state.frames++;
     state.drawMs = performance.now() - started;
   }
   // The whole picture now (the hook's draw, and after data changes).
@@ -1156,8 +1190,9 @@
     drawFrame();
   }
 
-  if (window.ResizeObserver) new ResizeObserver(function () { drawFrame(); }).observe(canvas);
-  window.addEventListener("resize", function () { fitSide(); redraw(); });
+  if (window.ResizeObserver) new ResizeObserver(function () { sizeDirty = true; drawFrame(); }).observe(canvas);
+  else sizeDirty = null;  // no observer: measure on every frame
+  window.addEventListener("resize", function () { sizeDirty = true; fitSide(); redraw(); });
 
   // ---- A small hook for tests and scripts -------------------------------------------------
 
@@ -1196,8 +1231,12 @@
       var list = shown();
       return axisName(list, list.filter(function (c) { return c.index === state.selected; })[0] || null);
     },
+    // The labels along the time axis as last drawn ("time": seconds, "frame": the frame ruler):
+    // text, the time's x and the label's extent, in canvas pixels.
+    axisLabels: function () { return state.labels.slice(); },
+    canvasWidth: function () { return cssW; },
     // Drawing statistics: frames drawn, graph layers drawn, the last frame's time in ms.
-    stats: function () { return { draws: state.draws, layers: state.layers, drawMs: state.drawMs }; },
+    stats: function () { return { frames: state.frames, layers: state.layers, drawMs: state.drawMs }; },
     frameAll: frameAll,
     frameSelected: frameSelected,
     redraw: redraw,
