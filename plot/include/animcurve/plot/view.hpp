@@ -1,11 +1,15 @@
 // The interactive view: one self-contained HTML page (data, script and style inline, no
-// network access) showing every channel overlaid in a graph editor — show/hide, filter,
-// normalise, zoom and pan, a time cursor reading out θ, and a play head over [0, L].
+// network access) showing every channel overlaid in a graph editor — a channel list grouped
+// by node (show/hide, solo, filter), normalise, zoom and pan, a time cursor reading out θ,
+// and a play head stepping whole frames over a play range.
 //
 // The curves are drawn from curve_pieces (animcurve/plot/pieces.hpp): cubic pieces as cubic
-// Bézier path commands with the channel's own control points, other pieces as polylines. The
-// values read out come from the exact double evaluator (Channel::evaluate) sampled at every key
-// time and on a fine grid, written by format_number, so the page's value at a key is the key's.
+// Bézier path commands with the channel's own control points, other pieces as polylines;
+// repetitions by whole periods (wrap, cycle, cycle-offset) are the keyed range's pieces moved
+// as Channel::repetition moves them. The values read out come from the exact double evaluator
+// (Channel::evaluate) sampled at every key time and on a fine grid, written by format_number,
+// so the page's value at a key is the key's; between samples the page interpolates within
+// 1e-9 of the channel's value range (docs/architecture.md, "The view page").
 #pragma once
 
 #include <optional>
@@ -42,7 +46,7 @@ std::string view_html(std::span<const Channel> channels, const ViewOptions& opti
 // and values are computed over [r0, r1] (half a frame more on either side), the shared grid of
 // exact samples t_k = (k · grid_num) / grid_den for grid_k0 ≤ k ≤ grid_k1 (none when
 // grid_k1 < grid_k0), and the special times (0, L and every key time in [r0, r1]) where every
-// channel's exact value is given.
+// channel's exact value is given (view_data_json gives a channel with few keys its own).
 struct ViewFrame {
   double f0 = 0, f1 = 1, r0 = 0, r1 = 1;
   double grid_k0 = 0, grid_k1 = -1, grid_num = 1, grid_den = 1;
