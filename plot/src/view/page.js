@@ -835,18 +835,15 @@
   }
 
   // The repetitions k != 0 of a channel's keyed range that the view shows, on the sides it
-  // repeats by whole periods, at most MAX_REPEATS per side (the nearest to its keyed range).
+  // repeats by whole periods, at most MAX_REPEATS per side (those nearest the keyed range).
   function visibleRepeats(c) {
     var r = c.rep, out = [];
     if (!r || !(r.L > 0)) return out;
     var k0 = Math.floor((view.t0 - r.a) / r.L), k1 = Math.floor((view.t1 - r.a) / r.L);
-    if (r.pre !== null) {
-      for (var k = Math.min(-1, k1); k >= Math.max(k0, -MAX_REPEATS) && out.length < MAX_REPEATS; k--) out.push(k);
-    }
-    var before = out.length;
-    if (r.post !== null) {
-      for (var q = Math.max(1, k0); q <= Math.min(k1, MAX_REPEATS) && out.length - before < MAX_REPEATS; q++) out.push(q);
-    }
+    if (!isFinite(k0) || !isFinite(k1)) return out;
+    var k, hi = Math.min(-1, k1), lo = Math.max(1, k0);
+    if (r.pre !== null) for (k = hi; k >= Math.max(k0, hi - MAX_REPEATS + 1); k--) out.push(k);
+    if (r.post !== null) for (k = lo; k <= Math.min(k1, lo + MAX_REPEATS - 1); k++) out.push(k);
     return out;
   }
 
