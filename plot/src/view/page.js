@@ -787,9 +787,11 @@
   }
 
   var redrawPending = false;
-  // The whole picture again (the view, the channels or their data changed).
+  // The whole picture again (the view, the channels or their data changed): the channels'
+  // paths are built again too, so that a change to a channel's pieces shows.
   function redraw() {
     state.layerKey = "";
+    channels.forEach(function (c) { c.pathKey = ""; });
     if (redrawPending) return;
     redrawPending = true;
     requestAnimationFrame(function () { redrawPending = false; drawFrame(); });
