@@ -191,7 +191,6 @@ int run(int argc, char** argv) {
       "  animcurve check samples/walk_cycle.json --loop\n"
       "  animcurve plot samples/curve_gallery.json -o gallery.svg\n"
       "  animcurve view samples/walk_cycle.json -o walk_cycle.html\n"
-      "  animcurve edit samples/walk_cycle.json\n"
       "  animcurve export samples/robot_arm.glb -o robot_arm.gltf\n"
       "  animcurve bake samples/walk_cycle.json -o walk_cycle.acb\n"
       "Run 'animcurve SUBCOMMAND --help' for the options of each.");

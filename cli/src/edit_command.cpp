@@ -112,6 +112,12 @@ int run_edit(const EditCommandOptions& o) {
     print_error("--port " + std::to_string(o.port) + " is not a port (0 to 65535; 0: a free one)");
     return kExitInvalid;
   }
+  if (o.host == "0.0.0.0" || o.host == "::" || o.host.empty()) {
+    print_error("--host " + (o.host.empty() ? std::string("\"\"") : o.host) +
+                " is every address: give the one address the editor is reached at (requests "
+                "must name it as their Host)");
+    return kExitInvalid;
+  }
   if (o.save_as && (o.save_as->empty() || *o.save_as == "-")) {
     print_error("--save-as needs a file name");
     return kExitInvalid;

@@ -465,6 +465,9 @@ TEST(EditServer, BadCommandLinesAreUsageErrors) {
   const CliRun port = run_cli({"edit", copy_sample(dir, "walk_cycle.json"), "--port", "70000", "--no-browser"});
   EXPECT_EQ(port.exit, 2);
   EXPECT_NE(port.err.find("--port"), std::string::npos) << port.err;
+  const CliRun wildcard = run_cli({"edit", dir / "walk_cycle.json", "--host", "0.0.0.0", "--no-browser"});
+  EXPECT_EQ(wildcard.exit, 2);
+  EXPECT_NE(wildcard.err.find("one address"), std::string::npos) << wildcard.err;
   const CliRun missing = run_cli({"edit", dir / "nothing.glb", "--animation", "walk", "--no-browser"});
   EXPECT_EQ(missing.exit, 2);
   const CliRun bad = run_cli({"edit", kData + "../bad/bezier_unsorted_keys.json", "--no-browser"});

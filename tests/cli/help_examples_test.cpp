@@ -50,6 +50,8 @@ std::vector<Example> examples_in(const std::string& help_name, const std::string
   return found;
 }
 
+// Every help but edit's, whose examples start a server that runs until it is stopped (the
+// editor's tests run it: edit_server_test.cpp, tests/browser/edit_test.mjs).
 std::vector<Example> all_examples() {
   std::vector<Example> all;
   const std::vector<std::vector<std::string>> helps = {
