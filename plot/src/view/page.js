@@ -3,7 +3,17 @@
 (function () {
   "use strict";
 
-  var D = JSON.parse(document.getElementById("animcurve-data").textContent);
+  // ---- Editor hook: start-up ----------------------------------------------------------------
+  // The view starts at once from the embedded data; the editor's page embeds {"editor": true}
+  // and its script (edit.js) calls window.animcurvePage.start(DATA) with the data it fetched,
+  // which returns the page's internal object (see "Editor hook: the internal object").
+  var embedded = JSON.parse(document.getElementById("animcurve-data").textContent);
+  window.animcurvePage = { start: start };
+  if (!embedded.editor) start(embedded);
+
+  // The whole page, started from the data object D (the body is not indented).
+  function start(D) {
+  // ---- End of the editor hook ---------------------------------------------------------------
   var L = D.duration;
   var canvas = document.getElementById("graph");
   var ctx = canvas.getContext("2d");
@@ -89,7 +99,8 @@
            (s3 - s2) * h * sb;
   }
 
-  var channels = D.channels.map(function (c, i) {
+  // (Editor hook: a named function, so that the editor's new entries are prepared alike.)
+  function prepareChannel(c, i) {
     c.index = i;
     c.colour = colour(i, D.channels.length);
     c.keyPts = pairs(c.keys);
@@ -109,7 +120,8 @@
     c.normMid = (lo + hi) / 2;
     c.normHalf = hi > lo ? (hi - lo) / 2 : 0;
     return c;
-  });
+  }
+  var channels = D.channels.map(prepareChannel);
 
   // ---- State ------------------------------------------------------------------------------
 
@@ -130,7 +142,8 @@
 
   // ---- The channel list -------------------------------------------------------------------
 
-  channels.forEach(function (c) {
+  // (Editor hook: a named function, so that the editor's new entries get their rows alike.)
+  function makeRow(c) {
     var li = document.createElement("li");
     li.dataset.index = c.index;
     var box = document.createElement("input");
@@ -166,7 +179,8 @@
     });
     c.li = li; c.box = box; c.valueEl = value;
     listEl.appendChild(li);
-  });
+  }
+  channels.forEach(makeRow);
 
   function refreshList() {
     var words = filterEl.value.trim().toLowerCase().split(/\s+/).filter(Boolean);
@@ -287,6 +301,12 @@
   canvas.addEventListener("pointerdown", function (e) {
     if (e.button !== 0 && e.button !== 1) return;
     var p = local(e);
+    if (hooks.pointerdown && hooks.pointerdown(e, p)) {  // editor hook: the editor's drag
+      canvas.setPointerCapture(e.pointerId);
+      canvas.focus();
+      e.preventDefault();
+      return;
+    }
     state.drag = { x: p.x, y: p.y, t0: view.t0, t1: view.t1, v0: view.v0, v1: view.v1, moved: false };
     canvas.setPointerCapture(e.pointerId);
     canvas.focus();
@@ -294,6 +314,7 @@
   });
   canvas.addEventListener("pointermove", function (e) {
     var p = local(e);
+    if (hooks.pointermove && hooks.pointermove(e, p)) { moveCursorTo(p.x); redraw(); return; }  // editor hook
     var d = state.drag;
     if (d) {
       var dx = p.x - d.x, dy = p.y - d.y;
@@ -307,6 +328,10 @@
     redraw();
   });
   function endDrag(e) {
+    if (hooks.pointerup && hooks.pointerup(e, local(e))) {  // editor hook: the editor's drag ended
+      if (canvas.hasPointerCapture(e.pointerId)) canvas.releasePointerCapture(e.pointerId);
+      return;
+    }
     if (!state.drag) return;
     state.drag = null;
     canvas.classList.remove("dragging");
@@ -316,6 +341,7 @@
   canvas.addEventListener("pointercancel", endDrag);
   canvas.addEventListener("dblclick", frameAll);
   document.addEventListener("keydown", function (e) {
+    if (hooks.keydown && hooks.keydown(e)) return;  // editor hook: the editor's keys
     if (e.target === filterEl) return;
     if (e.key === "Home") { frameAll(); e.preventDefault(); }
     if (e.key === " ") { togglePlay(); e.preventDefault(); }
@@ -498,7 +524,7 @@
       });
       if (!any) return;
       ctx.strokeStyle = c.colour;
-      ctx.globalAlpha = outside ? 0.75 : 1;
+      ctx.globalAlpha = (outside ? 0.75 : 1) * (c.dim ? 0.35 : 1);  // c.dim: editor hook
       ctx.lineWidth = selected ? 2.6 : 1.6;
       ctx.setLineDash(outside ? [6, 4] : []);
       ctx.stroke();
@@ -666,6 +692,7 @@
         ctx.beginPath(); ctx.arc(cx, Y(norm(c, v)), 3, 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
       });
     }
+    if (hooks.overlay) hooks.overlay(ctx);  // editor hook: the editor's drawing, in the plot
     ctx.restore();
     ctx.strokeStyle = "#454a53";
     ctx.lineWidth = 1;
@@ -699,8 +726,69 @@
     draw: draw
   };
 
+  // ---- Editor hook: the internal object ----------------------------------------------------
+  // What the editor (edit.js) uses: the entries, the view transform, drawing, and hooks it sets:
+  // overlay(ctx) at the end of draw(); pointerdown/pointermove/pointerup(e, p) and keydown(e)
+  // returning true to claim the event before the view's pan and keys.
+  var hooks = {};
+  var internal = {
+    hooks: hooks,
+    data: D,
+    canvas: canvas,
+    channels: function () { return channels; },
+    X: X, Y: Y, timeAt: timeAt, valueAtY: valueAtY, norm: norm,
+    unnorm: function (c, v) {
+      if (!state.normalise) return v;
+      return c.normHalf > 0 ? v * c.normHalf + c.normMid : v + c.normMid;
+    },
+    plot: function () { return { left: MARGIN.left, top: MARGIN.top, width: plotW, height: plotH }; },
+    local: local,
+    shown: shown,
+    redraw: redraw,
+    draw: draw,
+    frameAll: frameAll,
+    selected: function () { return state.selected; },
+    select: function (i) { state.selected = i; refreshList(); redraw(); },
+    cursor: function () { return state.cursor; },
+    setCursor: function (t) { state.snapped = false; setCursor(t); redraw(); },
+    togglePlay: togglePlay,
+    // The scene's header changed: duration, fps, loop, title.
+    setHeader: function (h) {
+      D.duration = L = h.duration; D.fps = h.fps; D.loop = h.loop; D.title = h.title;
+      redraw();
+    },
+    // The entries, in order: the entries kept (the same objects) keep their rows and tables;
+    // the others are prepared and get rows; previous[i] (or null) is the entry list[i]
+    // replaces, whose shown/hidden state it takes over.
+    setChannels: function (list, previous) {
+      D.channels = list;
+      list.forEach(function (c, i) {
+        if (c.li) {
+          c.index = i;
+          c.colour = colour(i, list.length);
+          c.li.dataset.index = i;
+          c.li.querySelector(".swatch").style.background = c.colour;
+        } else {
+          prepareChannel(c, i);
+          if (previous && previous[i]) c.visible = previous[i].visible;
+          makeRow(c);
+        }
+      });
+      channels.forEach(function (c) { if (list.indexOf(c) < 0 && c.li.parentNode) listEl.removeChild(c.li); });
+      channels = list;
+      list.forEach(function (c) { listEl.appendChild(c.li); });
+      if (state.selected >= list.length) state.selected = -1;
+      refreshList();
+      updateReadout();
+      redraw();
+    }
+  };
+
   refreshList();
   resize();
   frameAll();
   draw();
+  return internal;
+  }
+  // ---- End of the editor hook ---------------------------------------------------------------
 })();
