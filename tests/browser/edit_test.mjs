@@ -379,7 +379,34 @@ try {
     await idle(page);
     ch = await channelOf(page, name);
     check(ch.keys[3].interp === "quad", "the side panel sets the interpolation", ch.keys[3].interp);
-    const edits = 6;
+    // Channels and the scene: add, duplicate, rename; the duration.
+    await page.type("#edit-panel input[name=new-name]", "added.channel");
+    await page.click("#edit-add");
+    await idle(page);
+    let names = (await ed(page, () => window.animcurveEditor.document())).channels.map((c) => c.name);
+    const added = await channelOf(page, "added.channel");
+    check(names.length === 7 && names[6] === "added.channel" && added.keys.length === 2,
+          "Add: a new key-form channel with two keys at the end", names.join(","));
+    check((await ed(page, () => window.animcurveEditor.selection())).name === "added.channel", "the new channel is selected");
+    await page.click("#edit-duplicate");
+    await idle(page);
+    names = (await ed(page, () => window.animcurveEditor.document())).channels.map((c) => c.name);
+    check(names.length === 8 && names[7] === "added.channel.copy", "Duplicate: a copy after it", names.join(","));
+    await page.click("#edit-panel input[name=channel-name]", { clickCount: 3 });
+    await page.keyboard.type("renamed.copy");
+    await page.keyboard.press("Tab");
+    await idle(page);
+    names = (await ed(page, () => window.animcurveEditor.document())).channels.map((c) => c.name);
+    check(names[7] === "renamed.copy", "rename in the side panel", names.join(","));
+    check((await page.$$("#channels li")).length === 8 &&
+          (await page.$eval("#channels li:nth-child(8) .name", (e) => e.textContent)) === "renamed.copy",
+          "the channel list shows the new channels");
+    await page.click("#edit-panel input[name=scene-duration]", { clickCount: 3 });
+    await page.keyboard.type("5");
+    await page.keyboard.press("Tab");
+    await idle(page);
+    check((await ed(page, () => window.animcurveEditor.document())).header.duration === 5, "the scene's duration");
+    const edits = 10;
     const rev1 = await ed(page, () => window.animcurveEditor.revision());
     check(rev1 > rev0, "every edit has a new revision", `${rev0} -> ${rev1}`);
     await page.click("#graph", { offset: { x: 5, y: 5 } });  // the focus back to the graph
@@ -388,7 +415,10 @@ try {
     const orig = JSON.parse(originalText);
     const sameKeys = JSON.stringify(back.map((c) => c.keys.map((k) => [k.t, k.v, k.interp || "bezier"]))) ===
                      JSON.stringify(orig.channels.map((c) => c.keys.map((k) => [k.t, k.v, k.interp || "bezier"])));
-    check(sameKeys, `${edits} undos give back the original keys`);
+    check(sameKeys && back.length === orig.channels.length, `${edits} undos give back the original channels and keys`);
+    check((await ed(page, () => window.animcurveEditor.document())).header.duration === orig.duration,
+          "and the original duration");
+    check((await page.$$("#channels li")).length === orig.channels.length, "and the original channel list");
     check(!(await ed(page, () => window.animcurveEditor.unsaved())), "undone to the saved state: no unsaved mark");
     // Redo and undo once more: the same state again.
     await undoKey(page, true);
@@ -523,7 +553,7 @@ try {
     check(ok.status === 200, "GET /api/scene with the token: 200", ok.status);
     const none = await request(server, "GET", "/api/scene", {});
     check(none.status === 403, "the API without the token: 403", none.status);
-    const wrong = await request(server, "GET", "/api/scene", { "X-Animcurve-Token": "0" + server.token.slice(1) });
+    const wrong = await request(server, "GET", "/api/scene", { "X-Animcurve-Token": (server.token[0] === "0" ? "1" : "0") + server.token.slice(1) });
     check(wrong.status === 403, "the API with a wrong token: 403", wrong.status);
     const evil = await request(server, "POST", "/api/values",
                                { "X-Animcurve-Token": server.token, Origin: "http://evil.example",
@@ -564,8 +594,69 @@ try {
     const doc = await ed(page, () => window.animcurveEditor.document());
     check(doc.header.duration === 5 && !(await ed(page, () => window.animcurveEditor.unsaved())),
           "Reload reads the file again (duration 5, nothing unsaved)", JSON.stringify(doc.header));
+    // Two tabs: an edit in one makes the other's next edit a conflict, and Reload resolves it.
+    // (A background tab gets no animation frames: the tab in use is brought to the front.)
+    const other = await open(server);
+    await page.bringToFront();
+    await selectChannel(page, name);
+    const q = await pointXY(page, name, 3);
+    await drag(page, q, { x: q.x, y: q.y + 20 }, 4);
+    const mine = JSON.stringify((await ed(page, () => window.animcurveEditor.document())).channels);
+    await other.bringToFront();
+    await selectChannel(other, name);
+    const q2 = await pointXY(other, name, 5);
+    await drag(other, q2, { x: q2.x, y: q2.y - 20 }, 4);
+    const conflict = await other.$eval(".edit-dialog", (e) => e.textContent).catch(() => "");
+    check(/another tab/.test(conflict) && /Reload/.test(conflict), "an edit in a second tab after the first's: the conflict dialog",
+          conflict);
+    await other.click(".edit-dialog button:first-of-type");
+    await sleep(50);
+    await idle(other);
+    check(JSON.stringify((await ed(other, () => window.animcurveEditor.document())).channels) === mine,
+          "Reload in the second tab shows the first tab's edit");
+    await other.close();
     await page.close();
     check(await stop(server) === 0, "the server stops on SIGTERM with exit status 0");
+  }
+
+  // ---- 6. A track's component, and a file that saves only with --save-as --------------------
+  {
+    const file = copy("tracks.json", "tracks.json");
+    const original = read(file);
+    const server = await serve(file);
+    const page = await open(server);
+    const name = "hips.translate.y";
+    await selectChannel(page, name);
+    const from = await pointXY(page, name, 1);
+    const range = await ed(page, () => window.animcurveView.visibleRange());
+    const rect = await ed(page, () => window.animcurveView.plotRect());
+    await drag(page, from, { x: from.x, y: from.y - 20 }, 5);
+    await save(page);
+    const key = read(file).channels[0].keys[1], was = original.channels[0].keys[1];
+    const wantV = was.v[1] + 20 / rect.height * (range.v1 - range.v0);
+    check(key.t === was.t && key.v[0] === was.v[0] && key.v[2] === was.v[2] &&
+          Math.abs(key.v[1] - wantV) <= 1e-12 * Math.max(1, Math.abs(wantV)),
+          "dragging a vec3 track's y key moves that component only", JSON.stringify(key.v));
+    const t = 0.8, got = await readoutAt(page, t, name);
+    const want = JSON.parse(execFileSync(cli, ["eval", file, "--times", String(t), "--format", "json"], { encoding: "utf8" }))
+      .channels.find((c) => c.name === "hips.translate").values[0][1];
+    check(got === want, "the readout of the component is animcurve eval's", `${got} vs ${want}`);
+    await page.close();
+    await stop(server);
+
+    const glb = copy("robot_arm.glb", "robot_arm.glb");
+    fs.copyFileSync(path.join(source, "samples/robot_arm.bin"), path.join(work, "robot_arm.bin"));
+    const bytes = fs.readFileSync(glb);
+    const gserver = await serve(glb);
+    const gpage = await open(gserver);
+    const note = await gpage.$eval("#edit-note", (e) => (e.hidden ? "" : e.textContent));
+    check(/save-as/.test(note), "a glTF file: the header shows the server's note", note);
+    await save(gpage);
+    const msg = await ed(gpage, () => window.animcurveEditor.message());
+    check(/save-as/.test(msg), "Save shows the note and writes nothing", msg);
+    check(fs.readFileSync(glb).equals(bytes), "the glTF file is untouched");
+    await gpage.close();
+    await stop(gserver);
   }
 
   // ---- Figures: a 200-channel scene, a 50-key channel ------------------------------------

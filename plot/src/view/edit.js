@@ -58,7 +58,7 @@
   var editing = false;         // an edit request is in flight
   var values = { t: null, ids: [], values: [], asked: null, busy: false };
   var drawnPoints = {};
-  var stats = { edits: [], draws: 0 };
+  var stats = { edits: [], apply: [], draws: 0 };
   var ui = {};
 
   function clone(x) { return JSON.parse(JSON.stringify(x)); }
@@ -153,11 +153,13 @@
     api("POST", "/api/edit", { revision: doc.revision, ops: item.ops }).then(function (r) {
       editing = false;
       if (r.status === 200) {
+        var received = performance.now();
         applyResult(r.body);
         stats.edits.push(performance.now() - sent);
+        stats.apply.push(performance.now() - received);
         if (undo) pushHistory({ undo: undo, redo: item.ops, label: item.label });
         if (!drag) clearMessage();
-        askValues(true);
+        askValues(true);  // (while dragging: once the drag ends)
       } else {
         showError(r);
         if (r.status === 409) offerReload(r.body.error || "the scene was changed by another tab");
@@ -289,7 +291,10 @@
     updateUnsaved();
     ui.note.textContent = doc.note || "";
     ui.note.hidden = !doc.note;
-    ui.file.textContent = doc.file;
+    var title = document.getElementById("title");
+    title.textContent = String(doc.file).split("/").pop();
+    title.title = doc.file + (doc.header.name ? " \u2013 " + doc.header.name : "");
+    document.title = title.textContent + " - animcurve edit";
     refreshPanel();
     askValues(true);
   }
@@ -647,6 +652,7 @@
       return true;
     }
     if (d.kind === "points" || d.kind === "handle") finishDrag(d);
+    askValues(true);
     return true;
   }
   function cancelDrag() {
@@ -936,7 +942,7 @@
     if (!P) return;
     if (force) values.stale = true;
     var t = P.cursor();
-    if (values.busy) return;
+    if (values.busy || (drag && drag.kind !== "none")) return;
     if (t === null) { values.t = null; values.stale = false; return; }
     if (t === values.t && !values.stale) return;
     values.busy = true;
@@ -1006,8 +1012,22 @@
       });
     });
   }
+  // Another tab changed the server's document: the page takes it as the server has it (the
+  // other tab's edits are not saved yet, so the page counts them as unsaved).
   function offerReload(text) {
-    dialog(text, [["Reload", reload], ["Cancel", closeDialog]]);
+    dialog(text, [["Reload", resync], ["Cancel", closeDialog]]);
+  }
+  function resync() {
+    closeDialog();
+    return whenIdle().then(function () {
+      return api("GET", "/api/scene").then(function (r) {
+        if (r.status !== 200) { showError(r); return; }
+        loadScene(r.body);
+        history.saved = -1;
+        updateUnsaved();
+        message("the scene as the other tab left it (not saved)");
+      });
+    });
   }
 
   // ---- Messages, menus, dialogs, help -----------------------------------------------------
@@ -1172,18 +1192,19 @@
   }
   function setValue(input, v) { if (document.activeElement !== input) input.value = v === undefined || v === null ? "" : String(v); }
 
-  // The key side's tangent editor: a rule, or "explicit" with slope and width.
+  // The key side's tangent editor: a rule, or "explicit" with slope and width (a row of the
+  // grid `parent`).
   function tangentRow(parent, side) {
-    var box = el("div", "tangent");
     var rule = selectInput(side + "-rule", RULES.concat(["explicit"]), function () { applyTangent(side); });
     var slope = textInput(side + "-slope", function () { applyTangent(side); });
     var width = textInput(side + "-width", function () { applyTangent(side); });
-    slope.placeholder = "slope";
-    width.placeholder = "width";
-    field(box, side, rule);
-    field(box, "slope", slope, "d\u03b8/dt per second");
-    field(box, "width", width, "the handle's length in seconds (empty: a third of the interval)");
-    parent.appendChild(box);
+    rule.title = "The " + side + " side's tangent: a rule, or explicit (slope and width)";
+    slope.title = "d\u03b8/dt per second (explicit tangents)";
+    width.title = "the handle's length in seconds (empty: a third of the interval)";
+    parent.appendChild(el("span", "label", side));
+    parent.appendChild(rule);
+    parent.appendChild(slope);
+    parent.appendChild(width);
     return { rule: rule, slope: slope, width: width };
   }
   function applyTangent(side) {
@@ -1237,8 +1258,11 @@
     ui.key.interp = field(grid2, "interp", selectInput("key-interp", INTERPS, setInterp));
     ui.key.ease = field(grid2, "ease", selectInput("key-ease", EASES, setEase));
     keyBox.appendChild(grid2);
-    ui.key["in"] = tangentRow(keyBox, "in");
-    ui.key.out = tangentRow(keyBox, "out");
+    var tangents = el("div", "tangents");
+    ["", "tangent", "slope", "width"].forEach(function (h) { tangents.appendChild(el("span", "head", h)); });
+    ui.key["in"] = tangentRow(tangents, "in");
+    ui.key.out = tangentRow(tangents, "out");
+    keyBox.appendChild(tangents);
     panel.appendChild(keyBox);
 
     // The selected point of a curve channel.
@@ -1296,9 +1320,10 @@
     }));
     chBox.appendChild(cg);
     var buttons = el("div", "buttons");
-    [["Duplicate", duplicateChannel], ["Delete channel", deleteChannel]].forEach(function (b) {
+    [["Duplicate", duplicateChannel, "edit-duplicate"], ["Delete channel", deleteChannel, "edit-delete-channel"]].forEach(function (b) {
       var x = el("button", "", b[0]);
       x.type = "button";
+      x.id = b[2];
       x.addEventListener("click", b[1]);
       buttons.appendChild(x);
     });
@@ -1446,9 +1471,6 @@
     group.appendChild(ui.unsaved);
     button("help-button", "?", "Keyboard map (?)", function () { toggleHelp(); });
     bar.insertBefore(group, before);
-    ui.file = el("span", "edit-file");
-    ui.file.id = "edit-file";
-    bar.insertBefore(ui.file, group);
     ui.note = el("span", "edit-note");
     ui.note.id = "edit-note";
     ui.note.hidden = true;
@@ -1497,8 +1519,6 @@
       e.returnValue = "";
       return "";
     });
-    document.title = (doc.file || "scene") + " - animcurve edit";
-    document.getElementById("title").textContent = doc.header.name || doc.file;
   }
 
   // ---- The test hook ----------------------------------------------------------------------
@@ -1527,7 +1547,7 @@
     },
     // The round trip of each edit so far (ms, request to applied response) and the number of
     // drawings.
-    stats: function () { return { edits: stats.edits.slice(), draws: stats.draws }; },
+    stats: function () { return { edits: stats.edits.slice(), apply: stats.apply.slice(), draws: stats.draws }; },
     message: function () { return ui.message.hidden ? "" : ui.message.textContent; }
   };
 

@@ -762,21 +762,23 @@
     // replaces, whose shown/hidden state it takes over.
     setChannels: function (list, previous) {
       D.channels = list;
+      var kept = new Set(list);
+      channels.forEach(function (c) { if (!kept.has(c) && c.li.parentNode) listEl.removeChild(c.li); });
       list.forEach(function (c, i) {
         if (c.li) {
           c.index = i;
-          c.colour = colour(i, list.length);
-          c.li.dataset.index = i;
-          c.li.querySelector(".swatch").style.background = c.colour;
+          var col = colour(i, list.length);
+          if (col !== c.colour) { c.colour = col; c.li.querySelector(".swatch").style.background = col; }
+          if (c.li.dataset.index !== String(i)) c.li.dataset.index = i;
         } else {
           prepareChannel(c, i);
           if (previous && previous[i]) c.visible = previous[i].visible;
           makeRow(c);
         }
+        // The rows in the list's order, moving only those out of place.
+        if (listEl.children[i] !== c.li) listEl.insertBefore(c.li, listEl.children[i] || null);
       });
-      channels.forEach(function (c) { if (list.indexOf(c) < 0 && c.li.parentNode) listEl.removeChild(c.li); });
       channels = list;
-      list.forEach(function (c) { listEl.appendChild(c.li); });
       if (state.selected >= list.length) state.selected = -1;
       refreshList();
       updateReadout();
