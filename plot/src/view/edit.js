@@ -775,8 +775,17 @@
   // The selected keys of key-form channels changed by f(key, channel, index, components,
   // object id); keys whose typed times pass a neighbour are then put in time order (the
   // selection follows them).
-  function editKeys(label, f) {
+  function editKeys(label, f, only) {
     var groups = selectionByObject().filter(function (g) { return isKeyForm(g.object.channel); });
+    if (only) {
+      // One key: the one the side panel shows.
+      groups = groups.filter(function (g) { return String(g.object.id) === objectIdOf(only.id); });
+      groups.forEach(function (g) {
+        var keys = {};
+        keys[only.index] = g.keys[only.index] || [componentOf(only.id)];
+        g.keys = keys;
+      });
+    }
     if (!groups.length) { message("select keys of a key-form channel first"); return Promise.resolve({ ok: false }); }
     var orders = [];
     var ops = groups.map(function (g) {
@@ -1149,7 +1158,7 @@
     }
     if (ctrl || drag) return false;
     var handled = true;
-    if (key === "Delete" || lower === "x") deleteSelected();
+    if (key === "Delete" || key === "Backspace" || lower === "x") deleteSelected();
     else if (lower === "i") insertKey();
     else if (lower === "t") interpMenu();
     else if (lower === "v") tangentMenu();
@@ -1234,8 +1243,11 @@
     var keyBox = el("section", "edit-section");
     keyBox.appendChild(el("h3", "", "Key"));
     ui.key = { box: keyBox };
+    // Typed numbers change the key the panel shows (the first selected one).
     var keyNum = function (member) {
       return function (text) {
+        var c = selectedEntry(), first = c ? selectedIndices(c.id)[0] : undefined;
+        if (first === undefined) return;
         editKeys(member, function (key, ch, k, comps) {
           var x = typed(text);
           if (member === "v_in" && String(text).trim() === "") { delete key.v_in; return; }
@@ -1246,7 +1258,7 @@
           } else {
             key[member] = x;
           }
-        }).then(function (r) { if (!r.ok) refreshPanel(); });
+        }, { id: c.id, index: first }).then(function (r) { if (!r.ok) refreshPanel(); });
       };
     };
     var grid = el("div", "grid");
