@@ -1468,6 +1468,8 @@
     function button(id, label, title, f) {
       var b = el("button", "", label);
       b.type = "button"; b.id = id; b.title = title;
+      // The focus stays where it was (the graph's keys, Space to play, keep working).
+      b.addEventListener("mousedown", function (e) { e.preventDefault(); });
       b.addEventListener("click", f);
       group.appendChild(b);
       return b;
