@@ -415,12 +415,17 @@ try {
     check((await page.$$("#channels li")).length === 8 &&
           (await page.$eval("#channels li:nth-child(8) .name", (e) => e.textContent)) === "renamed.copy",
           "the channel list shows the new channels");
+    await page.click("#edit-delete-channel");
+    await idle(page);
+    names = (await ed(page, () => window.animcurveEditor.document())).channels.map((c) => c.name);
+    check(names.length === 7 && !names.includes("renamed.copy") && (await page.$$("#channels li")).length === 7,
+          "Delete channel removes it from the scene and the list", names.join(","));
     await page.click("#edit-panel input[name=scene-duration]", { clickCount: 3 });
     await page.keyboard.type("5");
     await page.keyboard.press("Tab");
     await idle(page);
     check((await ed(page, () => window.animcurveEditor.document())).header.duration === 5, "the scene's duration");
-    const edits = 10;
+    const edits = 11;
     const rev1 = await ed(page, () => window.animcurveEditor.revision());
     check(rev1 > rev0, "every edit has a new revision", `${rev0} -> ${rev1}`);
     await page.click("#graph", { offset: { x: 5, y: 5 } });  // the focus back to the graph

@@ -371,7 +371,7 @@
       for (var k = 0; 2 * k + 1 < c.points.length; k++) {
         var q = pointXY(c, k), d = Math.max(Math.abs(q[0] - p.x), Math.abs(q[1] - p.y));
         // The selected channel's points come first at equal distance.
-        if (d < bestD || (d === bestD && c.id === sel.channel)) { bestD = d; best = { entry: c, index: k }; }
+        if (d < bestD || (d === bestD && c.id === sel.channel)) { bestD = d; best = { entry: c, index: k, distance: d }; }
       }
     });
     return best;
@@ -392,7 +392,7 @@
             var key = keyOfSegment(o.channel, h[k], h[k + 6], s[1]);
             if (key < 0) return;
             bestD = d;
-            best = { entry: c, key: key, side: s[1], anchor: [h[k + s[2]], h[k + s[2] + 1]], segment: k };
+            best = { entry: c, key: key, side: s[1], anchor: [h[k + s[2]], h[k + s[2] + 1]], segment: k, distance: d };
           }
         });
       }
@@ -459,13 +459,15 @@
     if (p.x < plot.left || p.x > plot.left + plot.width || p.y < plot.top || p.y > plot.top + plot.height) return false;
     var boxing = e.ctrlKey || e.metaKey || flags.boxMode;
     var h = boxing ? null : handleAt(p);
+    var hit = boxing ? null : pointAt(p);
+    // A key over its own handle (a zero width) is the key.
+    if (h && hit && hit.distance <= h.distance) h = null;
     if (h) {
       selectChannel(h.entry.id);
       drag = { kind: "handle", x0: p.x, y0: p.y, handle: h, moved: false, index: objectIndexOf(h.entry.id),
                before: clone(objectOf(h.entry.id).channel), last: null };
       return true;
     }
-    var hit = boxing ? null : pointAt(p);
     if (hit) {
       var id = hit.entry.id;
       if (e.shiftKey) {
@@ -478,6 +480,7 @@
       if (!(sel.keys[id] && sel.keys[id][hit.index])) { sel.keys = {}; toggleKey(id, hit.index, true); }
       selectChannel(id);
       startPointsDrag(p);
+      drag.clicked = { id: id, index: hit.index };
       P.redraw();
       return true;
     }
@@ -496,10 +499,7 @@
       return { index: g.index, id: g.object.id, keys: g.keys, base: clone(g.object.channel),
                keyForm: isKeyForm(g.object.channel) };
     });
-    var range = P.plot();
-    drag = { kind: "points", x0: p.x, y0: p.y, moved: false, groups: groups,
-             perT: (viewRange().t1 - viewRange().t0) / range.width,
-             last: null };
+    drag = { kind: "points", x0: p.x, y0: p.y, moved: false, groups: groups, last: null };
   }
   function viewRange() { return window.animcurveView.visibleRange(); }
 
@@ -650,6 +650,13 @@
       }
       P.redraw();
       return true;
+    }
+    if (d.kind === "points" && !d.moved && d.clicked) {
+      // A click on one of several selected keys selects that one.
+      sel.keys = {};
+      toggleKey(d.clicked.id, d.clicked.index, true);
+      refreshPanel();
+      P.redraw();
     }
     if (d.kind === "points" || d.kind === "handle") finishDrag(d);
     askValues(true);

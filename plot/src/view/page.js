@@ -13,6 +13,7 @@
 
   // The whole page, started from the data object D (the body is not indented).
   function start(D) {
+  var hooks = {};  // the editor's hooks (see "Editor hook: the internal object")
   // ---- End of the editor hook ---------------------------------------------------------------
   var L = D.duration;
   var canvas = document.getElementById("graph");
@@ -730,7 +731,6 @@
   // What the editor (edit.js) uses: the entries, the view transform, drawing, and hooks it sets:
   // overlay(ctx) at the end of draw(); pointerdown/pointermove/pointerup(e, p) and keydown(e)
   // returning true to claim the event before the view's pan and keys.
-  var hooks = {};
   var internal = {
     hooks: hooks,
     data: D,
