@@ -1523,6 +1523,7 @@
   }
 
   function install() {
+    document.body.classList.add("editor");
     buildHeader();
     buildPanel();
     P.hooks.overlay = overlay;
