@@ -3,7 +3,18 @@
 (function () {
   "use strict";
 
-  var D = JSON.parse(document.getElementById("animcurve-data").textContent);
+  // ---- Editor hook: start-up ----------------------------------------------------------------
+  // The view starts at once from the embedded data; the editor's page embeds {"editor": true}
+  // and its script (edit.js) calls window.animcurvePage.start(DATA) with the data it fetched,
+  // which returns the page's internal object (see "Editor hook: the internal object").
+  var embedded = JSON.parse(document.getElementById("animcurve-data").textContent);
+  window.animcurvePage = { start: start };
+  if (!embedded.editor) start(embedded);
+
+  // The whole page, started from the data object D (the body is not indented).
+  function start(D) {
+  var hooks = {};  // the editor's hooks (see "Editor hook: the internal object")
+  // ---- End of the editor hook ---------------------------------------------------------------
   var L = D.duration;
   var canvas = document.getElementById("graph");
   var ctx = canvas.getContext("2d");
@@ -154,7 +165,8 @@
   function pieceStart(p) { return p.c ? p.c[0] : p.p[0]; }
   function pieceEnd(p) { return p.c ? p.c[6] : p.p[p.p.length - 2]; }
 
-  var channels = D.channels.map(function (c, i) {
+  // (Editor hook: a named function, so that the editor's new entries are prepared alike.)
+  function prepareChannel(c, i) {
     c.index = i;
     c.colour = colour(i, D.channels.length);
     c.keyPts = pairs(c.keys);
@@ -180,7 +192,8 @@
     c.paths = null;
     c.pathKey = "";
     return c;
-  });
+  }
+  var channels = D.channels.map(prepareChannel);
 
   // ---- State ------------------------------------------------------------------------------
 
@@ -214,7 +227,11 @@
   // solos. Alt-click on a channel or a group solos it.
 
   var groups = [], groupOf = {};
+  // (Editor hook: a function, run again when the editor changes the channel list.)
+  function buildGroups() {
+  groups = []; groupOf = {};
   channels.forEach(function (c) {
+    c.group = null;
     if (!c.node) return;
     var g = groupOf[c.node];
     if (!g) {
@@ -229,6 +246,8 @@
     g.members.forEach(function (c) { c.group = g; });
     return true;
   });
+  }
+  buildGroups();
 
   // Shows only `list`; soloing what is already shown alone shows every listed channel again.
   function solo(list) {
@@ -345,10 +364,16 @@
     return li;
   }
 
-  channels.forEach(function (c) {
-    if (!c.group) listEl.appendChild(channelRow(c));
-    else if (c.group.members[0] === c) listEl.appendChild(groupRow(c.group));
-  });
+  // (Editor hook: a function, run again when the editor changes the channel list.)
+  function fillList() {
+    while (listEl.firstChild) listEl.removeChild(listEl.firstChild);
+    if (rowObserver) rowObserver.disconnect();
+    channels.forEach(function (c) {
+      if (!c.group) listEl.appendChild(channelRow(c));
+      else if (c.group.members[0] === c) listEl.appendChild(groupRow(c.group));
+    });
+  }
+  fillList();
 
   function refreshList() {
     var words = filterEl.value.trim().toLowerCase().split(/\s+/).filter(Boolean);
@@ -539,6 +564,12 @@
   canvas.addEventListener("pointerdown", function (e) {
     if (e.button !== 0 && e.button !== 1) return;
     var p = local(e);
+    if (hooks.pointerdown && hooks.pointerdown(e, p)) {  // editor hook: the editor's drag
+      canvas.setPointerCapture(e.pointerId);
+      canvas.focus();
+      e.preventDefault();
+      return;
+    }
     state.drag = { x: p.x, y: p.y, t0: view.t0, t1: view.t1, v0: view.v0, v1: view.v1, moved: false };
     canvas.setPointerCapture(e.pointerId);
     canvas.focus();
@@ -546,6 +577,7 @@
   });
   canvas.addEventListener("pointermove", function (e) {
     var p = local(e);
+    if (hooks.pointermove && hooks.pointermove(e, p)) { moveCursorTo(p.x); redraw(); return; }  // editor hook
     var d = state.drag;
     if (d) {
       var dx = p.x - d.x, dy = p.y - d.y;
@@ -562,6 +594,10 @@
     }
   });
   function endDrag(e) {
+    if (hooks.pointerup && hooks.pointerup(e, local(e))) {  // editor hook: the editor's drag ended
+      if (canvas.hasPointerCapture(e.pointerId)) canvas.releasePointerCapture(e.pointerId);
+      return;
+    }
     if (!state.drag) return;
     state.drag = null;
     canvas.classList.remove("dragging");
@@ -578,6 +614,7 @@
     return el.tagName === "INPUT" && !/^(checkbox|radio|button|submit|reset|range|color)$/i.test(el.type);
   }
   document.addEventListener("keydown", function (e) {
+    if (hooks.keydown && hooks.keydown(e)) return;  // editor hook: the editor's keys
     if (typing(e.target) || e.ctrlKey || e.metaKey) return;
     if (e.key === " ") {
       // Space plays even where a checkbox or button has the focus (which would toggle or
@@ -920,9 +957,10 @@
     var paths = channelPaths(c), n = 0;
     g.strokeStyle = c.colour;
     g.lineWidth = selected ? 2.6 : crowd ? 1 : 1.6;
-    if (paths.inside) { g.globalAlpha = 1; g.setLineDash([]); g.stroke(paths.inside); n++; }
+    var dim = c.dim ? 0.35 : 1;  // c.dim: editor hook (another channel is selected)
+    if (paths.inside) { g.globalAlpha = dim; g.setLineDash([]); g.stroke(paths.inside); n++; }
     if (paths.outside) {
-      g.globalAlpha = crowd && !selected ? 0.45 : 0.75;
+      g.globalAlpha = (crowd && !selected ? 0.45 : 0.75) * dim;
       g.setLineDash(crowd && !selected ? [] : [6, 4]);
       g.stroke(paths.outside);
       n++;
@@ -1144,6 +1182,12 @@
     ctx.drawImage(layer, 0, 0);
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     var px0 = MARGIN.left, py0 = MARGIN.top, py1 = MARGIN.top + plotH;
+    if (hooks.overlay) {  // editor hook: the editor's drawing, in the plot, over the layer
+      ctx.save();
+      ctx.beginPath(); ctx.rect(px0, py0, plotW, plotH); ctx.clip();
+      hooks.overlay(ctx);
+      ctx.restore();
+    }
     if (state.cursor !== null && state.cursor >= view.t0 && state.cursor <= view.t1) {
       var cx = X(state.cursor), list = shown();
       ctx.save();
@@ -1242,8 +1286,80 @@
     draw: draw
   };
 
+  // ---- Editor hook: the internal object ----------------------------------------------------
+  // What the editor (edit.js) uses: the entries, the view transform, drawing, and hooks it sets:
+  // overlay(ctx) at the end of draw(); pointerdown/pointermove/pointerup(e, p) and keydown(e)
+  // returning true to claim the event before the view's pan and keys.
+  var internal = {
+    hooks: hooks,
+    data: D,
+    canvas: canvas,
+    channels: function () { return channels; },
+    X: X, Y: Y, timeAt: timeAt, valueAtY: valueAtY, norm: norm,
+    unnorm: function (c, v) {
+      if (!state.normalise) return v;
+      return c.normHalf > 0 ? v * c.normHalf + c.normMid : v + c.normMid;
+    },
+    plot: function () { return { left: MARGIN.left, top: MARGIN.top, width: plotW, height: plotH }; },
+    local: local,
+    shown: shown,
+    redraw: redraw,
+    draw: draw,
+    frameAll: frameAll,
+    selected: function () { return state.selected; },
+    select: function (i) { state.selected = i; refreshList(); redraw(); },
+    cursor: function () { return state.cursor; },
+    setCursor: function (t) { state.snapped = false; setCursor(t); redraw(); },
+    togglePlay: togglePlay,
+    // The scene's header changed: duration, fps, loop, title.
+    setHeader: function (h) {
+      D.duration = L = h.duration; D.fps = h.fps; D.loop = h.loop; D.title = h.title;
+      redraw();
+    },
+    // The entries, in order: the entries kept (the same objects) keep their rows and tables;
+    // the others are prepared and get rows; previous[i] (or null) is the entry list[i]
+    // replaces, whose shown/hidden state it takes over.
+    setChannels: function (list, previous) {
+      D.channels = list;
+      // The same names in the same order: each new entry takes its old one's row and group;
+      // otherwise the groups and the list are built again.
+      var same = list.length === channels.length &&
+                 list.every(function (c, i) { return c.name === channels[i].name; });
+      list.forEach(function (c, i) {
+        if (c.li) { c.index = i; return; }
+        prepareChannel(c, i);
+        if (previous && previous[i]) c.visible = previous[i].visible;
+      });
+      if (same) {
+        list.forEach(function (c, i) {
+          var old = channels[i];
+          if (c === old) return;
+          c.group = old.group;
+          if (c.group) c.group.members[c.group.members.indexOf(old)] = c;
+          var li = channelRow(c);
+          if (old.li && old.li.parentNode) {
+            if (rowObserver) rowObserver.unobserve(old.li);
+            old.li.parentNode.replaceChild(li, old.li);
+          }
+        });
+        channels = list;
+      } else {
+        channels = list;
+        buildGroups();
+        fillList();
+      }
+      if (state.selected >= list.length) state.selected = -1;
+      refreshList();
+      updateReadout();
+      redraw();
+    }
+  };
+
   refreshList();
   resize();
   frameAll();
   draw();
+  return internal;
+  }
+  // ---- End of the editor hook ---------------------------------------------------------------
 })();
