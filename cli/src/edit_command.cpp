@@ -166,6 +166,9 @@ int run_edit(const EditCommandOptions& o) {
   const std::string page = view_page_html("{\"editor\":true}", PageMode::editor);
 
   server.set_payload_max_length(LoadLimits{}.max_file_bytes);
+  // Each response at once: with Nagle's algorithm a small response on a kept-alive connection
+  // waits for the client's delayed acknowledgement (40 ms here), which dragging feels.
+  server.set_tcp_nodelay(true);
   server.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
     auto refuse = [&](const std::string& why) {
       json_reply(res, {403, "{\"error\":" + json_string(why) + "}"});

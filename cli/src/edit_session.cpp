@@ -187,7 +187,7 @@ struct EditSession::State {
   }
 
   // The page's entry of each component of `o` (object `index` of the document).
-  void draw(Object& o, std::size_t index, const json& head) const {
+  void draw(Object& o, const json& head) const {
     const ViewOptions view = view_options(head);
     const Scene units = unit_scene(head);
     o.data.clear();
@@ -197,7 +197,7 @@ struct EditSession::State {
           view_channel_json(c, channel_unit(units, c.name()), view, frame, true);
       entry.pop_back();  // the closing brace: the editor's members follow
       entry += ",\"id\":" + json_string(std::to_string(o.id) + "." + std::to_string(k));
-      entry += ",\"object\":" + std::to_string(index) + ",\"component\":" + std::to_string(k);
+      entry += ",\"component\":" + std::to_string(k);
       // The object's own points, in its order: a curve channel's points (a B-spline's de Boor
       // points), a key-form channel's keys (this component's value).
       entry += ",\"points\":[";
@@ -409,7 +409,7 @@ std::unique_ptr<EditSession> EditSession::open(const EditSessionOptions& options
   state->frame = view_frame(all, state->view_options(state->header));
   for (std::size_t i = 0; i < state->objects.size(); ++i) {
     auto o = std::make_shared<Object>(*state->objects[i]);
-    state->draw(*o, i, state->header);
+    state->draw(*o, state->header);
     state->objects[i] = o;
   }
   return std::unique_ptr<EditSession>(new EditSession(std::move(state)));
@@ -451,7 +451,7 @@ EditResponse EditSession::reload() {
   }
   for (std::size_t i = 0; i < state_->objects.size(); ++i) {
     auto o = std::make_shared<Object>(*state_->objects[i]);
-    state_->draw(*o, i, state_->header);
+    state_->draw(*o, state_->header);
     state_->objects[i] = o;
   }
   state_->revision = revision;
@@ -606,14 +606,14 @@ EditResponse EditSession::edit(std::string_view body) {
     for (const ObjectPtr& o : next) all.insert(all.end(), o->components.begin(), o->components.end());
     s.frame = view_frame(all, s.view_options(header));
   }
-  // The page's entries of the objects that changed or moved: their data name their index.
+  // The page's entries of the objects that changed (an entry names its object by id, so one
+  // that only moved keeps its entries).
   std::set<const Object*> old;
   for (const ObjectPtr& o : s.objects) old.insert(o.get());
   for (std::size_t i = 0; i < next.size(); ++i) {
-    const bool moved = i >= s.objects.size() || s.objects[i].get() != next[i].get();
-    if (!all_changed && old.count(next[i].get()) && !moved) continue;
+    if (!all_changed && old.count(next[i].get())) continue;
     auto o = std::make_shared<Object>(*next[i]);
-    s.draw(*o, i, header);
+    s.draw(*o, header);
     next[i] = o;
   }
   std::vector<ObjectPtr> before = std::move(s.objects);
