@@ -55,6 +55,28 @@ bool is_sign_flip(std::span<const Channel> rotation, const ValueJump& j) {
   return std::abs(normalised_dot(from, to)) >= 1.0 - 1e-9;
 }
 
+std::vector<SignFlip> sign_flips(std::span<const Channel> channels, std::span<const Track> tracks) {
+  std::vector<SignFlip> out;
+  for (const Track& track : tracks) {
+    if (track.type != ValueType::quat || track.first >= channels.size() ||
+        channels.size() - track.first < 4)
+      continue;
+    const std::span<const Channel> q = channels.subspan(track.first, 4);
+    // The keys, not a wrapped channel's closing phantom (its seam is analyze_rotation_seam's).
+    std::size_t keys = q[0].keys().size();
+    for (const Channel& c : q) keys = std::min({keys, c.keys().size(), c.knots().size()});
+    for (std::size_t k = 1; k < keys; ++k) {
+      std::array<double, 4> a{}, b{};
+      for (std::size_t c = 0; c < 4; ++c) {
+        a[c] = q[c].knots()[k - 1].value;
+        b[c] = q[c].knots()[k].value;
+      }
+      if (normalised_dot(a, b) < 0) out.push_back({track.name, k, q[0].knots()[k].t});
+    }
+  }
+  return out;
+}
+
 std::array<SeamReport, 4> analyze_rotation_seam(std::span<const Channel> rotation, double length,
                                                 double tol) {
   std::array<SeamReport, 4> out{};

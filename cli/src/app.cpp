@@ -252,7 +252,9 @@ int run(int argc, char** argv) {
       "Validate a scene and report per channel its curve type, keys, time range, monotonic-time "
       "repairs, a dropped closing key and, for a loop, the continuity of the seam (discontinuous "
       "| C0 | C1 | C2) with the jumps in θ, θ′ and θ″ (a jump within the seam's tolerance, "
-      "1e-6 of max(1, |left|, |right|), is printed as 0). Exit 0 fine, 1 a pop at the seam (with "
+      "1e-6 of max(1, |left|, |right|), is printed as 0); and the sign flips of quaternion "
+      "tracks, consecutive keys on opposite hemispheres (q and -q are the same rotation, not a "
+      "pop). Exit 0 fine, 1 a pop at the seam (with "
       "--strict also a kink or any repair), 2 invalid scene.");
   add_scene(check_cmd, check.scene, check.gltf);
   // A flag function runs only when a flag is given, so that the scene's "loop" stays the

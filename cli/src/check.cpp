@@ -92,6 +92,11 @@ void print_text(const CheckReport& report, std::optional<bool> loop, const Loade
                 << " (it repeats the first key one period later)\n";
     }
   }
+  for (const SignFlip& f : report.sign_flips) {
+    std::cout << "  sign flip: " << f.track << " between keys " << f.key - 1 << " and " << f.key
+              << " (t = " << format_readable(f.t)
+              << "): q and -q are the same rotation, not a pop\n";
+  }
   const std::size_t pops = report.pops, kinks = report.kinks, repairs = report.repairs;
   const bool strict = report.strict;
   if (report.ok) {
@@ -177,6 +182,13 @@ std::string json_report(const CheckReport& report, const LoadedScene& scene) {
               ", \"curvature_jump\": " + format_number(seam->curvature_jump) + "}";
     }
     text += "}";
+  }
+  text += "],\n \"sign_flips\": [";
+  for (std::size_t i = 0; i < report.sign_flips.size(); ++i) {
+    const SignFlip& f = report.sign_flips[i];
+    text += std::string(i ? ", " : "") + "{\"track\": " + json_string(f.track) + ", \"keys\": [" +
+            std::to_string(f.key - 1) + ", " + std::to_string(f.key) +
+            "], \"t\": " + format_number(f.t) + "}";
   }
   text += "],\n \"warnings\": [";
   bool first_warning = true;

@@ -16,6 +16,7 @@ CheckReport check_scene(const Scene& scene, std::span<const Channel> channels,
   SceneFindings findings = scene_findings(
       channels, scene.tracks, out.loop ? std::optional<double>(scene.duration) : std::nullopt);
   out.ok = findings.ok(strict);
+  out.sign_flips = sign_flips(channels, scene.tracks);
   out.channels.resize(channels.size());
   for (std::size_t i = 0; i < channels.size(); ++i) {
     ChannelCheck& c = out.channels[i];

@@ -97,6 +97,15 @@ py::dict check(const PyScene& s, std::optional<bool> loop, bool strict) {
   py::list list;
   for (const ChannelCheck& c : report.channels) list.append(channel_report(c));
   out["channels"] = list;
+  py::list flips;
+  for (const SignFlip& f : report.sign_flips) {
+    py::dict d;
+    d["track"] = f.track;
+    d["keys"] = py::list(py::make_tuple(f.key - 1, f.key));
+    d["t"] = f.t;
+    flips.append(d);
+  }
+  out["sign_flips"] = flips;
   py::list warnings;
   for (std::size_t i = 0; i < report.channels.size(); ++i) {
     const ChannelCheck& c = report.channels[i];
@@ -118,7 +127,9 @@ void bind_check(py::module_& m) {
         "The report of `animcurve check --format json` as a dict: ok, name, duration, fps, loop "
         "and per channel name, curve, keys (the count), start, end, wraps, pre and post (open "
         "channels), repairs, jumps, dropped_closing_key and, when played as a loop, seam "
-        "(continuity and the value, slope and curvature jumps from t = duration to 0); and "
+        "(continuity and the value, slope and curvature jumps from t = duration to 0); "
+        "sign_flips (track, keys [k - 1, k], t) where consecutive keys of a quaternion track "
+        "lie on opposite hemispheres (q and -q are the same rotation, not a pop); and "
         "warnings (channel, pointer, message) where double precision resolves a channel's "
         "times coarsely. "
         "loop=None checks the seam when the scene loops, True or False decide; ok is False "

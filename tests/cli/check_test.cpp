@@ -2,6 +2,8 @@
 // --loop and --strict, and the JSON report against what the library computes for the same file.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <utility>
 
 #include "cli_run.hpp"
@@ -378,6 +380,65 @@ TEST(CliCheck, RuntimeEvalNamesAChannelBeyondFloat) {
   EXPECT_EQ(exact.out, "time,ok,f\n0,0,1e+38\n0.5,0.5,0\n");
   // The channel in range alone samples with --runtime.
   EXPECT_EQ(run_cli({"eval", dir / "huge.json", "--runtime", "--channels", "ok"}).exit, 0);
+}
+
+// A quaternion track whose consecutive keys lie on opposite hemispheres (q · q_next < 0, from
+// the keys as the file writes them) is reported as a sign flip, in the text and the JSON, and
+// its components' jump there is neither a value jump nor a pop.
+TEST(CliCheck, QuaternionSignFlipsAreReportedAsSuch) {
+  const std::string path = kSamples + "tracks.json";
+  std::ifstream in(path);
+  const nlohmann::json scene = nlohmann::json::parse(in);
+  struct Flip {
+    std::string track;
+    std::size_t key;
+    double t;
+  };
+  std::vector<Flip> want;
+  for (const nlohmann::json& c : scene.at("channels")) {
+    if (c.value("type", "") != "quat") continue;
+    const nlohmann::json& keys = c.at("keys");
+    for (std::size_t k = 1; k < keys.size(); ++k) {
+      double dot = 0;
+      for (std::size_t i = 0; i < 4; ++i) {
+        dot += keys[k - 1].at("v")[i].get<double>() * keys[k].at("v")[i].get<double>();
+      }
+      if (dot < 0) want.push_back({c.at("name"), k, keys[k].at("t").get<double>()});
+    }
+  }
+  ASSERT_EQ(want.size(), 2u) << "tracks.json flips hips.rotate at t = 1 and t = 2";
+
+  const CliRun text = run_cli({"check", path});
+  EXPECT_EQ(text.exit, 0) << text.err;
+  for (const Flip& f : want) {
+    char t[32];
+    std::snprintf(t, sizeof t, "%g", f.t);
+    const std::string line = "  sign flip: " + f.track + " between keys " +
+                             std::to_string(f.key - 1) + " and " + std::to_string(f.key) +
+                             " (t = " + t + "): q and -q are the same rotation, not a pop\n";
+    EXPECT_NE(text.out.find(line), std::string::npos) << line << text.out;
+  }
+  EXPECT_EQ(text.out.find("jump at"), std::string::npos) << text.out;
+
+  for (const char* loop : {"--loop", "--no-loop"}) {
+    const CliRun json = run_cli({"check", path, loop, "--format", "json"});
+    const nlohmann::json j = nlohmann::json::parse(json.out);
+    const nlohmann::json& flips = j.at("sign_flips");
+    ASSERT_EQ(flips.size(), want.size()) << json.out;
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      EXPECT_EQ(flips[i].at("track"), want[i].track);
+      EXPECT_EQ(flips[i].at("keys"), nlohmann::json::array({want[i].key - 1, want[i].key}));
+      EXPECT_EQ(flips[i].at("t").get<double>(), want[i].t);
+    }
+    for (const nlohmann::json& c : j.at("channels")) {
+      EXPECT_TRUE(c.at("jumps").empty()) << c.at("name");
+      // The rotation arrives at L as −q of its value at 0: no pop at the seam either (the
+      // translation and the light do pop there).
+      if (c.contains("seam") && c.at("name").get<std::string>().starts_with("hips.rotate.")) {
+        EXPECT_NE(c["seam"].at("continuity"), "discontinuous") << c["name"];
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -30,6 +30,18 @@ std::vector<ValueJump> value_jumps(const Channel& channel);
 // rotation: |q̂_from · q̂_to| ≥ 1 − 1e-9.
 bool is_sign_flip(std::span<const Channel> rotation, const ValueJump& jump);
 
+// Consecutive keys of a quaternion track on opposite hemispheres, q̂_{k−1} · q̂_k < 0 (the keys'
+// leaving values, x, y, z, w): the track's components change sign from one key to the next
+// though the rotation need not (q and −q are the same rotation). A slerp between them takes
+// the shorter arc, so its components arrive at key k as −q_k and jump to q_k there, a sign flip
+// that is_sign_flip recognises and no pop. In track order, then key order.
+struct SignFlip {
+  std::string track;
+  std::size_t key = 0;  // between keys key − 1 and key
+  double t = 0.0;       // key `key`'s time
+};
+std::vector<SignFlip> sign_flips(std::span<const Channel> channels, std::span<const Track> tracks);
+
 // The loop seam of each component of a quaternion track (`rotation`: x, y, z, w), as
 // analyze_loop_seam reports it, with the left side's sign flipped when the rotation arrives
 // at the seam as −q (q̂_left · q̂_right < 0): the seam of the rotation, written with one sign.

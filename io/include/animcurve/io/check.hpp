@@ -31,6 +31,7 @@ struct CheckReport {
   bool strict = false;
   bool ok = true;  // SceneFindings::ok(strict): no pop (strict: and no kink, no repair)
   std::vector<ChannelCheck> channels;  // in scene order
+  std::vector<SignFlip> sign_flips;    // of the scene's quaternion tracks (report.hpp)
   // How many channels pop and kink at the seam, and the repairs made in all channels.
   std::size_t pops = 0, kinks = 0, repairs = 0;
 };
