@@ -9,6 +9,8 @@
 #include <iterator>
 #include <limits>
 
+#include <glm/geometric.hpp>
+
 namespace animcurve {
 namespace {
 
@@ -270,19 +272,33 @@ std::vector<SpecError> prepare_tracks(std::span<ChannelSpec> specs, std::span<co
   return errors;
 }
 
-glm::dvec4 evaluate_track(std::span<const Channel> channels, const Track& track, double t) {
-  glm::dvec4 v(0.0);
+TrackEvaluation evaluate_track_sided(std::span<const Channel> channels, const Track& track,
+                                     double t, bool left) {
+  TrackEvaluation out;
   const std::size_t n = component_count(track.type);
-  if (track.first >= channels.size() || n > channels.size() - track.first) return v;
+  if (track.first >= channels.size() || n > channels.size() - track.first) return out;
   for (std::size_t c = 0; c < n; ++c) {
-    v[static_cast<glm::length_t>(c)] = channels[track.first + c].value(t);
+    const Channel& channel = channels[track.first + c];
+    const Evaluation e = left ? channel.evaluate_left(t) : channel.evaluate(t);
+    out.value[static_cast<glm::length_t>(c)] = e.value;
+    out.slope[static_cast<glm::length_t>(c)] = e.slope;
   }
   if (track.type == ValueType::quat) {
+    const glm::dvec4 v = out.value;
     const double len = length({v.x, v.y, v.z, v.w});
     // A zero quaternion (components interpolated through the origin) stays zero: never NaN.
-    if (len > 0.0 && std::isfinite(len)) v /= len;
+    if (len > 0.0 && std::isfinite(len)) {
+      out.value = v / len;
+      out.slope = (out.slope - out.value * glm::dot(out.value, out.slope)) / len;
+    } else {
+      out.slope = glm::dvec4(0.0);
+    }
   }
-  return v;
+  return out;
+}
+
+glm::dvec4 evaluate_track(std::span<const Channel> channels, const Track& track, double t) {
+  return evaluate_track_sided(channels, track, t, false).value;
 }
 
 glm::dquat evaluate_rotation(std::span<const Channel> channels, const Track& track, double t) {

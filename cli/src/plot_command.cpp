@@ -71,6 +71,9 @@ int run_plot(const PlotCommandOptions& o) {
   options.title = o.title.value_or(loaded->scene.name);
   options.overlay = o.overlay;
   for (const Channel& c : shown) options.units.push_back(channel_unit(loaded->scene, c.name()));
+  // The quaternion tracks, drawn as the normalised rotation eval prints.
+  options.tracks = loaded->scene.tracks;
+  options.track_channels = loaded->channels;
 
   // The plot areas have a least height: a smaller --height is refused, never overridden.
   if (const double least = std::ceil(plot_least_height(shown, options) - 1e-9);

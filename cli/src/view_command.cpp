@@ -34,6 +34,9 @@ int run_view(const ViewCommandOptions& o) {
   options.fps = loaded->scene.fps;
   options.start = o.start;
   options.end = o.end;
+  // The quaternion tracks, drawn as the normalised rotation eval prints.
+  options.tracks = loaded->scene.tracks;
+  options.track_channels = loaded->channels;
 
   set_stage("writing the view");
   out.write(view_html(shown, options));

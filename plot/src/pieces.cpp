@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include <animcurve/engine/bezier.hpp>
+#include <animcurve/plot/rotation.hpp>
 
 namespace animcurve {
 
@@ -63,6 +64,59 @@ bool drawn_by_points(const Segment& s) {
 // True when two values differ by more than rounding (a jump worth its own piece).
 bool differ(double a, double b) {
   return std::abs(a - b) > 1e-12 * std::max({1.0, std::abs(a), std::abs(b)});
+}
+
+// The picture's scale and how far a flattened piece may stray from θ(t).
+struct Flattening {
+  double t_per_px = 1e-3, v_per_px = 1e-3, tolerance = 0.25;
+};
+
+// Appends to `out` the points after `a` up to `b` that keep the polyline within the tolerance
+// of at(t) in pixels (checked at the quarter points of each interval against half the
+// tolerance, so that between them it stays within the whole).
+template <class At>
+void refine_chord(glm::dvec2 a, glm::dvec2 b, const At& at, std::vector<glm::dvec2>& out, int depth,
+                  const Flattening& f) {
+  const bool narrow = (b.x - a.x) / f.t_per_px < 1.0 / 16.0;
+  if (depth < 14 && !narrow && out.size() < kMaxSamples) {
+    const glm::dvec2 mid = at(0.5 * (a.x + b.x));
+    double worst = 0;
+    for (double u : {0.25, 0.5, 0.75}) {
+      const glm::dvec2 q = u == 0.5 ? mid : at(mix(a.x, b.x, u));
+      const double chord = mix(a.y, b.y, (q.x - a.x) / (b.x - a.x));
+      worst = std::max(worst, std::abs(q.y - chord) / f.v_per_px);
+    }
+    if (!(worst <= 0.5 * f.tolerance)) {
+      refine_chord(a, mid, at, out, depth + 1, f);
+      refine_chord(mid, b, at, out, depth + 1, f);
+      return;
+    }
+  }
+  out.push_back(b);
+}
+
+// The pieces with a jump wherever one ends at a value the next does not start at (inside the
+// keyed range [start, end] of the channel, else in the region of the piece after it).
+std::vector<CurvePiece> with_jumps(std::vector<CurvePiece>& pieces, double start, double end) {
+  std::vector<CurvePiece> out;
+  out.reserve(pieces.size());
+  for (CurvePiece& p : pieces) {
+    if (!out.empty() && !p.jump) {
+      const glm::dvec2 e = piece_end(out.back()), s = piece_start(p);
+      if (!differ(e.x, s.x) && differ(e.y, s.y)) {
+        const bool inside = s.x >= start && s.x <= end;
+        CurvePiece j;
+        j.kind = CurvePiece::Kind::polyline;
+        j.region = inside ? Region::inside : p.region;
+        j.phantom = !inside && (p.phantom || out.back().phantom);
+        j.jump = true;
+        j.points = {{s.x, e.y}, {s.x, s.y}};
+        out.push_back(std::move(j));
+      }
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
 }
 
 class Builder {
@@ -185,22 +239,7 @@ class Builder {
 
   template <class At>
   void refine(glm::dvec2 a, glm::dvec2 b, const At& at, std::vector<glm::dvec2>& out, int depth) {
-    const bool narrow = (b.x - a.x) / t_per_px_ < 1.0 / 16.0;
-    if (depth < 14 && !narrow && out.size() < kMaxSamples) {
-      const glm::dvec2 mid = at(0.5 * (a.x + b.x));
-      double worst = 0;
-      for (double u : {0.25, 0.5, 0.75}) {
-        const glm::dvec2 q = u == 0.5 ? mid : at(mix(a.x, b.x, u));
-        const double chord = mix(a.y, b.y, (q.x - a.x) / (b.x - a.x));
-        worst = std::max(worst, std::abs(q.y - chord) / v_per_px_);
-      }
-      if (!(worst <= 0.5 * tolerance_)) {
-        refine(a, mid, at, out, depth + 1);
-        refine(mid, b, at, out, depth + 1);
-        return;
-      }
-    }
-    out.push_back(b);
+    refine_chord(a, b, at, out, depth, {t_per_px_, v_per_px_, tolerance_});
   }
 
   // The segments of one copy of the keyed range, over the part of [ta, tb] they cover.
@@ -263,28 +302,7 @@ class Builder {
     push(std::move(p));
   }
 
-  // The pieces with a jump wherever one ends at a value the next does not start at.
-  std::vector<CurvePiece> finish() {
-    std::vector<CurvePiece> out;
-    out.reserve(pieces_.size());
-    for (CurvePiece& p : pieces_) {
-      if (!out.empty() && !p.jump) {
-        const glm::dvec2 e = piece_end(out.back()), s = piece_start(p);
-        if (!differ(e.x, s.x) && differ(e.y, s.y)) {
-          const bool inside = s.x >= c_.start() && s.x <= c_.end();
-          CurvePiece j;
-          j.kind = CurvePiece::Kind::polyline;
-          j.region = inside ? Region::inside : p.region;
-          j.phantom = !inside && (p.phantom || out.back().phantom);
-          j.jump = true;
-          j.points = {{s.x, e.y}, {s.x, s.y}};
-          out.push_back(std::move(j));
-        }
-      }
-      out.push_back(std::move(p));
-    }
-    return out;
-  }
+  std::vector<CurvePiece> finish() { return with_jumps(pieces_, c_.start(), c_.end()); }
 
   const Channel& c_;
   const PieceOptions& o_;
@@ -306,6 +324,44 @@ glm::dvec2 piece_end(const CurvePiece& piece) {
 
 std::vector<CurvePiece> curve_pieces(const Channel& channel, const PieceOptions& options) {
   return Builder(channel, options).run();
+}
+
+std::vector<CurvePiece> rotation_pieces(const DrawnRotation& rotation, std::size_t component,
+                                        const PieceOptions& options) {
+  if (!rotation.valid() || component >= 4) return {};
+  const Channel& channel = rotation.component(component);
+  Flattening f;
+  f.t_per_px = std::isfinite(options.t_per_px) && options.t_per_px > 0 ? options.t_per_px : 1e-3;
+  f.v_per_px = std::isfinite(options.v_per_px) && options.v_per_px > 0 ? options.v_per_px : 1e-3;
+  f.tolerance =
+      std::isfinite(options.tolerance_px) && options.tolerance_px > 0 ? options.tolerance_px : 0.25;
+  const auto c = static_cast<glm::length_t>(component);
+  std::vector<CurvePiece> drawn;
+  // The component's own pieces give the regions, the repetitions and where the curve is cut;
+  // each is redrawn from the rotation, its ends the values arriving and leaving there.
+  for (const CurvePiece& p : curve_pieces(channel, options)) {
+    if (p.jump) continue;  // where the rotation jumps, with_jumps puts its own riser
+    const double ta = piece_start(p).x, tb = piece_end(p).x;
+    if (!(tb > ta)) continue;
+    auto at = [&](double t) { return glm::dvec2{t, rotation.evaluate(t).value[c]}; };
+    CurvePiece q;
+    q.kind = CurvePiece::Kind::polyline;
+    q.region = p.region;
+    q.phantom = p.phantom;
+    // A rotation is smooth between keys: a start every 256 pixels, then refined as needed.
+    const double width_px = (tb - ta) / f.t_per_px;
+    const int n = static_cast<int>(std::clamp(std::ceil(width_px / 256.0), 4.0, 64.0));
+    glm::dvec2 left = at(ta);
+    q.points.push_back(left);
+    for (int k = 1; k <= n; ++k) {
+      const glm::dvec2 right = k == n ? glm::dvec2{tb, rotation.evaluate(tb, true).value[c]}
+                                      : at(mix(ta, tb, static_cast<double>(k) / n));
+      refine_chord(left, right, at, q.points, 0, f);
+      left = right;
+    }
+    drawn.push_back(std::move(q));
+  }
+  return with_jumps(drawn, channel.start(), channel.end());
 }
 
 }  // namespace animcurve

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -15,6 +17,7 @@
 
 #include <animcurve/engine/bezier.hpp>
 #include <animcurve/plot/pieces.hpp>
+#include <animcurve/plot/rotation.hpp>
 
 namespace animcurve {
 
@@ -239,8 +242,28 @@ std::string path_of(const std::vector<CurvePiece>& pieces, bool inside, const Fr
   return path.finish();
 }
 
+// What a panel draws of a channel: its θ(t), or its component of a quaternion track's drawn
+// rotation (animcurve/plot/rotation.hpp).
+struct Drawn {
+  const Channel* c = nullptr;
+  const DrawnRotation* rotation = nullptr;
+  std::size_t component = 0;
+  double value(double t) const {
+    if (!rotation) return c->value(t);
+    return rotation->evaluate(t).value[static_cast<glm::length_t>(component)];
+  }
+  // Points of the channel (keys, phantoms) where the drawn curve passes.
+  std::vector<glm::dvec2> on_curve(std::span<const glm::dvec2> ps) const {
+    std::vector<glm::dvec2> out(ps.begin(), ps.end());
+    if (rotation) {
+      for (glm::dvec2& p : out) p.y = value(p.x);
+    }
+    return out;
+  }
+};
+
 // θ range of the curve over the time range, sampled: the curve's part of a panel's range.
-void take_curve(const Channel& c, double t0, double t1, int samples, double& lo, double& hi) {
+void take_curve(const Drawn& c, double t0, double t1, int samples, double& lo, double& hi) {
   for (int k = 0; k <= samples; ++k) {
     const double v = c.value(mix(t0, t1, static_cast<double>(k) / samples));
     if (std::isfinite(v)) {
@@ -425,6 +448,10 @@ struct Setup {
   std::vector<std::string> units;       // per channel
   std::vector<std::string> colours;     // per channel
   std::vector<bool> thinned;            // per channel: handles left out for crowding
+  std::optional<ShownRotations> rotations;
+  Drawn drawn(std::span<const Channel> channels, std::size_t i) const {
+    return {&channels[i], rotations->rotation(i), rotations->component(i)};
+  }
 };
 
 Setup setup(std::span<const Channel> channels, const PlotOptions& options) {
@@ -439,6 +466,8 @@ Setup setup(std::span<const Channel> channels, const PlotOptions& options) {
   s.loop_length =
       std::isfinite(options.loop_length) && options.loop_length > 0 ? options.loop_length : 0;
   const bool overlay = options.overlay && !channels.empty();
+  s.rotations.emplace(channels, options.track_channels.empty() ? channels : options.track_channels,
+                      options.tracks);
   s.panels = overlay ? 1 : std::max<std::size_t>(1, channels.size());
   for (std::size_t i = 0; i < channels.size(); ++i) {
     s.units.push_back(i < options.units.size() ? options.units[i] : std::string());
@@ -449,7 +478,8 @@ Setup setup(std::span<const Channel> channels, const PlotOptions& options) {
   // What the picture shows, for the legend.
   bool extrapolated = false, keys = false, phantom_keys = false, handles = false,
        control_points = false, phantom_controls = false, any_thinned = false;
-  for (const Channel& c : channels) {
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    const Channel& c = channels[i];
     extrapolated = extrapolated || s.t0 < c.start() || s.t1 > c.end();
     for (glm::dvec2 k : drawn_keys(c)) keys = keys || (k.x >= s.t0 && k.x <= s.t1);
     for (glm::dvec2 p : c.phantoms()) {
@@ -458,7 +488,10 @@ Setup setup(std::span<const Channel> channels, const PlotOptions& options) {
     }
     if (is_bspline(c)) control_points = true;
     bool thinned = false;
-    handles = !drawn_handles(c, s.t0, s.t1, px_per_t, thinned).empty() || handles;
+    // A quaternion component's handles shape the stored components, not the rotation drawn.
+    if (!s.rotations->rotation(i)) {
+      handles = !drawn_handles(c, s.t0, s.t1, px_per_t, thinned).empty() || handles;
+    }
     s.thinned.push_back(thinned);
     any_thinned = any_thinned || thinned;
   }
@@ -624,7 +657,7 @@ void draw_control_points(const Channel& c, const Frame& f, const Styles& st, Svg
 
 // The value range a panel shows: the curves over the time range (sampled), their keys, phantom
 // keys, B-spline control points and drawn handles inside it, so that nothing drawn is cut off.
-std::pair<double, double> value_range(std::span<const Channel* const> channels,
+std::pair<double, double> value_range(std::span<const Drawn> channels,
                                       std::span<const std::vector<Handle>* const> handles,
                                       double t0, double t1, int samples) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -635,10 +668,10 @@ std::pair<double, double> value_range(std::span<const Channel* const> channels,
     }
   };
   for (std::size_t i = 0; i < channels.size(); ++i) {
-    const Channel& c = *channels[i];
-    take_curve(c, t0, t1, samples, lo, hi);
-    for (glm::dvec2 p : drawn_keys(c)) take(p);
-    for (glm::dvec2 p : c.phantoms()) take(p);
+    const Channel& c = *channels[i].c;
+    take_curve(channels[i], t0, t1, samples, lo, hi);
+    for (glm::dvec2 p : channels[i].on_curve(drawn_keys(c))) take(p);
+    for (glm::dvec2 p : channels[i].on_curve(c.phantoms())) take(p);
     if (is_bspline(c)) {
       for (glm::dvec2 p : c.points()) take(p);
     }
@@ -717,9 +750,11 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
 
   std::vector<std::vector<Handle>> handles;
   handles.reserve(channels.size());
-  for (const Channel& c : channels) {
+  for (std::size_t i = 0; i < channels.size(); ++i) {
     bool thinned = false;
-    handles.push_back(drawn_handles(c, t0, t1, px_per_t, thinned));
+    handles.push_back(s.rotations->rotation(i)
+                          ? std::vector<Handle>()
+                          : drawn_handles(channels[i], t0, t1, px_per_t, thinned));
   }
 
   for (std::size_t panel = 0; panel < s.panels; ++panel) {
@@ -731,15 +766,17 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
       members.push_back(panel);
     }
     std::vector<const Channel*> shown;
+    std::vector<Drawn> drawn;
     std::vector<const std::vector<Handle>*> shown_handles;
     std::vector<std::string> shown_units;
     for (std::size_t i : members) {
       shown.push_back(&channels[i]);
+      drawn.push_back(s.drawn(channels, i));
       shown_handles.push_back(&handles[i]);
       shown_units.push_back(s.units[i]);
     }
     const double top = s.header + s.panel_height * static_cast<double>(panel);
-    const auto [lo, hi] = value_range(shown, shown_handles, t0, t1, samples);
+    const auto [lo, hi] = value_range(drawn, shown_handles, t0, t1, samples);
     const Frame f{x0, x1, top + kPanelTitle, top + kPanelTitle + s.plot_height, t0, t1, lo, hi};
     const std::string clip = "clip" + std::to_string(panel);
 
@@ -795,7 +832,10 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
     po.v_per_px = (hi - lo) / (f.y1 - f.y0);
     po.tolerance_px = 0.25;
     std::vector<std::vector<CurvePiece>> pieces;
-    for (const Channel* c : shown) pieces.push_back(curve_pieces(*c, po));
+    for (const Drawn& d : drawn) {
+      pieces.push_back(d.rotation ? rotation_pieces(*d.rotation, d.component, po)
+                                  : curve_pieces(*d.c, po));
+    }
     auto style = [&](std::size_t k) { return Styles{s.colours[members[k]], overlay}; };
     // Layers, each for every channel of the panel: handles (inside the plot area by the value
     // range and the whole-or-not-at-all rule), then cut at the plot area the control polygons,
@@ -818,7 +858,7 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
       std::string d = path_of(pieces[k], true, f);
       if (d.empty() && c.segments().empty() && c.start() >= t0 && c.start() <= t1) {
         // A one-key channel: a dot at its key (the line either side is its extrapolation).
-        const glm::dvec2 p = f({c.start(), c.value(c.start())});
+        const glm::dvec2 p = f({c.start(), drawn[k].value(c.start())});
         d = "M" + num(p.x) + " " + num(p.y) + "L" + num(p.x) + " " + num(p.y);
       }
       svg.raw("<path class=\"curve\" data-channel=\"" + xml_escape(c.name()) + "\" d=\"" + d +
@@ -831,7 +871,7 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
       const std::string& colour = s.colours[members[k]];
       draw_control_points(c, f, style(k), svg);
       if (!is_bspline(c)) {
-        for (glm::dvec2 p : c.phantoms()) {
+        for (glm::dvec2 p : drawn[k].on_curve(c.phantoms())) {
           if (p.x >= t0 && p.x <= t1) {
             svg.circle(f(p), 3.6,
                        "class=\"phantom\" fill=\"" + colour +
@@ -839,7 +879,7 @@ std::string plot_svg(std::span<const Channel> channels, const PlotOptions& optio
           }
         }
       }
-      for (glm::dvec2 p : drawn_keys(c)) {
+      for (glm::dvec2 p : drawn[k].on_curve(drawn_keys(c))) {
         if (p.x >= t0 && p.x <= t1) {
           svg.circle(f(p), 3.6,
                      "class=\"key\" fill=\"" + colour + "\" stroke=\"#ffffff\" stroke-width=\"1\"");

@@ -8,8 +8,10 @@
 #include <limits>
 #include <string_view>
 
+#include <animcurve/channels/report.hpp>
 #include <animcurve/engine/number.hpp>
 #include <animcurve/plot/pieces.hpp>
+#include <animcurve/plot/rotation.hpp>
 
 #include "view/page.hpp"
 
@@ -121,12 +123,27 @@ void key_times(const Channel& c, double r0, double r1, std::vector<double>& out)
   }
 }
 
+// What the page shows of a channel: its own θ(t), or its component of a quaternion track's
+// drawn rotation.
+struct Shown {
+  const Channel& c;
+  const DrawnRotation* rotation = nullptr;
+  std::size_t component = 0;
+  Evaluation at(double t, bool left = false) const {
+    if (!rotation) return left ? c.evaluate_left(t) : c.evaluate(t);
+    const TrackEvaluation e = rotation->evaluate(t, left);
+    const auto k = static_cast<glm::length_t>(component);
+    return {e.value[k], e.slope[k], 0.0};
+  }
+};
+
 // The value range of a channel over its keyed range, from samples: the scale of its pieces.
-double value_scale(const Channel& c) {
+double value_scale(const Shown& shown) {
+  const Channel& c = shown.c;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   const double a = c.start(), b = c.end();
   for (int k = 0; k <= 64; ++k) {
-    const double v = c.value(a + (b - a) * k / 64);
+    const double v = shown.at(a + (b - a) * k / 64).value;
     if (std::isfinite(v)) {
       lo = std::min(lo, v);
       hi = std::max(hi, v);
@@ -156,8 +173,9 @@ Grid frame_grid(const ViewFrame& f) {
   return g;
 }
 
-void channel_json(std::string& out, const Channel& c, std::string_view unit, const ViewOptions& o,
+void channel_json(std::string& out, const Shown& shown, std::string_view unit, const ViewOptions& o,
                   const ViewFrame& frame, bool own_specials) {
+  const Channel& c = shown.c;
   const double r0 = frame.r0, r1 = frame.r1, frame_width = frame.f1 - frame.f0;
   const Grid grid = frame_grid(frame);
   std::vector<double> own;
@@ -178,17 +196,33 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
   number(out, c.start());
   out += ',';
   number(out, c.end());
-  out += "],\"keys\":";
-  points(out, c.keys());
+  out += ']';
+  if (shown.rotation) {
+    // The track and the component: the page says that the drawn quaternion may be −q of what
+    // `animcurve eval` prints.
+    out += ",\"rotation\":{\"track\":" + json_string(shown.rotation->track().name) +
+           ",\"component\":" + std::to_string(shown.component) + '}';
+  }
+  // The keys where the curve passes: a quaternion component's as drawn.
+  auto drawn = [&](std::span<const glm::dvec2> ps) {
+    std::vector<glm::dvec2> out_points(ps.begin(), ps.end());
+    if (shown.rotation) {
+      for (glm::dvec2& p : out_points) p.y = shown.at(p.x).value;
+    }
+    return out_points;
+  };
+  out += ",\"keys\":";
+  points(out, drawn(c.keys()));
   out += ",\"phantoms\":";
-  points(out, c.phantoms());
+  points(out, drawn(c.phantoms()));
 
   // Handles: the control points of the segments whose inner control points are tangent
-  // handles (Channel::has_handles).
+  // handles (Channel::has_handles); none for a quaternion component, whose handles shape the
+  // stored components, not the normalised rotation drawn.
   out += ",\"handles\":[";
   bool first = true;
   for (std::size_t i = 0; i < c.segments().size(); ++i) {
-    if (!c.has_handles(i)) continue;
+    if (!c.has_handles(i) || shown.rotation) continue;
     const Segment& s = c.segments()[i];
     for (glm::dvec2 p : s.bezier.v) {
       if (!first) out += ',';
@@ -202,7 +236,10 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
 
   out += ",\"seam\":";
   if (o.loop && std::isfinite(o.duration) && o.duration > 0) {
-    const SeamReport seam = analyze_loop_seam(c, o.duration);
+    const SeamReport seam =
+        shown.rotation
+            ? analyze_rotation_seam({&shown.rotation->component(0), 4}, o.duration)[shown.component]
+            : analyze_loop_seam(c, o.duration);
     out += "{\"continuity\":" + json_string(to_string(seam.continuity)) + ",\"value_jump\":";
     number(out, seam.value_jump);
     out += ",\"slope_jump\":";
@@ -220,11 +257,12 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
   po.t0 = r0;
   po.t1 = r1;
   po.t_per_px = frame_width / kFramePixelsT / kDeepZoom;
-  po.v_per_px = value_scale(c) / kFramePixelsV / kDeepZoom;
+  po.v_per_px = value_scale(shown) / kFramePixelsV / kDeepZoom;
   po.tolerance_px = 0.25;
   out += ",\"pieces\":[";
   first = true;
-  for (const CurvePiece& p : curve_pieces(c, po)) {
+  for (const CurvePiece& p : shown.rotation ? rotation_pieces(*shown.rotation, shown.component, po)
+                                            : curve_pieces(c, po)) {
     if (!first) out += ',';
     first = false;
     out += "{\"r\":\"";
@@ -252,7 +290,7 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
       out += ',';
       slopes += ',';
     }
-    const Evaluation e = c.evaluate(grid.time(k));
+    const Evaluation e = shown.at(grid.time(k));
     number(out, e.value);
     slope(slopes, e.slope);
   }
@@ -266,8 +304,8 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
       sv += ',';
       ss += ',';
     }
-    const Evaluation right = c.evaluate(specials[j]);
-    const Evaluation before = c.evaluate_left(specials[j]);
+    const Evaluation right = shown.at(specials[j]);
+    const Evaluation before = shown.at(specials[j], true);
     number(sv, right.value);
     slope(ss, right.slope);
     const bool same_value = before.value == right.value ||
@@ -359,10 +397,10 @@ ViewFrame view_frame(std::span<const Channel> channels, const ViewOptions& o) {
 }
 
 std::string view_channel_json(const Channel& channel, std::string_view unit,
-                              const ViewOptions& options, const ViewFrame& frame,
-                              bool own_specials) {
+                              const ViewOptions& options, const ViewFrame& frame, bool own_specials,
+                              const DrawnRotation* rotation, std::size_t component) {
   std::string out;
-  channel_json(out, channel, unit, options, frame, own_specials);
+  channel_json(out, Shown{channel, rotation, component}, unit, options, frame, own_specials);
   return out;
 }
 
@@ -403,10 +441,13 @@ std::string view_data_json(std::span<const Channel> channels, const ViewOptions&
     number(data, frame.specials[j]);
   }
   data += "],\"channels\":[";
+  const ShownRotations rotations(channels, o.track_channels.empty() ? channels : o.track_channels,
+                                 o.tracks);
   for (std::size_t i = 0; i < channels.size(); ++i) {
     if (i) data += ",\n";
     const std::string_view unit = i < o.units.size() ? std::string_view(o.units[i]) : "";
-    channel_json(data, channels[i], unit, o, frame, false);
+    channel_json(data, Shown{channels[i], rotations.rotation(i), rotations.component(i)}, unit, o,
+                 frame, false);
   }
   data += "]}";
   return data;

@@ -137,6 +137,8 @@ void bind_files(py::module_& m) {
         options.title = title.empty() ? s.scene.name : title;
         options.overlay = overlay;
         options.units = units_of(s, picked);
+        options.tracks = s.scene.tracks;
+        options.track_channels = *s.channels;
         // The plot areas have a least height: a smaller height is refused, as the command
         // refuses it.
         if (const double least = std::ceil(plot_least_height(picked, options) - 1e-9);
@@ -170,6 +172,8 @@ void bind_files(py::module_& m) {
           throw py::value_error("view(): end must be after start");
         }
         options.units = units_of(s, picked);
+        options.tracks = s.scene.tracks;
+        options.track_channels = *s.channels;
         write_file(p, view_html(picked, options));
       },
       arg("scene"), arg("path"), arg("channels") = py::none(), arg("start") = py::none(),

@@ -223,6 +223,25 @@
     el.appendChild(help);
   })();
 
+  // ---- Quaternion tracks ------------------------------------------------------------------
+
+  // The components of a quaternion track are its normalised rotation, drawn without the sign
+  // flips of the stored keys: the note says that a stretch may be -q of what eval prints.
+  (function rotationNote() {
+    var tracks = [];
+    D.channels.forEach(function (c) {
+      if (c.rotation && tracks.indexOf(c.rotation.track) < 0) tracks.push(c.rotation.track);
+    });
+    if (!tracks.length) return;
+    var row = document.createElement("div");
+    row.className = "row rotation-note";
+    row.id = "rotation-note";
+    row.textContent = "Quaternions (" + tracks.join(", ") + "): the normalised rotation " +
+                      "animcurve eval prints, drawn hemisphere-continuous, so a stretch may " +
+                      "show -q where eval prints q (the same rotation).";
+    document.getElementById("legend").appendChild(row);
+  })();
+
   // ---- Framing, zoom and pan --------------------------------------------------------------
 
   // The value range of the shown channels over the time range (their exact samples and keys).

@@ -60,6 +60,15 @@ std::vector<SpecError> prepare_tracks(std::span<ChannelSpec> specs, std::span<co
 // Whole-track values at one time: components in order (unused ones 0); a quaternion
 // normalised (x, y, z, w).
 glm::dvec4 evaluate_track(std::span<const Channel> channels, const Track& track, double t);
+// The same with its time derivative, at t (the value there) or as the left limit at t (the
+// segment ending there): a quaternion's value is evaluate_track's normalised q̂ = q/|q|, its
+// slope d(q/|q|)/dt = (q′ − q̂ (q̂ · q′))/|q| (zero where q is).
+struct TrackEvaluation {
+  glm::dvec4 value{0.0};
+  glm::dvec4 slope{0.0};
+};
+TrackEvaluation evaluate_track_sided(std::span<const Channel> channels, const Track& track,
+                                     double t, bool left);
 // A quaternion track's rotation at t, normalised (glm::dquat's members x, y, z, w are the
 // track's components x, y, z, w).
 glm::dquat evaluate_rotation(std::span<const Channel> channels, const Track& track, double t);

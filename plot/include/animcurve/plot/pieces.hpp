@@ -6,12 +6,14 @@
 // the range's edge; repetitions outside the keyed range (cycle, cycle-offset, oscillate, wrap)
 // are the same cubics moved affinely as Channel::map_time maps them; hold and linear
 // extrapolation are straight cubics. Only what is not a cubic is flattened: easing and slerp
-// segments, to within a tolerance in pixels, and a far zoom-out with very many repetitions,
-// sampled per pixel. Value jumps (a step, a held key, a dual-valued key, a cycle that does not
-// close) are vertical pieces of their own.
+// segments and a quaternion track's normalised components (rotation_pieces), to within a
+// tolerance in pixels, and a far zoom-out with very many repetitions, sampled per pixel. Value
+// jumps (a step, a held key, a dual-valued key, a cycle that does not close) are vertical
+// pieces of their own.
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -48,6 +50,15 @@ struct PieceOptions {
 // The pieces in time order (a jump between the pieces it joins). Empty for a bad range
 // (non-finite, or t1 ≤ t0). Never NaN from finite input.
 std::vector<CurvePiece> curve_pieces(const Channel& channel, const PieceOptions& options);
+
+class DrawnRotation;  // animcurve/plot/rotation.hpp
+// Component `component` (0..3: x, y, z, w) of a quaternion track as the pictures draw it
+// (animcurve/plot/rotation.hpp): over the component channel's pieces (their regions,
+// repetitions and times), polylines of the drawn rotation's component flattened to within the
+// tolerance, with a jump wherever the drawn value jumps — none where only the sign of the
+// stored quaternion flipped. No piece is a cubic: a normalised cubic is none.
+std::vector<CurvePiece> rotation_pieces(const DrawnRotation& rotation, std::size_t component,
+                                        const PieceOptions& options);
 
 // The time and value of a piece at its start and end (the ends of the cubic or polyline).
 glm::dvec2 piece_start(const CurvePiece& piece);

@@ -1,5 +1,6 @@
 // SVG plots of channels: a graph-editor view with the curves as the channels' own cubic Bézier
-// segments (animcurve/plot/pieces.hpp), keys, handles, B-spline control points, faded phantom
+// segments (animcurve/plot/pieces.hpp; a quaternion track's components as its normalised
+// rotation, flattened), keys, handles, B-spline control points, faded phantom
 // keys, extrapolation dashed, the loop window [0, L] and labelled axes with units. One panel
 // per channel, or every channel in one panel (overlay), each in its own colour.
 #pragma once
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include <animcurve/channels/channel.hpp>
+#include <animcurve/channels/track.hpp>
 
 namespace animcurve {
 
@@ -25,6 +27,13 @@ struct PlotOptions {
   // The unit of each channel's values, parallel to the channels ("" or missing: none), shown
   // on the value axis.
   std::vector<std::string> units;
+  // The scene's tracks (channels/track.hpp) and the channels their Track::first indexes (the
+  // scene's; empty: the channels plotted). A plotted channel named as a component of a
+  // quaternion track (component_name) is drawn as that component of the track's normalised
+  // rotation, the value `animcurve eval` prints, up to the sign of the whole quaternion
+  // (animcurve/plot/rotation.hpp). The channels must outlive the call.
+  std::vector<Track> tracks;
+  std::span<const Channel> track_channels;
 };
 
 // The time range a plot shows by default: the animation [0, duration] and every key and

@@ -6,6 +6,8 @@
 // Bézier path commands with the channel's own control points, other pieces as polylines. The
 // values read out come from the exact double evaluator (Channel::evaluate) sampled at every key
 // time and on a fine grid, written by format_number, so the page's value at a key is the key's.
+// A quaternion track's components are the track's normalised rotation (rotation_pieces and
+// DrawnRotation::evaluate) in the curves and the values alike.
 #pragma once
 
 #include <optional>
@@ -15,6 +17,8 @@
 #include <vector>
 
 #include <animcurve/channels/channel.hpp>
+#include <animcurve/channels/track.hpp>
+#include <animcurve/plot/rotation.hpp>
 
 namespace animcurve {
 
@@ -29,6 +33,13 @@ struct ViewOptions {
   // Per channel, in the order of the channels: the unit of its values ("deg", "m"), or ""
   // (also for channels past the end of the vector).
   std::vector<std::string> units;
+  // The scene's tracks (channels/track.hpp) and the channels their Track::first indexes (the
+  // scene's; empty: the channels shown). A shown channel named as a component of a quaternion
+  // track (component_name) is drawn and read out as that component of the track's normalised
+  // rotation, the value `animcurve eval` prints, up to the sign of the whole quaternion
+  // (animcurve/plot/rotation.hpp). The channels must outlive the call.
+  std::vector<Track> tracks;
+  std::span<const Channel> track_channels;
 };
 
 // The HTML document (UTF-8). Channel names and units may hold any bytes: they are escaped for
@@ -55,9 +66,11 @@ std::string view_data_json(std::span<const Channel> channels, const ViewOptions&
 // One channel's entry of that data. With `own_specials` the entry carries its own special
 // times ("st": 0, L and its own key times in [r0, r1]) instead of the frame's, so that it stays
 // valid when other channels' keys move.
+// A quaternion component's entry is that component of `rotation` (ViewOptions::tracks).
 std::string view_channel_json(const Channel& channel, std::string_view unit,
                               const ViewOptions& options, const ViewFrame& frame,
-                              bool own_specials);
+                              bool own_specials, const DrawnRotation* rotation = nullptr,
+                              std::size_t component = 0);
 // The page around a data object: the view's page, or the editor's (the view's page plus the
 // editing script, which talks to the server that served it).
 enum class PageMode { view, editor };
