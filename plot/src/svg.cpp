@@ -16,6 +16,7 @@
 #include <glm/common.hpp>
 
 #include <animcurve/engine/bezier.hpp>
+#include <animcurve/plot/palette.hpp>
 #include <animcurve/plot/pieces.hpp>
 #include <animcurve/plot/rotation.hpp>
 
@@ -49,42 +50,6 @@ constexpr std::string_view kGrid = "#e6e6e6";
 constexpr std::string_view kFrame = "#b9bec6";
 constexpr std::string_view kText = "#2b2f36";
 constexpr std::string_view kMuted = "#6b717b";
-
-// Overlay colours: a qualitative palette, then hues a golden angle apart.
-constexpr std::string_view kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-                                         "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
-
-std::string hex_colour(double r, double g, double b) {
-  char buffer[8];
-  auto byte = [](double x) { return static_cast<int>(std::lround(std::clamp(x, 0.0, 1.0) * 255)); };
-  std::snprintf(buffer, sizeof buffer, "#%02x%02x%02x", byte(r), byte(g), byte(b));
-  return buffer;
-}
-
-std::string overlay_colour(std::size_t i) {
-  constexpr std::size_t n = std::size(kPalette);
-  if (i < n) return std::string(kPalette[i]);
-  // HSL with s = 0.65, l = 0.42 and hue stepping by the golden angle.
-  const double h = std::fmod(static_cast<double>(i - n) * 137.508 + 20.0, 360.0) / 60.0;
-  const double s = 0.65, l = 0.42;
-  const double c = (1 - std::abs(2 * l - 1)) * s;
-  const double x = c * (1 - std::abs(std::fmod(h, 2.0) - 1));
-  double r = 0, g = 0, b = 0;
-  if (h < 1)
-    r = c, g = x;
-  else if (h < 2)
-    r = x, g = c;
-  else if (h < 3)
-    g = c, b = x;
-  else if (h < 4)
-    g = x, b = c;
-  else if (h < 5)
-    r = x, b = c;
-  else
-    r = c, b = x;
-  const double m = l - c / 2;
-  return hex_colour(r + m, g + m, b + m);
-}
 
 std::string num(double x) {
   if (!std::isfinite(x)) x = 0;
@@ -469,9 +434,12 @@ Setup setup(std::span<const Channel> channels, const PlotOptions& options) {
   s.rotations.emplace(channels, options.track_channels.empty() ? channels : options.track_channels,
                       options.tracks);
   s.panels = overlay ? 1 : std::max<std::size_t>(1, channels.size());
+  // An overlay's channels in the palette's colours (animcurve/plot/palette.hpp).
+  const std::vector<std::string> palette =
+      overlay ? channel_colours(channels) : std::vector<std::string>();
   for (std::size_t i = 0; i < channels.size(); ++i) {
     s.units.push_back(i < options.units.size() ? options.units[i] : std::string());
-    s.colours.push_back(overlay ? overlay_colour(i) : std::string(kCurveColour));
+    s.colours.push_back(overlay ? palette[i] : std::string(kCurveColour));
   }
   const double px_per_t = (s.width - kLeft - kRight) / (s.t1 - s.t0);
 

@@ -10,6 +10,7 @@
 
 #include <animcurve/channels/report.hpp>
 #include <animcurve/engine/number.hpp>
+#include <animcurve/plot/palette.hpp>
 #include <animcurve/plot/pieces.hpp>
 #include <animcurve/plot/rotation.hpp>
 
@@ -174,7 +175,7 @@ Grid frame_grid(const ViewFrame& f) {
 }
 
 void channel_json(std::string& out, const Shown& shown, std::string_view unit, const ViewOptions& o,
-                  const ViewFrame& frame, bool own_specials) {
+                  const ViewFrame& frame, bool own_specials, std::string_view colour) {
   const Channel& c = shown.c;
   const double r0 = frame.r0, r1 = frame.r1, frame_width = frame.f1 - frame.f0;
   const Grid grid = frame_grid(frame);
@@ -188,6 +189,7 @@ void channel_json(std::string& out, const Shown& shown, std::string_view unit, c
   const std::vector<double>& specials = own_specials ? own : frame.specials;
   out += "{\"name\":" + json_string(c.name());
   out += ",\"unit\":" + json_string(unit);
+  if (!colour.empty()) out += ",\"colour\":" + json_string(colour);
   out += ",\"curve\":" + json_string(curve_label(c));
   out += c.wraps() ? ",\"wraps\":true" : ",\"wraps\":false";
   out += ",\"pre\":" + json_string(to_string(c.pre()));
@@ -398,9 +400,11 @@ ViewFrame view_frame(std::span<const Channel> channels, const ViewOptions& o) {
 
 std::string view_channel_json(const Channel& channel, std::string_view unit,
                               const ViewOptions& options, const ViewFrame& frame, bool own_specials,
-                              const DrawnRotation* rotation, std::size_t component) {
+                              const DrawnRotation* rotation, std::size_t component,
+                              std::string_view colour) {
   std::string out;
-  channel_json(out, Shown{channel, rotation, component}, unit, options, frame, own_specials);
+  channel_json(out, Shown{channel, rotation, component}, unit, options, frame, own_specials,
+               colour);
   return out;
 }
 
@@ -443,11 +447,12 @@ std::string view_data_json(std::span<const Channel> channels, const ViewOptions&
   data += "],\"channels\":[";
   const ShownRotations rotations(channels, o.track_channels.empty() ? channels : o.track_channels,
                                  o.tracks);
+  const std::vector<std::string> colours = channel_colours(channels);
   for (std::size_t i = 0; i < channels.size(); ++i) {
     if (i) data += ",\n";
     const std::string_view unit = i < o.units.size() ? std::string_view(o.units[i]) : "";
     channel_json(data, Shown{channels[i], rotations.rotation(i), rotations.component(i)}, unit, o,
-                 frame, false);
+                 frame, false, colours[i]);
   }
   data += "]}";
   return data;

@@ -27,12 +27,9 @@
 
   // ---- Channels: colours, the exact-value tables, normalisation ----------------------------
 
-  function colour(i, n) {
-    var hue = (i * 360 / Math.max(n, 1) * 7 / 3 + 12) % 360;
-    if (n <= 12) hue = (i * 360 / Math.max(n, 1) + 12) % 360;
-    var light = i % 2 ? 68 : 60;
-    return "hsl(" + hue.toFixed(1) + ", 78%, " + light + "%)";
-  }
+  // Each channel's colour comes with its data ("colour", from the palette in plot/, shared
+  // with `animcurve plot --overlay`); a grey where an entry has none.
+  function colour(c) { return c.colour || "#9aa0aa"; }
 
   function pairs(flat) {
     var out = [];
@@ -91,7 +88,7 @@
 
   var channels = D.channels.map(function (c, i) {
     c.index = i;
-    c.colour = colour(i, D.channels.length);
+    c.colour = colour(c);
     c.keyPts = pairs(c.keys);
     c.phantomPts = pairs(c.phantoms);
     c.visible = true;

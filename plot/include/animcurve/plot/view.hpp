@@ -66,11 +66,13 @@ std::string view_data_json(std::span<const Channel> channels, const ViewOptions&
 // One channel's entry of that data. With `own_specials` the entry carries its own special
 // times ("st": 0, L and its own key times in [r0, r1]) instead of the frame's, so that it stays
 // valid when other channels' keys move.
-// A quaternion component's entry is that component of `rotation` (ViewOptions::tracks).
+// A quaternion component's entry is that component of `rotation` (ViewOptions::tracks); the
+// entry's "colour" is `colour` (view_data_json gives each channel its channel_colours one,
+// animcurve/plot/palette.hpp), none when empty.
 std::string view_channel_json(const Channel& channel, std::string_view unit,
-                              const ViewOptions& options, const ViewFrame& frame,
-                              bool own_specials, const DrawnRotation* rotation = nullptr,
-                              std::size_t component = 0);
+                              const ViewOptions& options, const ViewFrame& frame, bool own_specials,
+                              const DrawnRotation* rotation = nullptr, std::size_t component = 0,
+                              std::string_view colour = {});
 // The page around a data object: the view's page, or the editor's (the view's page plus the
 // editing script, which talks to the server that served it).
 enum class PageMode { view, editor };
