@@ -84,11 +84,11 @@ const problems = [];
 const requests = [];
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-async function open(width, height) {
+async function open(width, height, file = html) {
   const page = await browser.newPage();
   await page.setViewport({ width, height, deviceScaleFactor: 1 });
   await page.setRequestInterception(true);
-  const url = pathToFileURL(html).href;
+  const url = pathToFileURL(file).href;
   page.on("request", (req) => {
     if (req.url() === url) return req.continue();
     requests.push(req.url());
@@ -289,11 +289,140 @@ try {
     console.log("picture: " + path.resolve(args["docs-image"]));
     await p.close();
   }
+  await robotArm();
 } catch (e) {
   check(false, "the browser session ran to the end", e.stack || e);
 } finally {
   await browser.close();
 }
 check(problems.length === 0, "no console errors or page errors", problems.join("; "));
+
+// ---- robot_arm.glb: the colours the page draws, and its quaternion readout ----------------
+
+// CIELAB (D65) of sRGB bytes, and the CIEDE2000 difference (Sharma, Wu, Dalal 2005).
+function lab(rgb) {
+  const lin = rgb.map((v) => { const c = v / 255; return c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4; });
+  const X = (0.4124 * lin[0] + 0.3576 * lin[1] + 0.1805 * lin[2]) / 0.9505;
+  const Y = 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2];
+  const Z = (0.0193 * lin[0] + 0.1192 * lin[1] + 0.9505 * lin[2]) / 1.089;
+  const f = (t) => (t > (6 / 29) ** 3 ? Math.cbrt(t) : t / (3 * (6 / 29) ** 2) + 4 / 29);
+  return [116 * f(Y) - 16, 500 * (f(X) - f(Y)), 200 * (f(Y) - f(Z))];
+}
+function deltaE2000([L1, a1, b1], [L2, a2, b2]) {
+  const rad = Math.PI / 180, p7 = 25 ** 7;
+  const cm = (Math.hypot(a1, b1) + Math.hypot(a2, b2)) / 2;
+  const G = 0.5 * (1 - Math.sqrt(cm ** 7 / (cm ** 7 + p7)));
+  const ap1 = (1 + G) * a1, ap2 = (1 + G) * a2;
+  const C1 = Math.hypot(ap1, b1), C2 = Math.hypot(ap2, b2);
+  const hue = (b, a) => (a === 0 && b === 0 ? 0 : (Math.atan2(b, a) / rad + 360) % 360);
+  const h1 = hue(b1, ap1), h2 = hue(b2, ap2);
+  let dh = 0;
+  if (C1 * C2 !== 0) { dh = h2 - h1; if (dh > 180) dh -= 360; else if (dh < -180) dh += 360; }
+  const dH = 2 * Math.sqrt(C1 * C2) * Math.sin(dh * rad / 2);
+  const L = (L1 + L2) / 2, C = (C1 + C2) / 2;
+  let h = h1 + h2;
+  if (C1 * C2 !== 0) h = Math.abs(h1 - h2) <= 180 ? h / 2 : (h < 360 ? (h + 360) / 2 : (h - 360) / 2);
+  const T = 1 - 0.17 * Math.cos((h - 30) * rad) + 0.24 * Math.cos(2 * h * rad) +
+            0.32 * Math.cos((3 * h + 6) * rad) - 0.2 * Math.cos((4 * h - 63) * rad);
+  const RT = -Math.sin(2 * 30 * Math.exp(-(((h - 275) / 25) ** 2)) * rad) * 2 * Math.sqrt(C ** 7 / (C ** 7 + p7));
+  const SL = 1 + 0.015 * (L - 50) ** 2 / Math.sqrt(20 + (L - 50) ** 2), SC = 1 + 0.045 * C, SH = 1 + 0.015 * C * T;
+  const x = (L2 - L1) / SL, y = (C2 - C1) / SC, z = dH / SH;
+  return Math.sqrt(x * x + y * y + z * z + RT * y * z);
+}
+
+async function robotArm() {
+  // ΔE itself, on pairs of Sharma, Wu and Dalal's Table 1.
+  const pairs = [[[50, 2.6772, -79.7751], [50, 0, -82.7485], 2.0425], [[50, 2.49, -0.001], [50, -2.49, 0.0009], 7.1792],
+                 [[50, 2.5, 0], [73, 25, -18], 27.1492], [[60.2574, -34.0099, 36.2677], [60.4626, -34.1751, 39.4387], 1.2644],
+                 [[2.0776, 0.0795, -1.135], [0.9033, -0.0636, -0.5514], 0.9082]];
+  check(pairs.every(([a, b, d]) => Math.abs(deltaE2000(a, b) - d) < 5e-5), "CIEDE2000 gives Sharma's test values");
+
+  const arm = path.join(source, "samples/robot_arm.glb");
+  const armHtml = path.join(out, "robot_arm.html");
+  fs.rmSync(armHtml, { force: true });
+  execFileSync(cli, ["view", arm, "-o", armHtml], { stdio: ["ignore", "inherit", "inherit"] });
+  const page = await open(1200, 700, armHtml);
+  const names = (await hook(page, () => window.animcurveView.entries())).map((e) => e.name);
+  const data = JSON.parse(fs.readFileSync(armHtml, "utf8").match(
+    /<script type="application\/json" id="animcurve-data">([\s\S]*?)<\/script>/)[1]);
+
+  // Each of the first 24 channels alone, framed: the colour at the centres of its key dots.
+  const count = Math.min(24, names.length);
+  const drawnColours = [];
+  for (let i = 0; i < count; i++) {
+    await page.click("#none");
+    await page.click(`#channels li:nth-child(${i + 1}) input[type=checkbox]`);
+    await page.click("#frame-all");
+    await sleep(50);
+    const keys = [];
+    for (let k = 0; k + 1 < data.channels[i].keys.length; k += 2) keys.push([data.channels[i].keys[k], data.channels[i].keys[k + 1]]);
+    const rgb = await hook(page, (keys) => {
+      const v = window.animcurveView, r = v.plotRect(), range = v.visibleRange();
+      const canvas = document.getElementById("graph"), box = canvas.getBoundingClientRect();
+      const ctx = canvas.getContext("2d"), seen = {};
+      for (const [t, value] of keys) {
+        const x = v.timeToClientX(t) - box.left;
+        const y = r.top - box.top + r.height - (value - range.v0) / (range.v1 - range.v0) * r.height;
+        if (!(x >= 0 && y >= 0 && x < canvas.width && y < canvas.height)) continue;
+        const d = ctx.getImageData(Math.round(x), Math.round(y), 1, 1).data;
+        const key = d[0] + "," + d[1] + "," + d[2];
+        seen[key] = (seen[key] || 0) + 1;
+      }
+      let best = null;
+      for (const k in seen) if (best === null || seen[k] > seen[best]) best = k;
+      return best === null ? null : best.split(",").map(Number);
+    }, keys);
+    drawnColours.push(rgb);
+  }
+  await page.click("#all");
+  check(drawnColours.every((c) => c !== null), `the key dots of the first ${count} channels are drawn`,
+        drawnColours.map((c, i) => (c ? "" : names[i])).join(" "));
+  const hex = (c) => "#" + c.map((v) => v.toString(16).padStart(2, "0")).join("");
+  const unlike = drawnColours.map((c, i) => (c && hex(c) !== data.channels[i].colour ? names[i] : "")).filter(Boolean);
+  check(unlike.length === 0, "each channel is drawn in the colour its data give", unlike.join(" "));
+  let worst = Infinity, worstPair = "";
+  for (let i = 0; i < count; i++) {
+    for (let j = 0; j < i; j++) {
+      if (!drawnColours[i] || !drawnColours[j]) continue;
+      const d = deltaE2000(lab(drawnColours[i]), lab(drawnColours[j]));
+      if (d < worst) { worst = d; worstPair = `${names[j]} rgb(${drawnColours[j]}) and ${names[i]} rgb(${drawnColours[i]})`; }
+    }
+  }
+  check(worst >= 10, `any two of robot_arm's first ${count} channels' drawn colours differ by CIEDE2000 >= 10`,
+        `${worstPair}: ${worst}`);
+  const background = lab([0x23, 0x26, 0x2b]);
+  const faint = drawnColours.filter((c) => c && deltaE2000(lab(c), background) < 25);
+  check(faint.length === 0, "every channel's colour stands out from the plot area (#23262b, dE >= 25)", faint.join(" "));
+
+  // The quaternion readout: what `animcurve eval` prints, up to the sign of the whole quaternion.
+  const times = [];
+  for (let k = 0; k < 19; k++) times.push(Math.round((-0.2 + k * 0.13) * 1e6) / 1e6);
+  times.push(2);
+  const evaluated = JSON.parse(execFileSync(cli, ["eval", arm, "--times", times.join(","), "--format", "json"], { encoding: "utf8" }));
+  const quats = evaluated.channels.filter((c) => c.type === "quat");
+  let worstQ = 0, worstWhere = "", flipped = 0;
+  for (let i = 0; i < times.length; i++) {
+    await hook(page, (t) => window.animcurveView.setCursor(t), times[i]);
+    const r = await hook(page, () => window.animcurveView.readout());
+    for (const q of quats) {
+      const shown = [0, 1, 2, 3].map((c) => r.values[q.name + "." + "xyzw"[c]]);
+      const want = q.values[i];
+      const dot = shown.reduce((s, v, c) => s + v * want[c], 0);
+      const sign = dot < 0 ? -1 : 1;
+      flipped += sign < 0;
+      for (let c = 0; c < 4; c++) {
+        const err = Math.abs(shown[c] - sign * want[c]);
+        if (!(err <= worstQ)) { worstQ = err; worstWhere = `${q.name}.${"xyzw"[c]} at t = ${times[i]}: ${shown[c]} vs ${want[c]}`; }
+      }
+    }
+  }
+  check(quats.length === 3 && worstQ <= 1e-6,
+        `robot_arm's quaternion readout equals animcurve eval up to the sign at ${times.length} times (1e-6)`,
+        `${quats.length} tracks; ${worstWhere} (${worstQ})`);
+  check(flipped > 0, "the readout draws shoulder.rotation at t = 2 on the hemisphere before it (-q of eval)", flipped);
+  const note = await page.$eval("#rotation-note", (e) => e.textContent).catch(() => "");
+  check(/-q/.test(note) && /shoulder\.rotation/.test(note), "the page says the drawn quaternion may be -q", note);
+  await page.close();
+}
 check(requests.length === 0, "the page requested nothing", requests.join(", "));
 finish();
