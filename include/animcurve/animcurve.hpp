@@ -10,6 +10,7 @@
 
 #include <animcurve/channels/channel.hpp>
 #include <animcurve/channels/channel_spec.hpp>
+#include <animcurve/channels/euler.hpp>
 #include <animcurve/channels/sampler.hpp>
 #include <animcurve/runtime/sampler.hpp>
 #include <animcurve/channels/track.hpp>

@@ -96,28 +96,11 @@ std::string glb_container(std::string_view json, std::string_view bin) {
 
 }  // namespace detail
 
-std::optional<RotationOrder> parse_rotation_order(std::string_view name) {
-  for (std::size_t i = 0; i < std::size(kRotationOrderNames); ++i) {
-    if (kRotationOrderNames[i] == name) return static_cast<RotationOrder>(i);
-  }
-  return std::nullopt;
-}
-
-std::string_view to_string(RotationOrder order) {
-  return kRotationOrderNames[static_cast<std::size_t>(order)];
-}
-
 namespace {
 
 using glm::dquat;
 using glm::dvec3;
 using glm::dvec4;
-
-// The axes of an order, in the order they are applied (0 = x, 1 = y, 2 = z).
-std::array<int, 3> order_axes(RotationOrder order) {
-  const std::string_view name = to_string(order);
-  return {name[0] - 'x', name[1] - 'x', name[2] - 'x'};
-}
 
 dvec3 unit_axis(int axis) {
   dvec3 a(0.0);
@@ -126,12 +109,6 @@ dvec3 unit_axis(int axis) {
 }
 
 }  // namespace
-
-glm::dquat euler_to_quat(const glm::dvec3& radians, RotationOrder order) {
-  dquat q(1.0, 0.0, 0.0, 0.0);
-  for (int axis : order_axes(order)) q = glm::angleAxis(radians[axis], unit_axis(axis)) * q;
-  return q;
-}
 
 namespace {
 
@@ -199,7 +176,7 @@ Value evaluate_source(const Source& s, std::span<const Channel> channels, double
     case Source::Kind::euler: {
       // q = q3 · q2 · q1 (q1 applied first); dq/dt by the product rule, with
       // d/dθ angleAxis(θ, a) = ½ (0, a) · angleAxis(θ, a).
-      const std::array<int, 3> axes = order_axes(s.order);
+      const std::array<int, 3> axes = rotation_axes(s.order);
       std::array<dquat, 3> q, dq;
       for (std::size_t k = 0; k < 3; ++k) {
         const int axis = axes[k];

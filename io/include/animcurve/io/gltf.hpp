@@ -25,20 +25,10 @@
 #include <glm/vec3.hpp>
 
 #include <animcurve/channels/channel.hpp>
+#include <animcurve/channels/euler.hpp>  // RotationOrder, euler_to_quat
 #include <animcurve/io/scene.hpp>
 
 namespace animcurve {
-
-// The order Euler angles are applied in: xyz applies X first, then Y, then Z, so the rotation
-// is q = qz · qy · qx (Maya's default).
-enum class RotationOrder : std::uint8_t { xyz, xzy, yxz, yzx, zxy, zyx };
-inline constexpr std::string_view kRotationOrderNames[] = {"xyz", "xzy", "yxz",
-                                                           "yzx", "zxy", "zyx"};
-std::optional<RotationOrder> parse_rotation_order(std::string_view name);
-std::string_view to_string(RotationOrder order);
-
-// The rotation of Euler angles (radians about x, y and z) applied in `order`.
-glm::dquat euler_to_quat(const glm::dvec3& radians, RotationOrder order);
 
 struct GltfExportOptions {
   // A baked property deviates from the exact curve by at most tolerance × (1 + its value
