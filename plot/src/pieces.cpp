@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <animcurve/engine/bezier.hpp>
 #include <animcurve/plot/rotation.hpp>
@@ -326,42 +327,49 @@ std::vector<CurvePiece> curve_pieces(const Channel& channel, const PieceOptions&
   return Builder(channel, options).run();
 }
 
-std::vector<CurvePiece> rotation_pieces(const DrawnRotation& rotation, std::size_t component,
+std::vector<CurvePiece> function_pieces(const Channel& layout,
+                                        const std::function<double(double, bool)>& value,
                                         const PieceOptions& options) {
-  if (!rotation.valid() || component >= 4) return {};
-  const Channel& channel = rotation.component(component);
   Flattening f;
   f.t_per_px = std::isfinite(options.t_per_px) && options.t_per_px > 0 ? options.t_per_px : 1e-3;
   f.v_per_px = std::isfinite(options.v_per_px) && options.v_per_px > 0 ? options.v_per_px : 1e-3;
   f.tolerance =
       std::isfinite(options.tolerance_px) && options.tolerance_px > 0 ? options.tolerance_px : 0.25;
-  const auto c = static_cast<glm::length_t>(component);
   std::vector<CurvePiece> drawn;
-  // The component's own pieces give the regions, the repetitions and where the curve is cut;
-  // each is redrawn from the rotation, its ends the values arriving and leaving there.
-  for (const CurvePiece& p : curve_pieces(channel, options)) {
-    if (p.jump) continue;  // where the rotation jumps, with_jumps puts its own riser
+  // The layout's own pieces give the regions, the repetitions and where the curve is cut; each
+  // is redrawn from the function, its ends the values arriving and leaving there.
+  for (const CurvePiece& p : curve_pieces(layout, options)) {
+    if (p.jump) continue;  // where the function jumps, with_jumps puts its own riser
     const double ta = piece_start(p).x, tb = piece_end(p).x;
     if (!(tb > ta)) continue;
-    auto at = [&](double t) { return glm::dvec2{t, rotation.evaluate(t).value[c]}; };
+    auto at = [&](double t) { return glm::dvec2{t, value(t, false)}; };
     CurvePiece q;
     q.kind = CurvePiece::Kind::polyline;
     q.region = p.region;
     q.phantom = p.phantom;
-    // A rotation is smooth between keys: a start every 256 pixels, then refined as needed.
+    // Smooth between keys: a start every 256 pixels, then refined as needed.
     const double width_px = (tb - ta) / f.t_per_px;
     const int n = static_cast<int>(std::clamp(std::ceil(width_px / 256.0), 4.0, 64.0));
     glm::dvec2 left = at(ta);
     q.points.push_back(left);
     for (int k = 1; k <= n; ++k) {
-      const glm::dvec2 right = k == n ? glm::dvec2{tb, rotation.evaluate(tb, true).value[c]}
-                                      : at(mix(ta, tb, static_cast<double>(k) / n));
+      const glm::dvec2 right =
+          k == n ? glm::dvec2{tb, value(tb, true)} : at(mix(ta, tb, static_cast<double>(k) / n));
       refine_chord(left, right, at, q.points, 0, f);
       left = right;
     }
     drawn.push_back(std::move(q));
   }
-  return with_jumps(drawn, channel.start(), channel.end());
+  return with_jumps(drawn, layout.start(), layout.end());
+}
+
+std::vector<CurvePiece> rotation_pieces(const DrawnRotation& rotation, std::size_t component,
+                                        const PieceOptions& options) {
+  if (!rotation.valid() || component >= 4) return {};
+  const auto c = static_cast<glm::length_t>(component);
+  return function_pieces(
+      rotation.component(component),
+      [&](double t, bool left) { return rotation.evaluate(t, left).value[c]; }, options);
 }
 
 }  // namespace animcurve

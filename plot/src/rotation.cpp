@@ -2,7 +2,10 @@
 #include <animcurve/plot/rotation.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <string>
 #include <unordered_map>
 
@@ -80,6 +83,94 @@ TrackEvaluation DrawnRotation::evaluate(double t, bool left) const {
   e.value *= s;
   e.slope *= s;
   return e;
+}
+
+EulerCurves::EulerCurves(const DrawnRotation& rotation, RotationOrder order,
+                         std::span<const double> times, std::span<const double> left_times)
+    : rotation_(rotation), order_(order) {
+  // The samples in order, a left limit before the value at its time; each angle continued from
+  // the one before by whole turns.
+  std::size_t j = 0;
+  for (const double t : times) {
+    while (j < left_times.size() && left_times[j] < t) ++j;
+    if (j < left_times.size() && left_times[j] == t) {
+      times_.push_back(t);
+      left_.push_back(true);
+    }
+    times_.push_back(t);
+    left_.push_back(false);
+  }
+  values_.reserve(times_.size());
+  for (std::size_t i = 0; i < times_.size(); ++i) {
+    const glm::dvec3 v = raw(times_[i], left_[i]);
+    values_.push_back(i == 0 ? v : nearest(v, values_.back()));
+  }
+}
+
+glm::dvec3 EulerCurves::nearest(const glm::dvec3& v, const glm::dvec3& ref) const {
+  // The angles (a, b, c) applied in order are the rotation (a + 180°, 180° − b, c + 180°) too:
+  // of the two, moved by whole turns, the one nearer the reference.
+  const std::array<int, 3> axes = rotation_axes(order_);
+  glm::dvec3 other = v;
+  other[axes[0]] += 180.0;
+  other[axes[1]] = 180.0 - other[axes[1]];
+  other[axes[2]] += 180.0;
+  std::vector<glm::dvec3> choices = {v, other};
+  // At gimbal lock (the middle angle ±90°) only the first and last angles' sum or difference
+  // is fixed: the first angle then follows the reference, the last takes the rest.
+  if (std::abs(std::cos(v[axes[1]] * std::numbers::pi / 180.0)) < 1e-6) {
+    const glm::dquat q = euler_to_quat(v * (std::numbers::pi / 180.0), order_);
+    const double delta = ref[axes[0]] - v[axes[0]];
+    for (const double sign : {1.0, -1.0}) {
+      glm::dvec3 c = v;
+      c[axes[0]] += delta;
+      c[axes[2]] += sign * delta;
+      const glm::dquat r = euler_to_quat(c * (std::numbers::pi / 180.0), order_);
+      if (std::abs(glm::dot(q, r)) > 1.0 - 1e-9) choices.push_back(c);
+    }
+  }
+  glm::dvec3 best = v;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (glm::dvec3 c : choices) {
+    double distance = 0;
+    for (int a = 0; a < 3; ++a) {
+      c[a] += 360.0 * std::round((ref[a] - c[a]) / 360.0);
+      distance += std::abs(c[a] - ref[a]);
+    }
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = c;
+    }
+  }
+  return best;
+}
+
+glm::dvec3 EulerCurves::raw(double t, bool left) const {
+  const glm::dvec4 q = rotation_.evaluate(t, left).value;
+  // glm::dquat's constructor takes (w, x, y, z).
+  return quat_to_euler(glm::dquat(q.w, q.x, q.y, q.z), order_) * (180.0 / std::numbers::pi);
+}
+
+glm::dvec3 EulerCurves::value(double t, bool left) const {
+  glm::dvec3 v = raw(t, left);
+  if (values_.empty()) return v;
+  // The reference: the last sample before t (at t: its left limit for `left`, else its value).
+  std::size_t lo = 0, hi = times_.size();
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    const bool before = times_[mid] < t || (times_[mid] == t && (!left || left_[mid]));
+    if (before) {
+      lo = mid + 1;
+    } else {
+      hi = mid;
+    }
+  }
+  return nearest(v, values_[lo == 0 ? 0 : lo - 1]);
+}
+
+glm::dvec3 EulerCurves::slope(double t, bool left) const {
+  const double h = 1e-6 * std::max(1.0, std::abs(t));
+  return left ? (value(t, true) - value(t - h)) / h : (value(t + h) - value(t)) / h;
 }
 
 ShownRotations::ShownRotations(std::span<const Channel> shown, std::span<const Channel> scene,

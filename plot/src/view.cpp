@@ -3,6 +3,7 @@
 #include <animcurve/plot/view.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -126,15 +127,42 @@ void key_times(const Channel& c, double r0, double r1, std::vector<double>& out)
 
 // What the page shows of a channel: its own θ(t), or its component of a quaternion track's
 // drawn rotation.
+// An Euler angle of a quaternion track (in degrees) instead, over the layout of its component
+// channel c (its times and extrapolation).
 struct Shown {
   const Channel& c;
   const DrawnRotation* rotation = nullptr;
   std::size_t component = 0;
+  const EulerCurves* euler = nullptr;  // with component the axis 0, 1, 2
   Evaluation at(double t, bool left = false) const {
+    const auto k = static_cast<glm::length_t>(component);
+    if (euler) return {euler->value(t, left)[k], euler->slope(t, left)[k], 0.0};
     if (!rotation) return left ? c.evaluate_left(t) : c.evaluate(t);
     const TrackEvaluation e = rotation->evaluate(t, left);
-    const auto k = static_cast<glm::length_t>(component);
     return {e.value[k], e.slope[k], 0.0};
+  }
+  std::string name() const {
+    if (!euler) return c.name();
+    return euler->rotation().track().name + ".euler_" + std::string(to_string(euler->order())) +
+           "." + std::string(kComponentNames[component]);
+  }
+  // Values to nine significant digits (an Euler angle in degrees), else every digit; slopes
+  // to nine digits, an Euler angle's (a one-sided difference) to six.
+  void value(std::string& out, double x) const {
+    if (euler) {
+      slope(out, x);
+    } else {
+      number(out, x);
+    }
+  }
+  void rate(std::string& out, double x) const {
+    if (!euler || !std::isfinite(x)) {
+      slope(out, x);
+      return;
+    }
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.6g", x);
+    out += buffer;
   }
 };
 
@@ -187,10 +215,13 @@ void channel_json(std::string& out, const Shown& shown, std::string_view unit, c
     own.erase(std::unique(own.begin(), own.end()), own.end());
   }
   const std::vector<double>& specials = own_specials ? own : frame.specials;
-  out += "{\"name\":" + json_string(c.name());
-  out += ",\"unit\":" + json_string(unit);
+  out += "{\"name\":" + json_string(shown.name());
+  out += ",\"unit\":" + json_string(shown.euler ? std::string_view("deg") : unit);
   if (!colour.empty()) out += ",\"colour\":" + json_string(colour);
-  out += ",\"curve\":" + json_string(curve_label(c));
+  out += ",\"curve\":" + json_string(shown.euler
+                                         ? "euler " + std::string(to_string(shown.euler->order())) +
+                                               " of " + std::string(curve_label(c))
+                                         : std::string(curve_label(c)));
   out += c.wraps() ? ",\"wraps\":true" : ",\"wraps\":false";
   out += ",\"pre\":" + json_string(to_string(c.pre()));
   out += ",\"post\":" + json_string(to_string(c.post()));
@@ -199,7 +230,13 @@ void channel_json(std::string& out, const Shown& shown, std::string_view unit, c
   out += ',';
   number(out, c.end());
   out += ']';
-  if (shown.rotation) {
+  if (shown.euler) {
+    // The angle about axis `axis` of the track in rotation order `order`: the page shows a
+    // track's quaternion components or, in an order chosen, these.
+    out += ",\"euler\":{\"track\":" + json_string(shown.euler->rotation().track().name) +
+           ",\"order\":" + json_string(to_string(shown.euler->order())) +
+           ",\"axis\":" + std::to_string(shown.component) + '}';
+  } else if (shown.rotation) {
     // The track and the component: the page says that the drawn quaternion may be −q of what
     // `animcurve eval` prints.
     out += ",\"rotation\":{\"track\":" + json_string(shown.rotation->track().name) +
@@ -208,7 +245,7 @@ void channel_json(std::string& out, const Shown& shown, std::string_view unit, c
   // The keys where the curve passes: a quaternion component's as drawn.
   auto drawn = [&](std::span<const glm::dvec2> ps) {
     std::vector<glm::dvec2> out_points(ps.begin(), ps.end());
-    if (shown.rotation) {
+    if (shown.rotation || shown.euler) {
       for (glm::dvec2& p : out_points) p.y = shown.at(p.x).value;
     }
     return out_points;
@@ -224,7 +261,7 @@ void channel_json(std::string& out, const Shown& shown, std::string_view unit, c
   out += ",\"handles\":[";
   bool first = true;
   for (std::size_t i = 0; i < c.segments().size(); ++i) {
-    if (!c.has_handles(i) || shown.rotation) continue;
+    if (!c.has_handles(i) || shown.rotation || shown.euler) continue;
     const Segment& s = c.segments()[i];
     for (glm::dvec2 p : s.bezier.v) {
       if (!first) out += ',';
@@ -237,7 +274,8 @@ void channel_json(std::string& out, const Shown& shown, std::string_view unit, c
   out += ']';
 
   out += ",\"seam\":";
-  if (o.loop && std::isfinite(o.duration) && o.duration > 0) {
+  // An Euler angle's seam is its quaternion's (whole turns apart are the same rotation).
+  if (o.loop && std::isfinite(o.duration) && o.duration > 0 && !shown.euler) {
     const SeamReport seam =
         shown.rotation
             ? analyze_rotation_seam({&shown.rotation->component(0), 4}, o.duration)[shown.component]
@@ -263,8 +301,16 @@ void channel_json(std::string& out, const Shown& shown, std::string_view unit, c
   po.tolerance_px = 0.25;
   out += ",\"pieces\":[";
   first = true;
-  for (const CurvePiece& p : shown.rotation ? rotation_pieces(*shown.rotation, shown.component, po)
-                                            : curve_pieces(c, po)) {
+  std::vector<CurvePiece> pieces;
+  if (shown.euler) {
+    pieces = function_pieces(
+        c, [&](double t, bool left) { return shown.at(t, left).value; }, po);
+  } else if (shown.rotation) {
+    pieces = rotation_pieces(*shown.rotation, shown.component, po);
+  } else {
+    pieces = curve_pieces(c, po);
+  }
+  for (const CurvePiece& p : pieces) {
     if (!first) out += ',';
     first = false;
     out += "{\"r\":\"";
@@ -277,7 +323,20 @@ void channel_json(std::string& out, const Shown& shown, std::string_view unit, c
       points(out, p.cubic);
     } else {
       out += ",\"p\":";
-      points(out, p.points);
+      if (shown.euler) {
+        // An Euler angle's polyline to nine significant digits, far finer than the tolerance
+        // it was flattened to, at less than two thirds of the size.
+        out += '[';
+        for (std::size_t k = 0; k < p.points.size(); ++k) {
+          if (k) out += ',';
+          slope(out, p.points[k].x);
+          out += ',';
+          slope(out, p.points[k].y);
+        }
+        out += ']';
+      } else {
+        points(out, p.points);
+      }
     }
     out += '}';
   }
@@ -293,8 +352,8 @@ void channel_json(std::string& out, const Shown& shown, std::string_view unit, c
       slopes += ',';
     }
     const Evaluation e = shown.at(grid.time(k));
-    number(out, e.value);
-    slope(slopes, e.slope);
+    shown.value(out, e.value);
+    shown.rate(slopes, e.slope);
   }
   out += ']';
   out += slopes;
@@ -308,8 +367,8 @@ void channel_json(std::string& out, const Shown& shown, std::string_view unit, c
     }
     const Evaluation right = shown.at(specials[j]);
     const Evaluation before = shown.at(specials[j], true);
-    number(sv, right.value);
-    slope(ss, right.slope);
+    shown.value(sv, right.value);
+    shown.rate(ss, right.slope);
     const bool same_value = before.value == right.value ||
                             (!std::isfinite(before.value) && !std::isfinite(right.value));
     const bool same_slope = before.slope == right.slope ||
@@ -318,9 +377,9 @@ void channel_json(std::string& out, const Shown& shown, std::string_view unit, c
       if (any_left) left += ',';
       any_left = true;
       left += '[' + std::to_string(j) + ',';
-      number(left, before.value);
+      shown.value(left, before.value);
       left += ',';
-      slope(left, before.slope);
+      shown.rate(left, before.slope);
       left += ']';
     }
   }
@@ -453,6 +512,40 @@ std::string view_data_json(std::span<const Channel> channels, const ViewOptions&
     const std::string_view unit = i < o.units.size() ? std::string_view(o.units[i]) : "";
     channel_json(data, Shown{channels[i], rotations.rotation(i), rotations.component(i)}, unit, o,
                  frame, false, colours[i]);
+  }
+  // Each quaternion track shown, as Euler angles in every rotation order: three entries a
+  // track and order, after the channels, in the colours of its x, y and z (else of the first
+  // component shown). The page shows either the quaternions or the angles of one order.
+  std::vector<const DrawnRotation*> tracks;
+  std::vector<std::array<std::string, 3>> track_colours;
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    const DrawnRotation* r = rotations.rotation(i);
+    if (!r) continue;
+    const auto at = std::find(tracks.begin(), tracks.end(), r);
+    const std::size_t k = static_cast<std::size_t>(at - tracks.begin());
+    if (at == tracks.end()) {
+      tracks.push_back(r);
+      track_colours.push_back({colours[i], colours[i], colours[i]});
+    }
+    if (rotations.component(i) < 3) track_colours[k][rotations.component(i)] = colours[i];
+  }
+  std::vector<double> samples = frame.specials;
+  for (double k = grid.k0; k <= grid.k1; ++k) samples.push_back(grid.time(k));
+  for (std::size_t n = 0; n < tracks.size(); ++n) {
+    std::vector<double> times = samples;
+    for (const Knot& k : tracks[n]->component(0).knots()) {
+      if (k.t >= frame.r0 && k.t <= frame.r1) times.push_back(k.t);
+    }
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    for (std::size_t order = 0; order < std::size(kRotationOrderNames); ++order) {
+      const EulerCurves euler(*tracks[n], static_cast<RotationOrder>(order), times, frame.specials);
+      for (std::size_t axis = 0; axis < 3; ++axis) {
+        data += ",\n";
+        channel_json(data, Shown{tracks[n]->component(0), tracks[n], axis, &euler}, "deg", o, frame,
+                     false, track_colours[n][axis]);
+      }
+    }
   }
   data += "]}";
   return data;

@@ -342,7 +342,8 @@ async function robotArm() {
   fs.rmSync(armHtml, { force: true });
   execFileSync(cli, ["view", arm, "-o", armHtml], { stdio: ["ignore", "inherit", "inherit"] });
   const page = await open(1200, 700, armHtml);
-  const names = (await hook(page, () => window.animcurveView.entries())).map((e) => e.name);
+  // The channels listed at first (the quaternions as components; the Euler entries hidden).
+  const names = (await hook(page, () => window.animcurveView.entries())).filter((e) => e.listed).map((e) => e.name);
   const data = JSON.parse(fs.readFileSync(armHtml, "utf8").match(
     /<script type="application\/json" id="animcurve-data">([\s\S]*?)<\/script>/)[1]);
 
@@ -422,6 +423,40 @@ async function robotArm() {
   check(flipped > 0, "the readout draws shoulder.rotation at t = 2 on the hemisphere before it (-q of eval)", flipped);
   const note = await page.$eval("#rotation-note", (e) => e.textContent).catch(() => "");
   check(/-q/.test(note) && /shoulder\.rotation/.test(note), "the page says the drawn quaternion may be -q", note);
+
+  // Rotations as Euler angles: each order lists its three angles per track instead of the
+  // components, and the angles read out compose (first axis applied first) to eval's rotation.
+  const mul = (a, b) => [a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1],
+                         a[3] * b[1] - a[0] * b[2] + a[1] * b[3] + a[2] * b[0],
+                         a[3] * b[2] + a[0] * b[1] - a[1] * b[0] + a[2] * b[3],
+                         a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2]];  // [x, y, z, w]
+  for (const order of ["xyz", "xzy", "yxz", "yzx", "zxy", "zyx"]) {
+    await page.select("#rotation-mode", order);
+    await sleep(30);
+    const listed = (await hook(page, () => window.animcurveView.entries())).filter((e) => e.listed).map((e) => e.name);
+    const wantListed = names.filter((n) => !/\.rotation\.[xyzw]$/.test(n)).concat(
+      quats.flatMap((q) => ["x", "y", "z"].map((a) => `${q.name}.euler_${order}.${a}`)));
+    check(JSON.stringify([...listed].sort()) === JSON.stringify([...wantListed].sort()),
+          `Rotations: Euler ${order.toUpperCase()} lists each track's three angles instead of its components`, listed.join(","));
+    let worstE = 0, where = "";
+    for (let i = 0; i < times.length; i += 3) {
+      await hook(page, (t) => window.animcurveView.setCursor(t), times[i]);
+      const r = await hook(page, () => window.animcurveView.readout());
+      for (const q of quats) {
+        let composed = [0, 0, 0, 1];
+        for (const axis of order) {
+          const angle = r.values[`${q.name}.euler_${order}.${axis}`] * Math.PI / 180;
+          const unit = [0, 0, 0, Math.cos(angle / 2)];
+          unit["xyz".indexOf(axis)] = Math.sin(angle / 2);
+          composed = mul(unit, composed);
+        }
+        const dot = Math.abs(composed.reduce((sum, v, c) => sum + v * q.values[i][c], 0));
+        if (!(1 - dot <= worstE)) { worstE = 1 - dot; where = `${q.name} at t = ${times[i]}`; }
+      }
+    }
+    check(worstE <= 1e-6, `the Euler ${order.toUpperCase()} readout composes to eval's rotation`, `${where}: 1 - |dot| = ${worstE}`);
+  }
+  await page.select("#rotation-mode", "quaternion");
   await page.close();
 }
 check(requests.length === 0, "the page requested nothing", requests.join(", "));

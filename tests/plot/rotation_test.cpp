@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <animcurve/channels/euler.hpp>
 #include <animcurve/io/scene.hpp>
 #include <animcurve/plot/pieces.hpp>
 #include <animcurve/plot/rotation.hpp>
@@ -250,6 +252,62 @@ TEST(ViewRotation, TablesAreTheNormalisedRotation) {
   bare.tracks.clear();
   const nlohmann::json raw = page_data(view_html(l.channels, bare));
   for (const nlohmann::json& e : raw.at("channels")) EXPECT_FALSE(e.contains("rotation"));
+}
+
+// The view's Euler entries: for every quaternion track and rotation order, three angles in
+// degrees whose rotation (euler_to_quat, checked against the matrix product in
+// tests/io/gltf_export_test.cpp) is the normalised quaternion computed here, continuous along
+// the grid (no ±360° or branch jumps), listed after the channels.
+TEST(ViewRotation, EulerEntriesComposeToTheRotation) {
+  for (const char* sample : {"robot_arm.glb", "tracks.json"}) {
+    SCOPED_TRACE(sample);
+    const Loaded l = load(sample);
+    ViewOptions o;
+    o.duration = l.scene.duration;
+    o.tracks = l.scene.tracks;
+    o.track_channels = l.channels;
+    const nlohmann::json data = page_data(view_html(l.channels, o));
+    const nlohmann::json& g = data.at("grid");
+    const double k0 = g.at("k0"), num = g.at("num"), den = g.at("den");
+    const nlohmann::json& entries = data.at("channels");
+    const std::vector<Track> tracks = quaternion_tracks(l.scene);
+    ASSERT_EQ(entries.size(), l.channels.size() + tracks.size() * 6 * 3);
+    std::size_t e = l.channels.size();
+    for (const Track& track : tracks) {
+      for (std::size_t order = 0; order < std::size(kRotationOrderNames); ++order) {
+        const std::string_view name = kRotationOrderNames[order];
+        const nlohmann::json* axis[3];
+        for (std::size_t a = 0; a < 3; ++a, ++e) {
+          axis[a] = &entries.at(e);
+          EXPECT_EQ(axis[a]->at("name"), track.name + ".euler_" + std::string(name) + "." +
+                                             std::string(kComponentNames[a]));
+          EXPECT_EQ(axis[a]->at("unit"), "deg");
+          EXPECT_EQ(axis[a]->at("euler").at("track"), track.name);
+          EXPECT_EQ(axis[a]->at("euler").at("order"), name);
+          EXPECT_EQ(axis[a]->at("euler").at("axis"), a);
+        }
+        const std::size_t n = axis[0]->at("values").size();
+        double worst_step = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+          const double t = ((k0 + static_cast<double>(i)) * num) / den;
+          glm::dvec3 radians;
+          for (int a = 0; a < 3; ++a) {
+            radians[a] = axis[a]->at("values")[i].get<double>() * std::numbers::pi / 180;
+            if (i) {
+              const double step = std::abs(axis[a]->at("values")[i].get<double>() -
+                                           axis[a]->at("values")[i - 1].get<double>());
+              worst_step = std::max(worst_step, step);
+            }
+          }
+          const glm::dquat q = euler_to_quat(radians, static_cast<RotationOrder>(order));
+          const Quat want = normalised(l.channels, track, t, false);
+          const double d = q.x * want[0] + q.y * want[1] + q.z * want[2] + q.w * want[3];
+          EXPECT_NEAR(std::abs(d), 1.0, 1e-12) << track.name << " " << name << " t = " << t;
+        }
+        EXPECT_LT(worst_step, 20.0) << track.name << " " << name;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -169,7 +169,7 @@
     var words = filterEl.value.trim().toLowerCase().split(/\s+/).filter(Boolean);
     channels.forEach(function (c) {
       var lower = c.name.toLowerCase();
-      c.listed = words.every(function (w) { return lower.indexOf(w) >= 0; });
+      c.listed = words.every(function (w) { return lower.indexOf(w) >= 0; }) && rotationShown(c);
       c.box.checked = c.visible;
       c.li.classList.toggle("filtered", !c.listed);
       c.li.classList.toggle("hidden", !c.visible);
@@ -237,6 +237,38 @@
                       "animcurve eval prints, drawn hemisphere-continuous, so a stretch may " +
                       "show -q where eval prints q (the same rotation).";
     document.getElementById("legend").appendChild(row);
+  })();
+
+  // Quaternion tracks as quaternions (their components) or as Euler angles in degrees in one of
+  // six rotation orders, chosen in the header: the data carry each track's angles in every
+  // order (entries with "euler": {track, order, axis}), computed in C++.
+  var rotationMode = "quaternion";
+  function rotationShown(c) {
+    if (c.euler) return c.euler.order === rotationMode;
+    return !c.rotation || rotationMode === "quaternion";
+  }
+  (function rotationSelect() {
+    if (!D.channels.some(function (c) { return c.euler; })) return;
+    var label = document.createElement("label");
+    label.title = "Show quaternion tracks as their components or as Euler angles (degrees, " +
+                  "the first axis applied first)";
+    label.appendChild(document.createTextNode("Rotations "));
+    var select = document.createElement("select");
+    select.id = "rotation-mode";
+    [["quaternion", "quaternion"], ["xyz", "Euler XYZ"], ["xzy", "Euler XZY"], ["yxz", "Euler YXZ"],
+     ["yzx", "Euler YZX"], ["zxy", "Euler ZXY"], ["zyx", "Euler ZYX"]].forEach(function (o) {
+      var option = document.createElement("option");
+      option.value = o[0];
+      option.textContent = o[1];
+      select.appendChild(option);
+    });
+    select.addEventListener("change", function () {
+      rotationMode = select.value;
+      refreshList();
+      frameAll();
+    });
+    label.appendChild(select);
+    document.getElementById("bar").insertBefore(label, document.getElementById("time-readout"));
   })();
 
   // ---- Framing, zoom and pan --------------------------------------------------------------

@@ -15,6 +15,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -50,6 +51,13 @@ struct PieceOptions {
 // The pieces in time order (a jump between the pieces it joins). Empty for a bad range
 // (non-finite, or t1 ≤ t0). Never NaN from finite input.
 std::vector<CurvePiece> curve_pieces(const Channel& channel, const PieceOptions& options);
+
+// A function of time θ(t) (or its left limit at t) drawn over the pieces of `layout` (their
+// regions, repetitions and times): polylines flattened to within the tolerance, with a jump
+// wherever one piece ends at a value the next does not start at.
+std::vector<CurvePiece> function_pieces(const Channel& layout,
+                                        const std::function<double(double t, bool left)>& value,
+                                        const PieceOptions& options);
 
 class DrawnRotation;  // animcurve/plot/rotation.hpp
 // Component `component` (0..3: x, y, z, w) of a quaternion track as the pictures draw it

@@ -13,7 +13,10 @@
 #include <string_view>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include <animcurve/channels/channel.hpp>
+#include <animcurve/channels/euler.hpp>
 #include <animcurve/channels/track.hpp>
 
 namespace animcurve {
@@ -43,6 +46,34 @@ class DrawnRotation {
   std::vector<double> times_;     // the knots' times
   std::vector<double> signs_;     // the sign of the stretch leaving knot k
   double repetition_flip_ = 1.0;  // the sign change from one cycled repetition to the next
+};
+
+// The Euler angles of a quaternion track in degrees, made continuous (the view's Euler curves):
+// quat_to_euler of the normalised rotation (channels/euler.hpp) in `order`, or the other angles
+// of the same rotation (a + 180°, 180° − b, c + 180° for the angles a, b, c applied in order),
+// each angle moved by whole turns (360°): of these the nearest to the value before it along
+// `times`, the reference samples in increasing order (every time a picture evaluates lies among
+// them or within a fraction of a turn of the one before it). At a time of `left_times` the
+// reference holds the left limit, then the value.
+class EulerCurves {
+ public:
+  EulerCurves(const DrawnRotation& rotation, RotationOrder order, std::span<const double> times,
+              std::span<const double> left_times);
+  RotationOrder order() const { return order_; }
+  const DrawnRotation& rotation() const { return rotation_; }
+  // The angles about x, y and z in degrees at t (or the left limit at t), and their slopes
+  // (one-sided differences over 1e-6 s into the side's segment).
+  glm::dvec3 value(double t, bool left = false) const;
+  glm::dvec3 slope(double t, bool left = false) const;
+
+ private:
+  glm::dvec3 raw(double t, bool left) const;  // quat_to_euler in degrees
+  glm::dvec3 nearest(const glm::dvec3& v, const glm::dvec3& ref) const;
+  const DrawnRotation& rotation_;
+  RotationOrder order_;
+  std::vector<double> times_;
+  std::vector<bool> left_;
+  std::vector<glm::dvec3> values_;  // the continuous angles at the reference samples
 };
 
 // The quaternion tracks of the channels a picture shows: shown channel i is component
