@@ -281,7 +281,9 @@ int run(int argc, char** argv) {
       "Draw the channels as an SVG graph-editor view: one panel per channel (or all in one with "
       "--overlay) with the curve, its keys and handles, B-spline control points, phantom keys "
       "(faded), extrapolation (dashed), the window [0, L] and the units of the scene's "
-      "extras.units on the value axis.");
+      "extras.units on the value axis. A quaternion track's components are its normalised "
+      "rotation, as eval prints it, drawn without the cliffs of stored sign flips (possibly "
+      "as -q).");
   add_scene(plot_cmd, plot.scene, plot.gltf);
   plot_cmd->add_option("-o,--output", plot.output, "SVG file to write (complete or not at all)")
       ->required();
@@ -323,7 +325,9 @@ int run(int argc, char** argv) {
       "Write one self-contained HTML page (no network access) that shows every channel in an "
       "interactive graph editor: a channel list to show, hide and filter them, normalise, zoom "
       "and pan (wheel, drag), a time cursor reading out each channel's exact value, and a play "
-      "head over [0, L]. Open the file in any current browser.");
+      "head over [0, L]. Quaternion tracks show their normalised rotation (possibly as -q) or, "
+      "chosen in the page, Euler angles in degrees in any rotation order. Open the file in any "
+      "current browser.");
   add_scene(view_cmd, view.scene, view.gltf);
   view_cmd
       ->add_option("-o,--output", view.output,
