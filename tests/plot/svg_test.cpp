@@ -1,8 +1,10 @@
 // The SVG plot read back as a viewer would: curves are the channels' own segments as cubic
 // commands (their control points mapped to pixels by the affine map the keys' markers give),
 // easing within a quarter pixel, handles inside the plot area, crowded handles thinned with
-// every key still drawn, units on the value axis, one panel with a legend for an overlay.
+// every key still drawn, units on the value axis, one panel with a legend for an overlay, a
+// quaternion track's components as its normalised rotation.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <cctype>
@@ -11,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <animcurve/io/scene.hpp>
 #include <animcurve/plot/svg.hpp>
 
 #include "channel_builders.hpp"
@@ -386,6 +389,86 @@ TEST(PlotSvg, TheLeastHeightIsWhatIsDrawnWhenAskedFor) {
     // Shorter, the picture would be taller than asked: the least height is a real bound.
     o.height -= 1;
     EXPECT_GT(std::stod(elements(plot_svg(channels, o)).at(0).at("height")), o.height);
+  }
+}
+
+// A quaternion track's components plotted with the scene's tracks: polylines within a quarter
+// pixel of the normalised quaternion computed here from the component channels, the sign of
+// the whole quaternion chosen so that robot_arm's shoulder has no cliff at t = 2, where its
+// keys change hemisphere.
+TEST(PlotSvg, QuaternionComponentsAreTheNormalisedRotation) {
+  const std::string path = std::string(ANIMCURVE_SOURCE_DIR) + "/samples/robot_arm.glb";
+  SceneLoad load = load_scene_file(path);
+  ASSERT_TRUE(load.ok());
+  const SceneChannels built = build_channels(*load.scene, path);
+  ASSERT_TRUE(built.ok());
+  const std::vector<Channel>& channels = built.channels;
+  for (const Track& track : load.scene->tracks) {
+    if (track.type != ValueType::quat) continue;
+    auto quaternion = [&](double t, bool left) {
+      std::array<double, 4> q{};
+      double n = 0;
+      for (std::size_t k = 0; k < 4; ++k) {
+        const Channel& ch = channels[track.first + k];
+        q[k] = left ? ch.evaluate_left(t).value : ch.value(t);
+        n += q[k] * q[k];
+      }
+      for (double& x : q) x /= std::sqrt(n);
+      return q;
+    };
+    auto normalised = [&](double t, std::size_t c) { return quaternion(t, false)[c]; };
+    // The documented rule: the first key as stored, each later stretch flipped where the
+    // rotation arrives at its key on the other hemisphere (q(t⁻) · q(t⁺) < 0).
+    const std::span<const glm::dvec2> key_points = channels[track.first].keys();
+    std::vector<double> key_sign(key_points.size(), 1.0);
+    for (std::size_t k = 1; k < key_points.size(); ++k) {
+      const std::array<double, 4> l = quaternion(key_points[k].x, true);
+      const std::array<double, 4> r = quaternion(key_points[k].x, false);
+      const double dot = l[0] * r[0] + l[1] * r[1] + l[2] * r[2] + l[3] * r[3];
+      key_sign[k] = key_sign[k - 1] * (dot < 0 ? -1.0 : 1.0);
+    }
+    for (std::size_t c = 0; c < 4; ++c) {
+      const Channel& channel = channels[track.first + c];
+      SCOPED_TRACE(channel.name());
+      PlotOptions o;
+      o.start = -0.2;
+      o.end = 2.2;
+      o.width = 800;
+      o.tracks = load.scene->tracks;
+      o.track_channels = channels;
+      const std::vector<Element> all = elements(plot_svg({&channel, 1}, o));
+      // The keys where the curve passes: the normalised rotation, with the drawing's sign.
+      std::vector<glm::dvec2> keys(channel.keys().begin(), channel.keys().end());
+      const std::vector<Element> markers = with_class(all, "key");
+      ASSERT_EQ(markers.size(), keys.size());
+      bool distinct = true;
+      for (std::size_t k = 0; k < keys.size(); ++k) {
+        keys[k].y = key_sign[k] * normalised(keys[k].x, c);
+        distinct = distinct && (k == 0 || keys[k].y != keys[0].y);
+      }
+      if (!distinct) continue;  // a flat component gives no value scale
+      const PixelMap f = map_from_keys(markers, keys);
+      std::vector<glm::dvec2> vertices;
+      for (const Command& cmd : commands(with_class(all, "curve").at(0).at("d"))) {
+        ASSERT_NE(cmd.letter, 'C');  // a normalised cubic is no cubic
+        vertices.push_back({cmd.numbers.at(0), cmd.numbers.at(1)});
+      }
+      double worst = 0;
+      for (std::size_t i = 1; i < vertices.size(); ++i) {
+        EXPECT_FALSE(vertices[i].x == vertices[i - 1].x &&
+                     std::abs(vertices[i].y - vertices[i - 1].y) > 1)
+            << "a riser at t = " << f.t(vertices[i].x);
+        for (int k = 0; k <= 4; ++k) {
+          const glm::dvec2 on = vertices[i - 1] + (vertices[i] - vertices[i - 1]) * (k / 4.0);
+          const double t = f.t(on.x);
+          // The drawing's sign: the one nearer (whole quaternions differ by far more).
+          const double plus = std::abs(on.y - f({t, normalised(t, c)}).y);
+          const double minus = std::abs(on.y - f({t, -normalised(t, c)}).y);
+          worst = std::max(worst, std::min(plus, minus));
+        }
+      }
+      EXPECT_LE(worst, 0.25 + 0.03);
+    }
   }
 }
 
