@@ -61,19 +61,25 @@ double DrawnRotation::keyed_sign(double local, bool left) const {
 double DrawnRotation::sign(double t, bool left) const {
   if (!valid_) return 1.0;
   const Channel& c = component(0);
-  if (c.segments().empty() || !std::isfinite(t)) return signs_.front();
-  const Channel::TimeMap m = c.map_time(t);
-  if (m.region == TimeRegion::before) return signs_.front();
-  if (m.region == TimeRegion::after) return signs_.back();
-  double s = keyed_sign(m.local_t, m.mirrored ? !left : left);
   const double a = c.start(), span = c.repetition_length();
-  const bool outside = t < a || t > c.end();
-  const bool cycled = c.wraps() || (t < a ? cycles(c.pre()) : cycles(c.post()));
-  if (repetition_flip_ < 0 && outside && cycled && span > 0) {
-    double k = std::floor((t - a) / span);
-    if (left && a + k * span == t) k -= 1;
-    if (std::isfinite(k) && std::fmod(std::abs(k), 2.0) == 1.0) s = -s;
+  if (c.segments().empty() || !std::isfinite(t) || !(span > 0)) return signs_.front();
+  // The repetition holding t (0: the keyed range or period), as the channel's time map places
+  // it: a time on a boundary starts the repetition after it, its left limit ends the one
+  // before; an open channel's keyed range keeps its end.
+  double k = std::floor((t - a) / span);
+  if (left && a + k * span == t) k -= 1;
+  if (!c.wraps() && !left && t == c.end()) k = 0;
+  if (!std::isfinite(k)) return k < 0 ? signs_.front() : signs_.back();
+  if (k == 0) return keyed_sign(t, left);
+  const Extrapolation e = k < 0 ? c.pre() : c.post();
+  const bool odd = std::fmod(std::abs(k), 2.0) == 1.0;
+  if (!c.wraps() && !cycles(e) && e != Extrapolation::oscillate) {
+    return k < 0 ? signs_.front() : signs_.back();  // hold or linear
   }
+  const bool mirrored = !c.wraps() && e == Extrapolation::oscillate && odd;
+  const double phase = t - (a + k * span);
+  double s = mirrored ? keyed_sign(a + span - phase, !left) : keyed_sign(a + phase, left);
+  if (repetition_flip_ < 0 && (c.wraps() || cycles(e)) && odd) s = -s;
   return s;
 }
 

@@ -111,6 +111,39 @@ TEST(DrawnRotation, IsTheNormalisedRotationUpToSignAndContinuousAtFlips) {
   EXPECT_GE(flips, 3u);
 }
 
+// Repetitions: a wrapped track and cycled ones whose keyed range ends on the other hemisphere
+// than it starts (every key stored on the far side of the one before) are drawn continuously
+// across the repetitions' seams too, wherever the rotation is continuous there.
+TEST(DrawnRotation, ContinuousAcrossRepetitions) {
+  for (const char* extrapolation :
+       {"\"wrap\": true", "\"pre\": \"cycle\", \"post\": \"cycle\"",
+        "\"pre\": \"oscillate\", \"post\": \"oscillate\""}) {
+    SCOPED_TRACE(extrapolation);
+    const std::string text = std::string(R"({"animcurve": 2, "duration": 3, "channels": [
+      {"name": "r", "type": "quat", )") +
+                             extrapolation + R"(, "keys": [
+        {"t": 0, "v": [0, 0, 0, 1], "interp": "linear"},
+        {"t": 1, "v": [0, 0, -0.8660254037844386, -0.5], "interp": "linear"},
+        {"t": 2, "v": [0, 0, 0.8660254037844386, -0.5], "interp": "linear"},
+        {"t": 3, "v": [0, 0, 0, 1]}]}]})";
+    SceneLoad load = load_scene_text(text, "repetitions.json");
+    ASSERT_TRUE(load.ok()) << (load.errors.empty() ? "" : load.errors[0].message);
+    const SceneChannels built = build_channels(*load.scene, "repetitions.json");
+    ASSERT_TRUE(built.ok());
+    const Track& track = load.scene->tracks.at(0);
+    const DrawnRotation r(built.channels, track);
+    std::size_t seams = 0;
+    for (double t = -9; t <= 12; t += 1) {
+      const Quat a = normalised(built.channels, track, t, true);
+      const Quat b = normalised(built.channels, track, t, false);
+      if (std::abs(std::abs(dot(a, b)) - 1.0) > 1e-9) continue;  // the rotation jumps here
+      seams += t < 0 || t > 3;
+      EXPECT_NEAR(dot(drawn(r, t, true), drawn(r, t)), 1.0, 1e-9) << "t = " << t;
+    }
+    EXPECT_GT(seams, 0u);
+  }
+}
+
 // The slope is the derivative of the drawn value (central differences inside the segments).
 TEST(DrawnRotation, SlopeIsTheDerivative) {
   const Loaded l = load("robot_arm.glb");
