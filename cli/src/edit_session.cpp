@@ -22,6 +22,8 @@
 
 #include <animcurve/channels/track.hpp>
 #include <animcurve/engine/number.hpp>
+#include <animcurve/plot/palette.hpp>
+#include <animcurve/plot/rotation.hpp>
 #include <animcurve/plot/view.hpp>
 
 #include "cli.hpp"
@@ -186,15 +188,23 @@ struct EditSession::State {
     return o;
   }
 
-  // The page's entry of each component of `o` (object `index` of the document).
-  void draw(Object& o, const json& head) const {
+  // The page's entry of each component of `o`, in `colours` (one per component: the view's
+  // palette over the document's channels). A quaternion track's components are drawn and
+  // read out as its normalised rotation, as the view draws them.
+  void draw(Object& o, const json& head, std::span<const std::string> colours) const {
     const ViewOptions view = view_options(head);
     const Scene units = unit_scene(head);
+    std::optional<DrawnRotation> rotation;
+    if (o.track && o.track->type == ValueType::quat) {
+      rotation.emplace(o.components, *o.track);
+      if (!rotation->valid()) rotation.reset();
+    }
     o.data.clear();
     for (std::size_t k = 0; k < o.components.size(); ++k) {
       const Channel& c = o.components[k];
-      std::string entry =
-          view_channel_json(c, channel_unit(units, c.name()), view, frame, true);
+      std::string entry = view_channel_json(c, channel_unit(units, c.name()), view, frame, true,
+                                            rotation ? &*rotation : nullptr, k,
+                                            k < colours.size() ? colours[k] : std::string_view());
       entry.pop_back();  // the closing brace: the editor's members follow
       entry += ",\"id\":" + json_string(std::to_string(o.id) + "." + std::to_string(k));
       entry += ",\"component\":" + std::to_string(k);
@@ -240,6 +250,22 @@ struct EditSession::State {
       entry += '}';
       o.data.push_back(std::move(entry));
     }
+  }
+
+  // The palette's colour of every component of the objects, in order.
+  static std::vector<std::string> colours_of(const std::vector<ObjectPtr>& objects) {
+    std::vector<std::string> names;
+    for (const ObjectPtr& o : objects) {
+      for (const Channel& c : o->components) names.push_back(c.name());
+    }
+    return channel_colours(names);
+  }
+  static std::span<const std::string> slice(const std::vector<std::string>& colours,
+                                            std::size_t& at, const Object& o) {
+    const std::size_t n = std::min(o.components.size(), colours.size() - std::min(at, colours.size()));
+    std::span<const std::string> out(colours.data() + std::min(at, colours.size()), n);
+    at += o.components.size();
+    return out;
   }
 
   // Names used twice among the objects: located at the object that is not one of `kept` (the
@@ -407,9 +433,11 @@ std::unique_ptr<EditSession> EditSession::open(const EditSessionOptions& options
     state->objects.push_back(std::make_shared<Object>(std::move(*o)));
   }
   state->frame = view_frame(all, state->view_options(state->header));
+  const std::vector<std::string> colours = State::colours_of(state->objects);
+  std::size_t at = 0;
   for (std::size_t i = 0; i < state->objects.size(); ++i) {
     auto o = std::make_shared<Object>(*state->objects[i]);
-    state->draw(*o, state->header);
+    state->draw(*o, state->header, State::slice(colours, at, *o));
     state->objects[i] = o;
   }
   return std::unique_ptr<EditSession>(new EditSession(std::move(state)));
@@ -449,9 +477,11 @@ EditResponse EditSession::reload() {
     copy->id = state_->next_id = std::max(state_->next_id, next_id) + 1;
     state_->objects.push_back(copy);
   }
+  const std::vector<std::string> colours = State::colours_of(state_->objects);
+  std::size_t at = 0;
   for (std::size_t i = 0; i < state_->objects.size(); ++i) {
     auto o = std::make_shared<Object>(*state_->objects[i]);
-    state_->draw(*o, state_->header);
+    state_->draw(*o, state_->header, State::slice(colours, at, *o));
     state_->objects[i] = o;
   }
   state_->revision = revision;
@@ -608,12 +638,17 @@ EditResponse EditSession::edit(std::string_view body) {
   }
   // The page's entries of the objects that changed (an entry names its object by id, so one
   // that only moved keeps its entries).
+  // (An entry kept keeps the colour it was given, even where an inserted channel shifts the
+  // palette's order.)
   std::set<const Object*> old;
   for (const ObjectPtr& o : s.objects) old.insert(o.get());
+  const std::vector<std::string> colours = State::colours_of(next);
+  std::size_t at = 0;
   for (std::size_t i = 0; i < next.size(); ++i) {
+    const std::span<const std::string> own = State::slice(colours, at, *next[i]);
     if (!all_changed && old.count(next[i].get())) continue;
     auto o = std::make_shared<Object>(*next[i]);
-    s.draw(*o, header);
+    s.draw(*o, header, own);
     next[i] = o;
   }
   std::vector<ObjectPtr> before = std::move(s.objects);

@@ -3,14 +3,18 @@
 #include <animcurve/plot/view.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <string_view>
 
+#include <animcurve/channels/report.hpp>
 #include <animcurve/engine/number.hpp>
+#include <animcurve/plot/palette.hpp>
 #include <animcurve/plot/pieces.hpp>
+#include <animcurve/plot/rotation.hpp>
 
 #include "view/page.hpp"
 
@@ -142,12 +146,57 @@ void key_times(const Channel& c, double r0, double r1, std::vector<double>& out)
   }
 }
 
+// What the page shows of a channel: its own θ(t), or its component of a quaternion track's
+// drawn rotation.
+// An Euler angle of a quaternion track (in degrees) instead, over the layout of its component
+// channel c (its times and extrapolation).
+struct Shown {
+  const Channel& c;
+  const DrawnRotation* rotation = nullptr;
+  std::size_t component = 0;
+  const EulerCurves* euler = nullptr;  // with component the axis 0, 1, 2
+  Evaluation at(double t, bool left = false) const {
+    const auto k = static_cast<glm::length_t>(component);
+    // No curvature for a drawn rotation or an Euler angle (NaN: the page interpolates them by
+    // cubic Hermite, and the readout's refinement makes that fine enough).
+    const double none = std::numeric_limits<double>::quiet_NaN();
+    if (euler) return {euler->value(t, left)[k], euler->slope(t, left)[k], none};
+    if (!rotation) return left ? c.evaluate_left(t) : c.evaluate(t);
+    const TrackEvaluation e = rotation->evaluate(t, left);
+    return {e.value[k], e.slope[k], none};
+  }
+  std::string name() const {
+    if (!euler) return c.name();
+    return euler->rotation().track().name + ".euler_" + std::string(to_string(euler->order())) +
+           "." + std::string(kComponentNames[component]);
+  }
+  // Values to nine significant digits (an Euler angle in degrees), else every digit; slopes
+  // to nine digits, an Euler angle's (a one-sided difference) to six.
+  void value(std::string& out, double x) const {
+    if (euler) {
+      slope(out, x);
+    } else {
+      number(out, x);
+    }
+  }
+  void rate(std::string& out, double x) const {
+    if (!euler || !std::isfinite(x)) {
+      slope(out, x);
+      return;
+    }
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.6g", x);
+    out += buffer;
+  }
+};
+
 // The value range of a channel over its keyed range, from samples: the scale of its pieces.
-double value_scale(const Channel& c) {
+double value_scale(const Shown& shown) {
+  const Channel& c = shown.c;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   const double a = c.start(), b = c.end();
   for (int k = 0; k <= 64; ++k) {
-    const double v = c.value(a + (b - a) * k / 64);
+    const double v = shown.at(a + (b - a) * k / 64).value;
     if (std::isfinite(v)) {
       lo = std::min(lo, v);
       hi = std::max(hi, v);
@@ -209,13 +258,13 @@ struct Special {
   Evaluation left, right;
   bool sided = false;
 };
-Special special(const Channel& c, double t) {
+Special special(const Shown& c, double t) {
   Special s;
-  s.right = c.evaluate(t);
-  s.left = c.evaluate_left(t);
+  s.right = c.at(t);
+  s.left = c.at(t, true);
   const double inf = std::numeric_limits<double>::infinity();
-  const Evaluation after = c.evaluate(std::nextafter(t, inf));
-  const Evaluation before = c.evaluate(std::nextafter(t, -inf));
+  const Evaluation after = c.at(std::nextafter(t, inf));
+  const Evaluation before = c.at(std::nextafter(t, -inf));
   s.right.slope = after.slope;
   s.right.curvature = after.curvature;
   s.left.slope = before.slope;
@@ -227,7 +276,7 @@ Special special(const Channel& c, double t) {
   s.sided = !same(s.left.value, s.right.value, 0.0) || !same(s.left.slope, s.right.slope, 1e-12) ||
             !same(s.left.curvature, s.right.curvature, 1e-9);
   if (!s.sided) {
-    const Evaluation at = c.evaluate(t);
+    const Evaluation at = c.at(t);
     s.right.slope = at.slope;
     s.right.curvature = at.curvature;
   }
@@ -236,7 +285,7 @@ Special special(const Channel& c, double t) {
 
 // The page's table before refinement: the grid and the special times merged in time order, as
 // the page's buildTable merges them.
-std::vector<Sample> sample_table(const Channel& c, const Grid& g,
+std::vector<Sample> sample_table(const Shown& c, const Grid& g,
                                  const std::vector<double>& specials) {
   std::vector<Sample> out;
   double k = g.k0;
@@ -251,7 +300,7 @@ std::vector<Sample> sample_table(const Channel& c, const Grid& g,
       if (ts == tg) ++k;
       ++j;
     } else {
-      out.push_back(sample(tg, c.evaluate(tg)));
+      out.push_back(sample(tg, c.at(tg)));
       ++k;
     }
   }
@@ -276,10 +325,10 @@ double interpolate(const Sample& a, const Sample& b, double t) {
 }
 
 // Whether the interpolation between a and b is within the bound at the quarter points.
-bool within_bound(const Channel& c, double scale, const Sample& a, const Sample& b) {
+bool within_bound(const Shown& c, double scale, const Sample& a, const Sample& b) {
   for (double q : {0.25, 0.5, 0.75}) {
     const double t = a.t + (b.t - a.t) * q;
-    const double exact = c.value(t);
+    const double exact = c.at(t).value;
     if (!(std::abs(interpolate(a, b, t) - exact) <=
           kReadoutTolerance * std::max(scale, std::abs(exact)))) {
       return false;
@@ -302,7 +351,7 @@ struct Division {
 };
 constexpr int kMaxDivisions = 1024;
 
-std::vector<Division> refine(const Channel& c, const std::vector<Sample>& table) {
+std::vector<Division> refine(const Shown& c, const std::vector<Sample>& table) {
   std::vector<Division> out;
   const double scale = value_scale(c);
   std::size_t total = 0;
@@ -322,7 +371,7 @@ std::vector<Division> refine(const Channel& c, const std::vector<Sample>& table)
         Sample next = b;
         if (m < n) {
           const double t = division_time(a.t, b.t, m, n);
-          next = sample(t, c.evaluate(t));
+          next = sample(t, c.at(t));
           next.value = written_inner(next.value);
         }
         if (m < n) d.inside.push_back(next);
@@ -357,8 +406,12 @@ Shifted shifted_repetitions(const Channel& c) {
   return s;
 }
 
-void channel_json(std::string& out, const Channel& c, std::string_view unit, const ViewOptions& o,
-                  const ViewFrame& frame, bool own_specials) {
+void channel_json(std::string& out, const Shown& shown, std::string_view unit, const ViewOptions& o,
+                  const ViewFrame& frame, bool own_specials, bool with_points,
+                  std::string_view colour) {
+  const Channel& c = shown.c;
+  // A drawn rotation or an Euler angle: its values are the track's, not the channel's own.
+  const bool derived = shown.rotation || shown.euler;
   const double r0 = frame.r0, r1 = frame.r1, frame_width = frame.f1 - frame.f0;
   const Grid grid = frame_grid(frame);
   std::vector<double> own;
@@ -369,9 +422,13 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
     own.erase(std::unique(own.begin(), own.end()), own.end());
   }
   const std::vector<double>& specials = own_specials ? own : frame.specials;
-  out += "{\"name\":" + json_string(c.name());
-  out += ",\"unit\":" + json_string(unit);
-  out += ",\"curve\":" + json_string(curve_label(c));
+  out += "{\"name\":" + json_string(shown.name());
+  out += ",\"unit\":" + json_string(shown.euler ? std::string_view("deg") : unit);
+  if (!colour.empty()) out += ",\"colour\":" + json_string(colour);
+  out += ",\"curve\":" + json_string(shown.euler
+                                         ? "euler " + std::string(to_string(shown.euler->order())) +
+                                               " of " + std::string(curve_label(c))
+                                         : std::string(curve_label(c)));
   out += c.wraps() ? ",\"wraps\":true" : ",\"wraps\":false";
   out += ",\"pre\":" + json_string(to_string(c.pre()));
   out += ",\"post\":" + json_string(to_string(c.post()));
@@ -379,8 +436,31 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
   number(out, c.start());
   out += ',';
   number(out, c.end());
-  out += "],\"rep\":";
-  const Shifted shifted = shifted_repetitions(c);
+  out += ']';
+  if (shown.euler) {
+    // The angle about axis `axis` of the track in rotation order `order`: the page shows a
+    // track's quaternion components or, in an order chosen, these.
+    out += ",\"euler\":{\"track\":" + json_string(shown.euler->rotation().track().name) +
+           ",\"order\":" + json_string(to_string(shown.euler->order())) +
+           ",\"axis\":" + std::to_string(shown.component) + '}';
+  } else if (shown.rotation) {
+    // The track and the component: the page says that the drawn quaternion may be −q of what
+    // `animcurve eval` prints.
+    out += ",\"rotation\":{\"track\":" + json_string(shown.rotation->track().name) +
+           ",\"component\":" + std::to_string(shown.component) + '}';
+  }
+  // The keys where the curve passes: a quaternion component's as drawn.
+  auto drawn = [&](std::span<const glm::dvec2> ps) {
+    std::vector<glm::dvec2> out_points(ps.begin(), ps.end());
+    if (derived) {
+      for (glm::dvec2& p : out_points) p.y = shown.at(p.x).value;
+    }
+    return out_points;
+  };
+  out += ",\"rep\":";
+  // A drawn rotation's repetitions may flip its sign, an Euler angle's its turns: they come as
+  // pieces over the exported range instead.
+  const Shifted shifted = derived ? Shifted{} : shifted_repetitions(c);
   if (shifted.pre || shifted.post) {
     out += "{\"a\":";
     number(out, c.start());
@@ -403,23 +483,24 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
     out += "null";
   }
   out += ",\"keys\":";
-  points(out, c.keys());
+  points(out, drawn(c.keys()));
   out += ",\"phantoms\":";
-  points(out, c.phantoms());
+  points(out, drawn(c.phantoms()));
   // The channel's own control points, drawn as squares (as plot draws them): the points as
   // used, which for a B-spline are its de Boor points off the curve. The editor's entries
   // carry the document's points instead (index for index the ones it edits).
-  if (!own_specials) {
+  if (with_points) {
     out += ",\"points\":";
-    points(out, c.points());
+    points(out, drawn(c.points()));
   }
 
   // Handles: the control points of the segments whose inner control points are tangent
-  // handles (Channel::has_handles).
+  // handles (Channel::has_handles); none for a quaternion component, whose handles shape the
+  // stored components, not the normalised rotation drawn.
   out += ",\"handles\":[";
   bool first = true;
   for (std::size_t i = 0; i < c.segments().size(); ++i) {
-    if (!c.has_handles(i)) continue;
+    if (!c.has_handles(i) || derived) continue;
     const Segment& s = c.segments()[i];
     for (glm::dvec2 p : s.bezier.v) {
       if (!first) out += ',';
@@ -432,8 +513,12 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
   out += ']';
 
   out += ",\"seam\":";
-  if (o.loop && std::isfinite(o.duration) && o.duration > 0) {
-    const SeamReport seam = analyze_loop_seam(c, o.duration);
+  // An Euler angle's seam is its quaternion's (whole turns apart are the same rotation).
+  if (o.loop && std::isfinite(o.duration) && o.duration > 0 && !shown.euler) {
+    const SeamReport seam =
+        shown.rotation
+            ? analyze_rotation_seam({&shown.rotation->component(0), 4}, o.duration)[shown.component]
+            : analyze_loop_seam(c, o.duration);
     out += "{\"continuity\":" + json_string(to_string(seam.continuity)) + ",\"value_jump\":";
     number(out, seam.value_jump);
     out += ",\"slope_jump\":";
@@ -451,11 +536,20 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
   po.t0 = shifted.pre ? c.start() : r0;
   po.t1 = shifted.post ? c.end() : r1;
   po.t_per_px = frame_width / kFramePixelsT / kDeepZoom;
-  po.v_per_px = value_scale(c) / kFramePixelsV / kDeepZoom;
+  po.v_per_px = value_scale(shown) / kFramePixelsV / kDeepZoom;
   po.tolerance_px = 0.25;
   out += ",\"pieces\":[";
   first = true;
-  for (const CurvePiece& p : curve_pieces(c, po)) {
+  std::vector<CurvePiece> pieces;
+  if (shown.euler) {
+    pieces = function_pieces(
+        c, [&](double t, bool left) { return shown.at(t, left).value; }, po);
+  } else if (shown.rotation) {
+    pieces = rotation_pieces(*shown.rotation, shown.component, po);
+  } else {
+    pieces = curve_pieces(c, po);
+  }
+  for (const CurvePiece& p : pieces) {
     if (!first) out += ',';
     first = false;
     out += "{\"r\":\"";
@@ -468,7 +562,20 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
       points(out, p.cubic);
     } else {
       out += ",\"p\":";
-      points(out, p.points);
+      if (shown.euler) {
+        // An Euler angle's polyline to nine significant digits, far finer than the tolerance
+        // it was flattened to, at less than two thirds of the size.
+        out += '[';
+        for (std::size_t k = 0; k < p.points.size(); ++k) {
+          if (k) out += ',';
+          slope(out, p.points[k].x);
+          out += ',';
+          slope(out, p.points[k].y);
+        }
+        out += ']';
+      } else {
+        points(out, p.points);
+      }
     }
     out += '}';
   }
@@ -483,9 +590,9 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
       slopes += ',';
       curvatures += ',';
     }
-    const Evaluation e = c.evaluate(grid.time(k));
-    number(values, e.value);
-    slope(slopes, e.slope);
+    const Evaluation e = shown.at(grid.time(k));
+    shown.value(values, e.value);
+    shown.rate(slopes, e.slope);
     slope(curvatures, e.curvature);
   }
   out += values + ']' + slopes + ']' + curvatures + ']';
@@ -497,17 +604,17 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
       ss += ',';
       sc += ',';
     }
-    const Special s = special(c, specials[j]);
-    number(sv, s.right.value);
-    slope(ss, s.right.slope);
+    const Special s = special(shown, specials[j]);
+    shown.value(sv, s.right.value);
+    shown.rate(ss, s.right.slope);
     slope(sc, s.right.curvature);
     if (s.sided) {
       if (any_left) left += ',';
       any_left = true;
       left += '[' + std::to_string(j) + ',';
-      number(left, s.left.value);
+      shown.value(left, s.left.value);
       left += ',';
-      slope(left, s.left.slope);
+      shown.rate(left, s.left.slope);
       left += ',';
       slope(left, s.left.curvature);
       left += ']';
@@ -518,7 +625,9 @@ void channel_json(std::string& out, const Channel& c, std::string_view unit, con
   // The samples that refine the table where the interpolation between its samples is not
   // within the readout's bound: per divided interval its index and number of parts, then the
   // samples inside the intervals in time order.
-  const std::vector<Division> divisions = refine(c, sample_table(c, grid, specials));
+  // An Euler angle is written to nine digits and not refined.
+  const std::vector<Division> divisions =
+      shown.euler ? std::vector<Division>{} : refine(shown, sample_table(shown, grid, specials));
   if (!divisions.empty()) {
     std::string xn = ",\"xn\":[", xv = ",\"xv\":[", xs = ",\"xs\":[", xc = ",\"xc\":[";
     bool first_sample = true;
@@ -613,10 +722,12 @@ ViewFrame view_frame(std::span<const Channel> channels, const ViewOptions& o) {
 }
 
 std::string view_channel_json(const Channel& channel, std::string_view unit,
-                              const ViewOptions& options, const ViewFrame& frame,
-                              bool own_specials) {
+                              const ViewOptions& options, const ViewFrame& frame, bool own_specials,
+                              const DrawnRotation* rotation, std::size_t component,
+                              std::string_view colour) {
   std::string out;
-  channel_json(out, channel, unit, options, frame, own_specials);
+  channel_json(out, Shown{channel, rotation, component}, unit, options, frame, own_specials,
+               !own_specials, colour);
   return out;
 }
 
@@ -624,6 +735,9 @@ std::string view_data_json(std::span<const Channel> channels, const ViewOptions&
                            const ViewFrame& frame) {
   const double duration = std::isfinite(o.duration) && o.duration > 0 ? o.duration : 1.0;
   const Grid grid = frame_grid(frame);
+  const ShownRotations rotations(channels, o.track_channels.empty() ? channels : o.track_channels,
+                                 o.tracks);
+  const std::vector<std::string> colours = channel_colours(channels);
   std::string data = "{\"title\":" + json_string(o.title) + ",\"duration\":";
   number(data, duration);
   data += o.loop ? ",\"loop\":true" : ",\"loop\":false";
@@ -665,7 +779,42 @@ std::string view_data_json(std::span<const Channel> channels, const ViewOptions&
     std::vector<double> own;
     key_times(channels[i], frame.r0, frame.r1, own);
     const bool own_specials = 4 * (own.size() + 2) < frame.specials.size();
-    channel_json(data, channels[i], unit, o, frame, own_specials);
+    channel_json(data, Shown{channels[i], rotations.rotation(i), rotations.component(i)}, unit, o,
+                 frame, own_specials, true, colours[i]);
+  }
+  // Each quaternion track shown, as Euler angles in every rotation order: three entries a
+  // track and order, after the channels, in the colours of its x, y and z (else of the first
+  // component shown). The page shows either the quaternions or the angles of one order.
+  std::vector<const DrawnRotation*> tracks;
+  std::vector<std::array<std::string, 3>> track_colours;
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    const DrawnRotation* r = rotations.rotation(i);
+    if (!r) continue;
+    const auto at = std::find(tracks.begin(), tracks.end(), r);
+    const std::size_t k = static_cast<std::size_t>(at - tracks.begin());
+    if (at == tracks.end()) {
+      tracks.push_back(r);
+      track_colours.push_back({colours[i], colours[i], colours[i]});
+    }
+    if (rotations.component(i) < 3) track_colours[k][rotations.component(i)] = colours[i];
+  }
+  std::vector<double> samples = frame.specials;
+  for (double k = grid.k0; k <= grid.k1; ++k) samples.push_back(grid.time(k));
+  for (std::size_t n = 0; n < tracks.size(); ++n) {
+    std::vector<double> times = samples;
+    for (const Knot& k : tracks[n]->component(0).knots()) {
+      if (k.t >= frame.r0 && k.t <= frame.r1) times.push_back(k.t);
+    }
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    for (std::size_t order = 0; order < std::size(kRotationOrderNames); ++order) {
+      const EulerCurves euler(*tracks[n], static_cast<RotationOrder>(order), times, frame.specials);
+      for (std::size_t axis = 0; axis < 3; ++axis) {
+        data += ",\n";
+        channel_json(data, Shown{tracks[n]->component(0), tracks[n], axis, &euler}, "deg", o, frame,
+                     false, true, track_colours[n][axis]);
+      }
+    }
   }
   data += "]}";
   return data;

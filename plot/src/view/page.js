@@ -49,12 +49,9 @@
 
   // ---- Channels: colours, the exact-value tables, normalisation ----------------------------
 
-  function colour(i, n) {
-    var hue = (i * 360 / Math.max(n, 1) * 7 / 3 + 12) % 360;
-    if (n <= 12) hue = (i * 360 / Math.max(n, 1) + 12) % 360;
-    var light = i % 2 ? 68 : 60;
-    return "hsl(" + hue.toFixed(1) + ", 78%, " + light + "%)";
-  }
+  // Each channel's colour comes with its data ("colour", from the palette in plot/, shared
+  // with `animcurve plot --overlay`); a grey where an entry has none.
+  function colour(c) { return c.colour || "#9aa0aa"; }
 
   function pairs(flat) {
     var out = [];
@@ -168,7 +165,7 @@
   // (Editor hook: a named function, so that the editor's new entries are prepared alike.)
   function prepareChannel(c, i) {
     c.index = i;
-    c.colour = colour(i, D.channels.length);
+    c.colour = colour(c);
     c.keyPts = pairs(c.keys);
     c.phantomPts = pairs(c.phantoms);
     c.visible = true;
@@ -379,7 +376,7 @@
     var words = filterEl.value.trim().toLowerCase().split(/\s+/).filter(Boolean);
     channels.forEach(function (c) {
       var lower = c.name.toLowerCase();
-      c.listed = words.every(function (w) { return lower.indexOf(w) >= 0; });
+      c.listed = words.every(function (w) { return lower.indexOf(w) >= 0; }) && rotationShown(c);
       c.box.checked = c.visible;
       c.li.classList.toggle("filtered", !c.listed);
       c.li.classList.toggle("hidden", !c.visible);
@@ -484,6 +481,57 @@
   }
   sideEl.style.width = sideWidth(Math.min(320, 0.3 * window.innerWidth)) + "px";
   fitSide();
+
+  // ---- Quaternion tracks ------------------------------------------------------------------
+
+  // The components of a quaternion track are its normalised rotation, drawn without the sign
+  // flips of the stored keys: the note says that a stretch may be -q of what eval prints.
+  (function rotationNote() {
+    var tracks = [];
+    D.channels.forEach(function (c) {
+      if (c.rotation && tracks.indexOf(c.rotation.track) < 0) tracks.push(c.rotation.track);
+    });
+    if (!tracks.length) return;
+    var row = document.createElement("div");
+    row.className = "row rotation-note";
+    row.id = "rotation-note";
+    row.textContent = "Quaternions (" + tracks.join(", ") + "): the normalised rotation " +
+                      "animcurve eval prints, drawn hemisphere-continuous, so a stretch may " +
+                      "show -q where eval prints q (the same rotation).";
+    document.getElementById("legend").appendChild(row);
+  })();
+
+  // Quaternion tracks as quaternions (their components) or as Euler angles in degrees in one of
+  // six rotation orders, chosen in the header: the data carry each track's angles in every
+  // order (entries with "euler": {track, order, axis}), computed in C++.
+  var rotationMode = "quaternion";
+  function rotationShown(c) {
+    if (c.euler) return c.euler.order === rotationMode;
+    return !c.rotation || rotationMode === "quaternion";
+  }
+  (function rotationSelect() {
+    if (!D.channels.some(function (c) { return c.euler; })) return;
+    var label = document.createElement("label");
+    label.title = "Show quaternion tracks as their components or as Euler angles (degrees, " +
+                  "the first axis applied first)";
+    label.appendChild(document.createTextNode("Rotations "));
+    var select = document.createElement("select");
+    select.id = "rotation-mode";
+    [["quaternion", "quaternion"], ["xyz", "Euler XYZ"], ["xzy", "Euler XZY"], ["yxz", "Euler YXZ"],
+     ["yzx", "Euler YZX"], ["zxy", "Euler ZXY"], ["zyx", "Euler ZYX"]].forEach(function (o) {
+      var option = document.createElement("option");
+      option.value = o[0];
+      option.textContent = o[1];
+      select.appendChild(option);
+    });
+    select.addEventListener("change", function () {
+      rotationMode = select.value;
+      refreshList();
+      frameAll();
+    });
+    label.appendChild(select);
+    document.getElementById("bar").insertBefore(label, document.getElementById("time-readout"));
+  })();
 
   // ---- Framing, zoom and pan --------------------------------------------------------------
 
