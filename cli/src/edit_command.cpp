@@ -191,6 +191,10 @@ int run_edit(const EditCommandOptions& o) {
     if (req.method == "POST" && req.path.rfind("/api/", 0) == 0 &&
         req.get_header_value("Content-Type").rfind("application/json", 0) != 0)
       return refuse("API requests are application/json");
+    // No compression: on a loopback connection it only costs time (cpp-httplib as Debian builds
+    // it compresses with brotli at its slowest quality whenever the browser accepts it, 0.25 s
+    // per edit's response), so the server answers as if no encoding were accepted.
+    const_cast<httplib::Request&>(req).headers.erase("Accept-Encoding");
     res.set_header("Cache-Control", "no-store");
     res.set_header("X-Content-Type-Options", "nosniff");
     return httplib::Server::HandlerResponse::Unhandled;

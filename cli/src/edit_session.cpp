@@ -252,13 +252,20 @@ struct EditSession::State {
     }
   }
 
-  // The palette's colour of every component of the objects, in order.
-  static std::vector<std::string> colours_of(const std::vector<ObjectPtr>& objects) {
+  // The palette's colour of every component of the objects, in order; computed again only
+  // when the names change (the palette's search takes tens of milliseconds for a big scene,
+  // more than an edit's whole rebuild).
+  mutable std::vector<std::string> palette_names, palette;
+  const std::vector<std::string>& colours_of(const std::vector<ObjectPtr>& objects) const {
     std::vector<std::string> names;
     for (const ObjectPtr& o : objects) {
       for (const Channel& c : o->components) names.push_back(c.name());
     }
-    return channel_colours(names);
+    if (names != palette_names || palette.size() != names.size()) {
+      palette = channel_colours(names);
+      palette_names = std::move(names);
+    }
+    return palette;
   }
   static std::span<const std::string> slice(const std::vector<std::string>& colours,
                                             std::size_t& at, const Object& o) {
@@ -433,7 +440,7 @@ std::unique_ptr<EditSession> EditSession::open(const EditSessionOptions& options
     state->objects.push_back(std::make_shared<Object>(std::move(*o)));
   }
   state->frame = view_frame(all, state->view_options(state->header));
-  const std::vector<std::string> colours = State::colours_of(state->objects);
+  const std::vector<std::string> colours = state->colours_of(state->objects);
   std::size_t at = 0;
   for (std::size_t i = 0; i < state->objects.size(); ++i) {
     auto o = std::make_shared<Object>(*state->objects[i]);
@@ -477,7 +484,7 @@ EditResponse EditSession::reload() {
     copy->id = state_->next_id = std::max(state_->next_id, next_id) + 1;
     state_->objects.push_back(copy);
   }
-  const std::vector<std::string> colours = State::colours_of(state_->objects);
+  const std::vector<std::string> colours = state_->colours_of(state_->objects);
   std::size_t at = 0;
   for (std::size_t i = 0; i < state_->objects.size(); ++i) {
     auto o = std::make_shared<Object>(*state_->objects[i]);
@@ -642,7 +649,7 @@ EditResponse EditSession::edit(std::string_view body) {
   // palette's order.)
   std::set<const Object*> old;
   for (const ObjectPtr& o : s.objects) old.insert(o.get());
-  const std::vector<std::string> colours = State::colours_of(next);
+  const std::vector<std::string> colours = s.colours_of(next);
   std::size_t at = 0;
   for (std::size_t i = 0; i < next.size(); ++i) {
     const std::span<const std::string> own = State::slice(colours, at, *next[i]);

@@ -670,7 +670,7 @@ async function robotArm() {
   const drawnColours = [];
   for (let i = 0; i < count; i++) {
     await page.click("#none");
-    await page.click(`#channels li:nth-child(${i + 1}) input[type=checkbox]`);
+    await page.click(`#channels li.channel[data-index="${i}"] input[type=checkbox]`);  // rows grouped by node
     await page.click("#frame-all");
     await sleep(50);
     const keys = [];

@@ -881,6 +881,14 @@
     redrawPending = true;
     requestAnimationFrame(function () { redrawPending = false; drawFrame(); });
   }
+  // The layer again, each channel's paths only where its key says they are stale (new
+  // entries, another view): what the editor's rebuilt channels need.
+  function redrawLayer() {
+    state.layerKey = "";
+    if (redrawPending) return;
+    redrawPending = true;
+    requestAnimationFrame(function () { redrawPending = false; drawFrame(); });
+  }
   // Only the cursor moved.
   function redrawCursor() {
     if (redrawPending) return;
@@ -1399,7 +1407,7 @@
       if (state.selected >= list.length) state.selected = -1;
       refreshList();
       updateReadout();
-      redraw();
+      redrawLayer();
     }
   };
 
