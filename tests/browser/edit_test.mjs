@@ -706,6 +706,8 @@ try {
     }
     const rt = (await ed(page, () => window.animcurveEditor.stats())).edits.slice(before);
     check(rt.length >= 20, "20 edits of the 50-key channel", rt.length);
+    const applied = (await ed(page, () => window.animcurveEditor.stats())).apply.slice(before);
+    console.log(`figure: of which applying the response in the page: median ${median(applied).toFixed(1)} ms`);
     console.log(`figure: an edit's round trip (200 channels, a 50-key channel): median ${median(rt).toFixed(1)} ms ` +
                 `over ${rt.length} edits (request to applied response); a drag gesture ${median(wall).toFixed(0)} ms`);
     const p = await pointXY(page, "bone000.rotate", 25);

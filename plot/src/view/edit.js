@@ -233,10 +233,16 @@
   // A response's objects and drawn channels (only the changed ones carry their content).
   function applyResult(r) {
     if (r.revision !== undefined) doc.revision = r.revision;
-    if (r.header) {
+    // The header comes with every response; the page redraws everything only when its timing
+    // changed (a redraw of every channel's paths is most of an edit's time in a big scene).
+    var h = doc.header || {};
+    if (r.header && (r.header.duration !== h.duration || r.header.fps !== h.fps ||
+                     r.header.loop !== h.loop)) {
       doc.header = r.header;
       P.setHeader({ duration: r.header.duration, fps: r.header.fps, loop: r.header.loop,
                     title: P.data.title });
+    } else if (r.header) {
+      doc.header = r.header;
     }
     if (r.objects) {
       var old = {};

@@ -1359,7 +1359,9 @@
     plot: function () { return { left: MARGIN.left, top: MARGIN.top, width: plotW, height: plotH }; },
     local: local,
     shown: shown,
-    redraw: redraw,
+    // The editor's selection, dimming and overlay changes: the layer again, each channel's
+    // paths kept while its data and the view are the same (new entries come with none).
+    redraw: redrawLayer,
     draw: draw,
     frameAll: frameAll,
     selected: function () { return state.selected; },
