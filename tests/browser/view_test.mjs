@@ -10,6 +10,7 @@ import { execFileSync } from "node:child_process";
 import fs from "node:fs";
 import path from "node:path";
 import { fileURLToPath, pathToFileURL } from "node:url";
+import { deltaE2000, hexRGB, lab, pixelsAround, squareAt } from "./ciede2000.mjs";
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const args = {};
@@ -608,6 +609,7 @@ try {
     await p.close();
   }
   await robotArm();
+  await splinePoints();
 } catch (e) {
   check(false, "the browser session ran to the end", e.stack || e);
 } finally {
@@ -616,37 +618,6 @@ try {
 check(problems.length === 0, "no console errors or page errors", problems.join("; "));
 
 // ---- robot_arm.glb: the colours the page draws, and its quaternion readout ----------------
-
-// CIELAB (D65) of sRGB bytes, and the CIEDE2000 difference (Sharma, Wu, Dalal 2005).
-function lab(rgb) {
-  const lin = rgb.map((v) => { const c = v / 255; return c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4; });
-  const X = (0.4124 * lin[0] + 0.3576 * lin[1] + 0.1805 * lin[2]) / 0.9505;
-  const Y = 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2];
-  const Z = (0.0193 * lin[0] + 0.1192 * lin[1] + 0.9505 * lin[2]) / 1.089;
-  const f = (t) => (t > (6 / 29) ** 3 ? Math.cbrt(t) : t / (3 * (6 / 29) ** 2) + 4 / 29);
-  return [116 * f(Y) - 16, 500 * (f(X) - f(Y)), 200 * (f(Y) - f(Z))];
-}
-function deltaE2000([L1, a1, b1], [L2, a2, b2]) {
-  const rad = Math.PI / 180, p7 = 25 ** 7;
-  const cm = (Math.hypot(a1, b1) + Math.hypot(a2, b2)) / 2;
-  const G = 0.5 * (1 - Math.sqrt(cm ** 7 / (cm ** 7 + p7)));
-  const ap1 = (1 + G) * a1, ap2 = (1 + G) * a2;
-  const C1 = Math.hypot(ap1, b1), C2 = Math.hypot(ap2, b2);
-  const hue = (b, a) => (a === 0 && b === 0 ? 0 : (Math.atan2(b, a) / rad + 360) % 360);
-  const h1 = hue(b1, ap1), h2 = hue(b2, ap2);
-  let dh = 0;
-  if (C1 * C2 !== 0) { dh = h2 - h1; if (dh > 180) dh -= 360; else if (dh < -180) dh += 360; }
-  const dH = 2 * Math.sqrt(C1 * C2) * Math.sin(dh * rad / 2);
-  const L = (L1 + L2) / 2, C = (C1 + C2) / 2;
-  let h = h1 + h2;
-  if (C1 * C2 !== 0) h = Math.abs(h1 - h2) <= 180 ? h / 2 : (h < 360 ? (h + 360) / 2 : (h - 360) / 2);
-  const T = 1 - 0.17 * Math.cos((h - 30) * rad) + 0.24 * Math.cos(2 * h * rad) +
-            0.32 * Math.cos((3 * h + 6) * rad) - 0.2 * Math.cos((4 * h - 63) * rad);
-  const RT = -Math.sin(2 * 30 * Math.exp(-(((h - 275) / 25) ** 2)) * rad) * 2 * Math.sqrt(C ** 7 / (C ** 7 + p7));
-  const SL = 1 + 0.015 * (L - 50) ** 2 / Math.sqrt(20 + (L - 50) ** 2), SC = 1 + 0.045 * C, SH = 1 + 0.015 * C * T;
-  const x = (L2 - L1) / SL, y = (C2 - C1) / SC, z = dH / SH;
-  return Math.sqrt(x * x + y * y + z * z + RT * y * z);
-}
 
 async function robotArm() {
   // ΔE itself, on pairs of Sharma, Wu and Dalal's Table 1.
@@ -775,6 +746,55 @@ async function robotArm() {
     check(worstE <= 1e-6, `the Euler ${order.toUpperCase()} readout composes to eval's rotation`, `${where}: 1 - |dot| = ${worstE}`);
   }
   await page.select("#rotation-mode", "quaternion");
+  await page.close();
+}
+// ---- curve_gallery.json: a B-spline channel shows its de Boor points ----------------------
+
+// The page's hook lists the drawn channels, not their squares: the squares are found on the
+// canvas, at the page positions of the scene file's own points.
+async function splinePoints() {
+  const gallery = path.join(source, "samples/curve_gallery.json");
+  const spline = JSON.parse(fs.readFileSync(gallery, "utf8")).channels.find((c) => c.curve === "b-spline");
+  const galleryHtml = path.join(out, "curve_gallery.html");
+  fs.rmSync(galleryHtml, { force: true });
+  execFileSync(cli, ["view", gallery, "-o", galleryHtml], { stdio: ["ignore", "inherit", "inherit"] });
+  const data = JSON.parse(fs.readFileSync(galleryHtml, "utf8").match(
+    /<script type="application\/json" id="animcurve-data">([\s\S]*?)<\/script>/)[1]);
+  const colour = data.channels.find((c) => c.name === spline.name).colour;
+  const page = await open(1200, 700, galleryHtml);
+  const index = (await hook(page, () => window.animcurveView.entries())).findIndex((e) => e.name === spline.name);
+  await page.click("#none");
+  await page.click(`#channels li.channel[data-index="${index}"] input[type=checkbox]`);
+  await page.click("#frame-all");
+  // Ctrl-wheel (values only) about the plot's middle until every point is inside with a margin.
+  const lo = Math.min(...spline.points.map((q) => q[1])), hi = Math.max(...spline.points.map((q) => q[1]));
+  const rect = await hook(page, () => window.animcurveView.plotRect());
+  let range = await hook(page, () => window.animcurveView.visibleRange());
+  for (let k = 0; k < 20; k++) {
+    const margin = 0.05 * (range.v1 - range.v0);
+    if (range.v0 <= lo - margin && range.v1 >= hi + margin) break;
+    await page.mouse.move(rect.left + rect.width / 2, rect.top + rect.height / 2);
+    await page.keyboard.down("Control");
+    await page.mouse.wheel({ deltaY: 120 });
+    await page.keyboard.up("Control");
+    await sleep(40);
+    range = await hook(page, () => window.animcurveView.visibleRange());
+  }
+  await sleep(60);
+  range = await hook(page, () => window.animcurveView.visibleRange());
+  check(range.v0 < lo && range.v1 > hi, `Ctrl-wheel zooms the values out to show ${lo} .. ${hi}`, `${range.v0} .. ${range.v1}`);
+  const toPage = ([t, v]) => ({ x: rect.left + (t - range.t0) / (range.t1 - range.t0) * rect.width,
+                                y: rect.top + rect.height - (v - range.v0) / (range.v1 - range.v0) * rect.height });
+  const rings = await pixelsAround(page, spline.points.map(toPage));
+  const absent = spline.points.filter((q, k) => !squareAt(rings[k], hexRGB(colour)));
+  check(absent.length === 0, `the view draws a square in ${colour} at each of the ${spline.points.length} de Boor ` +
+        `points of ${spline.name}`, `none at ${JSON.stringify(absent)}`);
+  // The curve does not pass through the inner de Boor points: a square there is not the curve.
+  const inner = spline.points.slice(1, -1);
+  const values = evalAt(inner.map((q) => q[0]), gallery).values[spline.name];
+  const off = inner.filter((q, k) => Math.abs(toPage([q[0], values[k]]).y - toPage(q).y) > 8);
+  check(off.length === inner.length, "the curve passes more than 8 px from each inner de Boor point",
+        `${off.length} of ${inner.length}`);
   await page.close();
 }
 check(requests.length === 0, "the page requested nothing", requests.join(", "));
