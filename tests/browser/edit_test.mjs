@@ -14,6 +14,7 @@ import fs from "node:fs";
 import http from "node:http";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
+import { deltaE2000, hexRGB, lab, pixelsAround, squareAt } from "./ciede2000.mjs";
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const args = {};
@@ -78,8 +79,8 @@ function evalAt(file, times) {
 
 // The server on FILE: its address, token and process.
 const servers = [];
-async function serve(file) {
-  const proc = spawn(cli, ["edit", file, "--no-browser", "--port", "0"], { stdio: ["ignore", "pipe", "pipe"] });
+async function serve(file, extra = []) {
+  const proc = spawn(cli, ["edit", file, "--no-browser", "--port", "0", ...extra], { stdio: ["ignore", "pipe", "pipe"] });
   servers.push(proc);
   let text = "";
   proc.stderr.on("data", (d) => { text += d; });
@@ -202,6 +203,25 @@ async function readoutAt(page, t, name) {
   await idle(page);
   const r = await ed(page, () => window.animcurveEditor.readout());
   return r.t === t ? r.values[name] : undefined;
+}
+// A generated scene of `channels` channels of `keys` keys (the view test's big scene): the five
+// interpolating curves in turn, keys 4 to 7 frames apart at 30 fps.
+function bigScene(channels, keys) {
+  const fps = 30, duration = 10;
+  const curves = ["bezier", "catmull-rom", "linear", "c2-interpolating", "hermite"];
+  let seed = 7;
+  const random = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
+  const list = [];
+  for (let i = 0; i < channels; i++) {
+    const points = [];
+    let frame = Math.floor(random() * 3);
+    for (let k = 0; k < keys; k++) {
+      points.push([frame / fps, Math.round((Math.sin(k * 0.7 + i) * 40 + (random() - 0.5) * 20) * 1000) / 1000]);
+      frame += 4 + Math.floor(random() * 4);
+    }
+    list.push({ name: `node${String(Math.floor(i / 10)).padStart(2, "0")}.attr_${i % 10}`, curve: curves[i % curves.length], points });
+  }
+  return { animcurve: 1, name: "big scene", duration, fps, channels: list };
 }
 function median(xs) {
   const s = xs.slice().sort((a, b) => a - b);
@@ -679,6 +699,198 @@ try {
     check(fs.readFileSync(glb).equals(bytes), "the glTF file is untouched");
     await gpage.close();
     await stop(gserver);
+  }
+
+  // ---- 7. robot_arm.glb: the quaternion readout and the channels' drawn colours -------------
+  {
+    const glb = copy("robot_arm.glb", "arm.glb");
+    fs.copyFileSync(path.join(source, "samples/robot_arm.bin"), path.join(work, "robot_arm.bin"));
+    const server = await serve(glb, ["--save-as", path.join(work, "arm.json")]);
+    const page = await open(server);
+    // The quaternion readout: `animcurve eval` of the glTF file, up to the sign of the whole
+    // quaternion (each track's four components all equal, or all negated).
+    const times = [];
+    for (let k = 0; k < 19; k++) times.push(Math.round((-0.2 + k * 0.13) * 1e6) / 1e6);
+    times.push(2);
+    const evaluated = JSON.parse(execFileSync(cli, ["eval", glb, "--times", times.join(","), "--format", "json"],
+                                              { encoding: "utf8" }));
+    const quats = evaluated.channels.filter((c) => c.type === "quat");
+    let bad = 0, first = "", negated = 0, compared = 0;
+    for (let i = 0; i < times.length; i++) {
+      await ed(page, (t) => window.animcurveView.setCursor(t), times[i]);
+      await idle(page);
+      const r = await ed(page, () => window.animcurveEditor.readout());
+      if (r.t !== times[i]) { bad++; if (!first) first = `the readout is for t = ${r.t}, not ${times[i]}`; continue; }
+      for (const q of quats) {
+        const shown = [0, 1, 2, 3].map((c) => r.values[`${q.name}.${"xyzw"[c]}`]);
+        const want = q.values[i];
+        const within = (sign) => shown.every((v, c) => typeof v === "number" &&
+                                            Math.abs(v - sign * want[c]) <= 1e-9 * Math.max(1, Math.abs(want[c])));
+        compared++;
+        if (within(1)) continue;
+        if (within(-1)) { negated++; continue; }
+        bad++;
+        if (!first) first = `${q.name} at t = ${times[i]}: [${shown}] vs eval [${want}]`;
+      }
+    }
+    check(quats.length === 3 && compared === 3 * times.length && bad === 0,
+          `the editor's quaternion readout of robot_arm is animcurve eval's up to the sign at ${times.length} times ` +
+          `(1e-9; ${negated} of ${compared} negated)`, `${quats.length} tracks, ${bad} differ; ${first}`);
+
+    // Each of the first 24 channels alone and framed: the colour at the centres of its key
+    // squares (filled with the channel's colour while it is not selected).
+    const scene = JSON.parse((await request(server, "GET", "/api/scene", { "X-Animcurve-Token": server.token })).body);
+    const colourOf = {};
+    for (const d of scene.drawn) colourOf[d.data.name] = d.data.colour;
+    const entries = await ed(page, () => window.animcurveEditor.entries());
+    const names = (await ed(page, () => window.animcurveView.entries())).map((e) => e.name);
+    const listed = (await ed(page, () => window.animcurveView.entries())).filter((e) => e.listed).map((e) => e.name);
+    const count = Math.min(24, listed.length);
+    const colours = [];
+    check((await ed(page, () => window.animcurveEditor.selection())).name === null, "no channel is selected at first");
+    for (let i = 0; i < count; i++) {
+      const index = names.indexOf(listed[i]);
+      await page.click("#none");
+      await page.click(`#channels li.channel[data-index="${index}"] input[type=checkbox]`);
+      await page.click("#frame-all");
+      await sleep(50);
+      const pts = entries.find((e) => e.name === listed[i]).points;
+      const keys = [];
+      for (let k = 0; k + 1 < pts.length; k += 2) keys.push([pts[k], pts[k + 1]]);
+      colours.push(await ed(page, (keys) => {
+        const v = window.animcurveView, r = v.plotRect(), range = v.visibleRange();
+        const canvas = document.getElementById("graph"), box = canvas.getBoundingClientRect();
+        const ctx = canvas.getContext("2d"), seen = {};
+        for (const [t, value] of keys) {
+          const x = v.timeToClientX(t) - box.left;
+          const y = r.top - box.top + r.height - (value - range.v0) / (range.v1 - range.v0) * r.height;
+          if (!(x >= 0 && y >= 0 && x < canvas.width && y < canvas.height)) continue;
+          const d = ctx.getImageData(Math.round(x), Math.round(y), 1, 1).data;
+          const key = d[0] + "," + d[1] + "," + d[2];
+          seen[key] = (seen[key] || 0) + 1;
+        }
+        let best = null;
+        for (const k in seen) if (best === null || seen[k] > seen[best]) best = k;
+        return best === null ? null : best.split(",").map(Number);
+      }, keys));
+    }
+    await page.click("#all");
+    check(colours.every((c) => c !== null), `the squares of the first ${count} channels are drawn`,
+          colours.map((c, i) => (c ? "" : listed[i])).join(" "));
+    const hex = (c) => "#" + c.map((v) => v.toString(16).padStart(2, "0")).join("");
+    const unlike = colours.map((c, i) => (c && hex(c) !== colourOf[listed[i]] ? `${listed[i]} ${hex(c)} vs ${colourOf[listed[i]]}` : ""))
+      .filter(Boolean);
+    check(unlike.length === 0, "each channel's squares are drawn in the colour the server's data give", unlike.join("; "));
+    let worst = Infinity, worstPair = "";
+    for (let i = 0; i < count; i++) {
+      for (let j = 0; j < i; j++) {
+        if (!colours[i] || !colours[j]) continue;
+        const d = deltaE2000(lab(colours[i]), lab(colours[j]));
+        if (d < worst) { worst = d; worstPair = `${listed[j]} rgb(${colours[j]}) and ${listed[i]} rgb(${colours[i]})`; }
+      }
+    }
+    check(worst >= 10, `in the editor, any two of robot_arm's first ${count} channels' drawn colours differ by ` +
+          `CIEDE2000 >= 10 (closest ${worst.toFixed(1)})`, `${worstPair}: ${worst}`);
+    await page.close();
+    await stop(server);
+  }
+
+  // ---- 8. A B-spline channel's de Boor points are drawn as squares ---------------------------
+  {
+    const file = copy("curve_gallery.json", "gallery.json");
+    const spline = read(file).channels.find((c) => c.curve === "b-spline");
+    const server = await serve(file);
+    const page = await open(server);
+    const scene = JSON.parse((await request(server, "GET", "/api/scene", { "X-Animcurve-Token": server.token })).body);
+    const colour = scene.drawn.find((d) => d.data.name === spline.name).data.colour;
+    const names = (await ed(page, () => window.animcurveView.entries())).map((e) => e.name);
+    const index = names.indexOf(spline.name);
+    await page.click("#none");
+    await page.click(`#channels li.channel[data-index="${index}"] input[type=checkbox]`);
+    await selectChannel(page, spline.name);
+    await page.click("#frame-all");
+    await sleep(60);
+    // Frame All frames the curve; the de Boor points lie beyond it. Ctrl-wheel (values only)
+    // zooms out about the plot's middle until every point is inside with a margin.
+    const lo = Math.min(...spline.points.map((p) => p[1])), hi = Math.max(...spline.points.map((p) => p[1]));
+    let range = await ed(page, () => window.animcurveView.visibleRange());
+    const rect = await ed(page, () => window.animcurveView.plotRect());
+    for (let k = 0; k < 20; k++) {
+      const margin = 0.05 * (range.v1 - range.v0);
+      if (range.v0 <= lo - margin && range.v1 >= hi + margin) break;
+      await page.mouse.move(rect.left + rect.width / 2, rect.top + rect.height / 2);
+      await page.keyboard.down("Control");
+      await page.mouse.wheel({ deltaY: 120 });
+      await page.keyboard.up("Control");
+      await sleep(40);
+      range = await ed(page, () => window.animcurveView.visibleRange());
+    }
+    await idle(page);
+    range = await ed(page, () => window.animcurveView.visibleRange());
+    check(range.v0 < lo && range.v1 > hi, `Ctrl-wheel zooms the values out to show ${lo} .. ${hi}`,
+          `${range.v0} .. ${range.v1}`);
+    const toPage = ([t, v]) => ({ x: rect.left + (t - range.t0) / (range.t1 - range.t0) * rect.width,
+                                  y: rect.top + rect.height - (v - range.v0) / (range.v1 - range.v0) * rect.height });
+    const drawn = Object.values(await ed(page, () => window.animcurveEditor.drawnPoints()))
+      .filter((e) => e.name === spline.name).flatMap((e) => e.points);
+    const wanted = spline.points.map(toPage);
+    const missing = spline.points.filter((p, k) => !drawn.some((q) => Math.hypot(q.x - wanted[k].x, q.y - wanted[k].y) <= 0.5));
+    check(missing.length === 0, `the editor lists a drawn square at each of the ${spline.points.length} de Boor points ` +
+          `of ${spline.name}`, `missing ${JSON.stringify(missing)}; drawn ${JSON.stringify(drawn)}`);
+    const rings = await pixelsAround(page, wanted);
+    const want = hexRGB(colour);
+    const absent = spline.points.filter((p, k) => !squareAt(rings[k], want));
+    check(absent.length === 0, `the editor's canvas has a square outlined in ${colour} at every de Boor point`,
+          JSON.stringify(absent));
+    // The curve does not pass through the inner de Boor points: the squares are not the curve's.
+    const inner = spline.points.slice(1, -1);
+    const values = evalAt(file, inner.map((p) => p[0]))[spline.name];
+    const off = inner.filter((p, k) => Math.abs(toPage([p[0], values[k]]).y - toPage(p).y) > 8);
+    check(off.length === inner.length, "the curve passes more than 8 px from each inner de Boor point",
+          `${off.length} of ${inner.length}`);
+    await page.close();
+    await stop(server);
+  }
+
+  // ---- 9. A 500-channel x 50-key scene opens and plays --------------------------------------
+  {
+    const file = path.join(work, "big500.json");
+    fs.writeFileSync(file, JSON.stringify(bigScene(500, 50)));
+    const server = await serve(file);
+    const opened = Date.now();
+    const page = await open(server);
+    await page.waitForFunction(() => window.animcurveEditor.stats().draws > 0, { timeout: 20000 });
+    const openMs = Date.now() - opened;
+    const drawnBig = await ed(page, () => window.animcurveView.drawn());
+    check(drawnBig.length === 500, "every one of the 500 channels is drawn in the editor", drawnBig.length);
+    await page.select("#speed", "4");
+    if (!(await page.$eval("#loop", (e) => e.checked))) await page.click("#loop");
+    await page.click("#graph", { offset: { x: 5, y: 5 } });
+    await page.keyboard.press("Space");
+    check(await ed(page, () => window.animcurveView.playing()), "Space plays the 500-channel scene");
+    const measured = await ed(page, () => new Promise((resolve) => {
+      const s0 = window.animcurveView.stats();
+      let frames = 0;
+      const t0 = performance.now();
+      function count(now) {
+        frames++;
+        if (now - t0 < 3000) requestAnimationFrame(count);
+        else {
+          const s1 = window.animcurveView.stats();
+          resolve({ seconds: (now - t0) / 1000, frames, draws: s1.frames - s0.frames });
+        }
+      }
+      requestAnimationFrame(count);
+    }));
+    await page.keyboard.press("Space");
+    check(!(await ed(page, () => window.animcurveView.playing())), "Space again pauses");
+    const rate = measured.frames / measured.seconds, drawRate = measured.draws / measured.seconds;
+    console.log(`figure: the editor on 500 channels x 50 keys: first drawing ${openMs} ms after navigation; ` +
+                `playing ${rate.toFixed(1)} frames/s (${drawRate.toFixed(1)} drawn/s) over ${measured.seconds.toFixed(1)} s`);
+    check(rate >= 10 && drawRate >= 10, "the editor plays the 500 x 50 scene at 10 frames per second or more",
+          `${rate.toFixed(1)} frames/s, ${drawRate.toFixed(1)} drawn/s`);
+    await page.close();
+    await stop(server);
   }
 
   // ---- Figures: a 200-channel scene, a 50-key channel ------------------------------------
