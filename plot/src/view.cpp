@@ -490,6 +490,9 @@ void channel_json(std::string& out, const Shown& shown, std::string_view unit, c
   // used, which for a B-spline are its de Boor points off the curve. The editor's entries
   // carry the document's points instead (index for index the ones it edits).
   if (with_points) {
+    // "control": the points are off the curve (Channel::control_points), drawn with their
+    // control polygon.
+    if (c.control_points()) out += ",\"control\":true";
     out += ",\"points\":";
     points(out, drawn(c.points()));
   }

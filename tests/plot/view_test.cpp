@@ -373,6 +373,10 @@ TEST(View, ABSplinesDeBoorPointsAreItsControlPointsOffTheCurve) {
     flat.push_back(p.y);
   }
   EXPECT_EQ(data["channels"][0]["points"].get<std::vector<double>>(), flat);
+  EXPECT_TRUE(data["channels"][0].value("control", false));  // drawn with their polygon
+  // An interpolating curve's points are its keys: no control polygon.
+  const std::vector<Channel> through = {build(points_spec("c", CurveType::catmull_rom, points))};
+  EXPECT_FALSE(page_data(view_html(through, options("c", 1)))["channels"][0].contains("control"));
   // Off the curve: θ at the de Boor point's time is not its value (the uniform cubic B-spline
   // averages its neighbours: (4 + 4·(-3) + 2)/6 at the middle).
   EXPECT_NE(channels[0].value(0.5), -3.0);

@@ -415,6 +415,12 @@
       s.appendChild(document.createTextNode(t));
       row.appendChild(s);
     });
+    if (!D.editor && D.channels.some(function (c) { return c.control; })) {
+      var cp = document.createElement("span");
+      cp.textContent = "\u25a1 de Boor point (B-spline: the selected channel's, or all of up to " +
+                       MANY + " shown)";
+      row.appendChild(cp);
+    }
     el.appendChild(row);
     if (D.loop) {
       row = document.createElement("div");
@@ -1043,6 +1049,28 @@
     }
   }
 
+  // A B-spline's de Boor points (the file's points, off the curve): hollow squares joined by
+  // their control polygon, as plot draws them.
+  function drawControlPoints(g, c) {
+    var p = c.points, line = new Path2D(), boxes = [];
+    for (var k = 0; k + 1 < p.length; k += 2) {
+      var x = X(p[k]), y = Y(norm(c, p[k + 1]));
+      if (k === 0) line.moveTo(x, y); else line.lineTo(x, y);
+      boxes.push([x, y]);
+    }
+    g.lineWidth = 1;
+    g.strokeStyle = "rgba(220, 222, 226, 0.45)";
+    g.setLineDash([3, 3]);
+    g.stroke(line);
+    g.setLineDash([]);
+    var path = squares(boxes, 3.5);
+    g.fillStyle = "#1f2125";
+    g.fill(path);
+    g.strokeStyle = c.colour;
+    g.lineWidth = 1.6;
+    g.stroke(path);
+  }
+
   function drawKeys(g, c, selected, crowd) {
     var paths = channelPaths(c);
     if (paths.dense && !selected) return false;
@@ -1211,6 +1239,10 @@
     });
     order.forEach(function (c) {
       if (c.handles.length && (list.length <= MANY || c === selected)) drawHandles(g, c);
+      // (In the editor, its overlay draws every channel's points.)
+      if (c.control && c.points && !D.editor && (list.length <= MANY || c === selected)) {
+        drawControlPoints(g, c);
+      }
     });
     // Keys where they would cover the graph (more than one per KEY_AREA square pixels of it):
     // the selected channel's only.
