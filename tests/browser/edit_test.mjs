@@ -13,47 +13,9 @@ import { execFileSync, spawn } from "node:child_process";
 import fs from "node:fs";
 import http from "node:http";
 import path from "node:path";
-import { fileURLToPath } from "node:url";
 import { deltaE2000, hexRGB, lab, pixelsAround, squareAt } from "./ciede2000.mjs";
+import { args, bigScene, check, chromium, cli, finish, out, puppeteer, source } from "./harness.mjs";
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const args = {};
-for (let i = 2; i < process.argv.length; i += 2) args[process.argv[i].replace(/^--/, "")] = process.argv[i + 1];
-const source = path.resolve(args.source || path.join(here, "../.."));
-const out = path.resolve(args.out || ".");
-const cli = args.cli;
-const chromium = args.chromium || "/usr/bin/chromium";
-
-let passed = 0, failed = 0;
-function check(ok, what, detail) {
-  if (ok) {
-    passed++;
-    console.log("ok   " + what);
-  } else {
-    failed++;
-    console.log("FAIL " + what + (detail === undefined ? "" : ": " + detail));
-  }
-  return ok;
-}
-function finish() {
-  console.log(`${passed} passed, ${failed} failed`);
-  process.exit(failed ? 1 : 0);
-}
-function setupMissing(what) {
-  console.log(`FAIL ${what}: run scripts/setup (it installs Debian's chromium and, with npm, ` +
-              `tests/browser/node_modules/puppeteer-core)`);
-  failed++;
-  finish();
-}
-
-if (!cli || !fs.existsSync(cli)) setupMissing(`the animcurve command '${cli}' is missing (build it first)`);
-if (!fs.existsSync(chromium)) setupMissing(`Chromium is not installed at ${chromium}`);
-let puppeteer;
-try {
-  puppeteer = (await import("puppeteer-core")).default;
-} catch (e) {
-  setupMissing(`puppeteer-core cannot be loaded from ${path.join(here, "node_modules")} (${e.message})`);
-}
 
 const work = path.join(out, "edit");
 fs.rmSync(work, { recursive: true, force: true });
@@ -85,7 +47,8 @@ async function serve(file, extra = []) {
   let text = "";
   proc.stderr.on("data", (d) => { text += d; });
   const url = await new Promise((resolve, reject) => {
-    const timer = setTimeout(() => reject(new Error("no address printed in 10 s: " + text)), 10000);
+    // Generous: a big scene on a machine busy with other builds takes seconds to read.
+    const timer = setTimeout(() => reject(new Error("no address printed in 60 s: " + text)), 60000);
     proc.stdout.on("data", (d) => {
       text += d;
       const m = /(http:\/\/\S+#token=(\w+))/.exec(text);
@@ -203,25 +166,6 @@ async function readoutAt(page, t, name) {
   await idle(page);
   const r = await ed(page, () => window.animcurveEditor.readout());
   return r.t === t ? r.values[name] : undefined;
-}
-// A generated scene of `channels` channels of `keys` keys (the view test's big scene): the five
-// interpolating curves in turn, keys 4 to 7 frames apart at 30 fps.
-function bigScene(channels, keys) {
-  const fps = 30, duration = 10;
-  const curves = ["bezier", "catmull-rom", "linear", "c2-interpolating", "hermite"];
-  let seed = 7;
-  const random = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
-  const list = [];
-  for (let i = 0; i < channels; i++) {
-    const points = [];
-    let frame = Math.floor(random() * 3);
-    for (let k = 0; k < keys; k++) {
-      points.push([frame / fps, Math.round((Math.sin(k * 0.7 + i) * 40 + (random() - 0.5) * 20) * 1000) / 1000]);
-      frame += 4 + Math.floor(random() * 4);
-    }
-    list.push({ name: `node${String(Math.floor(i / 10)).padStart(2, "0")}.attr_${i % 10}`, curve: curves[i % curves.length], points });
-  }
-  return { animcurve: 1, name: "big scene", duration, fps, channels: list };
 }
 function median(xs) {
   const s = xs.slice().sort((a, b) => a - b);

@@ -9,47 +9,10 @@
 import { execFileSync } from "node:child_process";
 import fs from "node:fs";
 import path from "node:path";
-import { fileURLToPath, pathToFileURL } from "node:url";
+import { pathToFileURL } from "node:url";
 import { deltaE2000, hexRGB, lab, pixelsAround, squareAt } from "./ciede2000.mjs";
+import { args, bigScene, check, chromium, cli, finish, out, puppeteer, source } from "./harness.mjs";
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const args = {};
-for (let i = 2; i < process.argv.length; i += 2) args[process.argv[i].replace(/^--/, "")] = process.argv[i + 1];
-const source = path.resolve(args.source || path.join(here, "../.."));
-const out = path.resolve(args.out || ".");
-const cli = args.cli;
-const chromium = args.chromium || "/usr/bin/chromium";
-
-let passed = 0, failed = 0;
-function check(ok, what, detail) {
-  if (ok) {
-    passed++;
-    console.log("ok   " + what);
-  } else {
-    failed++;
-    console.log("FAIL " + what + (detail === undefined ? "" : ": " + detail));
-  }
-  return ok;
-}
-function finish() {
-  console.log(`${passed} passed, ${failed} failed`);
-  process.exit(failed ? 1 : 0);
-}
-function setupMissing(what) {
-  console.log(`FAIL ${what}: run scripts/setup (it installs Debian's chromium and, with npm, ` +
-              `tests/browser/node_modules/puppeteer-core)`);
-  failed++;
-  finish();
-}
-
-if (!cli || !fs.existsSync(cli)) setupMissing(`the animcurve command '${cli}' is missing (build it first)`);
-if (!fs.existsSync(chromium)) setupMissing(`Chromium is not installed at ${chromium}`);
-let puppeteer;
-try {
-  puppeteer = (await import("puppeteer-core")).default;
-} catch (e) {
-  setupMissing(`puppeteer-core cannot be loaded from ${path.join(here, "node_modules")} (${e.message})`);
-}
 
 const scene = path.join(source, "samples/walk_cycle.json");
 fs.mkdirSync(out, { recursive: true });
@@ -536,22 +499,8 @@ try {
   {
     const big = path.join(out, "big_scene.json");
     const bigHtml = path.join(out, "big_scene.html");
-    const fps = 30, duration = 10, channelsWanted = 500, keysPer = 50;
-    const curves = ["bezier", "catmull-rom", "linear", "c2-interpolating", "hermite"];
-    let seed = 7;
-    const random = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
-    const list = [];
-    for (let i = 0; i < channelsWanted; i++) {
-      const points = [];
-      let frame = Math.floor(random() * 3);
-      for (let k = 0; k < keysPer; k++) {
-        points.push([frame / fps, Math.round((Math.sin(k * 0.7 + i) * 40 + (random() - 0.5) * 20) * 1000) / 1000]);
-        frame += 4 + Math.floor(random() * 4);
-      }
-      list.push({ name: `node${String(Math.floor(i / 10)).padStart(2, "0")}.attr_${i % 10}`,
-                  curve: curves[i % curves.length], points });
-    }
-    fs.writeFileSync(big, JSON.stringify({ animcurve: 1, name: "big scene", duration, fps, channels: list }));
+    const channelsWanted = 500, keysPer = 50;
+    fs.writeFileSync(big, JSON.stringify(bigScene(channelsWanted, keysPer)));
     execFileSync(cli, ["view", big, "-o", bigHtml], { stdio: ["ignore", "inherit", "inherit"] });
     const opened = Date.now();
     const p = await open(1200, 700, bigHtml);

@@ -1,0 +1,67 @@
+// What the browser tests share: their command line (--cli, --chromium, --source, --out and
+// the rest as `args`), the "ok"/"FAIL" lines and the exit status, the failure that names a
+// missing tool (never a skip), puppeteer-core, and the generated big scene.
+import fs from "node:fs";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+export const here = path.dirname(fileURLToPath(import.meta.url));
+export const args = {};
+for (let i = 2; i < process.argv.length; i += 2) args[process.argv[i].replace(/^--/, "")] = process.argv[i + 1];
+export const source = path.resolve(args.source || path.join(here, "../.."));
+export const out = path.resolve(args.out || ".");
+export const cli = args.cli;
+export const chromium = args.chromium || "/usr/bin/chromium";
+
+let passed = 0, failed = 0;
+export function check(ok, what, detail) {
+  if (ok) {
+    passed++;
+    console.log("ok   " + what);
+  } else {
+    failed++;
+    console.log("FAIL " + what + (detail === undefined ? "" : ": " + detail));
+  }
+  return ok;
+}
+export function finish() {
+  console.log(`${passed} passed, ${failed} failed`);
+  process.exit(failed ? 1 : 0);
+}
+export function setupMissing(what) {
+  console.log(`FAIL ${what}: run scripts/setup (it installs Debian's chromium and, with npm, ` +
+              `tests/browser/node_modules/puppeteer-core)`);
+  failed++;
+  finish();
+}
+
+if (!cli || !fs.existsSync(cli)) setupMissing(`the animcurve command '${cli}' is missing (build it first)`);
+if (!fs.existsSync(chromium)) setupMissing(`Chromium is not installed at ${chromium}`);
+let loaded;
+try {
+  loaded = (await import("puppeteer-core")).default;
+} catch (e) {
+  setupMissing(`puppeteer-core cannot be loaded from ${path.join(here, "node_modules")} (${e.message})`);
+}
+export const puppeteer = loaded;
+
+// A generated scene of `channels` channels of `keys` keys: the five interpolating curves in
+// turn, keys 4 to 7 frames apart at 30 fps, ten channels a node.
+export function bigScene(channels, keys) {
+  const fps = 30, duration = 10;
+  const curves = ["bezier", "catmull-rom", "linear", "c2-interpolating", "hermite"];
+  let seed = 7;
+  const random = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
+  const list = [];
+  for (let i = 0; i < channels; i++) {
+    const points = [];
+    let frame = Math.floor(random() * 3);
+    for (let k = 0; k < keys; k++) {
+      points.push([frame / fps, Math.round((Math.sin(k * 0.7 + i) * 40 + (random() - 0.5) * 20) * 1000) / 1000]);
+      frame += 4 + Math.floor(random() * 4);
+    }
+    list.push({ name: `node${String(Math.floor(i / 10)).padStart(2, "0")}.attr_${i % 10}`,
+                curve: curves[i % curves.length], points });
+  }
+  return { animcurve: 1, name: "big scene", duration, fps, channels: list };
+}
