@@ -14,7 +14,7 @@ import fs from "node:fs";
 import http from "node:http";
 import path from "node:path";
 import { deltaE2000, hexRGB, lab, pixelsAround, squareAt } from "./ciede2000.mjs";
-import { args, bigScene, check, chromium, cli, finish, out, puppeteer, source } from "./harness.mjs";
+import { args, bigScene, keyColourInPage, check, chromium, cli, finish, out, puppeteer, source } from "./harness.mjs";
 
 
 const work = path.join(out, "edit");
@@ -701,22 +701,7 @@ try {
       const pts = entries.find((e) => e.name === listed[i]).points;
       const keys = [];
       for (let k = 0; k + 1 < pts.length; k += 2) keys.push([pts[k], pts[k + 1]]);
-      colours.push(await ed(page, (keys) => {
-        const v = window.animcurveView, r = v.plotRect(), range = v.visibleRange();
-        const canvas = document.getElementById("graph"), box = canvas.getBoundingClientRect();
-        const ctx = canvas.getContext("2d"), seen = {};
-        for (const [t, value] of keys) {
-          const x = v.timeToClientX(t) - box.left;
-          const y = r.top - box.top + r.height - (value - range.v0) / (range.v1 - range.v0) * r.height;
-          if (!(x >= 0 && y >= 0 && x < canvas.width && y < canvas.height)) continue;
-          const d = ctx.getImageData(Math.round(x), Math.round(y), 1, 1).data;
-          const key = d[0] + "," + d[1] + "," + d[2];
-          seen[key] = (seen[key] || 0) + 1;
-        }
-        let best = null;
-        for (const k in seen) if (best === null || seen[k] > seen[best]) best = k;
-        return best === null ? null : best.split(",").map(Number);
-      }, keys));
+      colours.push(await ed(page, keyColourInPage, keys));
     }
     await page.click("#all");
     check(colours.every((c) => c !== null), `the squares of the first ${count} channels are drawn`,

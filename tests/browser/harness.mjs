@@ -65,3 +65,23 @@ export function bigScene(channels, keys) {
   }
   return { animcurve: 1, name: "big scene", duration, fps, channels: list };
 }
+
+// Run in the page (page.evaluate(keyColourInPage, keys)): the colour drawn most often at the
+// canvas pixels of the given (t, value) points, as [r, g, b], or null when none is on the
+// canvas. The view's hook gives the transform.
+export const keyColourInPage = (keys) => {
+  const v = window.animcurveView, r = v.plotRect(), range = v.visibleRange();
+  const canvas = document.getElementById("graph"), box = canvas.getBoundingClientRect();
+  const ctx = canvas.getContext("2d"), seen = {};
+  for (const [t, value] of keys) {
+    const x = v.timeToClientX(t) - box.left;
+    const y = r.top - box.top + r.height - (value - range.v0) / (range.v1 - range.v0) * r.height;
+    if (!(x >= 0 && y >= 0 && x < canvas.width && y < canvas.height)) continue;
+    const d = ctx.getImageData(Math.round(x), Math.round(y), 1, 1).data;
+    const key = d[0] + "," + d[1] + "," + d[2];
+    seen[key] = (seen[key] || 0) + 1;
+  }
+  let best = null;
+  for (const k in seen) if (best === null || seen[k] > seen[best]) best = k;
+  return best === null ? null : best.split(",").map(Number);
+};

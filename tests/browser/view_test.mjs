@@ -11,7 +11,7 @@ import fs from "node:fs";
 import path from "node:path";
 import { pathToFileURL } from "node:url";
 import { deltaE2000, hexRGB, lab, pixelsAround, squareAt } from "./ciede2000.mjs";
-import { args, bigScene, check, chromium, cli, finish, out, puppeteer, source } from "./harness.mjs";
+import { args, bigScene, keyColourInPage, check, chromium, cli, finish, out, puppeteer, source } from "./harness.mjs";
 
 
 const scene = path.join(source, "samples/walk_cycle.json");
@@ -595,22 +595,7 @@ async function robotArm() {
     await sleep(50);
     const keys = [];
     for (let k = 0; k + 1 < data.channels[i].keys.length; k += 2) keys.push([data.channels[i].keys[k], data.channels[i].keys[k + 1]]);
-    const rgb = await hook(page, (keys) => {
-      const v = window.animcurveView, r = v.plotRect(), range = v.visibleRange();
-      const canvas = document.getElementById("graph"), box = canvas.getBoundingClientRect();
-      const ctx = canvas.getContext("2d"), seen = {};
-      for (const [t, value] of keys) {
-        const x = v.timeToClientX(t) - box.left;
-        const y = r.top - box.top + r.height - (value - range.v0) / (range.v1 - range.v0) * r.height;
-        if (!(x >= 0 && y >= 0 && x < canvas.width && y < canvas.height)) continue;
-        const d = ctx.getImageData(Math.round(x), Math.round(y), 1, 1).data;
-        const key = d[0] + "," + d[1] + "," + d[2];
-        seen[key] = (seen[key] || 0) + 1;
-      }
-      let best = null;
-      for (const k in seen) if (best === null || seen[k] > seen[best]) best = k;
-      return best === null ? null : best.split(",").map(Number);
-    }, keys);
+    const rgb = await hook(page, keyColourInPage, keys);
     drawnColours.push(rgb);
   }
   await page.click("#all");
