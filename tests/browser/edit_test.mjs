@@ -14,7 +14,7 @@ import fs from "node:fs";
 import http from "node:http";
 import path from "node:path";
 import { deltaE2000, hexRGB, lab, pixelsAround, squareAt } from "./ciede2000.mjs";
-import { args, bigScene, keyColourInPage, check, chromium, cli, finish, out, puppeteer, source } from "./harness.mjs";
+import { args, bigScene, keyColourInPage, zoomValuesToShow, check, chromium, cli, finish, out, puppeteer, source } from "./harness.mjs";
 
 
 const work = path.join(out, "edit");
@@ -742,20 +742,9 @@ try {
     // Frame All frames the curve; the de Boor points lie beyond it. Ctrl-wheel (values only)
     // zooms out about the plot's middle until every point is inside with a margin.
     const lo = Math.min(...spline.points.map((p) => p[1])), hi = Math.max(...spline.points.map((p) => p[1]));
-    let range = await ed(page, () => window.animcurveView.visibleRange());
-    const rect = await ed(page, () => window.animcurveView.plotRect());
-    for (let k = 0; k < 20; k++) {
-      const margin = 0.05 * (range.v1 - range.v0);
-      if (range.v0 <= lo - margin && range.v1 >= hi + margin) break;
-      await page.mouse.move(rect.left + rect.width / 2, rect.top + rect.height / 2);
-      await page.keyboard.down("Control");
-      await page.mouse.wheel({ deltaY: 120 });
-      await page.keyboard.up("Control");
-      await sleep(40);
-      range = await ed(page, () => window.animcurveView.visibleRange());
-    }
+    const rect = await zoomValuesToShow(page, lo, hi);
     await idle(page);
-    range = await ed(page, () => window.animcurveView.visibleRange());
+    const range = await ed(page, () => window.animcurveView.visibleRange());
     check(range.v0 < lo && range.v1 > hi, `Ctrl-wheel zooms the values out to show ${lo} .. ${hi}`,
           `${range.v0} .. ${range.v1}`);
     const toPage = ([t, v]) => ({ x: rect.left + (t - range.t0) / (range.t1 - range.t0) * rect.width,

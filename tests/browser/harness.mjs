@@ -85,3 +85,23 @@ export const keyColourInPage = (keys) => {
   for (const k in seen) if (best === null || seen[k] > seen[best]) best = k;
   return best === null ? null : best.split(",").map(Number);
 };
+
+// Zooms the page's values out with Ctrl + wheel (values only) about the plot's middle until
+// [lo, hi] is inside with a margin of 5 %, at most 20 steps; the plot's rectangle and the range
+// shown then.
+export async function zoomValuesToShow(page, lo, hi) {
+  const view = (f) => page.evaluate(f);
+  const rect = await view(() => window.animcurveView.plotRect());
+  let range = await view(() => window.animcurveView.visibleRange());
+  for (let k = 0; k < 20; k++) {
+    const margin = 0.05 * (range.v1 - range.v0);
+    if (range.v0 <= lo - margin && range.v1 >= hi + margin) break;
+    await page.mouse.move(rect.left + rect.width / 2, rect.top + rect.height / 2);
+    await page.keyboard.down("Control");
+    await page.mouse.wheel({ deltaY: 120 });
+    await page.keyboard.up("Control");
+    await new Promise((r) => setTimeout(r, 40));
+    range = await view(() => window.animcurveView.visibleRange());
+  }
+  return rect;
+}
