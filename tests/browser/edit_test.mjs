@@ -269,17 +269,20 @@ try {
     const all = Object.values((await ed(page, () => window.animcurveEditor.selection())).keys)
       .reduce((n, k) => n + k.length, 0);
     check(all === total, "A selects every key", `${all} of ${total}`);
-    // Points: all draws the squares of every channel, not only the selected one's.
-    const shown1 = Object.keys(await ed(page, () => window.animcurveEditor.drawnPoints())).length;
+    // Points: all draws the squares of every channel, not only the selected one's. The squares
+    // are listed as they are drawn, on the next animation frame after a change: each count
+    // waits for two frames.
+    const drawnCount = () => ed(page, () => new Promise((resolve) =>
+      requestAnimationFrame(() => requestAnimationFrame(() =>
+        resolve(Object.keys(window.animcurveEditor.drawnPoints()).length)))));
+    const shown1 = await drawnCount();
     await page.keyboard.down("Alt");
     await page.keyboard.press("a");
     await page.keyboard.up("Alt");
     await page.click("#all-points");
-    await sleep(60);
-    const shownAll = Object.keys(await ed(page, () => window.animcurveEditor.drawnPoints())).length;
+    const shownAll = await drawnCount();
     await page.click("#all-points");
-    await sleep(60);
-    const shownSel = Object.keys(await ed(page, () => window.animcurveEditor.drawnPoints())).length;
+    const shownSel = await drawnCount();
     check(shown1 === 6 && shownAll === 6 && shownSel === 1,
           "squares: of the selected channel, of every channel with Points: all", `${shown1}, ${shownAll}, ${shownSel}`);
     await page.click("#graph", { offset: { x: 5, y: 5 } });
