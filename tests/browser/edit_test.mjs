@@ -14,7 +14,7 @@ import fs from "node:fs";
 import http from "node:http";
 import path from "node:path";
 import { deltaE2000, hexRGB, lab, pixelsAround, squareAt } from "./ciede2000.mjs";
-import { args, bigScene, keyColourInPage, zoomValuesToShow, check, chromium, cli, finish, out, puppeteer, source } from "./harness.mjs";
+import { args, bigScene, keyColourInPage, playbackRateInPage, zoomValuesToShow, check, chromium, cli, finish, out, puppeteer, source } from "./harness.mjs";
 
 
 const work = path.join(out, "edit");
@@ -789,20 +789,7 @@ try {
     await page.click("#graph", { offset: { x: 5, y: 5 } });
     await page.keyboard.press("Space");
     check(await ed(page, () => window.animcurveView.playing()), "Space plays the 500-channel scene");
-    const measured = await ed(page, () => new Promise((resolve) => {
-      const s0 = window.animcurveView.stats();
-      let frames = 0;
-      const t0 = performance.now();
-      function count(now) {
-        frames++;
-        if (now - t0 < 3000) requestAnimationFrame(count);
-        else {
-          const s1 = window.animcurveView.stats();
-          resolve({ seconds: (now - t0) / 1000, frames, draws: s1.frames - s0.frames });
-        }
-      }
-      requestAnimationFrame(count);
-    }));
+    const measured = await ed(page, playbackRateInPage);
     await page.keyboard.press("Space");
     check(!(await ed(page, () => window.animcurveView.playing())), "Space again pauses");
     const rate = measured.frames / measured.seconds, drawRate = measured.draws / measured.seconds;

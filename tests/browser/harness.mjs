@@ -105,3 +105,20 @@ export async function zoomValuesToShow(page, lo, hi) {
   }
   return rect;
 }
+
+// Run in the page (page.evaluate(playbackRateInPage)): display frames, the view's drawings and
+// layer drawings counted by requestAnimationFrame over 3 s of whatever plays.
+export const playbackRateInPage = () => new Promise((resolve) => {
+  const s0 = window.animcurveView.stats();
+  let frames = 0;
+  const t0 = performance.now();
+  function count(now) {
+    frames++;
+    if (now - t0 < 3000) requestAnimationFrame(count);
+    else {
+      const s1 = window.animcurveView.stats();
+      resolve({ seconds: (now - t0) / 1000, frames, draws: s1.frames - s0.frames, layers: s1.layers - s0.layers });
+    }
+  }
+  requestAnimationFrame(count);
+});

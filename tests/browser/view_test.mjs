@@ -11,7 +11,7 @@ import fs from "node:fs";
 import path from "node:path";
 import { pathToFileURL } from "node:url";
 import { deltaE2000, hexRGB, lab, pixelsAround, squareAt } from "./ciede2000.mjs";
-import { args, bigScene, keyColourInPage, zoomValuesToShow, check, chromium, cli, finish, out, puppeteer, source } from "./harness.mjs";
+import { args, bigScene, keyColourInPage, playbackRateInPage, zoomValuesToShow, check, chromium, cli, finish, out, puppeteer, source } from "./harness.mjs";
 
 
 const scene = path.join(source, "samples/walk_cycle.json");
@@ -513,20 +513,7 @@ try {
     await p.select("#speed", "4");
     if (!(await p.$eval("#loop", (e) => e.checked))) await p.click("#loop");
     await p.click("#play");
-    const measured = await hook(p, () => new Promise((resolve) => {
-      const s0 = window.animcurveView.stats();
-      let frames = 0;
-      const t0 = performance.now();
-      function count(now) {
-        frames++;
-        if (now - t0 < 3000) requestAnimationFrame(count);
-        else {
-          const s1 = window.animcurveView.stats();
-          resolve({ seconds: (now - t0) / 1000, frames, draws: s1.frames - s0.frames, layers: s1.layers - s0.layers });
-        }
-      }
-      requestAnimationFrame(count);
-    }));
+    const measured = await hook(p, playbackRateInPage);
     await p.click("#play");
     const rate = measured.frames / measured.seconds, drawRate = measured.draws / measured.seconds;
     // One full redraw (the graph layer: every curve and key), for the figures.
