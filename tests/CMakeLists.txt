@@ -51,7 +51,8 @@ animcurve_test_suite(plot)
 # cli: the editor's server is spoken to over HTTP with cpp-httplib's client.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(cpp_httplib REQUIRED IMPORTED_TARGET cpp-httplib)
-animcurve_test_suite(cli PkgConfig::cpp_httplib)
+# …and the editor's server's connection settings through the command's library.
+animcurve_test_suite(cli PkgConfig::cpp_httplib animcurve_command)
 if(TARGET test_cli)
   add_dependencies(test_cli animcurve_cli)
 endif()

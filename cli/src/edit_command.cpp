@@ -7,13 +7,16 @@
 #include <pthread.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <random>
 #include <set>
 #include <thread>
@@ -107,6 +110,27 @@ void api(httplib::Response& res, Call&& call) {
 
 }  // namespace
 
+int bind_edit_server(httplib::Server& server, const std::string& host, int port) {
+  // Each response at once: with Nagle's algorithm the body of a response on a kept-alive
+  // connection waits for the client's delayed acknowledgement of its headers (40 ms). Set
+  // before the listening socket is made: its accepted connections inherit it.
+  server.set_tcp_nodelay(true);
+  // A page's requests reuse its few connections (cpp-httplib's default closes one after five
+  // requests, and the next edit then waits for a new connection); each idle kept-alive
+  // connection holds one of the server's threads, so there are enough for a few tabs.
+  server.set_keep_alive_max_count(std::numeric_limits<std::size_t>::max());
+  server.new_task_queue = [] { return new httplib::ThreadPool(24); };
+  // SO_REUSEADDR (a port is free again at once after a stop), without cpp-httplib's default
+  // SO_REUSEPORT, with which a second editor on a port in use would share it with the first
+  // (the kernel splitting their requests between them) instead of being refused.
+  server.set_socket_options([](socket_t s) {
+    const int yes = 1;
+    ::setsockopt(s, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
+  if (port == 0) return std::max(0, server.bind_to_any_port(host));
+  return server.bind_to_port(host, port) ? port : 0;
+}
+
 int run_edit(const EditCommandOptions& o) {
   if (o.port < 0 || o.port > 65535) {
     print_error("--port " + std::to_string(o.port) + " is not a port (0 to 65535; 0: a free one)");
@@ -141,17 +165,12 @@ int run_edit(const EditCommandOptions& o) {
   pthread_sigmask(SIG_BLOCK, &stops, nullptr);
 
   httplib::Server server;
-  int port = o.port;
+  const int port = bind_edit_server(server, o.host, o.port);
   if (port == 0) {
-    port = server.bind_to_any_port(o.host);
-    if (port <= 0) {
-      print_error("cannot listen on " + o.host + ": no free port (or not an address of this "
-                  "machine)");
-      return kExitInvalid;
-    }
-  } else if (!server.bind_to_port(o.host, port)) {
-    print_error("cannot listen on " + o.host + " port " + std::to_string(port) +
-                " (in use, or not an address of this machine)");
+    print_error(o.port == 0 ? "cannot listen on " + o.host +
+                                  ": no free port (or not an address of this machine)"
+                            : "cannot listen on " + o.host + " port " + std::to_string(o.port) +
+                                  " (in use, or not an address of this machine)");
     return kExitInvalid;
   }
   const std::string token = make_token();
@@ -166,9 +185,6 @@ int run_edit(const EditCommandOptions& o) {
   const std::string page = view_page_html("{\"editor\":true}", PageMode::editor);
 
   server.set_payload_max_length(LoadLimits{}.max_file_bytes);
-  // Each response at once: with Nagle's algorithm a small response on a kept-alive connection
-  // waits for the client's delayed acknowledgement (40 ms here), which dragging feels.
-  server.set_tcp_nodelay(true);
   server.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
     auto refuse = [&](const std::string& why) {
       json_reply(res, {403, "{\"error\":" + json_string(why) + "}"});

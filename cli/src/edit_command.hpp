@@ -7,6 +7,10 @@
 
 #include <animcurve/io/scene.hpp>
 
+namespace httplib {
+class Server;
+}
+
 namespace animcurve::cli {
 
 struct EditCommandOptions {
@@ -18,6 +22,12 @@ struct EditCommandOptions {
   bool force = false;                  // a save may replace a read-only file
   std::optional<std::string> save_as;  // saves go to this new scene file instead
 };
+
+// Binds the editor's server to host:port (port 0: a free one) with the settings each of its
+// connections has (docs/editor.md, "Speed"): Nagle's algorithm off, a kept-alive connection
+// reused for any number of requests, threads for a few tabs' connections. The port, or 0 when
+// it cannot listen there.
+int bind_edit_server(httplib::Server& server, const std::string& host, int port);
 
 // Serves the editor until SIGINT or SIGTERM (exit 0); exit 2 when the scene cannot be read or
 // the server cannot listen.
