@@ -41,6 +41,12 @@ inline float horner(const float* c, int n, float x) {
   for (int k = n - 1; k >= 0; --k) v = v * x + c[k];
   return v;
 }
+// A sample saturated to float's finite range, as the hot loops store it (an overflow of Horner
+// is ±inf, never NaN).
+inline float saturate(float v) {
+  v = v < kMaxf ? v : kMaxf;
+  return v > -kMaxf ? v : -kMaxf;
+}
 
 // At its end (x within two float ulps of 1, where x lands for every time that rounds to just before
 // the next piece's start: t mod period, a repetition's local time) a piece gives its end value, θ

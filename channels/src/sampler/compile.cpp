@@ -401,14 +401,17 @@ class PieceFitter {
     double error;
   };
 
-  // The largest difference between the float piece and θ on a dense grid of u.
-  double error(const Fit& f, double ua, double ub, double ta) const {
+  // The largest difference between the float piece and θ on a dense grid of u: infinite where
+  // its Horner sum overflows float, or, `as_sampled`, with the sum saturated to ±FLT_MAX as the
+  // runtime gives it.
+  double error(const Fit& f, double ua, double ub, double ta, bool as_sampled = false) const {
     const int grid = exact() ? 16 : 64;
     double e = 0.0;
     for (int j = 0; j <= grid; ++j) {
       const double u = ua + (ub - ua) * j / grid;
       const float x = local_x(t_of(u) - shift_, ta, f.scale);
-      const float v = detail::pin_end(horner(f.c, kCoefs, x), x, f.end);
+      float v = detail::pin_end(horner(f.c, kCoefs, x), x, f.end);
+      if (as_sampled) v = detail::saturate(v);
       const double d = std::abs(static_cast<double>(v) - theta_of(u));
       if (!(d <= e)) e = std::isnan(d) ? kInf : d;
     }
@@ -478,6 +481,9 @@ class PieceFitter {
       f.c[0] = coefficient(v0);
       f.c[1] = x_end > 0.0 ? coefficient((v1 - v0) / x_end) : 0.0f;
       f.error = error(f, ua, ub, ta);
+      // Even the chord overflows (coefficients saturated at float's limit): its error as
+      // sampled, far beyond the tolerance but finite, for fit_error() to report.
+      if (!std::isfinite(f.error)) f.error = error(f, ua, ub, ta, true);
     }
     return f;
   }
