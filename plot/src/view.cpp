@@ -4,9 +4,8 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <string_view>
 
@@ -45,6 +44,24 @@ void number(std::string& out, double x) {
   }
 }
 
+// A finite x to `digits` significant digits, as printf's %.*g writes it (std::to_chars: many
+// times faster than printf, which an edit's response of thousands of numbers feels).
+struct Digits {
+  char text[32];
+  std::size_t size;
+  Digits(double x, int digits) {
+    const auto r = std::to_chars(text, text + sizeof text, x, std::chars_format::general, digits);
+    size = static_cast<std::size_t>(r.ptr - text);
+  }
+  std::string_view view() const { return {text, size}; }
+  // The number the page reads back from the text.
+  double read() const {
+    double v = 0;
+    std::from_chars(text, text + size, v);
+    return v;
+  }
+};
+
 // A slope or curvature for the page's interpolation between exact samples: 9 significant
 // digits are plenty, and keep the file small.
 void slope(std::string& out, double x) {
@@ -52,9 +69,7 @@ void slope(std::string& out, double x) {
     out += "null";
     return;
   }
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", x);
-  out += buffer;
+  out += Digits(x, 9).view();
 }
 
 // The value of a sample inside a divided interval, which only the interpolation reads: 13
@@ -64,17 +79,13 @@ void inner_value(std::string& out, double x) {
     out += "null";
     return;
   }
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.13g", x);
-  out += buffer;
+  out += Digits(x, 13).view();
 }
 
 // Such a value as the page reads it back.
 double written_inner(double x) {
   if (!std::isfinite(x)) return x;
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.13g", x);
-  return std::strtod(buffer, nullptr);
+  return Digits(x, 13).read();
 }
 
 void points(std::string& out, std::span<const glm::dvec2> ps) {
@@ -184,9 +195,7 @@ struct Shown {
       slope(out, x);
       return;
     }
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.6g", x);
-    out += buffer;
+    out += Digits(x, 6).view();
   }
 };
 
@@ -236,9 +245,7 @@ constexpr std::size_t kMaxRefineSamples = 4000;
 // A slope or curvature as the page reads it back: the text slope() writes.
 double written_slope(double x) {
   if (!std::isfinite(x)) return std::numeric_limits<double>::quiet_NaN();
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", x);
-  return std::strtod(buffer, nullptr);
+  return Digits(x, 9).read();
 }
 
 // One exact sample of the page's table: θ at t with the slope and curvature on the side the
