@@ -32,12 +32,17 @@ export function deltaE2000([L1, a1, b1], [L2, a2, b2]) {
   return Math.sqrt(x * x + y * y + z * z + RT * y * z);
 }
 
-// The colours of the canvas #graph's pixels around each of the page points (a box of 11 x 11
-// canvas pixels, device pixel ratio 1): per point, counts by "r,g,b".
+// The colours of the graph's pixels around each of the page points (a box of 11 x 11 canvas
+// pixels, device pixel ratio 1), as they are shown (the canvas #graph over #layer): per point,
+// counts by "r,g,b".
 export async function pixelsAround(page, points) {
   return page.evaluate((points) => {
     const canvas = document.getElementById("graph"), box = canvas.getBoundingClientRect();
-    const ctx = canvas.getContext("2d");
+    const shown = document.createElement("canvas");
+    shown.width = canvas.width; shown.height = canvas.height;
+    const ctx = shown.getContext("2d");
+    ctx.drawImage(document.getElementById("layer"), 0, 0);
+    ctx.drawImage(canvas, 0, 0);
     return points.map((p) => {
       const cx = Math.round(p.x - box.left), cy = Math.round(p.y - box.top), seen = {};
       const d = ctx.getImageData(cx - 5, cy - 5, 11, 11).data;

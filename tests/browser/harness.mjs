@@ -68,11 +68,16 @@ export function bigScene(channels, keys) {
 
 // Run in the page (page.evaluate(keyColourInPage, keys)): the colour drawn most often at the
 // canvas pixels of the given (t, value) points, as [r, g, b], or null when none is on the
-// canvas. The view's hook gives the transform.
+// canvas. The view's hook gives the transform. The pixels are the page's two canvases as they
+// are shown, #graph over #layer.
 export const keyColourInPage = (keys) => {
   const v = window.animcurveView, r = v.plotRect(), range = v.visibleRange();
   const canvas = document.getElementById("graph"), box = canvas.getBoundingClientRect();
-  const ctx = canvas.getContext("2d"), seen = {};
+  const shown = document.createElement("canvas");
+  shown.width = canvas.width; shown.height = canvas.height;
+  const ctx = shown.getContext("2d"), seen = {};
+  ctx.drawImage(document.getElementById("layer"), 0, 0);
+  ctx.drawImage(canvas, 0, 0);
   for (const [t, value] of keys) {
     const x = v.timeToClientX(t) - box.left;
     const y = r.top - box.top + r.height - (value - range.v0) / (range.v1 - range.v0) * r.height;

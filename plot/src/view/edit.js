@@ -420,7 +420,7 @@
 
   function overlay(ctx) {
     stats.draws++;
-    if (pageSelectionChanged()) P.redraw();
+    if (pageSelectionChanged()) P.redrawLayer();
     var rect = P.canvas.getBoundingClientRect();
     drawnPoints = {};
     var plot = P.plot();
@@ -989,8 +989,10 @@
       var c = entryById[id];
       if (!c || !c.valueEl) return;
       var v = values.values[i];
+      var title = "\u03b8(" + values.t + ") = " + v + " (the engine's value)";
+      if (c.valueEl.title === title && c.valueEl.classList.contains("engine")) return;  // (unchanged)
       c.valueEl.textContent = fmt(v);
-      c.valueEl.title = "\u03b8(" + values.t + ") = " + v + " (the engine's value)";
+      c.valueEl.title = title;
       c.valueEl.classList.add("engine");
     });
   }

@@ -198,10 +198,15 @@
   var lastFrameIndex = Math.max(0, Math.floor(L * FPS + 1e-9));
   var state = { normalise: false, selected: -1, cursor: null, snapped: false, playing: false,
                 lastFrame: 0, playFrame: 0, playFrac: 0, drag: null, drawn: [],
-                range: { start: 0, end: lastFrameIndex }, side: null, layerKey: "",
+                range: { start: 0, end: lastFrameIndex }, side: null, layerKey: "", layerDrawn: [],
+                crowd: false,
                 frames: 0, layers: 0, drawMs: 0, labels: [] };
   var plotW = 1, plotH = 1, dpr = 1, cssW = 0, cssH = 0;
-  var layer = document.createElement("canvas");
+  // Two canvases, one over the other: the layer (#layer: the axes and every channel but the
+  // selected one, drawn again only when they change) and the graph (#graph, which takes the
+  // pointer and the keys: the selected channel, the editor's overlay and the cursor, drawn
+  // every frame), so that a frame never copies the layer's pixels.
+  var layer = document.getElementById("layer");
   var lctx = layer.getContext("2d");
 
   function norm(c, v) {
@@ -631,7 +636,8 @@
   });
   canvas.addEventListener("pointermove", function (e) {
     var p = local(e);
-    if (hooks.pointermove && hooks.pointermove(e, p)) { moveCursorTo(p.x); redraw(); return; }  // editor hook
+    // Editor hook: the editor's drag (what it changes, it redraws).
+    if (hooks.pointermove && hooks.pointermove(e, p)) { moveCursorTo(p.x); redrawCursor(); return; }
     var d = state.drag;
     if (d) {
       var dx = p.x - d.x, dy = p.y - d.y;
@@ -895,7 +901,8 @@
     redrawPending = true;
     requestAnimationFrame(function () { redrawPending = false; drawFrame(); });
   }
-  // Only the cursor moved.
+  // Only what the graph canvas draws over the layer changed (the cursor, the selected channel,
+  // the editor's overlay).
   function redrawCursor() {
     if (redrawPending) return;
     redrawPending = true;
@@ -911,7 +918,7 @@
     var r = canvas.getBoundingClientRect(), ratio = window.devicePixelRatio || 1;
     if (r.width === cssW && r.height === cssH && ratio === dpr) return false;
     cssW = r.width; cssH = r.height; dpr = ratio;
-    canvas.width = layer.width = Math.max(1, Math.round(r.width * dpr));
+    canvas.width = layer.width = Math.max(1, Math.round(r.width * dpr));  // (clears both)
     canvas.height = layer.height = Math.max(1, Math.round(r.height * dpr));
     plotW = Math.max(10, r.width - MARGIN.left - MARGIN.right);
     plotH = Math.max(10, r.height - MARGIN.top - MARGIN.bottom);
@@ -1230,46 +1237,72 @@
       }
     }
 
+    // Every channel but the selected one, which each frame draws over the layer.
     var drawn = [];
     var order = list.filter(function (c) { return c !== selected; });
-    if (selected) order.push(selected);
     var crowd = list.length > CROWD;
     order.forEach(function (c) {
-      if (drawCurve(g, c, c === selected, crowd) > 0 || c.keyPts.length) drawn.push(c.name);
+      if (drawCurve(g, c, false, crowd) > 0 || c.keyPts.length) drawn.push(c.name);
     });
     order.forEach(function (c) {
-      if (c.handles.length && (list.length <= MANY || c === selected)) drawHandles(g, c);
+      if (c.handles.length && list.length <= MANY) drawHandles(g, c);
       // (In the editor, its overlay draws every channel's points.)
-      if (c.control && c.points && !D.editor && (list.length <= MANY || c === selected)) {
-        drawControlPoints(g, c);
-      }
+      if (c.control && c.points && !D.editor && list.length <= MANY) drawControlPoints(g, c);
     });
     // Keys where they would cover the graph (more than one per KEY_AREA square pixels of it):
     // the selected channel's only.
     var keyCount = 0;
-    order.forEach(function (c) { keyCount += channelPaths(c).keys.length; });
+    list.forEach(function (c) { keyCount += channelPaths(c).keys.length; });
     var keysFit = keyCount * KEY_AREA <= plotW * plotH;
-    order.forEach(function (c) { if (keysFit || c === selected) drawKeys(g, c, c === selected, crowd); });
-    state.drawn = drawn;
+    if (keysFit) order.forEach(function (c) { drawKeys(g, c, false, crowd); });
+    state.layerDrawn = drawn;
+    state.crowd = crowd;
     g.restore();
     g.strokeStyle = "#454a53";
     g.lineWidth = 1;
     g.strokeRect(px0 + 0.5, py0 + 0.5, plotW - 1, plotH - 1);
   }
 
-  // One frame: the graph layer (rebuilt when out of date) and the cursor over it.
+  // The selected channel, over the layer: its curve, handles, control points and keys.
+  function drawSelected(g, selected) {
+    var drawn = drawCurve(g, selected, true, state.crowd) > 0 || selected.keyPts.length > 0;
+    if (selected.handles.length) drawHandles(g, selected);
+    if (selected.control && selected.points && !D.editor) drawControlPoints(g, selected);
+    drawKeys(g, selected, true, state.crowd);
+    return drawn;
+  }
+
+  // What the layer shows of the selected channel (the axis's unit, the seam's class, its share
+  // of the keys that decide whether the others' keys fit): the layer is drawn again when it
+  // changes.
+  function selectedKey() {
+    var s = channels[state.selected];
+    if (!s || !s.visible || !s.listed) return "-";
+    return [s.index, s.unit, s.seam ? s.seam.continuity : "", channelPaths(s).keys.length].join(" ");
+  }
+
+  // One frame: the layer (drawn again when out of date), then the graph canvas: the selected
+  // channel, the editor's overlay and the cursor.
   function drawFrame() {
     var started = performance.now();
     resize();
-    var key = transformKey() + "|" + cssW + "x" + cssH;
+    var key = transformKey() + "|" + cssW + "x" + cssH + "|" + selectedKey();
     if (state.layerKey !== key) {
       drawLayer(lctx);
       state.layerKey = key;
     }
     ctx.setTransform(1, 0, 0, 1, 0, 0);
-    ctx.drawImage(layer, 0, 0);
+    ctx.clearRect(0, 0, canvas.width, canvas.height);
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     var px0 = MARGIN.left, py0 = MARGIN.top, py1 = MARGIN.top + plotH;
+    var selected = channels[state.selected];
+    state.drawn = state.layerDrawn.slice();
+    if (selected && selected.visible && selected.listed) {
+      ctx.save();
+      ctx.beginPath(); ctx.rect(px0, py0, plotW, plotH); ctx.clip();
+      if (drawSelected(ctx, selected)) state.drawn.push(selected.name);
+      ctx.restore();
+    }
     if (hooks.overlay) {  // editor hook: the editor's drawing, in the plot, over the layer
       ctx.save();
       ctx.beginPath(); ctx.rect(px0, py0, plotW, plotH); ctx.clip();
@@ -1391,13 +1424,17 @@
     plot: function () { return { left: MARGIN.left, top: MARGIN.top, width: plotW, height: plotH }; },
     local: local,
     shown: shown,
-    // The editor's selection, dimming and overlay changes: the layer again, each channel's
-    // paths kept while its data and the view are the same (new entries come with none).
-    redraw: redrawLayer,
+    // The editor's overlay changed (its selection of keys, a box, the points shown): a frame.
+    redraw: redrawCursor,
+    // The dimming changed: the layer again, each channel's paths kept while its data and the
+    // view are the same (new entries come with none).
+    redrawLayer: redrawLayer,
     draw: draw,
     frameAll: frameAll,
     selected: function () { return state.selected; },
-    select: function (i) { state.selected = i; refreshList(); redraw(); },
+    // (The channels' paths do not depend on the selection: the layer is drawn again when the
+    // selected channel changes, with every path kept.)
+    select: function (i) { if (i === state.selected) return; state.selected = i; refreshList(); redrawLayer(); },
     cursor: function () { return state.cursor; },
     setCursor: function (t) { state.snapped = false; setCursor(t); redraw(); },
     togglePlay: togglePlay,
@@ -1420,6 +1457,9 @@
         prepareChannel(c, i);
         if (previous && previous[i]) c.visible = previous[i].visible;
       });
+      // Only the selected entry replaced (an edit of the selected channel): the layer, which
+      // does not draw it, stays.
+      var layerStays = same && list.every(function (c, i) { return c === channels[i] || i === state.selected; });
       if (same) {
         list.forEach(function (c, i) {
           var old = channels[i];
@@ -1441,7 +1481,7 @@
       if (state.selected >= list.length) state.selected = -1;
       refreshList();
       updateReadout();
-      redrawLayer();
+      if (layerStays) redrawCursor(); else redrawLayer();
     }
   };
 
