@@ -141,6 +141,7 @@ struct EditSession::State {
 
   ViewOptions view_options(const json& head) const {
     ViewOptions o;
+    o.refine_readout = false;  // (the readout is /api/values)
     o.title = head.value("name", std::string());
     if (o.title.empty()) o.title = file_label(label);
     o.duration = head.value("duration", 1.0);

@@ -636,8 +636,9 @@ void channel_json(std::string& out, const Shown& shown, std::string_view unit, c
   // within the readout's bound: per divided interval its index and number of parts, then the
   // samples inside the intervals in time order.
   // An Euler angle is written to nine digits and not refined.
-  const std::vector<Division> divisions =
-      shown.euler ? std::vector<Division>{} : refine(shown, sample_table(shown, grid, specials));
+  const std::vector<Division> divisions = shown.euler || !o.refine_readout
+                                             ? std::vector<Division>{}
+                                             : refine(shown, sample_table(shown, grid, specials));
   if (!divisions.empty()) {
     std::string xn = ",\"xn\":[", xv = ",\"xv\":[", xs = ",\"xs\":[", xc = ",\"xc\":[";
     bool first_sample = true;

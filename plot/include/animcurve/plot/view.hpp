@@ -44,6 +44,11 @@ struct ViewOptions {
   // (animcurve/plot/rotation.hpp). The channels must outlive the call.
   std::vector<Track> tracks;
   std::span<const Channel> track_channels;
+  // Whether the page's data refine each channel's table of exact samples until its
+  // interpolation is within the readout's bound everywhere (docs/architecture.md, "The view
+  // page"). The editor, whose readout is the server's, leaves them out: half of an edited
+  // channel's data, and most of the time the server takes to write them.
+  bool refine_readout = true;
 };
 
 // The HTML document (UTF-8). Channel names and units may hold any bytes: they are escaped for
