@@ -964,7 +964,9 @@
     if (!P) return;
     if (force) values.stale = true;
     var t = P.cursor();
-    if (values.busy || (drag && drag.kind !== "none")) return;
+    // (While an edit is in flight or dragging, the values would be of a document about to
+    // change: they are asked for when the edit's response is applied, or the drag ends.)
+    if (values.busy || editing || queue.length || (drag && drag.kind !== "none")) return;
     if (t === null) { values.t = null; values.stale = false; return; }
     if (t === values.t && !values.stale) return;
     values.busy = true;
