@@ -91,11 +91,10 @@ async function open(server, width = 1200, height = 700) {
   const page = await browser.newPage();
   await page.setViewport({ width, height, deviceScaleFactor: 1 });
   const origin = `http://${server.host}:${server.port}/`;
-  await page.setRequestInterception(true);
+  // Every request the page makes is seen (not intercepted: an intercepted request goes through
+  // this process and back, which would add its own milliseconds to each edit's round trip).
   page.on("request", (req) => {
-    if (req.url().startsWith(origin)) return req.continue();
-    foreign.push(req.url());
-    return req.abort();
+    if (!req.url().startsWith(origin)) foreign.push(req.url());
   });
   // The refusals the test provokes (403, 409, 413, 422) are logged by Chromium as failed loads.
   page.on("console", (m) => {
