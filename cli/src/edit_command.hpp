@@ -24,9 +24,9 @@ struct EditCommandOptions {
 };
 
 // Binds the editor's server to host:port (port 0: a free one) with the settings each of its
-// connections has (docs/editor.md, "Speed"): Nagle's algorithm off, a kept-alive connection
-// reused for any number of requests, threads for a few tabs' connections. The port, or 0 when
-// it cannot listen there.
+// connections has (docs/editor.md, "Tests and figures"): Nagle's algorithm off, a kept-alive
+// connection reused for any number of requests, threads for a few tabs' connections, and no
+// port shared with another server. The port, or 0 when it cannot listen there.
 int bind_edit_server(httplib::Server& server, const std::string& host, int port);
 
 // Serves the editor until SIGINT or SIGTERM (exit 0); exit 2 when the scene cannot be read or
