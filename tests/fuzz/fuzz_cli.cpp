@@ -136,6 +136,8 @@ void run(std::string_view input) {
   }
   for (const std::string& a : args) {
     if (a.find('/') != std::string::npos) return;  // paths stay inside the working directory
+    // `edit` serves until a signal stops it: its command line is the unit tests' (EditServer).
+    if (a == "edit") return;
   }
   if (too_much_work(args)) return;
 
